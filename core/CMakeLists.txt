@@ -1,0 +1,9 @@
+add_library(freeway_core
+  src/predicates.cpp
+  src/segment.cpp
+  src/polygon.cpp
+  src/decomposition.cpp
+  src/distance.cpp
+  src/scenario.cpp
+  src/plan.cpp)
+target_include_directories(freeway_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -1,0 +1,62 @@
+#pragma once
+/// The planner's answer: a status and, when found, a piecewise motion.
+
+#include <cstddef>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include "freeway/core/geometry.hpp"
+#include "freeway/core/polygon.hpp"
+
+namespace freeway {
+
+/// Expected outcomes of a planning request (not exceptions).
+enum class PlanStatus { found, no_path, invalid_start, invalid_goal, timeout };
+
+std::string_view to_string(PlanStatus s);
+std::optional<PlanStatus> parse_plan_status(std::string_view s);
+
+/// How the robot moves from one waypoint to the next.
+enum class Motion { translate, rotate };
+std::string_view to_string(Motion m);
+std::optional<Motion> parse_motion(std::string_view s);
+
+struct PlanStats {
+  double preprocess_ms = 0.0;  ///< building C-obstacles and roadmap (once per world)
+  double query_ms = 0.0;       ///< connecting start/goal and searching
+  std::size_t nodes = 0;       ///< roadmap nodes
+  std::size_t edges = 0;       ///< roadmap edges
+  std::size_t expanded = 0;    ///< nodes expanded by the search
+};
+
+/// Shapes a renderer may draw: C-obstacles and the roadmap the planner searched.
+struct PlanGeometry {
+  std::vector<Polygon> cso;                     ///< C-obstacle region outlines
+  std::vector<std::pair<Vec2, Vec2>> roadmap;   ///< roadmap edges
+};
+
+struct Plan {
+  std::string scenario;
+  std::string method;
+  std::string search;
+  PlanStatus status = PlanStatus::no_path;
+  std::string message;            ///< human-readable detail for a non-found status
+  double length = 0.0;            ///< translation length (+ weighted rotation), metres
+  std::vector<Pose> waypoints;
+  std::vector<Motion> motions;    ///< motions[i] goes from waypoints[i] to waypoints[i+1]
+  double margin = 0.0;            ///< safety margin the plan was made with, metres
+  std::optional<double> min_clearance;  ///< smallest robot–obstacle distance along the path
+  PlanStats stats;
+  std::vector<std::vector<Pose>> alternatives;  ///< further routes, best first
+  std::optional<PlanGeometry> geometry;
+
+  bool found() const { return status == PlanStatus::found; }
+};
+
+/// Sum of the Euclidean lengths of the translations of a waypoint list, metres.
+double path_length(const std::vector<Pose>& waypoints);
+
+}  // namespace freeway

@@ -1,0 +1,89 @@
+#pragma once
+/// The in-memory scenario: a world, a robot and a query. Plain values, validated by
+/// the scenarios module's loader before they reach a planner, simulator or renderer.
+
+#include <map>
+#include <optional>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "freeway/core/geometry.hpp"
+#include "freeway/core/polygon.hpp"
+
+namespace freeway {
+
+/// A named option value as written in a scenario's `planner`, `sim` or `render` block.
+using ParamValue = std::variant<bool, double, std::string>;
+/// Options by name; stages read the names they declare and ignore none silently
+/// (the loader rejects unknown names).
+using ParamMap = std::map<std::string, ParamValue>;
+
+/// A number option, or `fallback` when absent or not a number.
+double param_number(const ParamMap& m, const std::string& key, double fallback);
+/// A string option, or `fallback` when absent or not a string.
+std::string param_string(const ParamMap& m, const std::string& key, const std::string& fallback);
+/// A boolean option, or `fallback` when absent or not a boolean.
+bool param_bool(const ParamMap& m, const std::string& key, bool fallback);
+
+/// A static obstacle: a simple polygon (normalised counter-clockwise) and its convex
+/// pieces (each at most 8 vertices, as Box2D needs).
+struct Obstacle {
+  std::string name;
+  Polygon polygon;
+  std::vector<Polygon> pieces;
+};
+
+/// The robot: a simple polygon in its own frame at theta = 0 with the reference point at
+/// the origin (the origin need not be inside). An empty polygon is a point robot.
+struct Robot {
+  Polygon polygon;
+  std::vector<Polygon> pieces;
+
+  bool is_point() const { return polygon.vertices.empty(); }
+  /// Largest distance from the reference point to the robot, metres (0 for a point).
+  double radius() const;
+};
+
+/// Expected outcomes that tests and sweeps check against. Every field is optional.
+struct Expectation {
+  std::optional<std::string> status;     ///< planner status, e.g. "found" or "no_path"
+  std::optional<double> length;          ///< path length, metres
+  double tol = 1e-6;                     ///< absolute tolerance on `length`, metres
+  std::optional<double> min_clearance;   ///< expected lower bound of the path clearance
+  std::optional<std::string> verdict;    ///< execution verdict, "pass" or "fail"
+  /// Per-method overrides, e.g. {"grid": {...}}: one level deep.
+  std::map<std::string, Expectation> methods;
+
+  /// The expectation for a method: its override where it has one, else this one.
+  const Expectation& for_method(const std::string& method) const;
+};
+
+/// A MovingAI grid whose blocked cells are added to the obstacles.
+struct GridMapRef {
+  std::string path;   ///< as resolved by the loader (relative to the scenario's folder)
+  double cell = 1.0;  ///< cell size, metres
+};
+
+struct Scenario {
+  std::string name;
+  std::string source;  ///< the file it was read from ("" when built in memory)
+  Box bounds;
+  Robot robot;
+  std::vector<Obstacle> obstacles;
+  Pose start;
+  Pose goal;
+  std::optional<GridMapRef> map;
+  ParamMap planner;
+  ParamMap sim;
+  ParamMap render;
+  Expectation expect;
+
+  std::size_t vertex_count() const;
+};
+
+/// Fills `pieces` of the robot and every obstacle from their polygons (normalising
+/// them). Call after building a Scenario by hand; the loader does it itself.
+void finalize(Scenario& s);
+
+}  // namespace freeway

@@ -1,0 +1,55 @@
+#pragma once
+/// The one planner interface. Planners are registered by name with declared
+/// parameters; `--method NAME` and sweep files refer to those names.
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "freeway/core/plan.hpp"
+#include "freeway/core/scenario.hpp"
+
+namespace freeway::planner {
+
+/// A declared planner parameter: its name, kind and default, so command lines and
+/// sweep files can be checked before anything runs.
+struct ParamSpec {
+  enum class Kind { number, integer, boolean, choice };
+  std::string name;
+  Kind kind = Kind::number;
+  ParamValue default_value;
+  std::string help;
+  std::vector<std::string> choices;  ///< for Kind::choice
+  double min = -1e300;               ///< for number/integer
+  double max = 1e300;
+};
+
+class Planner {
+ public:
+  virtual ~Planner() = default;
+  /// Plans from scenario.start to scenario.goal. `options` holds the declared
+  /// parameters (defaults filled in by resolve_options). Never throws for expected
+  /// outcomes: those are statuses in the Plan.
+  virtual Plan plan(const Scenario& scenario, const ParamMap& options) = 0;
+};
+
+struct PlannerInfo {
+  std::string name;
+  std::string summary;
+  std::vector<ParamSpec> params;
+  std::function<std::unique_ptr<Planner>()> make;
+};
+
+/// Every registered planner, in a stable order.
+const std::vector<PlannerInfo>& registry();
+/// The planner with that name, or nullptr.
+const PlannerInfo* find_planner(const std::string& name);
+
+/// Merges scenario defaults (scenario.planner) and explicit overrides over the declared
+/// defaults, checking names, kinds, choices and ranges. Throws std::invalid_argument
+/// with a message naming the parameter on a bad value or unknown name.
+ParamMap resolve_options(const PlannerInfo& info, const ParamMap& scenario_defaults,
+                         const ParamMap& overrides);
+
+}  // namespace freeway::planner

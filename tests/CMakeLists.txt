@@ -1,0 +1,29 @@
+include(GoogleTest)
+
+# One test executable per module; each takes every tests/<module>/*.cpp.
+# Fixture folders are passed as compile definitions, never found relative to the
+# working directory.
+function(freeway_module_test module)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/*.cpp)
+  if(NOT sources)
+    return()
+  endif()
+  add_executable(test_${module} ${sources})
+  target_link_libraries(test_${module} PRIVATE ${ARGN} GTest::gtest GTest::gtest_main GTest::gmock)
+  target_compile_definitions(test_${module} PRIVATE
+    FREEWAY_SCENARIO_DIR="${FREEWAY_SCENARIO_DIR}"
+    FREEWAY_FIXTURE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fixtures"
+    FREEWAY_MOVINGAI_DIR="${FREEWAY_MOVINGAI_DIR}"
+    FREEWAY_BINARY="$<TARGET_FILE:freeway>")
+  add_dependencies(test_${module} freeway)
+  gtest_discover_tests(test_${module} DISCOVERY_TIMEOUT 60
+    PROPERTIES ENVIRONMENT "FREEWAY_MOVINGAI_DIR=${FREEWAY_MOVINGAI_DIR}")
+endfunction()
+
+freeway_module_test(core freeway_core)
+freeway_module_test(scenarios freeway_scenarios freeway_core)
+freeway_module_test(planner freeway_planner freeway_scenarios freeway_core)
+freeway_module_test(sim freeway_sim freeway_scenarios freeway_core)
+freeway_module_test(render freeway_render freeway_core)
+freeway_module_test(harness freeway_harness freeway_planner freeway_sim freeway_scenarios freeway_core)
+freeway_module_test(cli freeway_scenarios freeway_core)
