@@ -1,1 +1,147 @@
-// placeholder
+#include "freeway/harness/commands.hpp"
+
+#include <cstdio>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+#include <stdexcept>
+
+#include "freeway/planner/planner.hpp"
+#include "freeway/scenarios/load.hpp"
+#include "freeway/scenarios/plan_io.hpp"
+
+namespace freeway::harness {
+
+namespace {
+
+std::string fmt(double v) {
+  std::ostringstream s;
+  s << std::setprecision(6) << v;
+  return s.str();
+}
+
+std::string pose_text(const Pose& p) {
+  return "(" + fmt(p.x) + ", " + fmt(p.y) + ", " + fmt(p.theta) + ")";
+}
+
+/// Writes `text` to `path` atomically enough for a CLI: to a temporary file, then
+/// renamed, so a failed write never leaves a half plan behind.
+bool write_file(const std::string& path, const std::string& text, std::ostream& err) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream f(tmp, std::ios::binary);
+    if (!f || !(f << text) || !f.flush()) {
+      err << "freeway: cannot write " << path << "\n";
+      return false;
+    }
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    err << "freeway: cannot write " << path << "\n";
+    return false;
+  }
+  return true;
+}
+
+std::string param_text(const ParamValue& v) {
+  if (const bool* b = std::get_if<bool>(&v)) return *b ? "true" : "false";
+  if (const double* d = std::get_if<double>(&v)) return fmt(*d);
+  return std::get<std::string>(v);
+}
+
+}  // namespace
+
+std::string summary_line(const Scenario& s) {
+  std::size_t obstacle_vertices = 0, pieces = 0;
+  for (const Obstacle& o : s.obstacles) {
+    obstacle_vertices += o.polygon.size();
+    pieces += o.pieces.size();
+  }
+  std::ostringstream line;
+  line << s.name << ": " << s.obstacles.size() << " obstacles (" << obstacle_vertices
+       << " vertices, " << pieces << " convex pieces), robot ";
+  if (s.robot.is_point()) {
+    line << "point";
+  } else {
+    line << "polygon (" << s.robot.polygon.size() << " vertices, radius " << fmt(s.robot.radius())
+         << " m)";
+  }
+  line << ", bounds [" << fmt(s.bounds.min.x) << ", " << fmt(s.bounds.min.y) << ", "
+       << fmt(s.bounds.max.x) << ", " << fmt(s.bounds.max.y) << "], start "
+       << pose_text(s.start) << ", goal " << pose_text(s.goal);
+  return line.str();
+}
+
+int validate(const std::vector<std::string>& files, std::ostream& out, std::ostream& err) {
+  int code = exit_ok;
+  for (const std::string& f : files) {
+    try {
+      Scenario s = scenarios::load_scenario(f);
+      out << f << ": ok: " << summary_line(s) << "\n";
+    } catch (const scenarios::InputError& e) {
+      for (const auto& issue : e.issues()) err << issue.to_string() << "\n";
+      code = exit_bad_input;
+    }
+  }
+  return code;
+}
+
+int plan(const PlanCommand& cmd, std::ostream& out, std::ostream& err) {
+  Scenario s;
+  try {
+    s = scenarios::load_scenario(cmd.scenario_path);
+  } catch (const scenarios::InputError& e) {
+    for (const auto& issue : e.issues()) err << issue.to_string() << "\n";
+    return exit_bad_input;
+  }
+  const std::string method =
+      cmd.method ? *cmd.method : param_string(s.planner, "method", std::string("cso"));
+  const planner::PlannerInfo* info = planner::find_planner(method);
+  if (!info) {
+    std::vector<std::string> names;
+    for (const auto& p : planner::registry()) names.push_back(p.name);
+    std::string near = scenarios::nearest_name(method, names);
+    err << "freeway: unknown method \"" << method << "\"";
+    if (!near.empty()) err << "; did you mean \"" << near << "\"?";
+    err << " (see `freeway methods`)\n";
+    return exit_bad_input;
+  }
+  ParamMap options;
+  try {
+    options = planner::resolve_options(*info, s.planner, cmd.overrides);
+  } catch (const std::invalid_argument& e) {
+    err << cmd.scenario_path << ": " << e.what() << "\n";
+    return exit_bad_input;
+  }
+  Plan p = info->make()->plan(s, options);
+  const std::string text = scenarios::plan_to_json(p).dump(2) + "\n";
+  if (cmd.output.empty()) {
+    out << text;
+  } else if (!write_file(cmd.output, text, err)) {
+    return exit_bad_input;
+  }
+  if (!p.found()) {
+    err << s.name << ": " << to_string(p.status);
+    if (!p.message.empty()) err << ": " << p.message;
+    err << "\n";
+    return exit_negative;
+  }
+  return exit_ok;
+}
+
+int list_methods(std::ostream& out) {
+  for (const auto& info : planner::registry()) {
+    out << info.name << " - " << info.summary << "\n";
+    for (const auto& spec : info.params) {
+      out << "    " << spec.name << " (default " << param_text(spec.default_value) << ")";
+      if (!spec.choices.empty()) {
+        out << " one of";
+        for (const auto& c : spec.choices) out << " " << c;
+      }
+      out << ": " << spec.help << "\n";
+    }
+  }
+  return exit_ok;
+}
+
+}  // namespace freeway::harness
