@@ -1,0 +1,109 @@
+// End-to-end tests of the freeway executable: exit codes, messages and outputs.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+namespace {
+
+struct Result {
+  int code = -1;
+  std::string out;  // stdout and stderr, in order
+};
+
+Result run(const std::string& args) {
+  Result r;
+  const std::string cmd = std::string(FREEWAY_BINARY) + " " + args + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  std::array<char, 4096> buf;
+  std::size_t n;
+  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
+  int status = pclose(p);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+std::string scenario(const std::string& name) {
+  return std::string(FREEWAY_SCENARIO_DIR) + "/" + name + ".json";
+}
+
+std::string temp_file(const std::string& name) {
+  return (std::filesystem::temp_directory_path() / ("freeway-cli-" + name)).string();
+}
+
+}  // namespace
+
+using ::testing::HasSubstr;
+
+TEST(Cli, VersionPrintsTheProjectVersion) {
+  Result r = run("--version");
+  EXPECT_EQ(r.code, 0);
+  EXPECT_THAT(r.out, HasSubstr("freeway 0."));
+}
+
+TEST(Cli, ValidateSummarisesAValidScenario) {
+  Result r = run("validate " + scenario("narrow-gap"));
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_THAT(r.out, HasSubstr("narrow-gap: 3 obstacles (12 vertices"));
+  EXPECT_THAT(r.out, HasSubstr("robot polygon (3 vertices"));
+  EXPECT_THAT(r.out, HasSubstr("bounds [0, 0, 20, 10]"));
+}
+
+TEST(Cli, ValidateReportsFilePointerAndReasonWithExitCode2) {
+  const std::string bad = temp_file("bad.json");
+  std::ofstream(bad) << R"({"format": "freeway/scenario@1", "name": "x", "bounds": [0, 0, 10, 10],
+  "obstacels": [], "start": [1, 1, 0], "goal": [2, 2, 0]})";
+  Result r = run("validate " + bad);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_THAT(r.out, HasSubstr(bad + ": /obstacels: unknown key \"obstacels\"; did you mean \"obstacles\"?"));
+}
+
+TEST(Cli, MissingFileAndBadUsageExitWith2) {
+  EXPECT_EQ(run("validate /nonexistent/scenario.json").code, 2);
+  EXPECT_EQ(run("plan").code, 2);
+  EXPECT_EQ(run("no-such-command").code, 2);
+}
+
+TEST(Cli, UnknownMethodSuggestsTheNearestName) {
+  Result r = run("plan " + scenario("open-space") + " --method csoo");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_THAT(r.out, HasSubstr("unknown method \"csoo\"; did you mean \"cso\"?"));
+}
+
+TEST(Cli, PlanWritesPlanJsonAndExits0WhenFound) {
+  const std::string out = temp_file("corridor.plan.json");
+  Result r = run("plan " + scenario("corridor-passage") + " --method cso -o " + out);
+  ASSERT_EQ(r.code, 0) << r.out;
+  nlohmann::json plan = nlohmann::json::parse(std::ifstream(out));
+  EXPECT_EQ(plan["format"], "freeway/plan@1");
+  EXPECT_EQ(plan["status"], "found");
+  EXPECT_EQ(plan["method"], "cso");
+  // The passage is exactly as wide as robot + margin: the straight line, 18 m.
+  EXPECT_NEAR(plan["length"].get<double>(), 18.0, 1e-9);
+  EXPECT_NEAR(plan["margin"].get<double>(), 0.05, 1e-12);
+}
+
+TEST(Cli, PlanPrintsToStdoutAndExits1WithoutAPath) {
+  Result r = run("plan " + scenario("unreachable"));
+  EXPECT_EQ(r.code, 1);
+  EXPECT_THAT(r.out, HasSubstr("\"status\": \"no_path\""));
+}
+
+TEST(Cli, BadOptionValueIsBadInput) {
+  Result r = run("plan " + scenario("open-space") + " --margin -1");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_THAT(r.out, HasSubstr("margin"));
+}
+
+TEST(Cli, MethodsListsTheCsoPlanner) {
+  Result r = run("methods");
+  EXPECT_EQ(r.code, 0);
+  EXPECT_THAT(r.out, HasSubstr("cso"));
+  EXPECT_THAT(r.out, HasSubstr("margin"));
+}
