@@ -1,4 +1,5 @@
 add_library(freeway_planner
-  src/registry.cpp)
+  src/registry.cpp
+  src/search.cpp)
 target_include_directories(freeway_planner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(freeway_planner PUBLIC freeway_core PRIVATE PkgConfig::POLYCLIPPING Boost::headers)
