@@ -1,1 +1,59 @@
-// placeholder
+#include "freeway/core/plan.hpp"
+
+#include <array>
+
+namespace freeway {
+namespace {
+
+constexpr std::array<std::pair<PlanStatus, std::string_view>, 5> kStatusNames{{
+    {PlanStatus::found, "found"},
+    {PlanStatus::no_path, "no_path"},
+    {PlanStatus::invalid_start, "invalid_start"},
+    {PlanStatus::invalid_goal, "invalid_goal"},
+    {PlanStatus::timeout, "timeout"},
+}};
+
+constexpr std::array<std::pair<Motion, std::string_view>, 2> kMotionNames{{
+    {Motion::translate, "translate"},
+    {Motion::rotate, "rotate"},
+}};
+
+}  // namespace
+
+std::string_view to_string(PlanStatus s) {
+  for (const auto& [value, name] : kStatusNames) {
+    if (value == s) return name;
+  }
+  return "unknown";
+}
+
+std::optional<PlanStatus> parse_plan_status(std::string_view s) {
+  for (const auto& [value, name] : kStatusNames) {
+    if (name == s) return value;
+  }
+  return std::nullopt;
+}
+
+std::string_view to_string(Motion m) {
+  for (const auto& [value, name] : kMotionNames) {
+    if (value == m) return name;
+  }
+  return "unknown";
+}
+
+std::optional<Motion> parse_motion(std::string_view s) {
+  for (const auto& [value, name] : kMotionNames) {
+    if (name == s) return value;
+  }
+  return std::nullopt;
+}
+
+double path_length(const std::vector<Pose>& waypoints) {
+  double total = 0.0;
+  for (std::size_t i = 1; i < waypoints.size(); ++i) {
+    total += distance(waypoints[i - 1].position(), waypoints[i].position());
+  }
+  return total;
+}
+
+}  // namespace freeway
