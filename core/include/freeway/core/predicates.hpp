@@ -20,4 +20,15 @@ inline double orient2d_value(Vec2 a, Vec2 b, Vec2 c) { return cross(b - a, c - a
 /// sign of dot(b - a, c - a), exact for any finite double input.
 int dot_sign(Vec2 a, Vec2 b, Vec2 c);
 
+/// Exact sign of cross(b - a, d - c) for any finite double input: +1 when direction
+/// d - c points to the left of direction b - a, 0 when they are exactly parallel.
+/// orient2d(a, b, c) == cross_sign(a, b, a, c).
+int cross_sign(Vec2 a, Vec2 b, Vec2 c, Vec2 d);
+
+/// cross(b - a, d - c) evaluated exactly and then rounded to a nearby double (within a
+/// few ulps unless the coordinates' magnitudes span more than ~2^480): its sign always
+/// equals cross_sign(a, b, c, d); a non-zero result too small for a double comes back
+/// as the smallest subnormal of that sign, one too large as an infinity.
+double cross_exact(Vec2 a, Vec2 b, Vec2 c, Vec2 d);
+
 }  // namespace freeway
