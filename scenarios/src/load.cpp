@@ -1,1 +1,989 @@
-// placeholder
+// Reading scenario files (format "freeway/scenario@1") with strict validation.
+//
+// Every problem becomes an InputIssue naming the file, the JSON pointer of the offending
+// value and a reason; all problems found in one pass are reported together.
+
+#include "freeway/scenarios/load.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <cerrno>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <limits>
+#include <map>
+#include <optional>
+#include <set>
+#include <utility>
+
+#include <nlohmann/json.hpp>
+
+namespace freeway::scenarios {
+
+using json = nlohmann::json;
+
+// ---------------------------------------------------------------------------------------
+// InputIssue / InputError
+
+std::string InputIssue::to_string() const {
+  if (line > 0) {
+    return file + ":" + std::to_string(line) + ":" + std::to_string(column) + ": " + message;
+  }
+  if (!pointer.empty()) return file + ": " + pointer + ": " + message;
+  return file + ": " + message;
+}
+
+namespace {
+
+std::string join_issues(const std::vector<InputIssue>& issues) {
+  std::string out;
+  for (const auto& issue : issues) {
+    if (!out.empty()) out += '\n';
+    out += issue.to_string();
+  }
+  return out;
+}
+
+}  // namespace
+
+InputError::InputError(std::vector<InputIssue> issues)
+    : std::runtime_error(join_issues(issues)), issues_(std::move(issues)) {}
+
+// ---------------------------------------------------------------------------------------
+// Suggestions
+
+namespace {
+
+std::string lower(std::string_view s) {
+  std::string out(s);
+  for (char& c : out) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return out;
+}
+
+/// Optimal string alignment distance: insertions, deletions, substitutions and swaps of
+/// two neighbouring characters each cost 1.
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  const std::size_t n = a.size(), m = b.size();
+  std::vector<std::vector<std::size_t>> d(n + 1, std::vector<std::size_t>(m + 1, 0));
+  for (std::size_t i = 0; i <= n; ++i) d[i][0] = i;
+  for (std::size_t j = 0; j <= m; ++j) d[0][j] = j;
+  for (std::size_t i = 1; i <= n; ++i) {
+    for (std::size_t j = 1; j <= m; ++j) {
+      const std::size_t cost = a[i - 1] == b[j - 1] ? 0 : 1;
+      d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + cost});
+      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1]) {
+        d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
+      }
+    }
+  }
+  return d[n][m];
+}
+
+}  // namespace
+
+std::string nearest_name(const std::string& word, const std::vector<std::string>& known) {
+  const std::string w = lower(word);
+  const std::size_t threshold = std::max<std::size_t>(2, w.size() / 3);
+  std::string best;
+  std::size_t best_distance = std::numeric_limits<std::size_t>::max();
+  for (const auto& candidate : known) {
+    const std::size_t d = edit_distance(w, lower(candidate));
+    // Replacing every character of a short word is no suggestion at all.
+    if (d > threshold || (d >= w.size() && d > 0)) continue;
+    if (d < best_distance) {
+      best_distance = d;
+      best = candidate;
+    }
+  }
+  return best;
+}
+
+// ---------------------------------------------------------------------------------------
+// Reading files and JSON text
+
+std::string read_text_file(const std::string& path) {
+  auto fail = [&](int err) -> std::string {
+    throw InputError({InputIssue{path, "", std::string("cannot read file: ") + std::strerror(err)}});
+  };
+  errno = 0;
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (f == nullptr) return fail(errno != 0 ? errno : ENOENT);
+  std::string text;
+  char buffer[1 << 16];
+  while (true) {
+    const std::size_t got = std::fread(buffer, 1, sizeof buffer, f);
+    text.append(buffer, got);
+    if (got < sizeof buffer) break;
+  }
+  const bool bad = std::ferror(f) != 0;
+  const int err = errno;
+  std::fclose(f);
+  if (bad) return fail(err != 0 ? err : EIO);
+  return text;
+}
+
+namespace {
+
+std::string escape_pointer_token(std::string_view key) {
+  std::string out;
+  for (char c : key) {
+    if (c == '~') {
+      out += "~0";
+    } else if (c == '/') {
+      out += "~1";
+    } else {
+      out += c;
+    }
+  }
+  return out;
+}
+
+std::string child(const std::string& pointer, std::string_view key) {
+  return pointer + "/" + escape_pointer_token(key);
+}
+
+std::string child(const std::string& pointer, std::size_t index) {
+  return pointer + "/" + std::to_string(index);
+}
+
+/// Builds the document like nlohmann's own DOM parser, but knows the JSON pointer of the
+/// value being read, so that duplicate keys and overflowing numbers can be located.
+class TrackingSax : public nlohmann::json_sax<json> {
+ public:
+  explicit TrackingSax(json& root) : root_(root) {}
+
+  bool null() override { return put(json(nullptr)); }
+  bool boolean(bool v) override { return put(json(v)); }
+  bool number_integer(number_integer_t v) override { return put(json(v)); }
+  bool number_unsigned(number_unsigned_t v) override { return put(json(v)); }
+  bool number_float(number_float_t v, const string_t&) override { return put(json(v)); }
+  bool string(string_t& v) override { return put(json(std::move(v))); }
+  bool binary(binary_t& v) override { return put(json::binary(std::move(v))); }
+
+  bool start_object(std::size_t) override { return open(json::object()); }
+  bool key(string_t& k) override {
+    Frame& f = stack_.back();
+    f.key = k;
+    if (f.value->contains(k)) duplicates_.emplace_back(child(f.pointer, k), k);
+    return true;
+  }
+  bool end_object() override { return close(); }
+  bool start_array(std::size_t) override { return open(json::array()); }
+  bool end_array() override { return close(); }
+
+  bool parse_error(std::size_t position, const std::string& last_token,
+                   const nlohmann::detail::exception& ex) override {
+    error_id_ = ex.id;
+    error_position_ = position;
+    error_token_ = last_token;
+    error_what_ = ex.what();
+    error_pointer_ = next_pointer();
+    return false;
+  }
+
+  int error_id() const { return error_id_; }
+  std::size_t error_position() const { return error_position_; }
+  const std::string& error_token() const { return error_token_; }
+  const std::string& error_what() const { return error_what_; }
+  const std::string& error_pointer() const { return error_pointer_; }
+  /// (pointer, key) of every key that appeared twice in one object.
+  const std::vector<std::pair<std::string, std::string>>& duplicates() const { return duplicates_; }
+
+ private:
+  struct Frame {
+    json* value;
+    std::string pointer;
+    std::string key;  // for objects: the key whose value comes next
+  };
+
+  std::string next_pointer() const {
+    if (stack_.empty()) return "";
+    const Frame& f = stack_.back();
+    if (f.value->is_object()) return child(f.pointer, f.key);
+    return child(f.pointer, f.value->size());
+  }
+
+  json* place(json v) {
+    if (stack_.empty()) {
+      root_ = std::move(v);
+      return &root_;
+    }
+    Frame& f = stack_.back();
+    if (f.value->is_object()) {
+      json& slot = (*f.value)[f.key];
+      slot = std::move(v);
+      return &slot;
+    }
+    f.value->push_back(std::move(v));
+    return &f.value->back();
+  }
+
+  bool put(json v) {
+    place(std::move(v));
+    return true;
+  }
+
+  bool open(json v) {
+    std::string pointer = next_pointer();
+    json* slot = place(std::move(v));
+    stack_.push_back(Frame{slot, std::move(pointer), {}});
+    return true;
+  }
+
+  bool close() {
+    stack_.pop_back();
+    return true;
+  }
+
+  json& root_;
+  std::vector<Frame> stack_;
+  std::vector<std::pair<std::string, std::string>> duplicates_;
+  int error_id_ = 0;
+  std::size_t error_position_ = 0;
+  std::string error_token_;
+  std::string error_what_;
+  std::string error_pointer_;
+};
+
+/// 1-based line and column (in characters, not bytes) of a 0-based byte offset.
+std::pair<int, int> line_column(std::string_view text, std::size_t offset) {
+  offset = std::min(offset, text.size());
+  int line = 1, column = 1;
+  for (std::size_t i = 0; i < offset; ++i) {
+    const auto c = static_cast<unsigned char>(text[i]);
+    if (c == '\n') {
+      ++line;
+      column = 1;
+    } else if ((c & 0xC0) != 0x80) {  // not a UTF-8 continuation byte
+      ++column;
+    }
+  }
+  return {line, column};
+}
+
+/// nlohmann's reason without its "[json.exception...] parse error at line L, column C: "
+/// prefix (we compute and report the position ourselves).
+std::string syntax_reason(const std::string& what) {
+  std::string reason = what;
+  if (auto p = reason.find("] "); p != std::string::npos && reason.rfind("[json.", 0) == 0) {
+    reason = reason.substr(p + 2);
+  }
+  if (reason.rfind("parse error", 0) == 0) {
+    if (auto p = reason.find(": "); p != std::string::npos) reason = reason.substr(p + 2);
+  }
+  return reason;
+}
+
+std::string syntax_hint(const std::string& token) {
+  std::string compact;
+  for (char c : token) {
+    if (!std::isspace(static_cast<unsigned char>(c))) compact += c;
+  }
+  auto ends_with = [&](std::string_view s) {
+    return compact.size() >= s.size() && compact.compare(compact.size() - s.size(), s.size(), s) == 0;
+  };
+  if (!compact.empty() && (compact.back() == 'N' || compact.back() == 'I' || ends_with("-I") ||
+                           ends_with("Na") || ends_with("NaN") || ends_with("In"))) {
+    return " (NaN and Infinity are not JSON numbers)";
+  }
+  if (ends_with(",}") || ends_with(",]")) return " (JSON does not allow a trailing comma)";
+  if (ends_with("'")) return " (JSON strings use double quotes)";
+  if (ends_with("/")) return " (JSON does not allow comments)";
+  return "";
+}
+
+}  // namespace
+
+json parse_json(std::string_view text_in, const std::string& file) {
+  std::string text(text_in);
+  std::vector<std::string> overflowing;  // pointers of numbers beyond the double range
+  std::vector<bool> negative;
+  while (true) {
+    json root;
+    TrackingSax sax(root);
+    const bool ok = json::sax_parse(text, &sax, json::input_format_t::json, true, false);
+    if (ok) {
+      if (!sax.duplicates().empty()) {
+        std::vector<InputIssue> issues;
+        for (const auto& [pointer, key] : sax.duplicates()) {
+          issues.push_back(InputIssue{file, pointer, "duplicate key " + json(key).dump()});
+        }
+        throw InputError(std::move(issues));
+      }
+      for (std::size_t i = 0; i < overflowing.size(); ++i) {
+        const double inf = std::numeric_limits<double>::infinity();
+        root[json::json_pointer(overflowing[i])] = negative[i] ? -inf : inf;
+      }
+      return root;
+    }
+    if (sax.error_id() == 406) {
+      // A number that does not fit in a double. Blank it out (same length, so that later
+      // positions do not move), parse again, and put an infinity in its place.
+      const std::string& token = sax.error_token();
+      const std::size_t end = std::min(sax.error_position(), text.size());
+      std::size_t start = text.rfind(token, end);
+      if (token.size() >= 4 && start != std::string::npos) {
+        overflowing.push_back(sax.error_pointer());
+        negative.push_back(!token.empty() && token[0] == '-');
+        text.replace(start, token.size(), "null" + std::string(token.size() - 4, ' '));
+        continue;
+      }
+    }
+    InputIssue issue;
+    issue.file = file;
+    const auto [line, column] =
+        line_column(text, sax.error_position() > 0 ? sax.error_position() - 1 : 0);
+    issue.line = line;
+    issue.column = column;
+    issue.message = "invalid JSON: " + syntax_reason(sax.error_what()) + syntax_hint(sax.error_token());
+    throw InputError({issue});
+  }
+}
+
+// ---------------------------------------------------------------------------------------
+// Validation helpers
+
+namespace {
+
+constexpr double kCoordinateLimit = 1e6;
+
+std::string format_number(double v) {
+  if (std::isnan(v)) return "NaN";
+  if (std::isinf(v)) return v > 0 ? "infinity" : "-infinity";
+  char buf[64];
+  const double a = std::fabs(v);
+  if (v == 0.0 || (a >= 1e-4 && a < 1e6)) {
+    auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed);
+    return std::string(buf, r.ptr);
+  }
+  auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::scientific);
+  std::string s(buf, r.ptr);
+  // "2e+06" -> "2e6", "1.5e-07" -> "1.5e-7"
+  const auto e = s.find('e');
+  std::string mantissa = s.substr(0, e);
+  std::string exponent = s.substr(e + 1);
+  bool neg = false;
+  if (!exponent.empty() && (exponent[0] == '+' || exponent[0] == '-')) {
+    neg = exponent[0] == '-';
+    exponent.erase(0, 1);
+  }
+  exponent.erase(0, std::min(exponent.find_first_not_of('0'), exponent.size() - 1));
+  return mantissa + "e" + (neg ? "-" : "") + exponent;
+}
+
+std::string in_quotes(std::string_view s) { return json(std::string(s)).dump(); }
+
+std::string type_name(const json& j) {
+  switch (j.type()) {
+    case json::value_t::null: return "null";
+    case json::value_t::boolean: return "boolean";
+    case json::value_t::number_integer:
+    case json::value_t::number_unsigned:
+    case json::value_t::number_float: return "number";
+    case json::value_t::string: return "string";
+    case json::value_t::array: return "array";
+    case json::value_t::object: return "object";
+    case json::value_t::binary: return "binary";
+    case json::value_t::discarded: break;
+  }
+  return "nothing";
+}
+
+/// "string", "an empty array", "an array of 3 elements", ...
+std::string describe(const json& j) {
+  if (j.is_array()) {
+    if (j.empty()) return "an empty array";
+    if (j.size() == 1) return "an array of 1 element";
+    return "an array of " + std::to_string(j.size()) + " elements";
+  }
+  return type_name(j);
+}
+
+std::string join(const std::vector<std::string>& items, std::string_view sep) {
+  std::string out;
+  for (const auto& item : items) {
+    if (!out.empty()) out += sep;
+    out += item;
+  }
+  return out;
+}
+
+class Issues {
+ public:
+  explicit Issues(std::string file) : file_(std::move(file)) {}
+
+  void add(const std::string& pointer, std::string message) {
+    issues_.push_back(InputIssue{file_, pointer, std::move(message)});
+  }
+  bool empty() const { return issues_.empty(); }
+  std::size_t count() const { return issues_.size(); }
+  void throw_if_any() {
+    if (!issues_.empty()) throw InputError(std::move(issues_));
+  }
+
+  // --- shapes of values -----------------------------------------------------------------
+
+  bool object(const json& j, const std::string& pointer) {
+    if (j.is_object()) return true;
+    add(pointer, "expected an object, got " + describe(j));
+    return false;
+  }
+
+  /// Reports every key of `obj` not in `known`, with the nearest known key as a hint.
+  void keys(const json& obj, const std::string& pointer, const std::vector<std::string>& known) {
+    for (const auto& [key, value] : obj.items()) {
+      if (std::find(known.begin(), known.end(), key) != known.end()) continue;
+      std::string message = "unknown key " + in_quotes(key);
+      const std::string near = nearest_name(key, known);
+      if (!near.empty()) {
+        message += "; did you mean " + in_quotes(near) + "?";
+      } else {
+        std::vector<std::string> q;
+        for (const auto& k : known) q.push_back(in_quotes(k));
+        message += "; known keys: " + join(q, ", ");
+      }
+      add(child(pointer, key), std::move(message));
+    }
+  }
+
+  /// The value of a required key, or nullptr (reported) when it is missing.
+  const json* required(const json& obj, const std::string& pointer, const std::string& key) {
+    auto it = obj.find(key);
+    if (it != obj.end()) return &*it;
+    add(pointer, "missing required key " + in_quotes(key));
+    return nullptr;
+  }
+
+  static const json* optional(const json& obj, const std::string& key) {
+    auto it = obj.find(key);
+    return it == obj.end() ? nullptr : &*it;
+  }
+
+  std::optional<double> number(const json& j, const std::string& pointer) {
+    if (!j.is_number()) {
+      add(pointer, "expected a number, got " + describe(j));
+      return std::nullopt;
+    }
+    const double v = j.get<double>();
+    if (!std::isfinite(v)) {
+      add(pointer, "number is not finite");
+      return std::nullopt;
+    }
+    return v;
+  }
+
+  std::optional<double> coordinate(const json& j, const std::string& pointer) {
+    auto v = number(j, pointer);
+    if (v && std::fabs(*v) > kCoordinateLimit) {
+      add(pointer, "coordinate " + format_number(*v) + " is beyond ±1e6");
+      return std::nullopt;
+    }
+    return v;
+  }
+
+  std::optional<std::string> string(const json& j, const std::string& pointer) {
+    if (j.is_string()) return j.get<std::string>();
+    add(pointer, "expected a string, got " + describe(j));
+    return std::nullopt;
+  }
+
+  /// An array of exactly `n` coordinates (n = 2 for a point).
+  std::optional<std::vector<double>> coordinates(const json& j, const std::string& pointer,
+                                                 std::size_t n, const std::string& expected) {
+    if (!j.is_array() || j.size() != n) {
+      add(pointer, "expected " + expected + ", got " + describe(j));
+      return std::nullopt;
+    }
+    std::vector<double> out;
+    bool ok = true;
+    for (std::size_t i = 0; i < n; ++i) {
+      auto v = coordinate(j[i], child(pointer, i));
+      if (v) {
+        out.push_back(*v);
+      } else {
+        ok = false;
+      }
+    }
+    if (!ok) return std::nullopt;
+    return out;
+  }
+
+  std::optional<Vec2> point(const json& j, const std::string& pointer) {
+    auto c = coordinates(j, pointer, 2, "a point [x, y]");
+    if (!c) return std::nullopt;
+    return Vec2{(*c)[0], (*c)[1]};
+  }
+
+  std::optional<Pose> pose(const json& j, const std::string& pointer) {
+    if (!j.is_array() || (j.size() != 2 && j.size() != 3)) {
+      add(pointer, "expected a pose [x, y] or [x, y, theta], got " + describe(j));
+      return std::nullopt;
+    }
+    auto x = coordinate(j[0], child(pointer, 0));
+    auto y = coordinate(j[1], child(pointer, 1));
+    std::optional<double> theta = 0.0;
+    if (j.size() == 3) theta = number(j[2], child(pointer, 2));
+    if (!x || !y || !theta) return std::nullopt;
+    return Pose{*x, *y, *theta};
+  }
+
+  /// A polygon: an array of [x, y] points forming a simple polygon of positive area.
+  std::optional<Polygon> polygon(const json& j, const std::string& pointer) {
+    if (!j.is_array()) {
+      add(pointer, "expected a polygon (an array of [x, y] points), got " + describe(j));
+      return std::nullopt;
+    }
+    Polygon p;
+    bool ok = true;
+    for (std::size_t i = 0; i < j.size(); ++i) {
+      auto v = point(j[i], child(pointer, i));
+      if (v) {
+        p.vertices.push_back(*v);
+      } else {
+        ok = false;
+      }
+    }
+    if (!ok) return std::nullopt;
+    const std::string problem = polygon_problem(p);
+    if (!problem.empty()) {
+      add(pointer, problem);  // e.g. "polygon has zero area (...)"
+      return std::nullopt;
+    }
+    return p;
+  }
+
+ private:
+  std::string file_;
+  std::vector<InputIssue> issues_;
+};
+
+// ---------------------------------------------------------------------------------------
+// The table of flat option keys: planner, sim, render (stored as ParamMap), and the keys
+// of the map and expect blocks (stored in their structs). Extend here.
+
+enum class Kind { boolean, number, integer, string };
+enum class Lower { none, at_least, above };
+
+struct KeyRule {
+  std::string_view block;
+  std::string_view key;
+  Kind kind;
+  Lower lower = Lower::none;
+  double bound = 0.0;
+  std::vector<std::string_view> choices = {};  // allowed strings; empty = any string
+};
+
+const std::vector<KeyRule>& key_rules() {
+  static const std::vector<KeyRule> rules = {
+      // planner
+      {"planner", "method", Kind::string},
+      {"planner", "search", Kind::string, Lower::none, 0, {"astar", "dijkstra", "bfs", "best-first"}},
+      {"planner", "margin", Kind::number, Lower::at_least, 0},
+      {"planner", "alternatives", Kind::integer, Lower::at_least, 0},
+      {"planner", "objective", Kind::string, Lower::none, 0, {"shortest", "max-clearance", "weighted"}},
+      {"planner", "clearance_weight", Kind::number, Lower::at_least, 0},
+      {"planner", "arc_tolerance", Kind::number, Lower::above, 0},
+      {"planner", "resolution", Kind::number, Lower::above, 0},
+      {"planner", "rotation", Kind::boolean},
+      {"planner", "theta_slices", Kind::integer, Lower::at_least, 1},
+      {"planner", "rotation_weight", Kind::number, Lower::at_least, 0},
+      {"planner", "time_limit", Kind::number, Lower::above, 0},
+      // sim
+      {"sim", "dt", Kind::number, Lower::above, 0},
+      {"sim", "control", Kind::string, Lower::none, 0, {"velocity", "force"}},
+      {"sim", "max_speed", Kind::number, Lower::above, 0},
+      {"sim", "max_accel", Kind::number, Lower::above, 0},
+      {"sim", "max_turn_rate", Kind::number, Lower::above, 0},
+      {"sim", "max_turn_accel", Kind::number, Lower::above, 0},
+      {"sim", "density", Kind::number, Lower::at_least, 0},
+      {"sim", "friction", Kind::number, Lower::at_least, 0},
+      {"sim", "required_clearance", Kind::number, Lower::at_least, 0},
+      {"sim", "time_limit", Kind::number, Lower::above, 0},
+      {"sim", "position_tolerance", Kind::number, Lower::above, 0},
+      {"sim", "angle_tolerance", Kind::number, Lower::above, 0},
+      {"sim", "disturbance", Kind::string, Lower::none, 0, {"none", "constant", "noise"}},
+      {"sim", "disturbance_force_x", Kind::number},
+      {"sim", "disturbance_force_y", Kind::number},
+      {"sim", "disturbance_noise", Kind::number},
+      {"sim", "disturbance_seed", Kind::integer, Lower::at_least, 0},
+      // render
+      {"render", "width", Kind::integer, Lower::at_least, 16},
+      {"render", "height", Kind::integer, Lower::at_least, 16},
+      {"render", "fps", Kind::number, Lower::above, 0},
+      {"render", "every", Kind::integer, Lower::at_least, 1},
+      {"render", "names", Kind::boolean},
+      // map
+      {"map", "movingai", Kind::string},
+      {"map", "cell", Kind::number, Lower::above, 0},
+      // expect (and each entry of expect.methods)
+      {"expect", "status", Kind::string, Lower::none, 0,
+       {"found", "no_path", "invalid_start", "invalid_goal", "timeout"}},
+      {"expect", "length", Kind::number, Lower::at_least, 0},
+      {"expect", "tol", Kind::number, Lower::above, 0},
+      {"expect", "min_clearance", Kind::number},
+      {"expect", "verdict", Kind::string, Lower::none, 0, {"pass", "fail"}},
+  };
+  return rules;
+}
+
+const KeyRule* find_rule(std::string_view block, std::string_view key) {
+  for (const auto& r : key_rules()) {
+    if (r.block == block && r.key == key) return &r;
+  }
+  return nullptr;
+}
+
+std::vector<std::string> rule_keys(std::string_view block) {
+  std::vector<std::string> out;
+  for (const auto& r : key_rules()) {
+    if (r.block == block) out.emplace_back(r.key);
+  }
+  return out;
+}
+
+std::optional<ParamValue> read_value(Issues& issues, const KeyRule& rule, const json& v,
+                                     const std::string& pointer) {
+  switch (rule.kind) {
+    case Kind::boolean:
+      if (!v.is_boolean()) {
+        issues.add(pointer, "expected a boolean, got " + describe(v));
+        return std::nullopt;
+      }
+      return ParamValue(v.get<bool>());
+    case Kind::string: {
+      auto s = issues.string(v, pointer);
+      if (!s) return std::nullopt;
+      if (!rule.choices.empty() &&
+          std::find(rule.choices.begin(), rule.choices.end(), *s) == rule.choices.end()) {
+        std::vector<std::string> names(rule.choices.begin(), rule.choices.end());
+        std::vector<std::string> q;
+        for (const auto& n : names) q.push_back(in_quotes(n));
+        std::string message = "invalid value " + in_quotes(*s) + "; expected one of " + join(q, ", ");
+        const std::string near = nearest_name(*s, names);
+        if (!near.empty()) message += "; did you mean " + in_quotes(near) + "?";
+        issues.add(pointer, std::move(message));
+        return std::nullopt;
+      }
+      return ParamValue(std::move(*s));
+    }
+    case Kind::number:
+    case Kind::integer: {
+      if (rule.kind == Kind::integer && v.is_number() && std::isfinite(v.get<double>()) &&
+          std::floor(v.get<double>()) != v.get<double>()) {
+        issues.add(pointer, "expected an integer, got " + format_number(v.get<double>()));
+        return std::nullopt;
+      }
+      if (rule.kind == Kind::integer && !v.is_number()) {
+        issues.add(pointer, "expected an integer, got " + describe(v));
+        return std::nullopt;
+      }
+      auto x = issues.number(v, pointer);
+      if (!x) return std::nullopt;
+      if (rule.lower == Lower::at_least && !(*x >= rule.bound)) {
+        issues.add(pointer, "must be >= " + format_number(rule.bound) + ", got " + format_number(*x));
+        return std::nullopt;
+      }
+      if (rule.lower == Lower::above && !(*x > rule.bound)) {
+        issues.add(pointer, "must be > " + format_number(rule.bound) + ", got " + format_number(*x));
+        return std::nullopt;
+      }
+      return ParamValue(*x);
+    }
+  }
+  return std::nullopt;
+}
+
+/// A flat block of options checked against the table; `extra` keys are allowed but left
+/// to the caller.
+ParamMap read_flat(Issues& issues, const json& obj, const std::string& pointer, std::string_view block,
+                   const std::vector<std::string>& extra = {}) {
+  ParamMap out;
+  std::vector<std::string> known = rule_keys(block);
+  known.insert(known.end(), extra.begin(), extra.end());
+  issues.keys(obj, pointer, known);
+  for (const auto& [key, value] : obj.items()) {
+    const KeyRule* rule = find_rule(block, key);
+    if (rule == nullptr) continue;
+    if (auto v = read_value(issues, *rule, value, child(pointer, key))) out[key] = std::move(*v);
+  }
+  return out;
+}
+
+// ---------------------------------------------------------------------------------------
+// Blocks of the scenario
+
+/// Overwrites the fields of `e` that `values` names.
+void apply_expectation(const ParamMap& values, Expectation& e) {
+  if (auto it = values.find("status"); it != values.end()) e.status = std::get<std::string>(it->second);
+  if (auto it = values.find("length"); it != values.end()) e.length = std::get<double>(it->second);
+  if (auto it = values.find("tol"); it != values.end()) e.tol = std::get<double>(it->second);
+  if (auto it = values.find("min_clearance"); it != values.end()) {
+    e.min_clearance = std::get<double>(it->second);
+  }
+  if (auto it = values.find("verdict"); it != values.end()) e.verdict = std::get<std::string>(it->second);
+}
+
+Expectation read_expectation(Issues& issues, const json& j, const std::string& pointer) {
+  Expectation e;
+  if (!issues.object(j, pointer)) return e;
+  apply_expectation(read_flat(issues, j, pointer, "expect", {"methods"}), e);
+  const json* methods = Issues::optional(j, "methods");
+  if (methods == nullptr) return e;
+  const std::string mp = child(pointer, "methods");
+  if (!issues.object(*methods, mp)) return e;
+  for (const auto& [name, block] : methods->items()) {
+    const std::string bp = child(mp, name);
+    if (name.empty()) {
+      issues.add(bp, "method name must not be empty");
+      continue;
+    }
+    if (!issues.object(block, bp)) continue;
+    if (block.contains("methods")) {
+      issues.add(child(bp, "methods"), "\"methods\" cannot be nested inside a method's expectation");
+    }
+    // A method's block starts from the top-level expectation and replaces what it names.
+    Expectation m = e;
+    m.methods.clear();
+    json flat = block;
+    flat.erase("methods");
+    apply_expectation(read_flat(issues, flat, bp, "expect"), m);
+    e.methods[name] = std::move(m);
+  }
+  return e;
+}
+
+std::optional<GridMapRef> read_map(Issues& issues, const json& j, const std::string& pointer,
+                                   const std::string& base_dir) {
+  if (!issues.object(j, pointer)) return std::nullopt;
+  const std::size_t before = issues.count();
+  ParamMap values = read_flat(issues, j, pointer, "map");
+  const json* path = issues.required(j, pointer, "movingai");
+  if (issues.count() != before || path == nullptr) return std::nullopt;
+  GridMapRef ref;
+  const std::string given = std::get<std::string>(values.at("movingai"));
+  const std::string pp = child(pointer, "movingai");
+  if (given.empty()) {
+    issues.add(pp, "map path must not be empty");
+    return std::nullopt;
+  }
+  namespace fs = std::filesystem;
+  fs::path resolved(given);
+  if (resolved.is_relative() && !base_dir.empty()) resolved = fs::path(base_dir) / resolved;
+  ref.path = resolved.lexically_normal().string();
+  if (auto it = values.find("cell"); it != values.end()) ref.cell = std::get<double>(it->second);
+  std::error_code ec;
+  const auto status = fs::status(ref.path, ec);
+  if (!fs::exists(status)) {
+    issues.add(pp, "map file not found: " + ref.path);
+    return std::nullopt;
+  }
+  if (!fs::is_regular_file(status)) {
+    issues.add(pp, "map path is not a file: " + ref.path);
+    return std::nullopt;
+  }
+  return ref;
+}
+
+std::optional<Polygon> read_rect(Issues& issues, const json& j, const std::string& pointer) {
+  auto c = issues.coordinates(j, pointer, 4, "a rect [x, y, w, h]");
+  if (!c) return std::nullopt;
+  const double x = (*c)[0], y = (*c)[1], w = (*c)[2], h = (*c)[3];
+  bool ok = true;
+  if (!(w > 0)) {
+    issues.add(child(pointer, 2), "rect width must be > 0, got " + format_number(w));
+    ok = false;
+  }
+  if (!(h > 0)) {
+    issues.add(child(pointer, 3), "rect height must be > 0, got " + format_number(h));
+    ok = false;
+  }
+  if (!ok) return std::nullopt;
+  if (std::fabs(x + w) > kCoordinateLimit) {
+    issues.add(pointer, "coordinate " + format_number(x + w) + " (x + w) is beyond ±1e6");
+    ok = false;
+  }
+  if (std::fabs(y + h) > kCoordinateLimit) {
+    issues.add(pointer, "coordinate " + format_number(y + h) + " (y + h) is beyond ±1e6");
+    ok = false;
+  }
+  if (!ok) return std::nullopt;
+  return rectangle(x, y, w, h);
+}
+
+std::vector<Obstacle> read_obstacles(Issues& issues, const json& j, const std::string& pointer) {
+  std::vector<Obstacle> out;
+  if (!j.is_array()) {
+    issues.add(pointer, "expected an array of obstacles, got " + describe(j));
+    return out;
+  }
+  std::map<std::string, std::string> seen;  // name -> pointer of its first use
+  for (std::size_t i = 0; i < j.size(); ++i) {
+    const json& o = j[i];
+    const std::string op = child(pointer, i);
+    if (!issues.object(o, op)) continue;
+    issues.keys(o, op, {"name", "polygon", "rect"});
+
+    Obstacle ob;
+    std::string name_pointer = op;
+    bool ok = true;
+    if (const json* name = Issues::optional(o, "name")) {
+      name_pointer = child(op, "name");
+      if (auto s = issues.string(*name, name_pointer)) {
+        if (s->empty()) {
+          issues.add(name_pointer, "obstacle name must not be empty");
+          ok = false;
+        }
+        ob.name = *s;
+      } else {
+        ok = false;
+      }
+    } else {
+      ob.name = "obstacle-" + std::to_string(i);
+    }
+    if (ok) {
+      auto [it, inserted] = seen.emplace(ob.name, name_pointer);
+      if (!inserted) {
+        issues.add(name_pointer, "duplicate obstacle name " + in_quotes(ob.name) + " (first used at " +
+                                     it->second + ")");
+      }
+    }
+
+    const json* poly = Issues::optional(o, "polygon");
+    const json* rect = Issues::optional(o, "rect");
+    std::optional<Polygon> shape;
+    if (poly != nullptr && rect != nullptr) {
+      issues.add(op, "an obstacle needs exactly one of \"polygon\" or \"rect\", not both");
+    } else if (poly != nullptr) {
+      shape = issues.polygon(*poly, child(op, "polygon"));
+    } else if (rect != nullptr) {
+      shape = read_rect(issues, *rect, child(op, "rect"));
+    } else {
+      issues.add(op, "missing required key \"polygon\" or \"rect\"");
+    }
+    if (shape) {
+      ob.polygon = std::move(*shape);
+      out.push_back(std::move(ob));
+    }
+  }
+  return out;
+}
+
+std::optional<Box> read_bounds(Issues& issues, const json& j, const std::string& pointer) {
+  auto c = issues.coordinates(j, pointer, 4, "an array of 4 numbers");
+  if (!c) return std::nullopt;
+  Box b{{(*c)[0], (*c)[1]}, {(*c)[2], (*c)[3]}};
+  bool ok = true;
+  if (!(b.min.x < b.max.x)) {
+    issues.add(pointer, "xmin " + format_number(b.min.x) + " must be less than xmax " + format_number(b.max.x));
+    ok = false;
+  }
+  if (!(b.min.y < b.max.y)) {
+    issues.add(pointer, "ymin " + format_number(b.min.y) + " must be less than ymax " + format_number(b.max.y));
+    ok = false;
+  }
+  if (!ok) return std::nullopt;
+  return b;
+}
+
+std::string describe_box(const Box& b) {
+  return "[" + format_number(b.min.x) + ", " + format_number(b.min.y) + ", " + format_number(b.max.x) +
+         ", " + format_number(b.max.y) + "]";
+}
+
+const std::vector<std::string>& top_level_keys() {
+  static const std::vector<std::string> keys = {
+      "format", "name",   "description", "bounds", "robot",  "obstacles", "start",
+      "goal",   "map",    "planner",     "sim",    "render", "expect"};
+  return keys;
+}
+
+constexpr std::string_view kScenarioFormat = "freeway/scenario@1";
+
+Scenario read_scenario(Issues& issues, const json& doc, const std::string& base_dir) {
+  Scenario s;
+  const std::string root;
+  if (!issues.object(doc, root)) return s;
+  issues.keys(doc, root, top_level_keys());
+
+  if (const json* f = issues.required(doc, root, "format")) {
+    if (auto v = issues.string(*f, "/format"); v && *v != kScenarioFormat) {
+      issues.add("/format", "unsupported format " + in_quotes(*v) + "; expected " +
+                                in_quotes(std::string(kScenarioFormat)));
+    }
+  }
+  if (const json* n = issues.required(doc, root, "name")) {
+    if (auto v = issues.string(*n, "/name")) {
+      if (v->empty()) issues.add("/name", "name must not be empty");
+      s.name = *v;
+    }
+  }
+  if (const json* d = Issues::optional(doc, "description")) issues.string(*d, "/description");
+
+  std::optional<Box> bounds;
+  if (const json* b = issues.required(doc, root, "bounds")) {
+    bounds = read_bounds(issues, *b, "/bounds");
+    if (bounds) s.bounds = *bounds;
+  }
+
+  if (const json* r = Issues::optional(doc, "robot")) {
+    if (issues.object(*r, "/robot")) {
+      issues.keys(*r, "/robot", {"polygon"});
+      if (const json* p = issues.required(*r, "/robot", "polygon")) {
+        if (auto poly = issues.polygon(*p, "/robot/polygon")) s.robot.polygon = std::move(*poly);
+      }
+    }
+  }
+
+  if (const json* o = Issues::optional(doc, "obstacles")) s.obstacles = read_obstacles(issues, *o, "/obstacles");
+
+  for (const auto* which : {"start", "goal"}) {
+    const std::string pp = std::string("/") + which;
+    const json* p = issues.required(doc, root, which);
+    if (p == nullptr) continue;
+    auto pose = issues.pose(*p, pp);
+    if (!pose) continue;
+    (std::string_view(which) == "start" ? s.start : s.goal) = *pose;
+    if (bounds && !bounds->contains(pose->position())) {
+      issues.add(pp, std::string(which) + " (" + format_number(pose->x) + ", " + format_number(pose->y) +
+                         ") is outside the bounds " + describe_box(*bounds));
+    }
+  }
+
+  if (const json* m = Issues::optional(doc, "map")) s.map = read_map(issues, *m, "/map", base_dir);
+
+  for (const auto* block : {"planner", "sim", "render"}) {
+    const json* b = Issues::optional(doc, block);
+    if (b == nullptr) continue;
+    const std::string bp = std::string("/") + block;
+    if (!issues.object(*b, bp)) continue;
+    ParamMap values = read_flat(issues, *b, bp, block);
+    const std::string_view name(block);
+    (name == "planner" ? s.planner : name == "sim" ? s.sim : s.render) = std::move(values);
+  }
+
+  if (const json* e = Issues::optional(doc, "expect")) s.expect = read_expectation(issues, *e, "/expect");
+  return s;
+}
+
+}  // namespace
+
+Scenario parse_scenario(std::string_view text, const std::string& file, const std::string& base_dir) {
+  const json doc = parse_json(text, file);
+  Issues issues(file);
+  Scenario s = read_scenario(issues, doc, base_dir);
+  issues.throw_if_any();
+  s.source = file;
+  finalize(s);
+  return s;
+}
+
+Scenario load_scenario(const std::string& path) {
+  const std::string text = read_text_file(path);
+  const std::string base_dir = std::filesystem::path(path).parent_path().string();
+  return parse_scenario(text, path, base_dir);
+}
+
+}  // namespace freeway::scenarios

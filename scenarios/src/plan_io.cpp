@@ -1,1 +1,388 @@
-// placeholder
+// Plan JSON (format "freeway/plan@1"): writing, and strict reading back.
+
+#include "freeway/scenarios/plan_io.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <optional>
+
+#include "freeway/scenarios/load.hpp"
+
+namespace freeway::scenarios {
+
+using json = nlohmann::json;
+
+namespace {
+
+constexpr std::string_view kPlanFormat = "freeway/plan@1";
+
+json pose_json(const Pose& p) { return json::array({p.x, p.y, p.theta}); }
+
+json poses_json(const std::vector<Pose>& poses) {
+  json out = json::array();
+  for (const auto& p : poses) out.push_back(pose_json(p));
+  return out;
+}
+
+json point_json(const Vec2& v) { return json::array({v.x, v.y}); }
+
+}  // namespace
+
+json plan_to_json(const Plan& plan) {
+  json j;
+  j["format"] = kPlanFormat;
+  j["scenario"] = plan.scenario;
+  j["method"] = plan.method;
+  j["search"] = plan.search;
+  j["status"] = std::string(to_string(plan.status));
+  if (!plan.message.empty()) j["message"] = plan.message;
+  j["length"] = plan.length;
+  j["waypoints"] = poses_json(plan.waypoints);
+  json motions = json::array();
+  for (Motion m : plan.motions) motions.push_back(std::string(to_string(m)));
+  j["motions"] = std::move(motions);
+  j["margin"] = plan.margin;
+  j["min_clearance"] = plan.min_clearance ? json(*plan.min_clearance) : json(nullptr);
+  j["stats"] = {{"preprocess_ms", plan.stats.preprocess_ms},
+                {"query_ms", plan.stats.query_ms},
+                {"nodes", plan.stats.nodes},
+                {"edges", plan.stats.edges},
+                {"expanded", plan.stats.expanded}};
+  json alternatives = json::array();
+  for (const auto& route : plan.alternatives) alternatives.push_back(poses_json(route));
+  j["alternatives"] = std::move(alternatives);
+  if (plan.geometry) {
+    json cso = json::array();
+    for (const auto& poly : plan.geometry->cso) {
+      json outline = json::array();
+      for (const auto& v : poly.vertices) outline.push_back(point_json(v));
+      cso.push_back(std::move(outline));
+    }
+    json roadmap = json::array();
+    for (const auto& [a, b] : plan.geometry->roadmap) {
+      roadmap.push_back(json::array({point_json(a), point_json(b)}));
+    }
+    j["geometry"] = {{"cso", std::move(cso)}, {"roadmap", std::move(roadmap)}};
+  }
+  return j;
+}
+
+namespace {
+
+std::string escape_pointer_token(std::string_view key) {
+  std::string out;
+  for (char c : key) {
+    if (c == '~') {
+      out += "~0";
+    } else if (c == '/') {
+      out += "~1";
+    } else {
+      out += c;
+    }
+  }
+  return out;
+}
+
+std::string child(const std::string& p, std::string_view key) { return p + "/" + escape_pointer_token(key); }
+std::string child(const std::string& p, std::size_t i) { return p + "/" + std::to_string(i); }
+
+std::string in_quotes(std::string_view s) { return json(std::string(s)).dump(); }
+
+std::string describe(const json& j) {
+  switch (j.type()) {
+    case json::value_t::null: return "null";
+    case json::value_t::boolean: return "boolean";
+    case json::value_t::number_integer:
+    case json::value_t::number_unsigned:
+    case json::value_t::number_float: return "number";
+    case json::value_t::string: return "string";
+    case json::value_t::object: return "object";
+    case json::value_t::binary: return "binary";
+    case json::value_t::discarded: return "nothing";
+    case json::value_t::array: break;
+  }
+  if (j.empty()) return "an empty array";
+  if (j.size() == 1) return "an array of 1 element";
+  return "an array of " + std::to_string(j.size()) + " elements";
+}
+
+/// Checks values against the plan format, collecting every problem.
+class PlanReader {
+ public:
+  explicit PlanReader(std::string file) : file_(std::move(file)) {}
+
+  void add(const std::string& pointer, std::string message) {
+    issues_.push_back(InputIssue{file_, pointer, std::move(message)});
+  }
+  void throw_if_any() {
+    if (!issues_.empty()) throw InputError(std::move(issues_));
+  }
+
+  bool object(const json& j, const std::string& p) {
+    if (j.is_object()) return true;
+    add(p, "expected an object, got " + describe(j));
+    return false;
+  }
+
+  void keys(const json& obj, const std::string& p, const std::vector<std::string>& known) {
+    for (const auto& [key, value] : obj.items()) {
+      if (std::find(known.begin(), known.end(), key) != known.end()) continue;
+      std::string message = "unknown key " + in_quotes(key);
+      const std::string near = nearest_name(key, known);
+      if (!near.empty()) message += "; did you mean " + in_quotes(near) + "?";
+      add(child(p, key), std::move(message));
+    }
+  }
+
+  const json* required(const json& obj, const std::string& p, const std::string& key) {
+    auto it = obj.find(key);
+    if (it != obj.end()) return &*it;
+    add(p, "missing required key " + in_quotes(key));
+    return nullptr;
+  }
+
+  static const json* optional(const json& obj, const std::string& key) {
+    auto it = obj.find(key);
+    return it == obj.end() ? nullptr : &*it;
+  }
+
+  std::optional<double> number(const json& j, const std::string& p) {
+    if (!j.is_number()) {
+      add(p, "expected a number, got " + describe(j));
+      return std::nullopt;
+    }
+    const double v = j.get<double>();
+    if (!std::isfinite(v)) {
+      add(p, "number is not finite");
+      return std::nullopt;
+    }
+    return v;
+  }
+
+  std::optional<double> non_negative(const json& j, const std::string& p) {
+    auto v = number(j, p);
+    if (v && *v < 0) {
+      add(p, "must be >= 0, got " + j.dump());
+      return std::nullopt;
+    }
+    return v;
+  }
+
+  std::optional<std::size_t> count(const json& j, const std::string& p) {
+    auto v = non_negative(j, p);
+    if (!v) return std::nullopt;
+    if (std::floor(*v) != *v || *v > 9.007199254740992e15) {
+      add(p, "expected a non-negative integer, got " + j.dump());
+      return std::nullopt;
+    }
+    return static_cast<std::size_t>(*v);
+  }
+
+  std::optional<std::string> string(const json& j, const std::string& p) {
+    if (j.is_string()) return j.get<std::string>();
+    add(p, "expected a string, got " + describe(j));
+    return std::nullopt;
+  }
+
+  std::optional<Vec2> point(const json& j, const std::string& p) {
+    if (!j.is_array() || j.size() != 2) {
+      add(p, "expected a point [x, y], got " + describe(j));
+      return std::nullopt;
+    }
+    auto x = number(j[0], child(p, 0));
+    auto y = number(j[1], child(p, 1));
+    if (!x || !y) return std::nullopt;
+    return Vec2{*x, *y};
+  }
+
+  std::optional<Pose> pose(const json& j, const std::string& p) {
+    if (!j.is_array() || (j.size() != 2 && j.size() != 3)) {
+      add(p, "expected a pose [x, y] or [x, y, theta], got " + describe(j));
+      return std::nullopt;
+    }
+    auto x = number(j[0], child(p, 0));
+    auto y = number(j[1], child(p, 1));
+    std::optional<double> theta = 0.0;
+    if (j.size() == 3) theta = number(j[2], child(p, 2));
+    if (!x || !y || !theta) return std::nullopt;
+    return Pose{*x, *y, *theta};
+  }
+
+  std::vector<Pose> poses(const json& j, const std::string& p) {
+    std::vector<Pose> out;
+    if (!j.is_array()) {
+      add(p, "expected an array of poses [x, y, theta], got " + describe(j));
+      return out;
+    }
+    for (std::size_t i = 0; i < j.size(); ++i) {
+      if (auto v = pose(j[i], child(p, i))) out.push_back(*v);
+    }
+    return out;
+  }
+
+  Plan read(const json& j) {
+    Plan plan;
+    const std::string root;
+    if (!object(j, root)) return plan;
+    keys(j, root,
+         {"format", "scenario", "method", "search", "status", "message", "length", "waypoints", "motions",
+          "margin", "min_clearance", "stats", "alternatives", "geometry"});
+
+    if (const json* f = required(j, root, "format")) {
+      if (auto v = string(*f, "/format"); v && *v != kPlanFormat) {
+        add("/format", "unsupported format " + in_quotes(*v) + "; expected " + in_quotes(kPlanFormat));
+      }
+    }
+    if (const json* v = optional(j, "scenario")) plan.scenario = string(*v, "/scenario").value_or("");
+    if (const json* v = optional(j, "method")) plan.method = string(*v, "/method").value_or("");
+    if (const json* v = optional(j, "search")) plan.search = string(*v, "/search").value_or("");
+    if (const json* v = optional(j, "message")) plan.message = string(*v, "/message").value_or("");
+
+    if (const json* v = required(j, root, "status")) {
+      if (auto s = string(*v, "/status")) {
+        if (auto st = parse_plan_status(*s)) {
+          plan.status = *st;
+        } else {
+          std::vector<std::string> names;
+          for (PlanStatus k : {PlanStatus::found, PlanStatus::no_path, PlanStatus::invalid_start,
+                               PlanStatus::invalid_goal, PlanStatus::timeout}) {
+            names.emplace_back(to_string(k));
+          }
+          std::string message = "invalid value " + in_quotes(*s) + "; expected one of ";
+          for (std::size_t i = 0; i < names.size(); ++i) message += (i ? ", " : "") + in_quotes(names[i]);
+          const std::string near = nearest_name(*s, names);
+          if (!near.empty()) message += "; did you mean " + in_quotes(near) + "?";
+          add("/status", std::move(message));
+        }
+      }
+    }
+
+    if (const json* v = optional(j, "length")) plan.length = non_negative(*v, "/length").value_or(0.0);
+    if (const json* v = optional(j, "margin")) plan.margin = non_negative(*v, "/margin").value_or(0.0);
+    if (const json* v = optional(j, "min_clearance"); v != nullptr && !v->is_null()) {
+      plan.min_clearance = number(*v, "/min_clearance");
+    }
+
+    bool waypoints_ok = true;
+    if (const json* v = optional(j, "waypoints")) {
+      const std::size_t before = issues_.size();
+      plan.waypoints = poses(*v, "/waypoints");
+      waypoints_ok = issues_.size() == before;
+    }
+    if (waypoints_ok && plan.found() && plan.waypoints.empty()) {
+      add(optional(j, "waypoints") ? "/waypoints" : root, "a found plan needs at least one waypoint");
+    }
+    const std::size_t segments = plan.waypoints.empty() ? 0 : plan.waypoints.size() - 1;
+    if (const json* v = optional(j, "motions")) {
+      if (!v->is_array()) {
+        add("/motions", "expected an array of motions (\"translate\" or \"rotate\"), got " + describe(*v));
+      } else {
+        for (std::size_t i = 0; i < v->size(); ++i) {
+          const std::string p = child("/motions", i);
+          if (auto s = string((*v)[i], p)) {
+            if (auto m = parse_motion(*s)) {
+              plan.motions.push_back(*m);
+            } else {
+              add(p, "invalid value " + in_quotes(*s) + "; expected one of \"translate\", \"rotate\"");
+            }
+          }
+        }
+        if (waypoints_ok && v->size() != segments) {
+          add("/motions", "expected " + std::to_string(segments) + " motions (one per step between the " +
+                              std::to_string(plan.waypoints.size()) + " waypoints), got " +
+                              std::to_string(v->size()));
+        }
+      }
+    } else {
+      plan.motions.assign(segments, Motion::translate);
+    }
+
+    if (const json* v = optional(j, "stats"); v != nullptr && object(*v, "/stats")) {
+      keys(*v, "/stats", {"preprocess_ms", "query_ms", "nodes", "edges", "expanded"});
+      if (const json* x = optional(*v, "preprocess_ms")) {
+        plan.stats.preprocess_ms = non_negative(*x, "/stats/preprocess_ms").value_or(0.0);
+      }
+      if (const json* x = optional(*v, "query_ms")) {
+        plan.stats.query_ms = non_negative(*x, "/stats/query_ms").value_or(0.0);
+      }
+      if (const json* x = optional(*v, "nodes")) plan.stats.nodes = count(*x, "/stats/nodes").value_or(0);
+      if (const json* x = optional(*v, "edges")) plan.stats.edges = count(*x, "/stats/edges").value_or(0);
+      if (const json* x = optional(*v, "expanded")) {
+        plan.stats.expanded = count(*x, "/stats/expanded").value_or(0);
+      }
+    }
+
+    if (const json* v = optional(j, "alternatives")) {
+      if (!v->is_array()) {
+        add("/alternatives", "expected an array of routes, got " + describe(*v));
+      } else {
+        for (std::size_t i = 0; i < v->size(); ++i) {
+          plan.alternatives.push_back(poses((*v)[i], child("/alternatives", i)));
+        }
+      }
+    }
+
+    if (const json* g = optional(j, "geometry"); g != nullptr && object(*g, "/geometry")) {
+      keys(*g, "/geometry", {"cso", "roadmap"});
+      PlanGeometry geometry;
+      if (const json* cso = optional(*g, "cso")) {
+        if (!cso->is_array()) {
+          add("/geometry/cso", "expected an array of polygons, got " + describe(*cso));
+        } else {
+          for (std::size_t i = 0; i < cso->size(); ++i) {
+            const json& outline = (*cso)[i];
+            const std::string p = child("/geometry/cso", i);
+            if (!outline.is_array()) {
+              add(p, "expected a polygon (an array of [x, y] points), got " + describe(outline));
+              continue;
+            }
+            Polygon poly;
+            for (std::size_t k = 0; k < outline.size(); ++k) {
+              if (auto pt = point(outline[k], child(p, k))) poly.vertices.push_back(*pt);
+            }
+            geometry.cso.push_back(std::move(poly));
+          }
+        }
+      }
+      if (const json* rm = optional(*g, "roadmap")) {
+        if (!rm->is_array()) {
+          add("/geometry/roadmap", "expected an array of edges [[x1, y1], [x2, y2]], got " + describe(*rm));
+        } else {
+          for (std::size_t i = 0; i < rm->size(); ++i) {
+            const json& e = (*rm)[i];
+            const std::string p = child("/geometry/roadmap", i);
+            if (!e.is_array() || e.size() != 2) {
+              add(p, "expected an edge [[x1, y1], [x2, y2]], got " + describe(e));
+              continue;
+            }
+            auto a = point(e[0], child(p, 0));
+            auto b = point(e[1], child(p, 1));
+            if (a && b) geometry.roadmap.emplace_back(*a, *b);
+          }
+        }
+      }
+      plan.geometry = std::move(geometry);
+    }
+    return plan;
+  }
+
+ private:
+  std::string file_;
+  std::vector<InputIssue> issues_;
+};
+
+}  // namespace
+
+Plan plan_from_json(const json& j, const std::string& file) {
+  PlanReader reader(file);
+  Plan plan = reader.read(j);
+  reader.throw_if_any();
+  return plan;
+}
+
+Plan load_plan(const std::string& path) {
+  const std::string text = read_text_file(path);
+  return plan_from_json(parse_json(text, path), path);
+}
+
+}  // namespace freeway::scenarios

@@ -6,6 +6,8 @@
 #include <string_view>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "freeway/core/scenario.hpp"
 
 namespace freeway::scenarios {
@@ -42,5 +44,13 @@ Scenario parse_scenario(std::string_view text, const std::string& file, const st
 
 /// The nearest of `known` to `word` by edit distance, or "" when none is close.
 std::string nearest_name(const std::string& word, const std::vector<std::string>& known);
+
+/// The whole content of a file; throws InputError ("cannot read file: <reason>").
+std::string read_text_file(const std::string& path);
+
+/// Parses strict JSON text (no NaN, no comments, no duplicate keys). A syntax error
+/// throws InputError with the 1-based line and column; a number too large for a
+/// double (e.g. 1e999) is kept as an infinity so that validation can name its pointer.
+nlohmann::json parse_json(std::string_view text, const std::string& file);
 
 }  // namespace freeway::scenarios
