@@ -32,10 +32,18 @@ struct PlanStats {
   std::size_t expanded = 0;    ///< nodes expanded by the search
 };
 
+/// One edge of an equidistant-path (generalised Voronoi) graph, for drawing and reports.
+struct EpEdge {
+  std::vector<Vec2> points;  ///< polyline from one junction to the other (arcs sampled)
+  std::string type;          ///< "edge-edge", "vertex-vertex" or "vertex-edge" (parabolic)
+  double min_clearance = 0;  ///< smallest clearance along the edge, metres
+};
+
 /// Shapes a renderer may draw: C-obstacles and the roadmap the planner searched.
 struct PlanGeometry {
   std::vector<Polygon> cso;                     ///< C-obstacle region outlines
   std::vector<std::pair<Vec2, Vec2>> roadmap;   ///< roadmap edges
+  std::vector<EpEdge> ep_graph;                 ///< equidistant-path graph (EP planner)
 };
 
 struct Plan {
@@ -52,6 +60,11 @@ struct Plan {
   PlanStats stats;
   std::vector<std::vector<Pose>> alternatives;  ///< further routes, best first
   std::optional<PlanGeometry> geometry;
+  /// Clearance along the path: pairs (arc length s, clearance R), metres (EP planner).
+  std::vector<std::pair<double, double>> clearance_profile;
+  /// Freeman chain code of a grid path (0 = +x, counter-clockwise in 45 degree steps).
+  std::optional<std::string> chain_code;
+  std::optional<std::size_t> cells;  ///< pixel (cell) count of a grid path
 
   bool found() const { return status == PlanStatus::found; }
 };
