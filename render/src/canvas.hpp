@@ -1,0 +1,73 @@
+#pragma once
+// Triangle geometry for one frame, in pixel coordinates (origin top left, y down), plus
+// the passes that draw it. No OpenGL here: the renderer uploads and replays it.
+
+#include <cstddef>
+#include <cstdint>
+#include <string_view>
+#include <vector>
+
+#include "freeway/core/geometry.hpp"
+#include "freeway/render/palette.hpp"
+
+namespace freeway::render::detail {
+
+struct Vertex {
+  float x, y;
+  std::uint8_t r, g, b, a;
+};
+static_assert(sizeof(Vertex) == 12);
+
+/// color: blend triangles into the colour buffer.
+/// stencil_mark: invert the stencil bit under each triangle, colour untouched.
+/// stencil_cover: blend where the stencil bit is set and clear it.
+enum class Pass { color, stencil_mark, stencil_cover };
+
+struct DrawCmd {
+  Pass pass;
+  std::size_t first;  ///< first vertex
+  std::size_t count;  ///< vertices (a multiple of 3)
+};
+
+class Canvas {
+ public:
+  void clear();
+
+  void triangle(Vec2 a, Vec2 b, Vec2 c, Rgba col);
+  /// Quadrilateral a-b-c-d (convex, in order).
+  void quad(Vec2 a, Vec2 b, Vec2 c, Vec2 d, Rgba col);
+  void rect(double x0, double y0, double x1, double y1, Rgba col);
+  /// A convex polygon (a triangle fan).
+  void convex(const std::vector<Vec2>& pts, Rgba col);
+  /// The even-odd region of all rings together (any orientation, holes, non-convex).
+  void even_odd(const std::vector<std::vector<Vec2>>& rings, Rgba col);
+  /// A segment drawn as a quad `width` pixels wide.
+  void line(Vec2 a, Vec2 b, double width, Rgba col);
+  /// Segments between consecutive points (and last to first when closed); with
+  /// round_joins a disc covers every vertex (use for opaque colours only).
+  void polyline(const std::vector<Vec2>& pts, double width, Rgba col, bool closed,
+                bool round_joins);
+  void disc(Vec2 c, double radius, Rgba col);
+  /// A circle outline of the given stroke width.
+  void circle(Vec2 c, double radius, double width, Rgba col);
+  /// Text from stb_easy_font, top-left corner at (x, y), glyph pixels scaled by `scale`.
+  void text(double x, double y, std::string_view s, double scale, Rgba col);
+  /// Width of text() output in pixels.
+  static double text_width(std::string_view s, double scale);
+  /// Height of one text line (line advance) at scale 1, pixels.
+  static constexpr double kLineHeight = 12.0;
+  /// Height of capital letters at scale 1, pixels.
+  static constexpr double kCapHeight = 7.0;
+
+  const std::vector<Vertex>& vertices() const { return vertices_; }
+  const std::vector<DrawCmd>& commands() const { return commands_; }
+
+ private:
+  void begin(Pass p);
+  void push(Vec2 p, Rgba c);
+
+  std::vector<Vertex> vertices_;
+  std::vector<DrawCmd> commands_;
+};
+
+}  // namespace freeway::render::detail

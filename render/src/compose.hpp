@@ -1,0 +1,17 @@
+#pragma once
+// Turns FrameLayers into Canvas geometry: the layer order, widths and colours.
+
+#include "canvas.hpp"
+#include "freeway/render/frame.hpp"
+#include "freeway/render/renderer.hpp"
+
+namespace freeway::render::detail {
+
+/// Appends every layer of `f`, bottom to top, to `c` (the clear colour is the
+/// palette's letterbox).
+void compose(const FrameLayers& f, const RenderOptions& o, const Camera& cam, Canvas& c);
+
+/// The witness colour for a clearance: low at 0, mid at reference/2, high from reference.
+Rgba clearance_color(const Palette& p, double clearance, double reference);
+
+}  // namespace freeway::render::detail

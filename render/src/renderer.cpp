@@ -1,0 +1,327 @@
+#include "freeway/render/renderer.hpp"
+
+#include <algorithm>
+#include <cstdio>
+#include <string>
+
+#include "canvas.hpp"
+#include "compose.hpp"
+#include "gl_api.hpp"
+#include "gl_backend.hpp"
+
+namespace freeway::render {
+
+using detail::Canvas;
+using detail::DrawCmd;
+using detail::GlApi;
+using detail::Pass;
+using detail::Vertex;
+
+namespace {
+
+const char* kVertexShader = R"(
+in vec2 a_pos;
+in vec4 a_color;
+uniform vec2 u_size;
+out vec4 v_color;
+void main() {
+  v_color = a_color;
+  gl_Position = vec4(a_pos.x / u_size.x * 2.0 - 1.0, 1.0 - a_pos.y / u_size.y * 2.0, 0.0, 1.0);
+}
+)";
+
+const char* kFragmentShader = R"(
+in vec4 v_color;
+out vec4 o_color;
+void main() { o_color = v_color; }
+)";
+
+/// "major.minor" at the start of a version string (after any "OpenGL ES " prefix).
+bool parse_version(const char* s, int& major, int& minor) {
+  if (!s) return false;
+  const char* p = s;
+  while (*p && (*p < '0' || *p > '9')) ++p;
+  return std::sscanf(p, "%d.%d", &major, &minor) == 2;
+}
+
+}  // namespace
+
+struct Renderer::Impl {
+  RenderOptions opt;
+  std::unique_ptr<detail::GlBackend> backend;
+  GlApi gl;
+  GLuint ms_fbo = 0, ms_color = 0, ms_depth_stencil = 0;  // multisampled target (samples > 1)
+  GLuint fbo = 0, color = 0, depth_stencil = 0;           // single-sample target / resolve
+  GLuint program = 0, vao = 0, vbo = 0;
+  GLint u_size = -1;
+  int samples = 1;
+  std::string description;
+  Canvas canvas;
+
+  explicit Impl(const RenderOptions& o) : opt(o) {
+    if (opt.width < 1 || opt.height < 1) {
+      throw RenderError("invalid image size " + std::to_string(opt.width) + "x" +
+                        std::to_string(opt.height));
+    }
+    backend = detail::make_osmesa_backend();
+    if (!backend->make_current(opt.width, opt.height)) {
+      throw RenderError("cannot create an OpenGL context (" + backend->name() +
+                        "): " + backend->error());
+    }
+    if (const std::string missing = gl.load(*backend); !missing.empty()) {
+      throw RenderError("OpenGL entry points missing: " + missing);
+    }
+    int major = 0, minor = 0;
+    const char* version = reinterpret_cast<const char*>(gl.glGetString(GL_VERSION));
+    if (!parse_version(version, major, minor) || major < 3) {
+      throw RenderError(std::string("OpenGL 3.0 or later needed, got ") +
+                        (version ? version : "none"));
+    }
+    const char* renderer = reinterpret_cast<const char*>(gl.glGetString(GL_RENDERER));
+    build_program();
+    build_targets();
+    description = backend->name() + ", OpenGL " + version + ", " + (renderer ? renderer : "?") +
+                  ", " + (samples > 1 ? std::to_string(samples) + "x MSAA" : "no MSAA");
+  }
+
+  ~Impl() {
+    if (!backend->make_current(opt.width, opt.height)) return;
+    if (program) gl.glDeleteProgram(program);
+    if (vbo) gl.glDeleteBuffers(1, &vbo);
+    if (vao) gl.glDeleteVertexArrays(1, &vao);
+    const GLuint fbos[] = {ms_fbo, fbo};
+    const GLuint rbs[] = {ms_color, ms_depth_stencil, color, depth_stencil};
+    gl.glDeleteFramebuffers(2, fbos);
+    gl.glDeleteRenderbuffers(4, rbs);
+  }
+
+  GLuint compile(GLenum type, const std::string& source) {
+    const GLuint s = gl.glCreateShader(type);
+    const char* src = source.c_str();
+    gl.glShaderSource(s, 1, &src, nullptr);
+    gl.glCompileShader(s);
+    GLint ok = 0;
+    gl.glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
+    if (!ok) {
+      char log[2048] = {};
+      gl.glGetShaderInfoLog(s, sizeof log, nullptr, log);
+      gl.glDeleteShader(s);
+      throw RenderError(std::string("shader compilation failed: ") + log);
+    }
+    return s;
+  }
+
+  void build_program() {
+    int major = 0, minor = 0;
+    const char* glsl = reinterpret_cast<const char*>(gl.glGetString(GL_SHADING_LANGUAGE_VERSION));
+    parse_version(glsl, major, minor);
+    const std::string header =
+        major * 100 + minor >= 330 ? "#version 330 core\n" : "#version 130\n";
+    const GLuint vs = compile(GL_VERTEX_SHADER, header + kVertexShader);
+    const GLuint fs = compile(GL_FRAGMENT_SHADER, header + kFragmentShader);
+    program = gl.glCreateProgram();
+    gl.glAttachShader(program, vs);
+    gl.glAttachShader(program, fs);
+    gl.glBindAttribLocation(program, 0, "a_pos");
+    gl.glBindAttribLocation(program, 1, "a_color");
+    gl.glBindFragDataLocation(program, 0, "o_color");
+    gl.glLinkProgram(program);
+    gl.glDeleteShader(vs);
+    gl.glDeleteShader(fs);
+    GLint ok = 0;
+    gl.glGetProgramiv(program, GL_LINK_STATUS, &ok);
+    if (!ok) {
+      char log[2048] = {};
+      gl.glGetProgramInfoLog(program, sizeof log, nullptr, log);
+      throw RenderError(std::string("shader link failed: ") + log);
+    }
+    u_size = gl.glGetUniformLocation(program, "u_size");
+
+    gl.glGenVertexArrays(1, &vao);
+    gl.glBindVertexArray(vao);
+    gl.glGenBuffers(1, &vbo);
+    gl.glBindBuffer(GL_ARRAY_BUFFER, vbo);
+    gl.glEnableVertexAttribArray(0);
+    gl.glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, sizeof(Vertex),
+                             reinterpret_cast<const void*>(offsetof(Vertex, x)));
+    gl.glEnableVertexAttribArray(1);
+    gl.glVertexAttribPointer(1, 4, GL_UNSIGNED_BYTE, GL_TRUE, sizeof(Vertex),
+                             reinterpret_cast<const void*>(offsetof(Vertex, r)));
+  }
+
+  GLuint renderbuffer(int n, GLenum format) {
+    GLuint rb = 0;
+    gl.glGenRenderbuffers(1, &rb);
+    gl.glBindRenderbuffer(GL_RENDERBUFFER, rb);
+    if (n > 1) {
+      gl.glRenderbufferStorageMultisample(GL_RENDERBUFFER, n, format, opt.width, opt.height);
+    } else {
+      gl.glRenderbufferStorage(GL_RENDERBUFFER, format, opt.width, opt.height);
+    }
+    return rb;
+  }
+
+  void check_complete(const char* what) {
+    const GLenum status = gl.glCheckFramebufferStatus(GL_FRAMEBUFFER);
+    if (status != GL_FRAMEBUFFER_COMPLETE) {
+      char buf[128];
+      std::snprintf(buf, sizeof buf, "%s framebuffer incomplete (status 0x%04x)", what, status);
+      throw RenderError(buf);
+    }
+  }
+
+  void build_targets() {
+    GLint max_size = 0, max_samples = 0;
+    gl.glGetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &max_size);
+    gl.glGetIntegerv(GL_MAX_SAMPLES, &max_samples);
+    if (opt.width > max_size || opt.height > max_size) {
+      throw RenderError("image size " + std::to_string(opt.width) + "x" +
+                        std::to_string(opt.height) + " exceeds the OpenGL limit " +
+                        std::to_string(max_size));
+    }
+    const int want = std::clamp(opt.samples, 1, std::max(1, int(max_samples)));
+
+    // Single-sample target: the resolve destination, or the render target without MSAA.
+    gl.glGenFramebuffers(1, &fbo);
+    gl.glBindFramebuffer(GL_FRAMEBUFFER, fbo);
+    color = renderbuffer(1, GL_RGBA8);
+    gl.glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, color);
+    if (want == 1) {
+      depth_stencil = renderbuffer(1, GL_DEPTH24_STENCIL8);
+      gl.glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_STENCIL_ATTACHMENT, GL_RENDERBUFFER,
+                                   depth_stencil);
+    }
+    check_complete("single-sample");
+
+    if (want > 1) {
+      gl.glGenFramebuffers(1, &ms_fbo);
+      gl.glBindFramebuffer(GL_FRAMEBUFFER, ms_fbo);
+      ms_color = renderbuffer(want, GL_RGBA8);
+      GLint got = 0;
+      gl.glGetRenderbufferParameteriv(GL_RENDERBUFFER, GL_RENDERBUFFER_SAMPLES, &got);
+      gl.glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, ms_color);
+      ms_depth_stencil = renderbuffer(want, GL_DEPTH24_STENCIL8);
+      gl.glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_STENCIL_ATTACHMENT, GL_RENDERBUFFER,
+                                   ms_depth_stencil);
+      check_complete("multisampled");
+      samples = std::max(1, int(got));
+    }
+    if (GLenum err = gl.glGetError(); err != GL_NO_ERROR) {
+      throw RenderError("OpenGL error " + std::to_string(err) + " while creating framebuffers");
+    }
+  }
+
+  void set_pass(Pass p) {
+    switch (p) {
+      case Pass::color:
+        gl.glDisable(GL_STENCIL_TEST);
+        gl.glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+        break;
+      case Pass::stencil_mark:
+        gl.glEnable(GL_STENCIL_TEST);
+        gl.glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
+        gl.glStencilMask(1);
+        gl.glStencilFunc(GL_ALWAYS, 0, 1);
+        gl.glStencilOp(GL_KEEP, GL_KEEP, GL_INVERT);
+        break;
+      case Pass::stencil_cover:
+        gl.glEnable(GL_STENCIL_TEST);
+        gl.glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+        gl.glStencilMask(1);
+        gl.glStencilFunc(GL_NOTEQUAL, 0, 1);
+        gl.glStencilOp(GL_ZERO, GL_ZERO, GL_ZERO);
+        break;
+    }
+  }
+
+  void draw(const Canvas& c, Image& out) {
+    if (!backend->make_current(opt.width, opt.height)) {
+      throw RenderError("cannot make the OpenGL context current: " + backend->error());
+    }
+    const GLuint target = samples > 1 ? ms_fbo : fbo;
+    gl.glBindFramebuffer(GL_FRAMEBUFFER, target);
+    gl.glViewport(0, 0, opt.width, opt.height);
+    const Rgba bg = opt.palette.letterbox;
+    gl.glClearColor(bg.r / 255.0f, bg.g / 255.0f, bg.b / 255.0f, 1.0f);
+    gl.glClearStencil(0);
+    gl.glStencilMask(0xff);
+    gl.glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+    gl.glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
+
+    gl.glDisable(GL_DEPTH_TEST);
+    gl.glDisable(GL_CULL_FACE);
+    gl.glEnable(GL_BLEND);
+    gl.glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+    gl.glUseProgram(program);
+    gl.glUniform2f(u_size, float(opt.width), float(opt.height));
+    gl.glBindVertexArray(vao);
+    gl.glBindBuffer(GL_ARRAY_BUFFER, vbo);
+    const auto& v = c.vertices();
+    gl.glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(v.size() * sizeof(Vertex)), v.data(),
+                    GL_STREAM_DRAW);
+    for (const DrawCmd& cmd : c.commands()) {
+      if (cmd.count == 0) continue;
+      set_pass(cmd.pass);
+      gl.glDrawArrays(GL_TRIANGLES, GLint(cmd.first), GLsizei(cmd.count));
+    }
+    set_pass(Pass::color);
+
+    if (samples > 1) {
+      gl.glBindFramebuffer(GL_READ_FRAMEBUFFER, ms_fbo);
+      gl.glBindFramebuffer(GL_DRAW_FRAMEBUFFER, fbo);
+      gl.glBlitFramebuffer(0, 0, opt.width, opt.height, 0, 0, opt.width, opt.height,
+                           GL_COLOR_BUFFER_BIT, GL_NEAREST);
+    }
+    gl.glBindFramebuffer(GL_READ_FRAMEBUFFER, fbo);
+    gl.glReadBuffer(GL_COLOR_ATTACHMENT0);
+    out.width = opt.width;
+    out.height = opt.height;
+    out.pixels.resize(std::size_t(opt.width) * opt.height * 3);
+    gl.glPixelStorei(GL_PACK_ALIGNMENT, 1);
+    gl.glReadPixels(0, 0, opt.width, opt.height, GL_RGB, GL_UNSIGNED_BYTE, out.pixels.data());
+    if (GLenum err = gl.glGetError(); err != GL_NO_ERROR) {
+      throw RenderError("OpenGL error " + std::to_string(err) + " while rendering");
+    }
+    out.flip_rows();  // glReadPixels returns the bottom row first
+  }
+};
+
+Renderer::Renderer(int width, int height)
+    : Renderer([&] {
+        RenderOptions o;
+        o.width = width;
+        o.height = height;
+        return o;
+      }()) {}
+
+Renderer::Renderer(const RenderOptions& options) : impl_(std::make_unique<Impl>(options)) {}
+Renderer::~Renderer() = default;
+Renderer::Renderer(Renderer&&) noexcept = default;
+Renderer& Renderer::operator=(Renderer&&) noexcept = default;
+
+Image Renderer::render(const FrameLayers& layers) {
+  Image out;
+  render_into(layers, out);
+  return out;
+}
+
+void Renderer::render_into(const FrameLayers& layers, Image& out) {
+  Canvas& c = impl_->canvas;
+  c.clear();
+  detail::compose(layers, impl_->opt, camera(layers), c);
+  impl_->draw(c, out);
+}
+
+int Renderer::width() const { return impl_->opt.width; }
+int Renderer::height() const { return impl_->opt.height; }
+int Renderer::samples() const { return impl_->samples; }
+const RenderOptions& Renderer::options() const { return impl_->opt; }
+
+Camera Renderer::camera(const FrameLayers& layers) const {
+  return fit_camera(frame_view(layers), impl_->opt.width, impl_->opt.height,
+                    impl_->opt.margin_px);
+}
+
+std::string Renderer::info() const { return impl_->description; }
+
+}  // namespace freeway::render

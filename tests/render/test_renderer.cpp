@@ -1,0 +1,310 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "freeway/render/renderer.hpp"
+#include "scenes.hpp"
+
+using namespace freeway;
+using namespace freeway::render;
+using namespace freeway::render::scenes;
+
+namespace {
+
+/// The colour of the image pixel under a world point.
+Rgb at_world(const Image& img, const Camera& cam, Vec2 w) {
+  const Vec2 p = cam.to_pixel(w);
+  return img.at(int(std::floor(p.x)), int(std::floor(p.y)));
+}
+
+RenderOptions small_options() {
+  RenderOptions o;
+  o.width = 640;
+  o.height = 360;
+  return o;
+}
+
+}  // namespace
+
+TEST(Camera, FitsTheBoundsKeepingTheAspectRatio) {
+  const Camera cam = fit_camera({{0, 0}, {20, 10}}, 640, 360, 16);
+  // min((640-32)/20, (360-32)/10) = 30.4 pixels per metre, centred.
+  EXPECT_DOUBLE_EQ(cam.scale, 30.4);
+  const Vec2 c = cam.to_pixel({10, 5});
+  EXPECT_DOUBLE_EQ(c.x, 320);
+  EXPECT_DOUBLE_EQ(c.y, 180);
+  const Vec2 lo = cam.to_pixel({0, 0});
+  EXPECT_DOUBLE_EQ(lo.x, 16);
+  EXPECT_DOUBLE_EQ(lo.y, 180 + 152);  // y grows downwards
+  const Vec2 back = cam.to_world(cam.to_pixel({3.25, 7.5}));
+  EXPECT_NEAR(back.x, 3.25, 1e-12);
+  EXPECT_NEAR(back.y, 7.5, 1e-12);
+}
+
+TEST(Camera, DegenerateViewBecomesASquare) {
+  const Camera cam = fit_camera({{2, 3}, {2, 3}}, 100, 100, 0);
+  EXPECT_DOUBLE_EQ(cam.scale, 100);
+  EXPECT_DOUBLE_EQ(cam.to_pixel({2, 3}).x, 50);
+}
+
+TEST(Renderer, ImageHasTheConfiguredSize) {
+  Renderer r(320, 200);
+  EXPECT_EQ(r.width(), 320);
+  EXPECT_EQ(r.height(), 200);
+  const Image img = r.render({});
+  EXPECT_EQ(img.width, 320);
+  EXPECT_EQ(img.height, 200);
+  EXPECT_EQ(img.pixels.size(), 320u * 200u * 3u);
+  EXPECT_NE(r.info().find("OpenGL"), std::string::npos) << r.info();
+}
+
+TEST(Renderer, DefaultsAre1280x720With4xMsaa) {
+  Renderer r;
+  EXPECT_EQ(r.width(), 1280);
+  EXPECT_EQ(r.height(), 720);
+  EXPECT_EQ(r.samples(), 4) << r.info();
+  const Image img = r.render({});
+  EXPECT_EQ(img.width, 1280);
+  EXPECT_EQ(img.height, 720);
+}
+
+TEST(Renderer, LayersLandOnTheirWorldPoints) {
+  const Scenario s = test_scenario();
+  const RenderOptions o = small_options();
+  const Palette& pal = o.palette;
+  Renderer r(o);
+  FrameLayers f;
+  f.scenario = &s;
+  f.path = {{1, 9, 0}, {19, 9, 0}};
+  const Image img = r.render(f);
+  const Camera cam = r.camera(f);
+
+  EXPECT_EQ(at_world(img, cam, {2.0, 1.6}), rgb(pal.obstacle));      // inside the box
+  EXPECT_EQ(at_world(img, cam, {7.0, 5.0}), rgb(pal.obstacle));      // U, left arm
+  EXPECT_EQ(at_world(img, cam, {9.0, 2.0}), rgb(pal.obstacle));      // U, bottom
+  EXPECT_EQ(at_world(img, cam, {14.0, 5.0}), rgb(pal.obstacle));     // U from its outline
+  EXPECT_EQ(at_world(img, cam, {18.0, 6.5}), rgb(pal.obstacle));
+  EXPECT_EQ(at_world(img, cam, {10.0, 9.0}), rgb(pal.path));         // on the path: yellow
+  EXPECT_EQ(at_world(img, cam, {4.5, 5.0}), rgb(pal.background));   // free space
+  // Inside the notches (outside the obstacles): a fan over the outline would cover these.
+  EXPECT_EQ(at_world(img, cam, {9.0, 5.0}), rgb(pal.background));
+  EXPECT_EQ(at_world(img, cam, {9.8, 6.5}), rgb(pal.background));
+  EXPECT_EQ(at_world(img, cam, {16.0, 5.0}), rgb(pal.background));
+  EXPECT_EQ(at_world(img, cam, {16.8, 6.5}), rgb(pal.background));
+  // Letterbox outside the world bounds (world spans 328 of 360 rows... and 608 of 640 columns).
+  EXPECT_EQ(img.at(320, 4), rgb(pal.letterbox));
+}
+
+TEST(Renderer, PathIsYellow) {
+  const Palette pal;
+  EXPECT_GT(pal.path.r, 200);
+  EXPECT_GT(pal.path.g, 150);
+  EXPECT_LT(pal.path.b, 60);
+}
+
+TEST(Renderer, MsaaGivesIntermediateColoursOnDiagonalEdges) {
+  FrameLayers f;
+  f.view = Box{{0, 0}, {10, 10}};
+  f.path = {{1, 1, 0}, {9, 7, 0}};  // a diagonal line
+  auto intermediate_pixels = [&](int samples) {
+    RenderOptions o = small_options();
+    o.samples = samples;
+    o.legend = false;
+    Renderer r(o);
+    const Image img = r.render(f);
+    const Palette& p = o.palette;
+    int count = 0;
+    for (int y = 0; y < img.height; ++y) {
+      for (int x = 0; x < img.width; ++x) {
+        const Rgb c = img.at(x, y);
+        if (c != rgb(p.background) && c != rgb(p.path) && c != rgb(p.path_edge) &&
+            c != rgb(p.letterbox) && c != rgb(p.bounds)) {
+          ++count;
+        }
+      }
+    }
+    return std::pair{r.samples(), count};
+  };
+  const auto [s1, aliased] = intermediate_pixels(1);
+  const auto [s4, smoothed] = intermediate_pixels(4);
+  EXPECT_EQ(s1, 1);
+  EXPECT_EQ(s4, 4);
+  EXPECT_EQ(aliased, 0);
+  EXPECT_GT(smoothed, 100);
+}
+
+TEST(Renderer, CObstacleRingsUseEvenOddWithHoles) {
+  RenderOptions o = small_options();
+  o.legend = false;
+  const Palette& pal = o.palette;
+  Renderer r(o);
+  FrameLayers f;
+  f.view = Box{{0, 0}, {10, 10}};
+  f.cso_rings = {
+      {{1, 1}, {9, 1}, {9, 9}, {1, 9}},  // outer, counter-clockwise
+      {{3, 3}, {3, 7}, {7, 7}, {7, 3}},  // hole, clockwise
+  };
+  const Image img = r.render(f);
+  const Camera cam = r.camera(f);
+  const Rgb band = over(pal.cso, rgb(pal.background));
+  EXPECT_LE(diff(at_world(img, cam, {2, 5}), band), 1);
+  EXPECT_LE(diff(at_world(img, cam, {8, 8}), band), 1);
+  EXPECT_EQ(at_world(img, cam, {5, 5}), rgb(pal.background));      // the hole
+  EXPECT_EQ(at_world(img, cam, {0.5, 0.5}), rgb(pal.background));  // outside
+}
+
+TEST(Renderer, NonConvexCObstacleRingLeavesItsNotchEmpty) {
+  RenderOptions o = small_options();
+  o.legend = false;
+  const Palette& pal = o.palette;
+  Renderer r(o);
+  FrameLayers f;
+  f.view = Box{{0, 0}, {10, 10}};
+  f.cso_rings = {u_shape(2, 2).vertices};
+  const Image img = r.render(f);
+  const Camera cam = r.camera(f);
+  const Rgb filled = over(pal.cso, rgb(pal.background));
+  EXPECT_LE(diff(at_world(img, cam, {3, 6}), filled), 1);
+  EXPECT_LE(diff(at_world(img, cam, {5, 3}), filled), 1);
+  EXPECT_EQ(at_world(img, cam, {5, 6}), rgb(pal.background));
+  EXPECT_EQ(at_world(img, cam, {4.2, 7.5}), rgb(pal.background));
+}
+
+TEST(Renderer, CObstaclesAreTranslucentUnderOpaqueObstacles) {
+  const Scenario s = test_scenario();
+  RenderOptions o = small_options();
+  const Palette& pal = o.palette;
+  Renderer r(o);
+  FrameLayers f;
+  f.scenario = &s;
+  f.cso_rings = {{{0.5, 0.5}, {3.5, 0.5}, {3.5, 3.5}, {0.5, 3.5}}};  // the box grown by 0.5
+  const Image img = r.render(f);
+  const Camera cam = r.camera(f);
+  EXPECT_EQ(at_world(img, cam, {1.5, 1.5}), rgb(pal.obstacle));
+  EXPECT_LE(diff(at_world(img, cam, {3.3, 1.5}), over(pal.cso, rgb(pal.background))), 1);
+}
+
+TEST(Renderer, RobotIsDrawnAtItsPose) {
+  const Scenario s = test_scenario();
+  RenderOptions o = small_options();
+  const Palette& pal = o.palette;
+  Renderer r(o);
+  FrameLayers f;
+  f.scenario = &s;
+  f.robot_pose = Pose{4.5, 6.0, std::numbers::pi / 2};  // 1 m long along y now
+  const Image img = r.render(f);
+  const Camera cam = r.camera(f);
+  const Rgb body = over(pal.robot, rgb(pal.background));
+  EXPECT_LE(diff(at_world(img, cam, {4.5, 6.4}), body), 1);
+  EXPECT_LE(diff(at_world(img, cam, {4.6, 5.6}), body), 1);
+  EXPECT_EQ(at_world(img, cam, {4.9, 6.0}), rgb(pal.background));  // would be inside unrotated
+}
+
+TEST(Renderer, RobotWithoutPiecesIsFilledFromItsOutline) {
+  Scenario s = test_scenario();
+  // An L-shaped robot, no convex pieces given.
+  s.robot.polygon = poly({{0, 0}, {2, 0}, {2, 0.5}, {0.5, 0.5}, {0.5, 2}, {0, 2}});
+  s.robot.pieces.clear();
+  RenderOptions o = small_options();
+  const Palette& pal = o.palette;
+  Renderer r(o);
+  FrameLayers f;
+  f.scenario = &s;
+  f.robot_pose = Pose{4, 4, 0};
+  const Image img = r.render(f);
+  const Camera cam = r.camera(f);
+  const Rgb body = over(pal.robot, rgb(pal.background));
+  EXPECT_LE(diff(at_world(img, cam, {5.5, 4.25}), body), 1);
+  EXPECT_LE(diff(at_world(img, cam, {4.25, 5.5}), body), 1);
+  EXPECT_EQ(at_world(img, cam, {5.2, 5.2}), rgb(pal.background));  // the L's inner corner
+}
+
+TEST(Renderer, ContactsAreRedAndTheWitnessFollowsTheClearance) {
+  const Scenario s = test_scenario();
+  RenderOptions o = small_options();
+  o.clearance_reference = 1.0;
+  const Palette& pal = o.palette;
+  Renderer r(o);
+  FrameLayers f;
+  f.scenario = &s;
+  f.contacts = {{4.5, 8.0}};
+  f.clearance_witness = std::pair{Vec2{3.5, 6.0}, Vec2{5.5, 6.0}};
+  f.clearance = 0.0;
+  Image img = r.render(f);
+  const Camera cam = r.camera(f);
+  EXPECT_EQ(at_world(img, cam, {4.5, 8.0}), rgb(pal.contact));
+  EXPECT_EQ(at_world(img, cam, {4.5, 6.0}), rgb(pal.clearance_low));
+  f.clearance = 2.0;
+  img = r.render(f);
+  EXPECT_EQ(at_world(img, cam, {4.5, 6.0}), rgb(pal.clearance_high));
+  f.clearance = 0.5;
+  img = r.render(f);
+  EXPECT_EQ(at_world(img, cam, {4.5, 6.0}), rgb(pal.clearance_mid));
+}
+
+TEST(Renderer, OverlayAndLegendDrawText) {
+  const Scenario s = test_scenario();
+  RenderOptions o = small_options();
+  const Palette& pal = o.palette;
+  Renderer r(o);
+  FrameLayers f;
+  f.scenario = &s;
+  f.path = {{1, 9, 0}, {19, 9, 0}};
+  f.overlay_lines = overlay_lines({"render-test", "visibility", 1.25, 0.3, "pass"});
+  ASSERT_EQ(f.overlay_lines.size(), 5u);
+  EXPECT_EQ(f.overlay_lines[2], "time: 1.25 s");
+  const Image img = r.render(f);
+  // Text pixels (exactly the text colour) and the dark backdrop behind them.
+  auto text_pixels = [&](int x0, int y0, int x1, int y1) {
+    int n = 0;
+    for (int y = y0; y < y1; ++y)
+      for (int x = x0; x < x1; ++x) n += img.at(x, y) == rgb(pal.text);
+    return n;
+  };
+  EXPECT_GT(text_pixels(0, 0, 200, 80), 100);      // overlay, top left
+  EXPECT_GT(text_pixels(440, 200, 640, 360), 50);  // legend, bottom right
+  EXPECT_EQ(text_pixels(200, 100, 440, 260), 0);   // nothing in the middle
+  EXPECT_EQ(img.at(4, 4), over(pal.panel, rgb(pal.letterbox)));
+}
+
+TEST(Renderer, StillShowsTheWholeRunWithGhosts) {
+  const Scenario s = test_scenario();
+  RenderOptions o = small_options();
+  const Palette& pal = o.palette;
+  Renderer r(o);
+  FrameLayers base;
+  base.scenario = &s;
+  base.path = {{1, 9, 0}, {19, 9, 0}};
+  std::vector<Pose> trajectory;
+  for (int i = 0; i <= 180; ++i) trajectory.push_back({1 + 0.1 * i, 9, 0});
+  const FrameLayers still = still_frame(base, trajectory, 4);
+  ASSERT_EQ(still.ghost_poses.size(), 4u);
+  EXPECT_NEAR(still.ghost_poses[0].x, 1.0, 1e-9);
+  EXPECT_NEAR(still.ghost_poses[1].x, 5.5, 1e-9);
+  EXPECT_NEAR(still.ghost_poses[3].x, 14.5, 1e-9);
+  ASSERT_TRUE(still.robot_pose);
+  EXPECT_NEAR(still.robot_pose->x, 19.0, 1e-9);
+  EXPECT_EQ(still.trail.size(), trajectory.size());
+
+  const Image img = r.render(still);
+  const Camera cam = r.camera(still);
+  // The trail runs along the path; a ghost is faint over the path's rim just beside it.
+  EXPECT_EQ(at_world(img, cam, {8.0, 9.0}), rgb(pal.trail));
+  EXPECT_LE(diff(at_world(img, cam, {5.5, 9.2}), over(pal.ghost, rgb(pal.background))), 1);
+  EXPECT_LE(diff(at_world(img, cam, {18.7, 9.2}), over(pal.robot, rgb(pal.background))), 1);
+}
+
+TEST(Renderer, TwoRenderersCanAlternate) {
+  Renderer a(200, 100), b(120, 120);
+  FrameLayers f;
+  f.view = Box{{0, 0}, {1, 1}};
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_EQ(a.render(f).width, 200);
+    EXPECT_EQ(b.render(f).width, 120);
+  }
+}
+
+TEST(Renderer, InvalidSizeIsAnError) {
+  EXPECT_THROW(Renderer(0, 10), RenderError);
+}
