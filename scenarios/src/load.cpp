@@ -277,7 +277,7 @@ std::string syntax_reason(const std::string& what) {
   return reason;
 }
 
-std::string syntax_hint(const std::string& token) {
+std::string syntax_hint(const std::string& reason, const std::string& token) {
   std::string compact;
   for (char c : token) {
     if (!std::isspace(static_cast<unsigned char>(c))) compact += c;
@@ -285,9 +285,15 @@ std::string syntax_hint(const std::string& token) {
   auto ends_with = [&](std::string_view s) {
     return compact.size() >= s.size() && compact.compare(compact.size() - s.size(), s.size(), s) == 0;
   };
-  if (!compact.empty() && (compact.back() == 'N' || compact.back() == 'I' || ends_with("-I") ||
-                           ends_with("Na") || ends_with("NaN") || ends_with("In"))) {
-    return " (NaN and Infinity are not JSON numbers)";
+  if (reason.find("invalid literal") != std::string::npos || reason.find("invalid number") != std::string::npos) {
+    // The letters the parser stopped in: "N", "Na", "Inf", "nan", ...
+    std::size_t start = compact.size();
+    while (start > 0 && std::isalpha(static_cast<unsigned char>(compact[start - 1]))) --start;
+    const std::string word = lower(std::string_view(compact).substr(start));
+    if (!word.empty() && (std::string_view("nan").starts_with(word) ||
+                          std::string_view("infinity").starts_with(word))) {
+      return " (NaN and Infinity are not JSON numbers)";
+    }
   }
   if (ends_with(",}") || ends_with(",]")) return " (JSON does not allow a trailing comma)";
   if (ends_with("'")) return " (JSON strings use double quotes)";
@@ -338,7 +344,8 @@ json parse_json(std::string_view text_in, const std::string& file) {
         line_column(text, sax.error_position() > 0 ? sax.error_position() - 1 : 0);
     issue.line = line;
     issue.column = column;
-    issue.message = "invalid JSON: " + syntax_reason(sax.error_what()) + syntax_hint(sax.error_token());
+    const std::string reason = syntax_reason(sax.error_what());
+    issue.message = "invalid JSON: " + reason + syntax_hint(reason, sax.error_token());
     throw InputError({issue});
   }
 }
@@ -411,6 +418,9 @@ std::string join(const std::vector<std::string>& items, std::string_view sep) {
   return out;
 }
 
+/// The option blocks ("planner", "sim", "render") other than `except` that know `key`.
+std::vector<std::string> option_blocks_with(std::string_view key, std::string_view except);
+
 class Issues {
  public:
   explicit Issues(std::string file) : file_(std::move(file)) {}
@@ -432,13 +442,20 @@ class Issues {
     return false;
   }
 
-  /// Reports every key of `obj` not in `known`, with the nearest known key as a hint.
-  void keys(const json& obj, const std::string& pointer, const std::vector<std::string>& known) {
+  /// Reports every key of `obj` not in `known`: with the option block it belongs to when it
+  /// is an option of another block, else with the nearest known key, else with the list.
+  void keys(const json& obj, const std::string& pointer, const std::vector<std::string>& known,
+            std::string_view block = {}) {
     for (const auto& [key, value] : obj.items()) {
       if (std::find(known.begin(), known.end(), key) != known.end()) continue;
       std::string message = "unknown key " + in_quotes(key);
+      const std::vector<std::string> homes = option_blocks_with(key, block);
       const std::string near = nearest_name(key, known);
-      if (!near.empty()) {
+      if (!homes.empty()) {
+        std::vector<std::string> q;
+        for (const auto& h : homes) q.push_back(in_quotes(h));
+        message += "; it is an option of " + join(q, " and ");
+      } else if (!near.empty()) {
         message += "; did you mean " + in_quotes(near) + "?";
       } else {
         std::vector<std::string> q;
@@ -644,6 +661,14 @@ std::vector<std::string> rule_keys(std::string_view block) {
   return out;
 }
 
+std::vector<std::string> option_blocks_with(std::string_view key, std::string_view except) {
+  std::vector<std::string> out;
+  for (std::string_view block : {"planner", "sim", "render"}) {
+    if (block != except && find_rule(block, key) != nullptr) out.emplace_back(block);
+  }
+  return out;
+}
+
 std::optional<ParamValue> read_value(Issues& issues, const KeyRule& rule, const json& v,
                                      const std::string& pointer) {
   switch (rule.kind) {
@@ -703,7 +728,7 @@ ParamMap read_flat(Issues& issues, const json& obj, const std::string& pointer, 
   ParamMap out;
   std::vector<std::string> known = rule_keys(block);
   known.insert(known.end(), extra.begin(), extra.end());
-  issues.keys(obj, pointer, known);
+  issues.keys(obj, pointer, known, block);
   for (const auto& [key, value] : obj.items()) {
     const KeyRule* rule = find_rule(block, key);
     if (rule == nullptr) continue;

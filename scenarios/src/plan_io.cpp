@@ -62,8 +62,25 @@ json plan_to_json(const Plan& plan) {
     for (const auto& [a, b] : plan.geometry->roadmap) {
       roadmap.push_back(json::array({point_json(a), point_json(b)}));
     }
-    j["geometry"] = {{"cso", std::move(cso)}, {"roadmap", std::move(roadmap)}};
+    json geometry = {{"cso", std::move(cso)}, {"roadmap", std::move(roadmap)}};
+    if (!plan.geometry->ep_graph.empty()) {
+      json ep = json::array();
+      for (const auto& edge : plan.geometry->ep_graph) {
+        json points = json::array();
+        for (const auto& v : edge.points) points.push_back(point_json(v));
+        ep.push_back({{"points", std::move(points)}, {"type", edge.type}, {"min_clearance", edge.min_clearance}});
+      }
+      geometry["ep_graph"] = std::move(ep);
+    }
+    j["geometry"] = std::move(geometry);
   }
+  if (!plan.clearance_profile.empty()) {
+    json profile = json::array();
+    for (const auto& [s, r] : plan.clearance_profile) profile.push_back(json::array({s, r}));
+    j["clearance_profile"] = std::move(profile);
+  }
+  if (plan.chain_code) j["chain_code"] = *plan.chain_code;
+  if (plan.cells) j["cells"] = *plan.cells;
   return j;
 }
 
@@ -129,7 +146,12 @@ class PlanReader {
       if (std::find(known.begin(), known.end(), key) != known.end()) continue;
       std::string message = "unknown key " + in_quotes(key);
       const std::string near = nearest_name(key, known);
-      if (!near.empty()) message += "; did you mean " + in_quotes(near) + "?";
+      if (!near.empty()) {
+        message += "; did you mean " + in_quotes(near) + "?";
+      } else {
+        message += "; known keys: ";
+        for (std::size_t i = 0; i < known.size(); ++i) message += (i ? ", " : "") + in_quotes(known[i]);
+      }
       add(child(p, key), std::move(message));
     }
   }
@@ -220,13 +242,50 @@ class PlanReader {
     return out;
   }
 
+  void read_ep_graph(const json& j, const std::string& p, std::vector<EpEdge>& out) {
+    if (!j.is_array()) {
+      add(p, "expected an array of edges, got " + describe(j));
+      return;
+    }
+    for (std::size_t i = 0; i < j.size(); ++i) {
+      const json& e = j[i];
+      const std::string ep = child(p, i);
+      if (!object(e, ep)) continue;
+      keys(e, ep, {"points", "type", "min_clearance"});
+      EpEdge edge;
+      if (const json* pts = required(e, ep, "points")) {
+        if (!pts->is_array()) {
+          add(child(ep, "points"), "expected an array of [x, y] points, got " + describe(*pts));
+        } else {
+          for (std::size_t k = 0; k < pts->size(); ++k) {
+            if (auto pt = point((*pts)[k], child(child(ep, "points"), k))) edge.points.push_back(*pt);
+          }
+        }
+      }
+      if (const json* t = required(e, ep, "type")) {
+        if (auto s = string(*t, child(ep, "type"))) {
+          if (*s != "edge-edge" && *s != "vertex-vertex" && *s != "vertex-edge") {
+            add(child(ep, "type"), "invalid value " + in_quotes(*s) +
+                                       "; expected one of \"edge-edge\", \"vertex-vertex\", \"vertex-edge\"");
+          }
+          edge.type = *s;
+        }
+      }
+      if (const json* c = optional(e, "min_clearance")) {
+        edge.min_clearance = number(*c, child(ep, "min_clearance")).value_or(0.0);
+      }
+      out.push_back(std::move(edge));
+    }
+  }
+
   Plan read(const json& j) {
     Plan plan;
     const std::string root;
     if (!object(j, root)) return plan;
     keys(j, root,
          {"format", "scenario", "method", "search", "status", "message", "length", "waypoints", "motions",
-          "margin", "min_clearance", "stats", "alternatives", "geometry"});
+          "margin", "min_clearance", "stats", "alternatives", "geometry", "clearance_profile", "chain_code",
+          "cells"});
 
     if (const json* f = required(j, root, "format")) {
       if (auto v = string(*f, "/format"); v && *v != kPlanFormat) {
@@ -323,7 +382,7 @@ class PlanReader {
     }
 
     if (const json* g = optional(j, "geometry"); g != nullptr && object(*g, "/geometry")) {
-      keys(*g, "/geometry", {"cso", "roadmap"});
+      keys(*g, "/geometry", {"cso", "roadmap", "ep_graph"});
       PlanGeometry geometry;
       if (const json* cso = optional(*g, "cso")) {
         if (!cso->is_array()) {
@@ -361,8 +420,39 @@ class PlanReader {
           }
         }
       }
+      if (const json* ep = optional(*g, "ep_graph")) read_ep_graph(*ep, "/geometry/ep_graph", geometry.ep_graph);
       plan.geometry = std::move(geometry);
     }
+
+    if (const json* v = optional(j, "clearance_profile")) {
+      if (!v->is_array()) {
+        add("/clearance_profile", "expected an array of [s, clearance] pairs, got " + describe(*v));
+      } else {
+        for (std::size_t i = 0; i < v->size(); ++i) {
+          const json& pair = (*v)[i];
+          const std::string p = child("/clearance_profile", i);
+          if (!pair.is_array() || pair.size() != 2) {
+            add(p, "expected a pair [s, clearance], got " + describe(pair));
+            continue;
+          }
+          auto s = non_negative(pair[0], child(p, 0));
+          auto r = number(pair[1], child(p, 1));
+          if (s && r) plan.clearance_profile.emplace_back(*s, *r);
+        }
+      }
+    }
+    if (const json* v = optional(j, "chain_code")) {
+      if (auto code = string(*v, "/chain_code")) {
+        const auto bad = code->find_first_not_of("01234567");
+        if (bad != std::string::npos) {
+          add("/chain_code", "a chain code holds only the digits 0-7, got " + in_quotes(code->substr(bad, 1)) +
+                                 " at index " + std::to_string(bad));
+        } else {
+          plan.chain_code = std::move(*code);
+        }
+      }
+    }
+    if (const json* v = optional(j, "cells")) plan.cells = count(*v, "/cells");
     return plan;
   }
 

@@ -105,6 +105,33 @@ TEST(LoadErrors, UnknownKeyWithoutNearNameListsTheKnownOnes) {
   expect_issue(issues, "/robot/zzzzzz", "unknown key \"zzzzzz\"; known keys: \"polygon\"");
 }
 
+TEST(LoadErrors, OptionInTheWrongBlockNamesItsBlock) {
+  const auto issues = issues_of([] {
+    parse_scenario(R"({"format": "freeway/scenario@1", "name": "n", "bounds": [0, 0, 1, 1],
+                       "start": [0, 0], "goal": [1, 1], "dt": 0.01,
+                       "sim": {"margin": 0.1, "time_limit": 5}, "render": {"time_limit": 5}})",
+                   "inline.json", "");
+  });
+  expect_issue(issues, "/dt", "unknown key \"dt\"; it is an option of \"sim\"");
+  expect_issue(issues, "/sim/margin", "unknown key \"margin\"; it is an option of \"planner\"");
+  expect_issue(issues, "/render/time_limit", "it is an option of \"planner\" and \"sim\"");
+  EXPECT_EQ(issues.size(), 3u) << testing::dump(issues);
+}
+
+TEST(LoadErrors, SyntaxHints) {
+  auto message = [](const std::string& text) {
+    const auto issues = issues_of([&] { parse_json(text, "t.json"); });
+    return issues.empty() ? std::string() : issues[0].message;
+  };
+  EXPECT_THAT(message(R"({"a": Infinity})"), ::testing::HasSubstr("NaN and Infinity are not JSON numbers"));
+  EXPECT_THAT(message(R"({"a": -Infinity})"), ::testing::HasSubstr("NaN and Infinity are not JSON numbers"));
+  EXPECT_THAT(message(R"({"a": nan})"), ::testing::HasSubstr("NaN and Infinity are not JSON numbers"));
+  EXPECT_THAT(message(R"({'a': 1})"), ::testing::HasSubstr("JSON strings use double quotes"));
+  EXPECT_THAT(message("{\"a\": 1 // note\n}"), ::testing::HasSubstr("JSON does not allow comments"));
+  EXPECT_THAT(message(R"({"a": 1,})"), ::testing::HasSubstr("JSON does not allow a trailing comma"));
+  EXPECT_EQ(message(R"({"a": nul})").find("NaN"), std::string::npos);
+}
+
 TEST(LoadErrors, PolygonWithFewerThanThreeDistinctVertices) {
   const auto issues = bad_fixture_issues("polygon-too-few-vertices.json");
   ASSERT_EQ(issues.size(), 1u) << testing::dump(issues);

@@ -1,5 +1,6 @@
 // Plan JSON: writing, reading back, and strict errors.
 
+#include <cmath>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -31,7 +32,24 @@ Plan sample_plan() {
   PlanGeometry g;
   g.cso = {Polygon{{{4.7, -0.3}, {6.3, -0.3}, {6.3, 4.7}, {4.7, 4.7}}}};
   g.roadmap = {{{1, 1}, {4.7, 4.7}}, {{4.7, 4.7}, {6.3, 4.7}}};
+  g.ep_graph = {EpEdge{{{0, 5}, {2.5, 5.2}, {5, 5}}, "vertex-edge", 0.4},
+                EpEdge{{{5, 5}, {9, 5}}, "edge-edge", 0.5}};
   p.geometry = g;
+  p.clearance_profile = {{0.0, 0.3}, {2.5, 0.45}, {21.123456789012345, 0.3}};
+  return p;
+}
+
+Plan sample_grid_plan() {
+  Plan p;
+  p.scenario = "maze";
+  p.method = "grid";
+  p.search = "astar";
+  p.status = PlanStatus::found;
+  p.waypoints = {{0.5, 0.5, 0}, {2.5, 0.5, 0}, {3.5, 1.5, 0}};
+  p.motions = {Motion::translate, Motion::translate};
+  p.length = 2 + std::sqrt(2.0);
+  p.chain_code = "001";
+  p.cells = 4;
   return p;
 }
 
@@ -52,10 +70,19 @@ void expect_same(const Plan& a, const Plan& b) {
   EXPECT_EQ(a.stats.edges, b.stats.edges);
   EXPECT_EQ(a.stats.expanded, b.stats.expanded);
   EXPECT_EQ(a.alternatives, b.alternatives);
+  EXPECT_EQ(a.clearance_profile, b.clearance_profile);
+  EXPECT_EQ(a.chain_code, b.chain_code);
+  EXPECT_EQ(a.cells, b.cells);
   ASSERT_EQ(a.geometry.has_value(), b.geometry.has_value());
   if (a.geometry) {
     EXPECT_EQ(a.geometry->cso, b.geometry->cso);
     EXPECT_EQ(a.geometry->roadmap, b.geometry->roadmap);
+    ASSERT_EQ(a.geometry->ep_graph.size(), b.geometry->ep_graph.size());
+    for (std::size_t i = 0; i < a.geometry->ep_graph.size(); ++i) {
+      EXPECT_EQ(a.geometry->ep_graph[i].points, b.geometry->ep_graph[i].points);
+      EXPECT_EQ(a.geometry->ep_graph[i].type, b.geometry->ep_graph[i].type);
+      EXPECT_EQ(a.geometry->ep_graph[i].min_clearance, b.geometry->ep_graph[i].min_clearance);
+    }
   }
 }
 
@@ -76,6 +103,21 @@ TEST(PlanIo, WritesTheDocumentedKeys) {
   EXPECT_EQ(j["alternatives"].size(), 2u);
   EXPECT_EQ(j["geometry"]["cso"][0].size(), 4u);
   EXPECT_EQ(j["geometry"]["roadmap"][0], json::parse("[[1.0, 1.0], [4.7, 4.7]]"));
+  EXPECT_EQ(j["geometry"]["ep_graph"][0]["type"], "vertex-edge");
+  EXPECT_EQ(j["geometry"]["ep_graph"][1]["points"], json::parse("[[5.0, 5.0], [9.0, 5.0]]"));
+  EXPECT_EQ(j["clearance_profile"][1], json::array({2.5, 0.45}));
+  EXPECT_FALSE(j.contains("chain_code"));
+  EXPECT_FALSE(j.contains("cells"));
+}
+
+TEST(PlanIo, GridPlanKeys) {
+  const Plan p = sample_grid_plan();
+  const json j = plan_to_json(p);
+  EXPECT_EQ(j["chain_code"], "001");
+  EXPECT_EQ(j["cells"], 4);
+  EXPECT_FALSE(j.contains("clearance_profile"));
+  EXPECT_FALSE(j.contains("geometry"));
+  expect_same(plan_from_json(j, "plan.json"), p);
 }
 
 TEST(PlanIo, NotFoundPlan) {
@@ -89,6 +131,7 @@ TEST(PlanIo, NotFoundPlan) {
   EXPECT_EQ(j["message"], "the goal is enclosed");
   EXPECT_TRUE(j["min_clearance"].is_null());
   EXPECT_FALSE(j.contains("geometry"));
+  EXPECT_FALSE(j.contains("clearance_profile"));
   EXPECT_TRUE(j["waypoints"].is_array());
   expect_same(plan_from_json(j, "plan.json"), p);
 }
@@ -144,6 +187,24 @@ TEST(PlanIo, MissingAndMismatched) {
   expect_issue(issues, "/stats/node", "unknown key \"node\"; did you mean \"nodes\"?");
   expect_issue(issues, "/geometry/cso/0/1", "expected a point [x, y], got an array of 1 element");
   EXPECT_EQ(issues.size(), 5u) << testing::dump(issues);
+}
+
+TEST(PlanIo, PlannerSpecificKeysAreChecked) {
+  const auto issues = issues_of([] {
+    plan_from_json(json::parse(R"({"format": "freeway/plan@1", "status": "no_path", "chain_code": "0128",
+                                    "cells": -1, "clearance_profile": [[0, 1], [-1, 2], [3]],
+                                    "geometry": {"ep_graph": [{"points": [[0, 0]], "type": "arc", "clearance": 1},
+                                                              {"type": "edge-edge"}]}})"),
+                   "p.json");
+  });
+  expect_issue(issues, "/chain_code", "a chain code holds only the digits 0-7, got \"8\" at index 3");
+  expect_issue(issues, "/cells", "must be >= 0, got -1");
+  expect_issue(issues, "/clearance_profile/1/0", "must be >= 0, got -1");
+  expect_issue(issues, "/clearance_profile/2", "expected a pair [s, clearance], got an array of 1 element");
+  expect_issue(issues, "/geometry/ep_graph/0/type", "invalid value \"arc\"");
+  expect_issue(issues, "/geometry/ep_graph/0/clearance", "unknown key \"clearance\"; known keys: \"points\", \"type\", \"min_clearance\"");
+  expect_issue(issues, "/geometry/ep_graph/1", "missing required key \"points\"");
+  EXPECT_EQ(issues.size(), 7u) << testing::dump(issues);
 }
 
 TEST(PlanIo, FoundPlanNeedsWaypoints) {
