@@ -104,13 +104,18 @@ std::string nearest_name(const std::string& word, const std::vector<std::string>
 // ---------------------------------------------------------------------------------------
 // Reading files and JSON text
 
+namespace {
+
+[[noreturn]] void throw_unreadable(const std::string& path, int err) {
+  throw InputError({InputIssue{path, "", std::string("cannot read file: ") + std::strerror(err)}});
+}
+
+}  // namespace
+
 std::string read_text_file(const std::string& path) {
-  auto fail = [&](int err) -> std::string {
-    throw InputError({InputIssue{path, "", std::string("cannot read file: ") + std::strerror(err)}});
-  };
   errno = 0;
   std::FILE* f = std::fopen(path.c_str(), "rb");
-  if (f == nullptr) return fail(errno != 0 ? errno : ENOENT);
+  if (f == nullptr) throw_unreadable(path, errno != 0 ? errno : ENOENT);
   std::string text;
   char buffer[1 << 16];
   while (true) {
@@ -118,10 +123,10 @@ std::string read_text_file(const std::string& path) {
     text.append(buffer, got);
     if (got < sizeof buffer) break;
   }
-  const bool bad = std::ferror(f) != 0;
+  const bool failed = std::ferror(f) != 0;
   const int err = errno;
   std::fclose(f);
-  if (bad) return fail(err != 0 ? err : EIO);
+  if (failed) throw_unreadable(path, err != 0 ? err : EIO);  // e.g. EISDIR for a folder
   return text;
 }
 
