@@ -1,5 +1,9 @@
 add_library(freeway_planner
   src/registry.cpp
+  src/minkowski.cpp
+  src/cspace.cpp
+  src/roadmap.cpp
+  src/cso.cpp
   src/search.cpp)
 target_include_directories(freeway_planner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(freeway_planner PUBLIC freeway_core PRIVATE PkgConfig::POLYCLIPPING Boost::headers)

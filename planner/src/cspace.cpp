@@ -1,0 +1,303 @@
+#include "freeway/planner/cspace.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <numbers>
+#include <unordered_map>
+#include <utility>
+
+#include <boost/geometry.hpp>
+#include <boost/geometry/index/rtree.hpp>
+#include <clipper.hpp>
+
+#include "freeway/core/decomposition.hpp"
+#include "freeway/core/predicates.hpp"
+#include "freeway/core/segment.hpp"
+#include "freeway/planner/minkowski.hpp"
+
+namespace freeway::planner {
+namespace detail {
+
+namespace bg = boost::geometry;
+namespace bgi = boost::geometry::index;
+using BPoint = bg::model::point<double, 2, bg::cs::cartesian>;
+using BBox = bg::model::box<BPoint>;
+
+struct IntPointHash {
+  std::size_t operator()(const std::pair<ClipperLib::cInt, ClipperLib::cInt>& p) const {
+    const auto a = static_cast<std::uint64_t>(p.first), b = static_cast<std::uint64_t>(p.second);
+    return static_cast<std::size_t>(a * 0x9E3779B97F4A7C15ULL ^ (b + 0x632BE59BD9B4E019ULL + (a << 6) + (a >> 2)));
+  }
+};
+
+/// Removes repeated and collinear (straight or spike) vertices of a closed ring, keeping
+/// its orientation; may leave fewer than 3 vertices for a degenerate ring.
+std::vector<Vec2> clean_ring(const std::vector<Vec2>& in) {
+  std::vector<Vec2> s;
+  s.reserve(in.size());
+  for (const Vec2& v : in) {
+    if (!s.empty() && s.back() == v) continue;
+    while (s.size() >= 2 && orient2d(s[s.size() - 2], s.back(), v) == 0) s.pop_back();
+    if (!s.empty() && s.back() == v) continue;
+    s.push_back(v);
+  }
+  std::size_t lo = 0;
+  for (bool changed = true; changed;) {
+    changed = false;
+    const std::size_t m = s.size() - lo;
+    if (m >= 2 && s.back() == s[lo]) {
+      s.pop_back();
+      changed = true;
+    } else if (m >= 3 && orient2d(s[s.size() - 2], s.back(), s[lo]) == 0) {
+      s.pop_back();
+      changed = true;
+    } else if (m >= 3 && orient2d(s.back(), s[lo], s[lo + 1]) == 0) {
+      ++lo;
+      changed = true;
+    }
+  }
+  return {s.begin() + static_cast<std::ptrdiff_t>(lo), s.end()};
+}
+
+inline bool lex_less(Vec2 p, Vec2 q) { return p.x < q.x || (p.x == q.x && p.y < q.y); }
+
+/// Splits every ring edge at the ring vertices (of any ring) that lie in its relative
+/// interior, so that rings touch each other only at common vertices.
+void split_touching(std::vector<Polygon>& rings) {
+  struct EdgeRef {
+    std::size_t ring, index;
+  };
+  std::vector<std::pair<BBox, std::size_t>> boxes;
+  std::vector<EdgeRef> refs;
+  for (std::size_t r = 0; r < rings.size(); ++r) {
+    const auto& v = rings[r].vertices;
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      const Vec2 a = v[i], b = v[(i + 1) % v.size()];
+      boxes.emplace_back(BBox(BPoint(std::min(a.x, b.x), std::min(a.y, b.y)), BPoint(std::max(a.x, b.x), std::max(a.y, b.y))),
+                         refs.size());
+      refs.push_back({r, i});
+    }
+  }
+  if (refs.empty()) return;
+  bgi::rtree<std::pair<BBox, std::size_t>, bgi::quadratic<16>> tree(boxes.begin(), boxes.end());
+  std::unordered_map<std::size_t, std::vector<Vec2>> inserts;  // edge id -> points inside it
+  std::vector<std::pair<BBox, std::size_t>> hits;
+  for (const Polygon& ring : rings) {
+    for (const Vec2& p : ring.vertices) {
+      hits.clear();
+      tree.query(bgi::intersects(BPoint(p.x, p.y)), std::back_inserter(hits));
+      for (const auto& h : hits) {
+        const EdgeRef& e = refs[h.second];
+        const auto& v = rings[e.ring].vertices;
+        const Vec2 a = v[e.index], b = v[(e.index + 1) % v.size()];
+        if (p == a || p == b || !point_on_segment(p, a, b)) continue;
+        inserts[h.second].push_back(p);
+      }
+    }
+  }
+  if (inserts.empty()) return;
+  std::vector<Polygon> out(rings.size());
+  for (std::size_t id = 0; id < refs.size(); ++id) {
+    const EdgeRef& e = refs[id];
+    const auto& v = rings[e.ring].vertices;
+    auto& dst = out[e.ring].vertices;
+    const Vec2 a = v[e.index], b = v[(e.index + 1) % v.size()];
+    dst.push_back(a);
+    const auto it = inserts.find(id);
+    if (it == inserts.end()) continue;
+    std::vector<Vec2> pts = it->second;
+    // Lexicographic order is exact along a line; orient it from a to b.
+    std::sort(pts.begin(), pts.end(), lex_less);
+    pts.erase(std::unique(pts.begin(), pts.end()), pts.end());
+    if (lex_less(b, a)) std::reverse(pts.begin(), pts.end());
+    dst.insert(dst.end(), pts.begin(), pts.end());
+  }
+  rings = std::move(out);
+}
+
+/// The robot's convex pieces at theta, reflected and grown by the margin polygon; empty
+/// for a point robot without margin (no growth at all).
+std::vector<Polygon> robot_kernels(const Scenario& s, double theta, double margin) {
+  std::vector<Polygon> out;
+  Polygon disk;
+  if (margin > 0) disk = circumscribed_disk(margin, margin_polygon_vertices(margin));
+  if (s.robot.is_point()) {
+    if (margin > 0) out.push_back(disk);
+    return out;
+  }
+  const std::vector<Polygon> pieces =
+      s.robot.pieces.empty() ? convex_decomposition(normalize(s.robot.polygon)) : s.robot.pieces;
+  for (const Polygon& piece : pieces) {
+    // Rotation rounds: the hull restores exact convexity.
+    Polygon k = convex_hull(reflected_robot(piece, theta).vertices);
+    if (k.size() < 3) continue;
+    if (margin > 0) k = minkowski_sum_convex(k, disk);
+    out.push_back(std::move(k));
+  }
+  return out;
+}
+
+/// The four thick rectangles outside the bounds, with exact inner sides.
+std::vector<Polygon> wall_rectangles(const Box& b) {
+  const double T = std::max({b.width(), b.height(), 1.0});
+  const double x0 = b.min.x, y0 = b.min.y, x1 = b.max.x, y1 = b.max.y;
+  return {
+      Polygon{{{x0 - T, y0 - T}, {x0, y0 - T}, {x0, y1 + T}, {x0 - T, y1 + T}}},
+      Polygon{{{x1, y0 - T}, {x1 + T, y0 - T}, {x1 + T, y1 + T}, {x1, y1 + T}}},
+      Polygon{{{x0 - T, y0 - T}, {x1 + T, y0 - T}, {x1 + T, y0}, {x0 - T, y0}}},
+      Polygon{{{x0 - T, y1}, {x1 + T, y1}, {x1 + T, y1 + T}, {x0 - T, y1 + T}}},
+  };
+}
+
+}  // namespace detail
+
+Polygon circumscribed_disk(double radius, std::size_t vertex_count) {
+  const std::size_t k = std::max<std::size_t>(3, vertex_count);
+  const double R = radius / std::cos(std::numbers::pi / static_cast<double>(k)) * (1.0 + 1e-12);
+  Polygon p;
+  p.vertices.reserve(k);
+  for (std::size_t i = 0; i < k; ++i) {
+    const double a = 2.0 * std::numbers::pi * static_cast<double>(i) / static_cast<double>(k);
+    p.vertices.push_back({R * std::cos(a), R * std::sin(a)});
+  }
+  return p;
+}
+
+std::size_t margin_polygon_vertices(double radius) {
+  if (!(radius > 0)) return 0;
+  // radius * (1/cos(pi/k) - 1) <= 1e-3 * radius  <=>  cos(pi/k) >= 1/1.001.
+  std::size_t k = 8;
+  while (1.0 / std::cos(std::numbers::pi / static_cast<double>(k)) - 1.0 > 1e-3) ++k;
+  return k;
+}
+
+std::vector<Polygon> c_obstacle_pieces(const Scenario& s, double theta, double margin) {
+  const std::vector<Polygon> kernels = detail::robot_kernels(s, theta, margin);
+  std::vector<Polygon> out;
+  auto add = [&](const Polygon& piece) {
+    if (kernels.empty()) {
+      out.push_back(piece);
+      return;
+    }
+    for (const Polygon& k : kernels) {
+      Polygon sum = minkowski_sum_convex(piece, k);
+      if (sum.size() >= 3) out.push_back(std::move(sum));
+    }
+  };
+  for (const Obstacle& o : s.obstacles) {
+    if (!o.pieces.empty()) {
+      for (const Polygon& p : o.pieces) add(p);
+    } else if (o.polygon.size() >= 3) {
+      for (const Polygon& p : convex_decomposition(normalize(o.polygon))) add(p);
+    }
+  }
+  for (const Polygon& w : detail::wall_rectangles(s.bounds)) add(w);
+  return out;
+}
+
+Box free_box(const Scenario& s, double theta, double margin) {
+  const std::vector<Polygon> kernels = detail::robot_kernels(s, theta, margin);
+  Vec2 kmin{0, 0}, kmax{0, 0};
+  if (!kernels.empty()) {
+    const Box kb = bounding_box(kernels);
+    kmin = kb.min;
+    kmax = kb.max;
+  }
+  return Box{{s.bounds.min.x + kmax.x, s.bounds.min.y + kmax.y}, {s.bounds.max.x + kmin.x, s.bounds.max.y + kmin.y}};
+}
+
+std::vector<Polygon> polygon_union(const std::vector<Polygon>& polygons) {
+  // Clipper: a robust integer sweep (Vatti) whose union of many overlapping convex
+  // pieces is fast and returns oriented outer boundaries and holes. Coordinates are
+  // scaled by a power of two (exact multiplication) so that the largest magnitude is
+  // below 2^52: integers convert back to doubles exactly and rounding moves a point by
+  // at most 2^-53 of the extent. Input vertices are restored bit-exactly on output.
+  double M = 0.0;
+  for (const Polygon& p : polygons)
+    for (const Vec2& v : p.vertices) M = std::max({M, std::abs(v.x), std::abs(v.y)});
+  if (!(M > 0)) M = 1.0;
+  int e = 0;
+  std::frexp(M, &e);  // M < 2^e
+  const double scale = std::ldexp(1.0, 52 - e);
+  using Key = std::pair<ClipperLib::cInt, ClipperLib::cInt>;
+  std::unordered_map<Key, Vec2, detail::IntPointHash> original;
+  ClipperLib::Paths in;
+  in.reserve(polygons.size());
+  for (const Polygon& p : polygons) {
+    if (p.size() < 3) continue;
+    ClipperLib::Path path;
+    path.reserve(p.size());
+    for (const Vec2& v : p.vertices) {
+      const ClipperLib::cInt X = std::llround(v.x * scale), Y = std::llround(v.y * scale);
+      original.emplace(Key{X, Y}, v);
+      path.emplace_back(X, Y);
+    }
+    in.push_back(std::move(path));
+  }
+  ClipperLib::Paths out;
+  {
+    ClipperLib::Clipper c;
+    c.AddPaths(in, ClipperLib::ptSubject, true);
+    c.Execute(ClipperLib::ctUnion, out, ClipperLib::pftNonZero, ClipperLib::pftNonZero);
+  }
+  std::vector<Polygon> rings;
+  rings.reserve(out.size());
+  for (const ClipperLib::Path& path : out) {
+    std::vector<Vec2> v;
+    v.reserve(path.size());
+    for (const ClipperLib::IntPoint& ip : path) {
+      const auto it = original.find(Key{ip.X, ip.Y});
+      v.push_back(it != original.end() ? it->second
+                                       : Vec2{static_cast<double>(ip.X) / scale, static_cast<double>(ip.Y) / scale});
+    }
+    std::vector<Vec2> c = detail::clean_ring(v);
+    if (c.size() >= 3) rings.push_back(Polygon{std::move(c)});
+  }
+  detail::split_touching(rings);
+  return rings;
+}
+
+PointLocation CObstacleRegion::locate(Vec2 p) const {
+  long winding = 0;
+  for (const Polygon& ring : rings) {
+    const auto& v = ring.vertices;
+    const std::size_t n = v.size();
+    for (std::size_t i = 0; i < n; ++i) {
+      const Vec2 a = v[i], b = v[(i + 1) % n];
+      if (point_on_segment(p, a, b)) return PointLocation::boundary;
+      if (a.y <= p.y) {
+        if (b.y > p.y && orient2d(a, b, p) > 0) ++winding;
+      } else if (b.y <= p.y && orient2d(a, b, p) < 0) {
+        --winding;
+      }
+    }
+  }
+  return winding != 0 ? PointLocation::inside : PointLocation::outside;
+}
+
+bool CObstacleRegion::is_free(Vec2 p) const {
+  return free_box.contains(p) && locate(p) != PointLocation::inside;
+}
+
+std::size_t CObstacleRegion::vertex_count() const {
+  std::size_t n = 0;
+  for (const Polygon& r : rings) n += r.size();
+  return n;
+}
+
+CObstacleRegion union_region(const std::vector<Polygon>& pieces, const Box& box) {
+  CObstacleRegion r;
+  r.rings = polygon_union(pieces);
+  r.free_box = box;
+  return r;
+}
+
+CObstacleRegion c_obstacle_region(const Scenario& s, double theta, double margin) {
+  CObstacleRegion r = union_region(c_obstacle_pieces(s, theta, margin), free_box(s, theta, margin));
+  r.theta = theta;
+  r.margin = margin;
+  return r;
+}
+
+}  // namespace freeway::planner

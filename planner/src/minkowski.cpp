@@ -1,0 +1,170 @@
+#include "freeway/planner/minkowski.hpp"
+
+#include <algorithm>
+#include <cstddef>
+
+#include "freeway/core/decomposition.hpp"
+#include "freeway/core/predicates.hpp"
+#include "freeway/planner/cspace.hpp"
+
+namespace freeway::planner {
+namespace detail {
+
+inline bool lower(Vec2 p, Vec2 q) { return p.y < q.y || (p.y == q.y && p.x < q.x); }
+
+/// Index of the lowest (then leftmost) vertex.
+std::size_t lowest(const std::vector<Vec2>& v) {
+  std::size_t k = 0;
+  for (std::size_t i = 1; i < v.size(); ++i) {
+    if (lower(v[i], v[k])) k = i;
+  }
+  return k;
+}
+
+/// Vertices with consecutive duplicates (cyclically) removed.
+std::vector<Vec2> distinct_cycle(const std::vector<Vec2>& in) {
+  std::vector<Vec2> v;
+  v.reserve(in.size());
+  for (const Vec2& p : in) {
+    if (v.empty() || !(v.back() == p)) v.push_back(p);
+  }
+  while (v.size() > 1 && v.back() == v.front()) v.pop_back();
+  return v;
+}
+
+/// Repairs a cyclic vertex sequence that is convex up to rounding (the sums of a
+/// merge) into a strictly convex counter-clockwise polygon in O(k): a Graham scan
+/// without sorting, started at the lowest vertex (an extreme point of the hull), which
+/// is valid because the sequence is angularly ordered around it.
+Polygon strict_convex(const std::vector<Vec2>& cyc) {
+  std::vector<Vec2> v = distinct_cycle(cyc);
+  if (v.size() < 3) return Polygon{v};
+  const std::size_t k = lowest(v);
+  std::rotate(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
+  std::vector<Vec2> s;
+  s.reserve(v.size() + 1);
+  for (std::size_t i = 0; i <= v.size(); ++i) {
+    const Vec2 p = v[i % v.size()];
+    while (s.size() >= 2 && orient2d(s[s.size() - 2], s.back(), p) <= 0) s.pop_back();
+    if (i < v.size()) s.push_back(p);
+  }
+  if (s.size() < 3) {
+    // Collinear input: its extreme points.
+    return convex_hull(v);
+  }
+  return Polygon{std::move(s)};
+}
+
+}  // namespace detail
+
+Polygon convex_hull(std::vector<Vec2> pts) {
+  std::sort(pts.begin(), pts.end(), [](Vec2 a, Vec2 b) { return a.x < b.x || (a.x == b.x && a.y < b.y); });
+  pts.erase(std::unique(pts.begin(), pts.end()), pts.end());
+  if (pts.size() < 3) return Polygon{pts};
+  std::vector<Vec2> h(2 * pts.size());
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    while (k >= 2 && orient2d(h[k - 2], h[k - 1], pts[i]) <= 0) --k;
+    h[k++] = pts[i];
+  }
+  for (std::size_t i = pts.size() - 1, t = k + 1; i-- > 0;) {
+    while (k >= t && orient2d(h[k - 2], h[k - 1], pts[i]) <= 0) --k;
+    h[k++] = pts[i];
+  }
+  h.resize(k - 1);
+  if (h.size() < 3) {
+    // All collinear: the two extreme points.
+    return Polygon{{pts.front(), pts.back()}};
+  }
+  const std::size_t low = detail::lowest(h);
+  std::rotate(h.begin(), h.begin() + static_cast<std::ptrdiff_t>(low), h.end());
+  return Polygon{std::move(h)};
+}
+
+Polygon minkowski_sum_convex(const Polygon& a, const Polygon& b) {
+  if (a.size() == 0 || b.size() == 0) return {};
+  std::vector<Vec2> P = detail::distinct_cycle(a.vertices);
+  std::vector<Vec2> Q = detail::distinct_cycle(b.vertices);
+  if (P.size() < 3 || Q.size() < 3) {
+    // A point or a segment: the hull of the pairwise sums (at most 2 x m points).
+    std::vector<Vec2> sums;
+    sums.reserve(P.size() * Q.size());
+    for (const Vec2& p : P)
+      for (const Vec2& q : Q) sums.push_back(p + q);
+    return convex_hull(std::move(sums));
+  }
+  std::rotate(P.begin(), P.begin() + static_cast<std::ptrdiff_t>(detail::lowest(P)), P.end());
+  std::rotate(Q.begin(), Q.begin() + static_cast<std::ptrdiff_t>(detail::lowest(Q)), Q.end());
+  const std::size_t n = P.size(), m = Q.size();
+  std::vector<Vec2> out;
+  out.reserve(n + m);
+  std::size_t i = 0, j = 0;
+  // Both edge sequences are sorted by direction angle in [0, 2pi) from their lowest
+  // vertex; merging them walks the boundary of the sum. Parallel edges (exact test)
+  // are taken together, so no collinear vertex is produced.
+  while (i < n || j < m) {
+    out.push_back(P[i % n] + Q[j % m]);
+    if (i == n) {
+      ++j;
+      continue;
+    }
+    if (j == m) {
+      ++i;
+      continue;
+    }
+    const int c = cross_sign(P[i], P[(i + 1) % n], Q[j], Q[(j + 1) % m]);
+    if (c >= 0) ++i;
+    if (c <= 0) ++j;
+  }
+  // The vertex sums are rounded: repair the (rare) rounding-induced non-convex or
+  // collinear triples in linear time.
+  return detail::strict_convex(out);
+}
+
+std::vector<Polygon> minkowski_sum_pieces(const std::vector<Polygon>& a_pieces,
+                                          const std::vector<Polygon>& b_pieces) {
+  std::vector<Polygon> sums;
+  sums.reserve(a_pieces.size() * b_pieces.size());
+  for (const Polygon& pa : a_pieces) {
+    for (const Polygon& pb : b_pieces) {
+      Polygon s = minkowski_sum_convex(pa, pb);
+      if (s.size() >= 3) sums.push_back(std::move(s));
+    }
+  }
+  return polygon_union(sums);
+}
+
+std::vector<Polygon> minkowski_sum(const Polygon& a, const Polygon& b) {
+  const Polygon na = normalize(a), nb = normalize(b);
+  if (na.size() < 3 || nb.size() < 3) {
+    // Degenerate operands: hull of pairwise sums when one is a point or segment and the
+    // other convex; otherwise sum the other's pieces with it.
+    const Polygon& deg = na.size() < 3 ? na : nb;
+    const Polygon& other = na.size() < 3 ? nb : na;
+    if (deg.size() == 0) return {};
+    std::vector<Polygon> pieces = other.size() >= 3 ? convex_decomposition(other) : std::vector<Polygon>{other};
+    return minkowski_sum_pieces(pieces, {deg});
+  }
+  const bool ca = is_convex(na), cb = is_convex(nb);
+  if (ca && cb) return {minkowski_sum_convex(na, nb)};
+  return minkowski_sum_pieces(ca ? std::vector<Polygon>{na} : convex_decomposition(na),
+                              cb ? std::vector<Polygon>{nb} : convex_decomposition(nb));
+}
+
+Polygon reflected_robot(const Polygon& robot, double theta) {
+  Polygon out;
+  out.vertices.reserve(robot.size());
+  for (const Vec2& v : robot.vertices) out.vertices.push_back(-rotate(v, theta));
+  return out;
+}
+
+std::vector<Polygon> cso(const Polygon& obstacle, const Polygon& robot, double theta) {
+  if (robot.size() == 0) {
+    const Polygon o = normalize(obstacle);
+    if (o.size() < 3) return {};
+    return {o};
+  }
+  return minkowski_sum(obstacle, reflected_robot(robot, theta));
+}
+
+}  // namespace freeway::planner
