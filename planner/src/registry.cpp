@@ -1,1 +1,170 @@
-// placeholder
+#include <algorithm>
+#include <charconv>
+#include <optional>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "freeway/planner/cso.hpp"
+#include "freeway/planner/planner.hpp"
+
+namespace freeway::planner {
+namespace detail {
+
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    cur[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t sub = prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1);
+      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, sub});
+    }
+    std::swap(prev, cur);
+  }
+  return prev[b.size()];
+}
+
+/// The closest of `known` to `word`, or "" when none is within a third of its length
+/// (at least 2 edits).
+std::string nearest(const std::string& word, const std::vector<std::string>& known) {
+  std::string best;
+  std::size_t best_d = std::max<std::size_t>(2, (word.size() + 2) / 3) + 1;
+  for (const std::string& k : known) {
+    const std::size_t d = edit_distance(word, k);
+    if (d < best_d) {
+      best_d = d;
+      best = k;
+    }
+  }
+  return best;
+}
+
+std::string describe(const ParamValue& v) {
+  if (const bool* b = std::get_if<bool>(&v)) return *b ? "true" : "false";
+  if (const double* d = std::get_if<double>(&v)) {
+    std::ostringstream os;
+    os << *d;
+    return os.str();
+  }
+  return "\"" + std::get<std::string>(v) + "\"";
+}
+
+std::string range_text(const ParamSpec& s) {
+  std::ostringstream os;
+  if (s.min > -1e300 && s.max < 1e300) {
+    os << " in [" << s.min << ", " << s.max << "]";
+  } else if (s.min > -1e300) {
+    os << " >= " << s.min;
+  } else if (s.max < 1e300) {
+    os << " <= " << s.max;
+  }
+  return os.str();
+}
+
+/// A number from a double or from a string holding one (command lines, sweep files).
+std::optional<double> as_number(const ParamValue& v) {
+  if (const double* d = std::get_if<double>(&v)) return *d;
+  if (const std::string* s = std::get_if<std::string>(&v)) {
+    double x = 0;
+    const char* b = s->data();
+    const char* e = b + s->size();
+    const auto [ptr, ec] = std::from_chars(b, e, x);
+    if (ec == std::errc() && ptr == e) return x;
+  }
+  return std::nullopt;
+}
+
+ParamValue checked(const ParamSpec& spec, const ParamValue& v, const std::string& where) {
+  const std::string name = where + " \"" + spec.name + "\"";
+  using K = ParamSpec::Kind;
+  switch (spec.kind) {
+    case K::boolean: {
+      if (std::holds_alternative<bool>(v)) return v;
+      if (const std::string* s = std::get_if<std::string>(&v)) {
+        if (*s == "true") return true;
+        if (*s == "false") return false;
+      }
+      throw std::invalid_argument(name + ": expected true or false, got " + describe(v));
+    }
+    case K::choice: {
+      const std::string* s = std::get_if<std::string>(&v);
+      if (!s) throw std::invalid_argument(name + ": expected one of its choices as a string, got " + describe(v));
+      if (std::find(spec.choices.begin(), spec.choices.end(), *s) != spec.choices.end()) return v;
+      std::string msg = name + ": \"" + *s + "\" is not one of";
+      for (const std::string& c : spec.choices) msg += " " + c;
+      const std::string near = nearest(*s, spec.choices);
+      if (!near.empty()) msg += "; did you mean \"" + near + "\"?";
+      throw std::invalid_argument(msg);
+    }
+    case K::number:
+    case K::integer: {
+      const std::optional<double> x = as_number(v);
+      const char* what = spec.kind == K::integer ? "an integer" : "a number";
+      if (!x || !std::isfinite(*x)) throw std::invalid_argument(name + ": expected " + std::string(what) + range_text(spec) + ", got " + describe(v));
+      if (spec.kind == K::integer && std::floor(*x) != *x) {
+        throw std::invalid_argument(name + ": expected an integer" + range_text(spec) + ", got " + describe(v));
+      }
+      if (*x < spec.min || *x > spec.max) {
+        throw std::invalid_argument(name + ": expected " + std::string(what) + range_text(spec) + ", got " + describe(v));
+      }
+      return *x;
+    }
+  }
+  return v;
+}
+
+std::vector<PlannerInfo> make_registry() {
+  std::vector<PlannerInfo> r;
+  r.push_back(cso_planner_info());
+  return r;
+}
+
+}  // namespace detail
+
+const std::vector<PlannerInfo>& registry() {
+  static const std::vector<PlannerInfo> r = detail::make_registry();
+  return r;
+}
+
+const PlannerInfo* find_planner(const std::string& name) {
+  for (const PlannerInfo& p : registry()) {
+    if (p.name == name) return &p;
+  }
+  return nullptr;
+}
+
+ParamMap resolve_options(const PlannerInfo& info, const ParamMap& scenario_defaults, const ParamMap& overrides) {
+  auto spec_of = [&](const std::string& name) -> const ParamSpec* {
+    for (const ParamSpec& s : info.params) {
+      if (s.name == name) return &s;
+    }
+    return nullptr;
+  };
+  ParamMap out;
+  for (const ParamSpec& s : info.params) out[s.name] = s.default_value;
+  // The scenario's planner block may hold keys for other methods: only declared ones count.
+  for (const auto& [name, value] : scenario_defaults) {
+    if (const ParamSpec* s = spec_of(name)) out[name] = detail::checked(*s, value, "scenario planner option");
+  }
+  for (const auto& [name, value] : overrides) {
+    const ParamSpec* s = spec_of(name);
+    if (!s) {
+      std::vector<std::string> names;
+      for (const ParamSpec& p : info.params) names.push_back(p.name);
+      std::string msg = "unknown option \"" + name + "\" for method \"" + info.name + "\"";
+      const std::string near = detail::nearest(name, names);
+      if (!near.empty()) msg += "; did you mean \"" + near + "\"?";
+      msg += " (options:";
+      for (const std::string& n : names) msg += " " + n;
+      msg += ")";
+      throw std::invalid_argument(msg);
+    }
+    out[name] = detail::checked(*s, value, "option");
+  }
+  return out;
+}
+
+}  // namespace freeway::planner

@@ -1,0 +1,84 @@
+#pragma once
+/// The CSO planner (`--method cso`): the robot translates at a fixed orientation; every
+/// obstacle becomes its configuration-space obstacle O ⊕ −R(θ) (plus an optional safety
+/// margin), and exact Euclidean shortest paths are searched on the reduced visibility
+/// graph of the union. Lengths are metres, angles radians, times milliseconds.
+
+#include <cstddef>
+#include <optional>
+#include <utility>
+#include <vector>
+
+#include "freeway/core/geometry.hpp"
+#include "freeway/core/plan.hpp"
+#include "freeway/core/scenario.hpp"
+#include "freeway/planner/cspace.hpp"
+#include "freeway/planner/planner.hpp"
+#include "freeway/planner/roadmap.hpp"
+#include "freeway/planner/search.hpp"
+
+namespace freeway::planner {
+
+/// The answer of one CsoSpace query.
+struct CsoQueryResult {
+  PlanStatus status = PlanStatus::no_path;
+  std::vector<Vec2> path;          ///< start, bend points, goal (found only)
+  double length = 0.0;             ///< Euclidean length of `path`, metres
+  std::vector<std::vector<Vec2>> alternatives;  ///< further distinct routes, best first
+  std::size_t expanded = 0;        ///< nodes expanded by the search
+  double query_ms = 0.0;           ///< connecting start and goal and searching
+  std::vector<std::pair<Vec2, Vec2>> connections;  ///< start/goal edges added for the query
+};
+
+/// Preprocessing for one (world, robot, orientation, margin): the C-obstacle region and
+/// its visibility roadmap, built once and queried many times. Queries are const and may
+/// run concurrently.
+class CsoSpace {
+ public:
+  /// Builds the C-obstacles of `scenario`'s obstacles and bounds for its robot at
+  /// `theta` (radians) grown by `margin` (metres, >= 0), and the roadmap.
+  CsoSpace(const Scenario& scenario, double theta, double margin);
+
+  /// Shortest (Dijkstra, A*) or algorithm-specific (BFS: fewest bends, best-first:
+  /// greedy) path between two reference positions. Status invalid_start / invalid_goal
+  /// when the position is strictly inside the C-obstacle region or outside the free
+  /// box (on the boundary is allowed), no_path when they are not connected.
+  /// `alternatives` > 0 asks for up to that many further routes (Yen's k shortest paths
+  /// with near-duplicates dropped: a candidate is kept only when its Hausdorff distance
+  /// to every kept route is at least 5% of the shortest length, or 1% when it wraps a
+  /// different sequence of region rings).
+  CsoQueryResult query(Vec2 start, Vec2 goal, SearchAlgorithm algorithm, std::size_t alternatives = 0) const;
+
+  const CObstacleRegion& region() const { return roadmap_.region(); }
+  const VisibilityRoadmap& roadmap() const { return roadmap_; }
+  double theta() const { return theta_; }
+  double margin() const { return margin_; }
+  double preprocess_ms() const { return preprocess_ms_; }
+
+ private:
+  double theta_, margin_;
+  double preprocess_ms_ = 0.0;
+  VisibilityRoadmap roadmap_;
+};
+
+/// Smallest distance (metres) between the robot and any obstacle of the scenario over a
+/// translation path: for every segment each convex robot piece is swept (the convex hull
+/// of the piece at both ends, exact for a translation) and measured against every
+/// obstacle piece with convex_distance. Every waypoint's heading is taken as the robot's
+/// orientation on the segment that starts there. nullopt when there are no obstacles
+/// or no waypoints. World bounds are not obstacles here.
+std::optional<double> path_clearance(const Scenario& scenario, const std::vector<Pose>& waypoints);
+
+/// The planner behind the registry's "cso" entry. Options: search (astar, dijkstra,
+/// bfs, best-first), margin (metres), alternatives (count), geometry (boolean).
+/// Reuses the last preprocessing (process-wide) when world, robot, orientation and
+/// margin are unchanged.
+class CsoPlanner : public Planner {
+ public:
+  Plan plan(const Scenario& scenario, const ParamMap& options) override;
+};
+
+/// The registry entry for "cso": name, summary, declared parameters and factory.
+PlannerInfo cso_planner_info();
+
+}  // namespace freeway::planner

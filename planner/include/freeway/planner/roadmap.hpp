@@ -1,0 +1,72 @@
+#pragma once
+/// The reduced visibility graph of a C-obstacle region: the roadmap on which exact
+/// Euclidean shortest paths of a translating (point-reduced) robot lie.
+///
+/// Semantics, decided with exact predicates on the region's double coordinates:
+///  - free space is closed: a segment may touch and run along region boundaries;
+///  - a segment is blocked when any part of it is strictly inside the region, and when
+///    it passes through a pinch, a boundary point where two parts of the region meet
+///    (two blocked grid cells touching diagonally, say): going straight through it would
+///    move between two free wedges that only share that point.
+///
+/// Nodes are the region vertices inside free_box where the free space turns by more than
+/// 180 degrees (every region corner meeting there is convex), the only places a shortest
+/// path bends. Edges join mutually visible nodes whose segment is tangent at both ends
+/// (its supporting line leaves the region locally outside at each endpoint). Visibility
+/// is found with a uniform grid over the region edges and an angular occlusion sweep per
+/// node, so a node only examines what is near enough to be unobstructed.
+
+#include <cstddef>
+#include <memory>
+#include <utility>
+#include <vector>
+
+#include "freeway/core/geometry.hpp"
+#include "freeway/planner/cspace.hpp"
+#include "freeway/planner/search.hpp"
+
+namespace freeway::planner {
+
+namespace detail {
+class RoadmapIndex;
+}
+
+class VisibilityRoadmap {
+ public:
+  /// Builds the roadmap of `region` (nodes, tangent visibility edges weighted by their
+  /// Euclidean length in metres). Expected time is about linear in the number of visible
+  /// pairs for cluttered scenes; worst case quadratic in the vertex count per node.
+  explicit VisibilityRoadmap(CObstacleRegion region);
+  ~VisibilityRoadmap();
+  VisibilityRoadmap(VisibilityRoadmap&&) noexcept;
+  VisibilityRoadmap& operator=(VisibilityRoadmap&&) noexcept;
+
+  const CObstacleRegion& region() const;
+  /// The roadmap graph; node u sits at graph().position(u).
+  const AdjacencyGraph& graph() const;
+  std::size_t node_count() const;
+  std::size_t edge_count() const;
+  /// Index (into region().rings) of a ring through node u.
+  std::size_t node_ring(std::size_t u) const;
+
+  /// True when the closed segment [p, q] lies in the free space and passes through no
+  /// pinch (see above). Preconditions: p and q are free (region().is_free).
+  bool segment_free(Vec2 p, Vec2 q) const;
+
+  /// The nodes a path starting (or ending) at the free point p may go to directly:
+  /// the segment is free and tangent at the node. Pairs of node and length (metres); a
+  /// node at p itself comes with length 0.
+  std::vector<std::pair<std::size_t, double>> connections(Vec2 p) const;
+
+  /// Every roadmap edge as its two end points.
+  std::vector<std::pair<Vec2, Vec2>> edge_segments() const;
+
+  /// Baseline for benchmarks and tests: the same nodes and edge rule, with every node
+  /// pair tested against every region edge (O(n^3)); the result has the same edges.
+  AdjacencyGraph naive_graph() const;
+
+ private:
+  std::unique_ptr<detail::RoadmapIndex> index_;
+};
+
+}  // namespace freeway::planner

@@ -1,0 +1,500 @@
+#include "freeway/planner/roadmap.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <limits>
+#include <numbers>
+#include <unordered_map>
+
+#include "freeway/core/predicates.hpp"
+#include "freeway/core/segment.hpp"
+
+namespace freeway::planner {
+namespace detail {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr std::size_t kBins = 512;  // angular occlusion bins per visibility sweep
+
+struct VecKey {
+  std::uint64_t x, y;
+  bool operator==(const VecKey&) const = default;
+};
+struct VecKeyHash {
+  std::size_t operator()(const VecKey& k) const {
+    return static_cast<std::size_t>(k.x * 0x9E3779B97F4A7C15ULL ^ (k.y + 0x632BE59BD9B4E019ULL + (k.x << 6) + (k.x >> 2)));
+  }
+};
+inline VecKey key_of(Vec2 p) {
+  const double x = p.x + 0.0, y = p.y + 0.0;  // -0.0 and 0.0 share a key
+  VecKey k{};
+  std::memcpy(&k.x, &x, sizeof x);
+  std::memcpy(&k.y, &y, sizeof y);
+  return k;
+}
+
+/// Sign of dot(w - u, Q - P) for four collinear points, exactly: along a line the
+/// coordinate order on the axis of larger extent is the order on the line.
+int collinear_direction(Vec2 u, Vec2 w, Vec2 P, Vec2 Q) {
+  const bool use_x = std::abs(Q.x - P.x) >= std::abs(Q.y - P.y);
+  const double a = use_x ? w.x - u.x : w.y - u.y;
+  const double b = use_x ? Q.x - P.x : Q.y - P.y;
+  const int sa = (a > 0) - (a < 0), sb = (b > 0) - (b < 0);
+  return sa * sb;
+}
+
+}  // namespace
+
+/// One pass of the region boundary through a vertex: its neighbours on the ring
+/// (the region interior is to the left of prev -> v -> next).
+struct Occurrence {
+  Vec2 prev, next;
+  std::uint32_t ring;
+};
+
+/// Per-query mutable buffers (edge stamps, occlusion bins).
+struct Scratch {
+  std::vector<std::uint32_t> stamp;
+  std::uint32_t generation = 0;
+  std::vector<double> bins;
+  explicit Scratch(std::size_t edges) : stamp(edges, 0), bins(kBins, kInf) {}
+  void next() {
+    if (++generation == 0) {
+      std::fill(stamp.begin(), stamp.end(), 0);
+      generation = 1;
+    }
+  }
+};
+
+class RoadmapIndex {
+ public:
+  explicit RoadmapIndex(CObstacleRegion r) : region(std::move(r)) {
+    index_vertices();
+    build_grid();
+    build_nodes();
+    build_edges();
+  }
+
+  CObstacleRegion region;
+  std::vector<Vec2> verts;
+  std::vector<std::uint32_t> occ_begin;  // CSR: occurrences of vertex v in [occ_begin[v], occ_begin[v+1])
+  std::vector<Occurrence> occs;
+  struct Edge {
+    std::uint32_t a, b;  // vertex ids, in ring direction
+  };
+  std::vector<Edge> edges;  // only those that can meet the free box
+  std::vector<std::uint32_t> node_vertex, node_ring;
+  AdjacencyGraph graph;
+
+  // Uniform grid over the free box.
+  Vec2 g0{};
+  double cw = 1.0, ch = 1.0, ex = 0.0, ey = 0.0;
+  int nx = 1, ny = 1;
+  std::vector<std::uint32_t> cell_edge_begin, cell_edges, cell_node_begin, cell_nodes;
+
+  // ---- vertices and occurrences -------------------------------------------------
+  void index_vertices() {
+    std::unordered_map<VecKey, std::uint32_t, VecKeyHash> id;
+    std::vector<std::vector<Occurrence>> per;
+    const Box& fb = region.free_box;
+    for (std::uint32_t r = 0; r < region.rings.size(); ++r) {
+      const auto& v = region.rings[r].vertices;
+      const std::size_t n = v.size();
+      std::vector<std::uint32_t> ids(n);
+      for (std::size_t i = 0; i < n; ++i) {
+        auto [it, inserted] = id.emplace(key_of(v[i]), static_cast<std::uint32_t>(verts.size()));
+        if (inserted) {
+          verts.push_back(v[i]);
+          per.emplace_back();
+        }
+        ids[i] = it->second;
+        per[it->second].push_back({v[(i + n - 1) % n], v[(i + 1) % n], r});
+      }
+      for (std::size_t i = 0; i < n; ++i) {
+        const Vec2 a = v[i], b = v[(i + 1) % n];
+        // An edge that cannot meet the closed free box never meets a free segment.
+        if (std::max(a.x, b.x) < fb.min.x || std::min(a.x, b.x) > fb.max.x || std::max(a.y, b.y) < fb.min.y ||
+            std::min(a.y, b.y) > fb.max.y) {
+          continue;
+        }
+        edges.push_back({ids[i], ids[(i + 1) % n]});
+      }
+    }
+    occ_begin.assign(verts.size() + 1, 0);
+    for (std::size_t i = 0; i < per.size(); ++i) occ_begin[i + 1] = occ_begin[i] + static_cast<std::uint32_t>(per[i].size());
+    occs.reserve(occ_begin.back());
+    for (auto& p : per) occs.insert(occs.end(), p.begin(), p.end());
+  }
+
+  // ---- local tests at a vertex ----------------------------------------------------
+  /// The line through vertex v (on the line P-Q, exactly) keeps every region corner at v
+  /// on one closed side and enters none: a segment may pass straight through v, and a
+  /// segment ending at v is tangent there.
+  bool passes(std::uint32_t v, Vec2 P, Vec2 Q) const {
+    const Vec2 c = verts[v];
+    int side = 0;
+    for (std::uint32_t k = occ_begin[v]; k < occ_begin[v + 1]; ++k) {
+      const Occurrence& o = occs[k];
+      const int turn = orient2d(o.prev, c, o.next);
+      if (turn < 0) return false;  // reflex region corner: every line through it enters
+      const int s1 = orient2d(P, Q, o.next), s2 = orient2d(P, Q, o.prev);
+      int sd;
+      if (turn > 0) {
+        if (s1 >= 0 && s2 >= 0) {
+          sd = 1;
+        } else if (s1 <= 0 && s2 <= 0) {
+          sd = -1;
+        } else {
+          return false;  // the corner straddles the line
+        }
+      } else {
+        // Straight pass of the boundary (a touching point split into an edge).
+        if (s1 != 0 || s2 != 0) return false;
+        if (collinear_direction(o.prev, c, c, o.next) <= 0) return false;  // spike
+        // The region lies left of prev -> next.
+        sd = collinear_direction(o.prev, o.next, P, Q) > 0 ? 1 : -1;
+      }
+      if (side == 0) {
+        side = sd;
+      } else if (side != sd) {
+        return false;  // corners on both sides: a pinch
+      }
+    }
+    return true;
+  }
+
+  /// The direction from vertex v towards Q (Q != v) does not point strictly into the
+  /// region at any corner at v.
+  bool leaves(std::uint32_t v, Vec2 Q) const {
+    const Vec2 c = verts[v];
+    for (std::uint32_t k = occ_begin[v]; k < occ_begin[v + 1]; ++k) {
+      const Occurrence& o = occs[k];
+      const int turn = orient2d(o.prev, c, o.next);
+      if (turn > 0) {
+        if (orient2d(c, o.next, Q) > 0 && orient2d(c, o.prev, Q) < 0) return false;
+      } else if (turn < 0) {
+        if (orient2d(c, o.prev, Q) < 0 || orient2d(c, o.next, Q) > 0) return false;
+      } else {
+        if (orient2d(o.prev, o.next, Q) > 0) return false;
+      }
+    }
+    return true;
+  }
+
+  /// The closed segment [p, q] against one region edge: false when they prove it blocked.
+  /// tp / tq: p / q is a node and the segment must be tangent there.
+  bool edge_ok(const Edge& e, Vec2 p, Vec2 q, bool tp, bool tq) const {
+    const Vec2 a = verts[e.a], b = verts[e.b];
+    const SegmentContact c = segment_contact(p, q, a, b);
+    if (c == SegmentContact::disjoint) return true;
+    if (c == SegmentContact::crossing) return false;
+    for (int k = 0; k < 2; ++k) {
+      const std::uint32_t vid = k == 0 ? e.a : e.b;
+      const Vec2 x = verts[vid];
+      if (!point_on_segment(x, p, q)) continue;
+      bool ok;
+      if (x == p) {
+        ok = tp ? passes(vid, p, q) : leaves(vid, q);
+      } else if (x == q) {
+        ok = tq ? passes(vid, q, p) : leaves(vid, p);
+      } else {
+        ok = passes(vid, p, q);
+      }
+      if (!ok) return false;
+    }
+    if (!(p == a) && !(p == b) && point_on_segment(p, a, b) && orient2d(a, b, q) > 0) return false;
+    if (!(q == a) && !(q == b) && point_on_segment(q, a, b) && orient2d(a, b, p) > 0) return false;
+    return true;
+  }
+
+  // ---- grid ---------------------------------------------------------------------------
+  int col(double x) const {
+    const double t = std::floor((x - g0.x) / cw);
+    return t < 0 ? 0 : (t >= nx ? nx - 1 : static_cast<int>(t));
+  }
+  int row(double y) const {
+    const double t = std::floor((y - g0.y) / ch);
+    return t < 0 ? 0 : (t >= ny ? ny - 1 : static_cast<int>(t));
+  }
+
+  /// Calls f(cell index) for every cell the closed segment [p, q] may touch
+  /// (conservative: slabs widened by a small fraction of a cell against rounding);
+  /// stops when f returns false and then returns false.
+  template <class F>
+  bool for_each_cell(Vec2 p, Vec2 q, F&& f) const {
+    const double x0 = std::min(p.x, q.x), x1 = std::max(p.x, q.x);
+    const double y0 = std::min(p.y, q.y), y1 = std::max(p.y, q.y);
+    const int c0 = col(x0 - ex), c1 = col(x1 + ex);
+    const double dx = q.x - p.x, dy = q.y - p.y;
+    for (int c = c0; c <= c1; ++c) {
+      double lo = y0, hi = y1;
+      if (c0 != c1) {
+        const double xa = std::max(x0, g0.x + c * cw - ex), xb = std::min(x1, g0.x + (c + 1) * cw + ex);
+        const double ya = p.y + (xa - p.x) * (dy / dx), yb = p.y + (xb - p.x) * (dy / dx);
+        lo = std::max(y0, std::min(ya, yb));
+        hi = std::min(y1, std::max(ya, yb));
+        if (lo > hi) std::swap(lo, hi);
+      }
+      const int r0 = row(lo - ey), r1 = row(hi + ey);
+      for (int r = r0; r <= r1; ++r) {
+        if (!f(static_cast<std::size_t>(r) * static_cast<std::size_t>(nx) + static_cast<std::size_t>(c))) return false;
+      }
+    }
+    return true;
+  }
+
+  void build_grid() {
+    const Box& fb = region.free_box;
+    const double W = std::max(0.0, fb.width()), H = std::max(0.0, fb.height());
+    const double extent = std::max({W, H, 1e-9});
+    g0 = {fb.min.x - 1e-9 * extent, fb.min.y - 1e-9 * extent};
+    const double GW = W + 2e-9 * extent, GH = H + 2e-9 * extent;
+    const double target = std::clamp(static_cast<double>(edges.size()) / 1.5, 1.0, 4.0e6);
+    nx = std::clamp(static_cast<int>(std::ceil(std::sqrt(target * GW / GH))), 1, 2048);
+    ny = std::clamp(static_cast<int>(std::ceil(target / nx)), 1, 2048);
+    cw = GW / nx;
+    ch = GH / ny;
+    ex = 1e-6 * cw;
+    ey = 1e-6 * ch;
+    const std::size_t cells = static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny);
+    std::vector<std::uint32_t> count(cells + 1, 0);
+    for (const Edge& e : edges) {
+      for_each_cell(verts[e.a], verts[e.b], [&](std::size_t k) {
+        ++count[k + 1];
+        return true;
+      });
+    }
+    for (std::size_t k = 0; k < cells; ++k) count[k + 1] += count[k];
+    cell_edge_begin = count;
+    cell_edges.assign(count.back(), 0);
+    for (std::uint32_t id = 0; id < edges.size(); ++id) {
+      for_each_cell(verts[edges[id].a], verts[edges[id].b], [&](std::size_t k) {
+        cell_edges[count[k]++] = id;
+        return true;
+      });
+    }
+  }
+
+  std::size_t cell_of(Vec2 p) const {
+    return static_cast<std::size_t>(row(p.y)) * static_cast<std::size_t>(nx) + static_cast<std::size_t>(col(p.x));
+  }
+
+  // ---- nodes --------------------------------------------------------------------------
+  void build_nodes() {
+    const Box& fb = region.free_box;
+    for (std::uint32_t v = 0; v < verts.size(); ++v) {
+      if (!fb.contains(verts[v])) continue;
+      bool convex = true;
+      for (std::uint32_t k = occ_begin[v]; k < occ_begin[v + 1] && convex; ++k) {
+        convex = orient2d(occs[k].prev, verts[v], occs[k].next) > 0;
+      }
+      if (!convex) continue;
+      node_vertex.push_back(v);
+      node_ring.push_back(occs[occ_begin[v]].ring);
+      graph.add_node(verts[v]);
+    }
+    const std::size_t cells = static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny);
+    std::vector<std::uint32_t> count(cells + 1, 0);
+    for (std::uint32_t v : node_vertex) ++count[cell_of(verts[v]) + 1];
+    for (std::size_t k = 0; k < cells; ++k) count[k + 1] += count[k];
+    cell_node_begin = count;
+    cell_nodes.assign(count.back(), 0);
+    for (std::uint32_t u = 0; u < node_vertex.size(); ++u) cell_nodes[count[cell_of(verts[node_vertex[u]])]++] = u;
+  }
+
+  // ---- exact segment test -----------------------------------------------------------
+  bool segment_free(Vec2 p, Vec2 q, bool tp, bool tq, Scratch& sc) const {
+    if (p == q) return true;
+    sc.next();
+    return for_each_cell(p, q, [&](std::size_t k) {
+      for (std::uint32_t i = cell_edge_begin[k]; i < cell_edge_begin[k + 1]; ++i) {
+        const std::uint32_t id = cell_edges[i];
+        if (sc.stamp[id] == sc.generation) continue;
+        sc.stamp[id] = sc.generation;
+        if (!edge_ok(edges[id], p, q, tp, tq)) return false;
+      }
+      return true;
+    });
+  }
+
+  bool segment_free_naive(Vec2 p, Vec2 q, bool tp, bool tq) const {
+    if (p == q) return true;
+    for (const Edge& e : edges) {
+      if (!edge_ok(e, p, q, tp, tq)) return false;
+    }
+    return true;
+  }
+
+  // ---- visibility sweep ---------------------------------------------------------------
+  /// Calls f(node) for every node that may be visible from s: nodes are skipped only when
+  /// a region edge provably separates them from s (the segment would cross that edge
+  /// properly). Cells are visited in square rings around s; the sweep ends when every
+  /// direction is blocked nearer than the next ring.
+  template <class F>
+  void for_each_candidate(Vec2 s, Scratch& sc, F&& f) const {
+    std::fill(sc.bins.begin(), sc.bins.end(), kInf);
+    std::size_t unblocked = kBins;
+    sc.next();
+    const double bw = 2.0 * std::numbers::pi / static_cast<double>(kBins);
+    const int cx = col(s.x), cy = row(s.y);
+    const double step = std::min(cw, ch);
+    auto add_edge = [&](const Edge& e) {
+      Vec2 a = verts[e.a], b = verts[e.b];
+      const int o = orient2d(s, a, b);
+      if (o == 0) return;
+      if (o < 0) std::swap(a, b);
+      const double aa = std::atan2(a.y - s.y, a.x - s.x);
+      double ab = std::atan2(b.y - s.y, b.x - s.x);
+      if (ab < aa) ab += 2.0 * std::numbers::pi;
+      const double lo = aa + 1e-9, hi = ab - 1e-9;
+      if (!(hi > lo)) return;
+      const double D = std::max(distance(s, a), distance(s, b)) * (1.0 + 1e-12);
+      const long k0 = static_cast<long>(std::ceil((lo + std::numbers::pi) / bw));
+      const long k1 = static_cast<long>(std::floor((hi + std::numbers::pi) / bw)) - 1;
+      for (long k = k0; k <= k1; ++k) {
+        double& bin = sc.bins[static_cast<std::size_t>(k % static_cast<long>(kBins))];
+        if (D < bin) {
+          if (bin == kInf) --unblocked;
+          bin = D;
+        }
+      }
+    };
+    auto visit_ring = [&](int r, auto&& per_cell) {
+      auto cell = [&](int x, int y) {
+        if (x < 0 || y < 0 || x >= nx || y >= ny) return;
+        per_cell(static_cast<std::size_t>(y) * static_cast<std::size_t>(nx) + static_cast<std::size_t>(x));
+      };
+      if (r == 0) {
+        cell(cx, cy);
+        return;
+      }
+      for (int x = cx - r; x <= cx + r; ++x) {
+        cell(x, cy - r);
+        cell(x, cy + r);
+      }
+      for (int y = cy - r + 1; y <= cy + r - 1; ++y) {
+        cell(cx - r, y);
+        cell(cx + r, y);
+      }
+    };
+    const int rmax = std::max({cx, nx - 1 - cx, cy, ny - 1 - cy});
+    for (int r = 0; r <= rmax; ++r) {
+      if (unblocked == 0 && r >= 2) {
+        const double farthest = *std::max_element(sc.bins.begin(), sc.bins.end());
+        if ((r - 1) * step > farthest) break;
+      }
+      visit_ring(r, [&](std::size_t k) {
+        for (std::uint32_t i = cell_edge_begin[k]; i < cell_edge_begin[k + 1]; ++i) {
+          const std::uint32_t id = cell_edges[i];
+          if (sc.stamp[id] == sc.generation) continue;
+          sc.stamp[id] = sc.generation;
+          add_edge(edges[id]);
+        }
+      });
+      visit_ring(r, [&](std::size_t k) {
+        for (std::uint32_t i = cell_node_begin[k]; i < cell_node_begin[k + 1]; ++i) {
+          const std::uint32_t u = cell_nodes[i];
+          const Vec2 w = verts[node_vertex[u]];
+          const double d = distance(s, w);
+          if (d > 0) {
+            const double ang = std::atan2(w.y - s.y, w.x - s.x);
+            const std::size_t k2 = std::min(kBins - 1, static_cast<std::size_t>(std::max(0.0, std::floor((ang + std::numbers::pi) / bw))));
+            if (d > sc.bins[k2]) continue;
+          }
+          f(u);
+        }
+      });
+    }
+  }
+
+  void build_edges() {
+    Scratch sc(edges.size());
+    Scratch seg(edges.size());
+    for (std::uint32_t u = 0; u < node_vertex.size(); ++u) {
+      const std::uint32_t vu = node_vertex[u];
+      const Vec2 p = verts[vu];
+      for_each_candidate(p, sc, [&](std::uint32_t w) {
+        if (w <= u) return;
+        const std::uint32_t vw = node_vertex[w];
+        const Vec2 q = verts[vw];
+        if (!passes(vu, p, q) || !passes(vw, q, p)) return;
+        if (!segment_free(p, q, true, true, seg)) return;
+        graph.add_edge(u, w, distance(p, q));
+      });
+    }
+  }
+
+  std::vector<std::pair<std::size_t, double>> connections(Vec2 p) const {
+    std::vector<std::pair<std::size_t, double>> out;
+    Scratch sc(edges.size());
+    Scratch seg(edges.size());
+    for_each_candidate(p, sc, [&](std::uint32_t w) {
+      const std::uint32_t vw = node_vertex[w];
+      const Vec2 q = verts[vw];
+      if (p == q) {
+        out.emplace_back(w, 0.0);
+        return;
+      }
+      if (!passes(vw, q, p)) return;
+      if (!segment_free(p, q, false, true, seg)) return;
+      out.emplace_back(w, distance(p, q));
+    });
+    std::sort(out.begin(), out.end());
+    return out;
+  }
+};
+
+}  // namespace detail
+
+VisibilityRoadmap::VisibilityRoadmap(CObstacleRegion region)
+    : index_(std::make_unique<detail::RoadmapIndex>(std::move(region))) {}
+VisibilityRoadmap::~VisibilityRoadmap() = default;
+VisibilityRoadmap::VisibilityRoadmap(VisibilityRoadmap&&) noexcept = default;
+VisibilityRoadmap& VisibilityRoadmap::operator=(VisibilityRoadmap&&) noexcept = default;
+
+const CObstacleRegion& VisibilityRoadmap::region() const { return index_->region; }
+const AdjacencyGraph& VisibilityRoadmap::graph() const { return index_->graph; }
+std::size_t VisibilityRoadmap::node_count() const { return index_->graph.node_count(); }
+std::size_t VisibilityRoadmap::edge_count() const { return index_->graph.edge_count(); }
+std::size_t VisibilityRoadmap::node_ring(std::size_t u) const { return index_->node_ring[u]; }
+
+bool VisibilityRoadmap::segment_free(Vec2 p, Vec2 q) const {
+  detail::Scratch sc(index_->edges.size());
+  return index_->segment_free(p, q, false, false, sc);
+}
+
+std::vector<std::pair<std::size_t, double>> VisibilityRoadmap::connections(Vec2 p) const {
+  return index_->connections(p);
+}
+
+std::vector<std::pair<Vec2, Vec2>> VisibilityRoadmap::edge_segments() const {
+  std::vector<std::pair<Vec2, Vec2>> out;
+  const AdjacencyGraph& g = index_->graph;
+  for (std::size_t u = 0; u < g.node_count(); ++u) {
+    for (const auto& e : g.edges(u)) {
+      if (e.to > u) out.emplace_back(g.position(u), g.position(e.to));
+    }
+  }
+  return out;
+}
+
+AdjacencyGraph VisibilityRoadmap::naive_graph() const {
+  const detail::RoadmapIndex& x = *index_;
+  AdjacencyGraph g;
+  for (std::uint32_t v : x.node_vertex) g.add_node(x.verts[v]);
+  for (std::uint32_t u = 0; u < x.node_vertex.size(); ++u) {
+    const Vec2 p = x.verts[x.node_vertex[u]];
+    for (std::uint32_t w = u + 1; w < x.node_vertex.size(); ++w) {
+      const Vec2 q = x.verts[x.node_vertex[w]];
+      if (!x.passes(x.node_vertex[u], p, q) || !x.passes(x.node_vertex[w], q, p)) continue;
+      if (!x.segment_free_naive(p, q, true, true)) continue;
+      g.add_edge(u, w, distance(p, q));
+    }
+  }
+  return g;
+}
+
+}  // namespace freeway::planner
