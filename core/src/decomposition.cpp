@@ -132,48 +132,72 @@ std::vector<Tri> ear_clip(const std::vector<Vec2>& v) {
     update(q);
   };
 
+  // Numerically flat ears (height below ~1e-9 of the longest side: nearly collinear
+  // vertices, as rotated rectilinear outlines produce) are exact but useless pieces, so
+  // they are deferred while some other ear exists; a full turn without a proper ear
+  // clips the first flat one seen.
+  auto is_flat = [&](std::uint32_t i) {
+    const Vec2 a = v[prev[i]], b = v[i], c = v[next[i]];
+    const double l2 = std::max({norm2(b - a), norm2(c - b), norm2(a - c)});
+    const double twice_area = std::fabs(cross(b - a, c - a));
+    return twice_area * twice_area <= 1e-18 * l2 * l2;
+  };
+
   std::size_t remaining = n;
   std::uint32_t i = 0;
   std::size_t stall = 0;
+  constexpr std::uint32_t kNone = UINT32_MAX;
+  std::uint32_t flat_ear = kNone;
   while (remaining > 3) {
     if (is_ear(i)) {
-      const std::uint32_t p = prev[i];
-      clip(i);
-      --remaining;
-      stall = 0;
-      // Continue from the previous vertex: it may have just become an ear, and
-      // sweeping steadily around avoids long fans of slivers.
-      i = p;
-      continue;
+      if (!is_flat(i)) {
+        const std::uint32_t p = prev[i];
+        clip(i);
+        --remaining;
+        stall = 0;
+        flat_ear = kNone;
+        // Continue from the previous vertex: it may have just become an ear, and
+        // sweeping steadily around avoids long fans of slivers.
+        i = p;
+        continue;
+      }
+      if (flat_ear == kNone) flat_ear = i;
     }
     i = next[i];
     if (++stall > remaining) {
-      // No ear in a full turn: the input is not simple. Clip a convex vertex anyway
-      // (or drop one) so that the loop ends; the output then overlaps, as the input did.
-      std::uint32_t j = i;
-      for (std::size_t k = 0; k < remaining && !convex[j]; ++k) j = next[j];
+      std::uint32_t j = flat_ear;
+      if (j == kNone) {
+        // No ear in a full turn: the input is not simple. Clip a convex vertex anyway
+        // (or drop one) so that the loop ends; the output then overlaps, as the input did.
+        j = i;
+        for (std::size_t k = 0; k < remaining && !convex[j]; ++k) j = next[j];
+      }
       i = prev[j];
       clip(j);
       --remaining;
       stall = 0;
+      flat_ear = kNone;
     }
   }
   if (orient2d(v[prev[i]], v[i], v[next[i]]) > 0) out.push_back({prev[i], i, next[i]});
   return out;
 }
 
-/// Splits a strictly convex counter-clockwise polygon into pieces of at most
-/// max_vertices vertices by chords through the middle; sub-sequences of a strictly
-/// convex polygon's vertices are strictly convex.
+/// Splits a strictly convex counter-clockwise polygon into the fewest pieces of at most
+/// max_vertices vertices, ceil((m - 2) / (max_vertices - 2)), by chords from vertex 0
+/// that share the triangles out evenly; sub-sequences of a strictly convex polygon's
+/// vertices are strictly convex.
 void split_convex(const std::vector<Vec2>& v, std::size_t max_vertices, std::vector<Polygon>& out) {
   const std::size_t m = v.size();
   if (m <= max_vertices) {
     out.push_back(Polygon{v});
     return;
   }
-  const std::size_t h = m / 2;
-  split_convex(std::vector<Vec2>(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(h) + 1), max_vertices, out);
-  std::vector<Vec2> rest(v.begin() + static_cast<std::ptrdiff_t>(h), v.end());
+  const std::size_t k = (m - 2 + max_vertices - 3) / (max_vertices - 2);  // pieces needed
+  const std::size_t k1 = k / 2;
+  const std::size_t t1 = (m - 2) * k1 / k;  // triangles (of a fan) given to the first part
+  split_convex(std::vector<Vec2>(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(t1) + 2), max_vertices, out);
+  std::vector<Vec2> rest(v.begin() + static_cast<std::ptrdiff_t>(t1) + 1, v.end());
   rest.push_back(v[0]);
   split_convex(rest, max_vertices, out);
 }
