@@ -23,9 +23,12 @@ std::size_t max_polygon_vertices();
 /// and hull steps in single precision, so a piece that passes never aborts the process.
 std::string piece_problem(const Polygon& piece);
 
-/// A zero-gravity Box2D world built from a scenario: every convex obstacle piece as a
-/// fixture of one static body per obstacle, four static walls just outside the bounds,
-/// and the robot as a dynamic bullet body made of its convex pieces at the start pose.
+/// A zero-gravity Box2D world built from a scenario: every convex obstacle piece as its
+/// own static body (placed at the piece's vertex mean, so float coordinates stay accurate
+/// far from the origin), four static walls just outside the bounds ("wall-south",
+/// "wall-north", "wall-west", "wall-east"), and the robot as a dynamic bullet body made
+/// of its convex pieces at the start pose (a point robot is a disk of radius 1e-3 m).
+/// Density (kg/m^2) and friction come from the scenario's `sim` block.
 /// Construction throws std::invalid_argument naming the obstacle and piece Box2D would
 /// reject.
 class World {
@@ -35,8 +38,11 @@ class World {
   World(const World&) = delete;
   World& operator=(const World&) = delete;
 
+  /// Static bodies: one per obstacle piece and one per wall.
   std::size_t static_body_count() const;
+  /// Static fixtures: one per obstacle piece and one per wall.
   std::size_t static_fixture_count() const;
+  /// Robot fixtures: one per convex piece (1 for a point robot's disk).
   std::size_t robot_fixture_count() const;
   /// Names of the obstacles the robot's fixtures overlap at a pose (Box2D's exact
   /// b2TestOverlap on the core shapes, skin included); empty for a point robot.

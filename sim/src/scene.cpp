@@ -1,0 +1,196 @@
+#include "scene.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+namespace freeway::sim::detail {
+
+namespace {
+
+/// Gift-wrapping hull as b2PolygonShape::Set computes it (float arithmetic, collinear
+/// points dropped); returns the hull's vertex count.
+int box2d_hull_count(const std::vector<b2Vec2>& ps) {
+  const int n = static_cast<int>(ps.size());
+  int i0 = 0;
+  float x0 = ps[0].x;
+  for (int i = 1; i < n; ++i) {
+    float x = ps[i].x;
+    if (x > x0 || (x == x0 && ps[i].y < ps[i0].y)) {
+      i0 = i;
+      x0 = x;
+    }
+  }
+  std::vector<int> hull;
+  int ih = i0;
+  for (int guard = 0; guard <= n; ++guard) {
+    hull.push_back(ih);
+    int ie = 0;
+    for (int j = 1; j < n; ++j) {
+      if (ie == ih) {
+        ie = j;
+        continue;
+      }
+      b2Vec2 r = ps[ie] - ps[hull.back()];
+      b2Vec2 v = ps[j] - ps[hull.back()];
+      float c = b2Cross(r, v);
+      if (c < 0.0f) ie = j;
+      if (c == 0.0f && v.LengthSquared() > r.LengthSquared()) ie = j;
+    }
+    ih = ie;
+    if (ie == i0) break;
+  }
+  return static_cast<int>(hull.size());
+}
+
+Vec2 vertex_mean(const Polygon& p) {
+  Vec2 c;
+  for (const Vec2& v : p.vertices) c += v;
+  return c / static_cast<double>(p.size());
+}
+
+/// The piece in body coordinates: relative to `origin`, so single-precision vertices
+/// stay accurate far from the world origin.
+std::vector<b2Vec2> local_vertices(const Polygon& piece, Vec2 origin) {
+  std::vector<b2Vec2> out;
+  out.reserve(piece.size());
+  for (const Vec2& v : piece.vertices) out.push_back(to_b2(v - origin));
+  return out;
+}
+
+}  // namespace
+
+std::string box2d_problem(const std::vector<b2Vec2>& raw) {
+  if (raw.size() < 3) return "fewer than 3 vertices";
+  if (raw.size() > b2_maxPolygonVertices) {
+    return std::to_string(raw.size()) + " vertices, more than Box2D's " +
+           std::to_string(b2_maxPolygonVertices);
+  }
+  const float weld = 0.5f * b2_linearSlop;
+  std::vector<b2Vec2> ps;
+  for (const b2Vec2& v : raw) {
+    bool unique = std::none_of(ps.begin(), ps.end(), [&](const b2Vec2& q) {
+      return b2DistanceSquared(v, q) < weld * weld;
+    });
+    if (unique) ps.push_back(v);
+  }
+  if (ps.size() < 3) return "vertices closer than Box2D's weld distance (0.0025 m)";
+  if (box2d_hull_count(ps) < 3) return "degenerate hull (collinear vertices)";
+  double area2 = 0.0;
+  for (std::size_t i = 0; i < raw.size(); ++i) {
+    const b2Vec2& a = raw[i];
+    const b2Vec2& b = raw[(i + 1) % raw.size()];
+    area2 += static_cast<double>(a.x) * b.y - static_cast<double>(a.y) * b.x;
+  }
+  if (0.5 * area2 <= static_cast<double>(b2_epsilon)) return "area below Box2D's epsilon";
+  return "";
+}
+
+double convex_width(const Polygon& p) {
+  double w = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const Vec2 a = p[i];
+    const Vec2 e = p.at_cyclic(i + 1) - a;
+    const double len = norm(e);
+    if (len == 0.0) continue;
+    double far = 0.0;
+    for (const Vec2& v : p.vertices) far = std::max(far, std::abs(cross(e, v - a)) / len);
+    w = std::min(w, far);
+  }
+  return w;
+}
+
+std::string piece_problem_impl(const Polygon& piece) {
+  if (piece.size() < 3) return "fewer than 3 vertices";
+  return box2d_problem(local_vertices(piece, vertex_mean(piece)));
+}
+
+void Scene::add_static(const std::vector<Polygon>& parts, const std::string& name) {
+  names.push_back(name);
+  b2BodyDef def;
+  def.type = b2_staticBody;
+  def.userData.pointer = names.size();
+  for (std::size_t k = 0; k < parts.size(); ++k) {
+    const Polygon& piece = parts[k];
+    if (piece.size() < 3) {
+      throw std::invalid_argument("obstacle \"" + name + "\" piece " + std::to_string(k) +
+                                  " cannot be simulated: fewer than 3 vertices");
+    }
+    Vec2 origin = vertex_mean(piece);
+    std::vector<b2Vec2> local = local_vertices(piece, origin);
+    std::string problem = box2d_problem(local);
+    if (!problem.empty()) {
+      std::ostringstream msg;
+      msg << "obstacle \"" << name << "\" piece " << k << " cannot be simulated: " << problem;
+      throw std::invalid_argument(msg.str());
+    }
+    // One body per piece keeps the shape local to its own centroid (float accuracy);
+    // all of an obstacle's bodies carry the obstacle's name.
+    def.position = to_b2(origin);
+    b2Body* body = world.CreateBody(&def);
+    ++static_bodies;
+    b2PolygonShape shape;
+    shape.Set(local.data(), static_cast<int32>(local.size()));
+    pieces.push_back({piece, bounding_box(piece), convex_width(piece), names.size() - 1});
+    b2FixtureDef fd;
+    fd.shape = &shape;
+    fd.userData.pointer = pieces.size();
+    body->CreateFixture(&fd);
+  }
+}
+
+Scene::Scene(const Scenario& s, const SceneOptions& options) {
+  world.SetAllowSleeping(false);
+  world.SetContinuousPhysics(true);
+  for (const Obstacle& o : s.obstacles) add_static(o.pieces, o.name);
+  // Walls: four slabs outside the bounds, as thick as the world is wide or high.
+  const Box& b = s.bounds;
+  const double t = std::max(b.width(), b.height());
+  add_static({rectangle(b.min.x - t, b.min.y - t, b.width() + 2 * t, t)}, "wall-south");
+  add_static({rectangle(b.min.x - t, b.max.y, b.width() + 2 * t, t)}, "wall-north");
+  add_static({rectangle(b.min.x - t, b.min.y, t, b.height())}, "wall-west");
+  add_static({rectangle(b.max.x, b.min.y, t, b.height())}, "wall-east");
+
+  b2BodyDef def;
+  def.type = b2_dynamicBody;
+  def.bullet = true;
+  def.allowSleep = false;
+  def.position = to_b2(s.start.position());
+  def.angle = static_cast<float>(s.start.theta);
+  robot = world.CreateBody(&def);
+  // A density of 0 would leave Box2D's default mass (1 kg) and no rotational inertia.
+  const float density = static_cast<float>(std::max(options.density, 1e-6));
+  const float friction = static_cast<float>(options.friction);
+  point_robot = s.robot.pieces.empty();
+  if (point_robot) {
+    b2CircleShape disk;
+    disk.m_radius = static_cast<float>(options.point_radius);
+    b2FixtureDef fd;
+    fd.shape = &disk;
+    fd.density = density;
+    fd.friction = friction;
+    robot->CreateFixture(&fd);
+    ++robot_fixtures;
+    return;
+  }
+  for (std::size_t k = 0; k < s.robot.pieces.size(); ++k) {
+    std::vector<b2Vec2> local = local_vertices(s.robot.pieces[k], Vec2{});
+    std::string problem = box2d_problem(local);
+    if (!problem.empty()) {
+      throw std::invalid_argument("robot piece " + std::to_string(k) +
+                                  " cannot be simulated: " + problem);
+    }
+    b2PolygonShape shape;
+    shape.Set(local.data(), static_cast<int32>(local.size()));
+    b2FixtureDef fd;
+    fd.shape = &shape;
+    fd.density = density;
+    fd.friction = friction;
+    robot->CreateFixture(&fd);
+    ++robot_fixtures;
+  }
+}
+
+}  // namespace freeway::sim::detail
