@@ -1,0 +1,62 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "freeway/sim/reference.hpp"
+
+using namespace freeway;
+using namespace freeway::sim;
+
+TEST(Trapezoid, ReachesCruiseSpeedOnALongSegment) {
+  Trapezoid p = Trapezoid::make(10.0, 1.0, 2.0);
+  EXPECT_DOUBLE_EQ(p.t_ramp, 0.5);
+  EXPECT_DOUBLE_EQ(p.t_cruise, 9.5);
+  EXPECT_DOUBLE_EQ(p.duration(), 10.5);
+  EXPECT_DOUBLE_EQ(p.position(0.5), 0.25);
+  EXPECT_DOUBLE_EQ(p.position(5.0), 4.75);
+  EXPECT_DOUBLE_EQ(p.position(10.5), 10.0);
+  EXPECT_DOUBLE_EQ(p.rate(3.0), 1.0);
+  EXPECT_DOUBLE_EQ(p.time_at(4.75), 5.0);
+  EXPECT_NEAR(p.time_at(p.position(10.2)), 10.2, 1e-12);
+}
+
+TEST(Trapezoid, IsTriangularOnAShortSegment) {
+  Trapezoid p = Trapezoid::make(0.18, 1.0, 2.0);
+  EXPECT_NEAR(p.peak_rate, 0.6, 1e-12);
+  EXPECT_DOUBLE_EQ(p.t_cruise, 0.0);
+  EXPECT_NEAR(p.duration(), 0.6, 1e-12);
+  EXPECT_NEAR(p.position(0.3), 0.09, 1e-12);
+  EXPECT_EQ(Trapezoid::make(0.0, 1.0, 2.0).duration(), 0.0);
+}
+
+TEST(Reference, StopsAtEveryWaypointAndTurnsTheShortWay) {
+  const std::vector<Pose> w = {{0, 0, 0}, {2, 0, 0}, {2, 0, 1.5 * M_PI}, {2, 3, 1.5 * M_PI}};
+  Reference ref(w, {Motion::translate, Motion::rotate, Motion::translate}, {1.0, 2.0, 1.0, 2.0}, 0.0);
+  ASSERT_EQ(ref.segments().size(), 3u);
+  // 3/2 pi is a -pi/2 turn the short way.
+  EXPECT_NEAR(ref.segments()[1].to.theta, -0.5 * M_PI, 1e-12);
+  EXPECT_TRUE(ref.segments()[1].turn_profile);
+  EXPECT_NEAR(ref.final_pose().theta, -0.5 * M_PI, 1e-12);
+  const double t1 = ref.segments()[1].t0;
+  EXPECT_EQ(ref.pose_at(t1), (Pose{2, 0, 0}));
+  // Halfway through the turn, position fixed.
+  const double tm = t1 + 0.5 * ref.segments()[1].duration();
+  EXPECT_NEAR(ref.pose_at(tm).theta, -0.25 * M_PI, 1e-12);
+  EXPECT_EQ(ref.pose_at(tm).position(), (Vec2{2, 0}));
+  EXPECT_NEAR(ref.duration(),
+              Trapezoid::make(2, 1, 2).duration() + Trapezoid::make(0.5 * M_PI, 1, 2).duration() +
+                  Trapezoid::make(3, 1, 2).duration(),
+              1e-12);
+  EXPECT_EQ(ref.pose_at(1e9).position(), (Vec2{2, 3}));
+}
+
+TEST(Reference, RejectsMismatchedMotions) {
+  EXPECT_THROW(Reference({{0, 0, 0}}, {Motion::translate}, {}, 0.0), std::invalid_argument);
+  EXPECT_THROW(Reference({}, {}, {}, 0.0), std::invalid_argument);
+}
+
+TEST(Reference, WrapAngle) {
+  EXPECT_NEAR(wrap_angle(1.5 * M_PI), -0.5 * M_PI, 1e-15);
+  EXPECT_NEAR(wrap_angle(-M_PI), M_PI, 1e-15);
+  EXPECT_NEAR(wrap_angle(0.25), 0.25, 1e-15);
+}
