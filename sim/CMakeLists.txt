@@ -1,7 +1,8 @@
 add_library(freeway_sim
   src/box2d_world.cpp
   src/scene.cpp
-  src/reference.cpp)
+  src/reference.cpp
+  src/execute.cpp)
 target_include_directories(freeway_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 # Box2D stays behind sim's interface: PRIVATE, so no other module sees its headers.
 target_link_libraries(freeway_sim PUBLIC freeway_core PRIVATE box2d::box2d)
