@@ -5,5 +5,6 @@ add_library(freeway_core
   src/decomposition.cpp
   src/distance.cpp
   src/scenario.cpp
-  src/plan.cpp)
+  src/plan.cpp
+  src/motion_check.cpp)
 target_include_directories(freeway_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

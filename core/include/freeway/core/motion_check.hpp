@@ -1,0 +1,58 @@
+#pragma once
+/// Exact continuous collision check of a planned motion, independent of any physics.
+
+#include <cstddef>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "freeway/core/geometry.hpp"
+#include "freeway/core/plan.hpp"
+#include "freeway/core/scenario.hpp"
+
+namespace freeway {
+
+/// What check_motion() found.
+///
+/// Translations: the region swept by a convex robot piece moving along a segment at a
+/// fixed heading is exactly the convex hull of the piece at both ends, so the clearance
+/// of a translation is exact. Rotations (and any segment whose heading changes): the
+/// turn is split into sub-turns; in each, every vertex sweeps an arc, contained in the
+/// triangle of its chord and the two end tangents, and the swept piece is contained in
+/// the hull of the piece at both sub-poses plus those tangent apexes (moved along the
+/// sub-segment's translation). The clearance of such a segment is a conservative lower
+/// bound, lower than the true value by at most `arc_tolerance`, and its collision test
+/// may report a collision that a finer bound would not.
+struct MotionCheck {
+  /// No swept region enters the interior of an obstacle piece (exact predicate on the
+  /// swept regions as computed); touching is allowed.
+  bool collision_free = true;
+  /// m, smallest distance between a swept region and an obstacle piece (0 when they
+  /// touch or overlap); +infinity when there is nothing to measure against.
+  double min_clearance = 0.0;
+  /// true when `min_clearance` was attained on a translation (an exact value); false
+  /// when on a rotating segment (a lower bound).
+  bool exact = true;
+  std::size_t segment = 0;   ///< motion index where `min_clearance` is attained
+  Vec2 robot_point;          ///< m, witness on the swept region
+  Vec2 obstacle_point;       ///< m, witness on the obstacle
+  std::string obstacle;      ///< obstacle name; "bounds" for the outside of the world bounds
+  /// The first motion whose swept region enters an obstacle, and that obstacle.
+  std::optional<std::size_t> collision_segment;
+  std::string collision_obstacle;
+  /// m, clearance of each motion (same exactness rules as `min_clearance`).
+  std::vector<double> segment_clearance;
+};
+
+/// Checks the motion through `waypoints` (motions[i] from waypoints[i] to
+/// waypoints[i + 1]; each segment turns by the shortest signed angle between its
+/// waypoints' headings, position and heading moving in proportion) against every
+/// obstacle piece of the scenario and the outside of its bounds. With no motions the
+/// single waypoint is checked as a static pose. A point robot sweeps segments.
+/// `arc_tolerance` (m, > 0) bounds how far the rotation bounds may reach beyond the
+/// true swept region. Throws std::invalid_argument when there are no waypoints or
+/// motions.size() + 1 != waypoints.size().
+MotionCheck check_motion(const Scenario& scenario, const std::vector<Pose>& waypoints,
+                         const std::vector<Motion>& motions, double arc_tolerance = 1e-3);
+
+}  // namespace freeway

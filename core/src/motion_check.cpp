@@ -1,0 +1,211 @@
+#include "freeway/core/motion_check.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "freeway/core/distance.hpp"
+#include "freeway/core/predicates.hpp"
+#include "freeway/core/segment.hpp"
+
+namespace freeway {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+double wrap(double a) {
+  a = std::remainder(a, 2.0 * M_PI);
+  return a == -M_PI ? M_PI : a;
+}
+
+/// Convex hull (Andrew's monotone chain, exact orientation), counter-clockwise, without
+/// collinear points. May return 1 or 2 points for degenerate input.
+std::vector<Vec2> convex_hull(std::vector<Vec2> pts) {
+  std::sort(pts.begin(), pts.end(),
+            [](Vec2 a, Vec2 b) { return a.x < b.x || (a.x == b.x && a.y < b.y); });
+  pts.erase(std::unique(pts.begin(), pts.end()), pts.end());
+  if (pts.size() < 3) return pts;
+  std::vector<Vec2> h(2 * pts.size());
+  std::size_t k = 0;
+  for (const Vec2& p : pts) {
+    while (k >= 2 && orient2d(h[k - 2], h[k - 1], p) <= 0) --k;
+    h[k++] = p;
+  }
+  for (std::size_t i = pts.size() - 1, lower = k + 1; i-- > 0;) {
+    while (k >= lower && orient2d(h[k - 2], h[k - 1], pts[i]) <= 0) --k;
+    h[k++] = pts[i];
+  }
+  h.resize(k - 1);
+  return h;
+}
+
+Box box_of(const std::vector<Vec2>& pts) {
+  Box b{{kInf, kInf}, {-kInf, -kInf}};
+  for (const Vec2& p : pts) {
+    b.min.x = std::min(b.min.x, p.x);
+    b.min.y = std::min(b.min.y, p.y);
+    b.max.x = std::max(b.max.x, p.x);
+    b.max.y = std::max(b.max.y, p.y);
+  }
+  return b;
+}
+
+double box_gap(const Box& a, const Box& b) {
+  const double dx = std::max({0.0, a.min.x - b.max.x, b.min.x - a.max.x});
+  const double dy = std::max({0.0, a.min.y - b.max.y, b.min.y - a.max.y});
+  return std::hypot(dx, dy);
+}
+
+/// True when some edge line of the counter-clockwise convex polygon `a` has every point
+/// of `pts` on its closed outer side (exact).
+bool edge_separates(const std::vector<Vec2>& a, const std::vector<Vec2>& pts) {
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    const Vec2 p = a[i], q = a[(i + 1) % a.size()];
+    if (std::all_of(pts.begin(), pts.end(), [&](Vec2 v) { return orient2d(p, q, v) <= 0; })) {
+      return true;
+    }
+  }
+  return false;
+}
+
+/// Exact: does the convex set hull(`s`) (1, 2 or >= 3 counter-clockwise points) meet the
+/// interior of the convex counter-clockwise polygon `o`? Two convex sets with disjoint
+/// interiors are weakly separated by a line through an edge of one of them (or through
+/// a segment's own line).
+bool enters_interior(const std::vector<Vec2>& s, const std::vector<Vec2>& o) {
+  if (edge_separates(o, s)) return false;
+  if (s.size() >= 3) return !edge_separates(s, o);
+  if (s.size() == 2) {
+    const bool left = std::all_of(o.begin(), o.end(), [&](Vec2 v) { return orient2d(s[0], s[1], v) >= 0; });
+    const bool right = std::all_of(o.begin(), o.end(), [&](Vec2 v) { return orient2d(s[0], s[1], v) <= 0; });
+    return !(left || right);
+  }
+  return true;  // a point not weakly outside any edge is inside
+}
+
+/// Distance between hull(`s`) and the convex polygon `o`.
+DistanceResult set_distance(const std::vector<Vec2>& s, const Polygon& o) {
+  if (s.size() >= 3) return convex_distance(Polygon{s}, o);
+  if (s.size() == 1) return point_polygon_distance(s[0], o);
+  if (contains(o, s[0])) return {0.0, s[0], s[0]};
+  DistanceResult best{kInf, {}, {}};
+  for (std::size_t i = 0; i < o.size(); ++i) {
+    DistanceResult d = segment_segment_distance(s[0], s[1], o[i], o.at_cyclic(i + 1));
+    if (d.distance < best.distance) best = d;
+  }
+  return best;
+}
+
+struct Target {
+  const Polygon* polygon;
+  Box box;
+  const std::string* name;
+};
+
+}  // namespace
+
+MotionCheck check_motion(const Scenario& s, const std::vector<Pose>& waypoints,
+                         const std::vector<Motion>& motions, double arc_tolerance) {
+  if (waypoints.empty()) throw std::invalid_argument("check_motion: no waypoints");
+  if (motions.size() + 1 != waypoints.size()) {
+    throw std::invalid_argument("check_motion: " + std::to_string(waypoints.size()) +
+                                " waypoints need " + std::to_string(waypoints.size() - 1) +
+                                " motions, got " + std::to_string(motions.size()));
+  }
+  if (!(arc_tolerance > 0.0)) throw std::invalid_argument("check_motion: arc_tolerance must be > 0");
+
+  // Obstacles: every convex piece, and the outside of the bounds as four slabs.
+  static const std::string bounds_name = "bounds";
+  const Box& b = s.bounds;
+  const double t = std::max(b.width(), b.height()) + 1.0;
+  std::vector<Polygon> walls = {rectangle(b.min.x - t, b.min.y - t, b.width() + 2 * t, t),
+                                rectangle(b.min.x - t, b.max.y, b.width() + 2 * t, t),
+                                rectangle(b.min.x - t, b.min.y, t, b.height()),
+                                rectangle(b.max.x, b.min.y, t, b.height())};
+  std::vector<Target> targets;
+  for (const Obstacle& o : s.obstacles) {
+    for (const Polygon& p : o.pieces) targets.push_back({&p, bounding_box(p), &o.name});
+  }
+  for (const Polygon& w : walls) targets.push_back({&w, bounding_box(w), &bounds_name});
+
+  // The robot's pieces (a point robot is one degenerate piece at the reference point)
+  // and each piece's largest vertex radius.
+  std::vector<std::vector<Vec2>> pieces;
+  for (const Polygon& p : s.robot.pieces) pieces.push_back(p.vertices);
+  if (pieces.empty()) pieces.push_back({Vec2{0.0, 0.0}});
+  double r_max = 0.0;
+  for (const auto& p : pieces) {
+    for (const Vec2& v : p) r_max = std::max(r_max, norm(v));
+  }
+  // Sub-turn: the tangent apex of an arc of radius r over angle phi lies
+  // r (1 / cos(phi / 2) - 1) beyond the arc; keep that below arc_tolerance.
+  double max_sub = M_PI / 4.0;
+  if (r_max > 0.0) max_sub = std::min(max_sub, 2.0 * std::acos(1.0 / (1.0 + arc_tolerance / r_max)));
+
+  MotionCheck out;
+  out.min_clearance = kInf;
+  const std::size_t segments = std::max<std::size_t>(motions.size(), 1);
+  out.segment_clearance.assign(segments, kInf);
+
+  std::vector<Vec2> pts;
+  double theta = waypoints[0].theta;
+  for (std::size_t i = 0; i < segments; ++i) {
+    const Pose from{waypoints[i].x, waypoints[i].y, theta};
+    const Pose& w1 = motions.empty() ? waypoints[0] : waypoints[i + 1];
+    const Pose to{w1.x, w1.y, theta + wrap(w1.theta - theta)};
+    theta = to.theta;
+    const double turn = to.theta - from.theta;
+    const bool rotating = turn != 0.0;
+    const int n = rotating ? std::max(1, static_cast<int>(std::ceil(std::abs(turn) / max_sub))) : 1;
+    double& seg_best = out.segment_clearance[i];
+    for (int j = 0; j < n; ++j) {
+      const double u0 = static_cast<double>(j) / n, u1 = static_cast<double>(j + 1) / n;
+      const Vec2 pa = j == 0 ? from.position() : from.position() + (to.position() - from.position()) * u0;
+      const Vec2 pb = j + 1 == n ? to.position() : from.position() + (to.position() - from.position()) * u1;
+      const double ta = from.theta + turn * u0, tb = j + 1 == n ? to.theta : from.theta + turn * u1;
+      const double half = 0.5 * (tb - ta);
+      const double apex_scale = rotating ? 1.0 / std::cos(half) : 1.0;
+      for (const auto& piece : pieces) {
+        pts.clear();
+        for (const Vec2& v : piece) {
+          const Vec2 va = rotate(v, ta), vb = rotate(v, tb);
+          for (const Vec2& p : {pa, pb}) {
+            pts.push_back(p + va);
+            pts.push_back(p + vb);
+            if (rotating && norm2(v) > 0.0) pts.push_back(p + rotate(v, ta + half) * apex_scale);
+          }
+        }
+        const std::vector<Vec2> hull = convex_hull(pts);
+        const Box hb = box_of(hull);
+        for (const Target& tg : targets) {
+          if (box_gap(hb, tg.box) > seg_best) continue;
+          DistanceResult d = set_distance(hull, *tg.polygon);
+          const double scale = std::max({std::abs(hb.min.x), std::abs(hb.max.x), std::abs(hb.min.y),
+                                         std::abs(hb.max.y), 1.0});
+          if (d.distance <= 1e-9 * scale && enters_interior(hull, tg.polygon->vertices)) {
+            d.distance = 0.0;
+            if (out.collision_free) {
+              out.collision_free = false;
+              out.collision_segment = i;
+              out.collision_obstacle = *tg.name;
+            }
+          }
+          if (d.distance < seg_best) seg_best = d.distance;
+          if (d.distance < out.min_clearance) {
+            out.min_clearance = d.distance;
+            out.exact = !rotating;
+            out.segment = i;
+            out.robot_point = d.a;
+            out.obstacle_point = d.b;
+            out.obstacle = *tg.name;
+          }
+        }
+      }
+    }
+  }
+  return out;
+}
+
+}  // namespace freeway
