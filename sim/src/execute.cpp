@@ -52,14 +52,88 @@ struct Nearest {
   std::size_t name = 0;
 };
 
+/// Outward unit edge normals of a counter-clockwise convex polygon, with the polygon's
+/// support value along each (the largest projection of its vertices).
+struct Axes {
+  std::vector<Vec2> normal;
+  std::vector<double> support;
+
+  void assign(const Polygon& p) {
+    normal.clear();
+    support.clear();
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const Vec2 e = p.at_cyclic(i + 1) - p[i];
+      const double len = norm(e);
+      if (!(len > 0.0)) continue;
+      const Vec2 n{e.y / len, -e.x / len};
+      normal.push_back(n);
+      support.push_back(dot(n, p[i]));
+    }
+  }
+};
+
+double min_projection(const Polygon& p, Vec2 n) {
+  double m = kInf;
+  for (const Vec2& v : p.vertices) m = std::min(m, dot(n, v));
+  return m;
+}
+
+/// A lower bound on the distance between two convex polygons: their separation along
+/// every edge normal of either (|a - b| >= n.(a - b) for any unit n). Cheap next to the
+/// exact distance, so it decides which pieces need one.
+double separation_bound(const Polygon& a, const Axes& aa, const Polygon& b, const Axes& ba) {
+  double lb = 0.0;
+  for (std::size_t i = 0; i < ba.normal.size(); ++i) lb = std::max(lb, min_projection(a, ba.normal[i]) - ba.support[i]);
+  for (std::size_t i = 0; i < aa.normal.size(); ++i) lb = std::max(lb, min_projection(b, aa.normal[i]) - aa.support[i]);
+  return lb;
+}
+
+double point_separation_bound(Vec2 p, const Axes& ba) {
+  double lb = 0.0;
+  for (std::size_t i = 0; i < ba.normal.size(); ++i) lb = std::max(lb, dot(ba.normal[i], p) - ba.support[i]);
+  return lb;
+}
+
+/// The distance between two convex polygons already known to be disjoint (a positive
+/// separation bound): then it is the smallest vertex-to-edge distance, the same value
+/// and witnesses convex_distance() reaches through its disjoint case, without its
+/// exact intersection tests. Squared distances, one square root.
+DistanceResult separated_distance(const Polygon& a, const Polygon& b) {
+  double best = kInf;
+  Vec2 wa, wb;
+  auto scan = [&](const Polygon& from, const Polygon& to, bool swap) {
+    for (std::size_t j = 0; j < to.size(); ++j) {
+      const Vec2 s0 = to[j], e = to.at_cyclic(j + 1) - s0;
+      const double len2 = norm2(e);
+      for (const Vec2& p : from.vertices) {
+        double t = len2 > 0.0 ? dot(p - s0, e) / len2 : 0.0;
+        const Vec2 q = t <= 0.0 ? s0 : t >= 1.0 ? to.at_cyclic(j + 1) : s0 + e * t;
+        const double d2 = norm2(p - q);
+        if (d2 < best) {
+          best = d2;
+          wa = swap ? q : p;
+          wb = swap ? p : q;
+        }
+      }
+    }
+  };
+  scan(a, b, false);
+  scan(b, a, true);
+  return {distance(wa, wb), wa, wb};
+}
+
 /// Exact clearance queries against the scene's static pieces, restricted through
-/// Box2D's broadphase to the pieces near the robot.
+/// Box2D's broadphase to the pieces near the robot, and among those to the ones whose
+/// separation bound does not already exceed the nearest exact distance.
 class ClearanceProbe : public b2QueryCallback {
  public:
   ClearanceProbe(const detail::Scene& scene, const Robot& robot)
-      : scene_(scene), local_(robot.pieces), world_(robot.pieces) {
+      : scene_(scene), local_(robot.pieces), world_(robot.pieces), world_axes_(robot.pieces.size()) {
     diagonal_ = 0.0;
-    for (const detail::StaticPiece& p : scene.pieces) {
+    axes_.resize(scene.pieces.size());
+    for (std::size_t i = 0; i < scene.pieces.size(); ++i) {
+      const detail::StaticPiece& p = scene.pieces[i];
+      axes_[i].assign(p.polygon);
       diagonal_ = std::max({diagonal_, std::abs(p.box.min.x), std::abs(p.box.max.x),
                             std::abs(p.box.min.y), std::abs(p.box.max.y)});
     }
@@ -79,13 +153,21 @@ class ClearanceProbe : public b2QueryCallback {
       rb.max.y = std::max(rb.max.y, w.y);
       return w;
     };
+    const Vec2 point = pose.position();
     if (local_.empty()) {
       place({0.0, 0.0});
     } else {
       for (std::size_t k = 0; k < local_.size(); ++k) {
         for (std::size_t i = 0; i < local_[k].size(); ++i) world_[k].vertices[i] = place(local_[k][i]);
+        world_axes_[k].assign(world_[k]);
       }
     }
+    auto bound = [&](std::size_t robot_piece, std::size_t idx) {
+      if (local_.empty()) return point_separation_bound(point, axes_[idx]);
+      return separation_bound(world_[robot_piece], world_axes_[robot_piece], scene_.pieces[idx].polygon, axes_[idx]);
+    };
+    const std::size_t robot_pieces = std::max<std::size_t>(local_.size(), 1);
+
     double radius = std::isfinite(hint) && hint > 0.0 ? hint : 0.05;
     for (;;) {
       candidates_.clear();
@@ -94,20 +176,32 @@ class ClearanceProbe : public b2QueryCallback {
       q.lowerBound = detail::to_b2({rb.min.x - r, rb.min.y - r});
       q.upperBound = detail::to_b2({rb.max.x + r, rb.max.y + r});
       scene_.world.QueryAABB(this, q);
-      // Fixed order: the broadphase's order depends on its tree, not on the scene.
-      std::sort(candidates_.begin(), candidates_.end());
-      Nearest best;
+      // Nearest bound first; ties by index, so the order never depends on the tree.
+      ranked_.clear();
       for (std::size_t idx : candidates_) {
+        double lb = kInf;
+        for (std::size_t k = 0; k < robot_pieces; ++k) lb = std::min(lb, bound(k, idx));
+        lb = std::max(lb, box_gap(rb, scene_.pieces[idx].box));
+        if (lb <= radius) ranked_.push_back({lb, idx});
+      }
+      std::sort(ranked_.begin(), ranked_.end());
+      Nearest best;
+      for (const auto& [lb, idx] : ranked_) {
+        if (lb > best.distance) break;
         const detail::StaticPiece& piece = scene_.pieces[idx];
-        if (box_gap(rb, piece.box) > std::min(best.distance, radius)) continue;
         if (local_.empty()) {
-          DistanceResult d = point_polygon_distance(pose.position(), piece.polygon);
+          DistanceResult d = point_polygon_distance(point, piece.polygon);
           if (d.distance < best.distance) best = {d.distance, d.a, d.b, piece.name};
-        } else {
-          for (const Polygon& rp : world_) {
-            DistanceResult d = convex_distance(rp, piece.polygon);
-            if (d.distance < best.distance) best = {d.distance, d.a, d.b, piece.name};
-          }
+          continue;
+        }
+        for (std::size_t k = 0; k < local_.size(); ++k) {
+          const double lb_k = local_.size() > 1 ? bound(k, idx) : lb;
+          if (lb_k > best.distance) continue;
+          // Separated by a positive gap along some axis: disjoint for sure. Otherwise
+          // they may touch or overlap, which convex_distance decides exactly.
+          DistanceResult d = lb_k > 0.0 ? separated_distance(world_[k], piece.polygon)
+                                        : convex_distance(world_[k], piece.polygon);
+          if (d.distance < best.distance) best = {d.distance, d.a, d.b, piece.name};
         }
       }
       // Every piece within `radius` of the robot was a candidate: exact when inside.
@@ -128,7 +222,10 @@ class ClearanceProbe : public b2QueryCallback {
   const detail::Scene& scene_;
   std::vector<Polygon> local_;
   std::vector<Polygon> world_;
+  std::vector<Axes> world_axes_;
+  std::vector<Axes> axes_;
   std::vector<std::size_t> candidates_;
+  std::vector<std::pair<double, std::size_t>> ranked_;
   double diagonal_ = 0.0;
 };
 
