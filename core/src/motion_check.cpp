@@ -85,6 +85,34 @@ bool enters_interior(const std::vector<Vec2>& s, const std::vector<Vec2>& o) {
   return true;  // a point not weakly outside any edge is inside
 }
 
+/// Penetration depth of two overlapping convex sets: the smallest overlap of their
+/// projections over the edge normals of both (for a segment, its normal), which is the
+/// shortest separating translation for convex polygons. Floating point, >= 0.
+double overlap_depth(const std::vector<Vec2>& s, const std::vector<Vec2>& o) {
+  double depth = kInf;
+  auto along = [&](Vec2 n) {
+    const double len = norm(n);
+    if (!(len > 0.0)) return;
+    n = n / len;
+    double smin = kInf, smax = -kInf, omin = kInf, omax = -kInf;
+    for (const Vec2& v : s) {
+      smin = std::min(smin, dot(n, v));
+      smax = std::max(smax, dot(n, v));
+    }
+    for (const Vec2& v : o) {
+      omin = std::min(omin, dot(n, v));
+      omax = std::max(omax, dot(n, v));
+    }
+    depth = std::min(depth, std::min(smax - omin, omax - smin));
+  };
+  for (const auto* poly : {&s, &o}) {
+    if (poly->size() < 2) continue;
+    const std::size_t edges = poly->size() == 2 ? 1 : poly->size();
+    for (std::size_t i = 0; i < edges; ++i) along(perp((*poly)[(i + 1) % poly->size()] - (*poly)[i]));
+  }
+  return std::isfinite(depth) ? std::max(0.0, depth) : 0.0;
+}
+
 /// Distance between hull(`s`) and the convex polygon `o`.
 DistanceResult set_distance(const std::vector<Vec2>& s, const Polygon& o) {
   if (s.size() >= 3) return convex_distance(Polygon{s}, o);
@@ -186,6 +214,7 @@ MotionCheck check_motion(const Scenario& s, const std::vector<Pose>& waypoints,
                                          std::abs(hb.max.y), 1.0});
           if (d.distance <= 1e-9 * scale && enters_interior(hull, tg.polygon->vertices)) {
             d.distance = 0.0;
+            out.penetration = std::max(out.penetration, overlap_depth(hull, tg.polygon->vertices));
             if (out.collision_free) {
               out.collision_free = false;
               out.collision_segment = i;

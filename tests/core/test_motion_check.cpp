@@ -63,6 +63,8 @@ TEST(MotionCheck, SegmentThatClipsACornerIsNotFree) {
   ASSERT_TRUE(m.collision_segment.has_value());
   EXPECT_EQ(*m.collision_segment, 0u);
   EXPECT_EQ(m.collision_obstacle, "block");
+  // The sweep's corner line x + y = 8.5 is 0.5 / sqrt(2) deep past the corner (4, 4).
+  EXPECT_NEAR(m.penetration, 0.5 / std::sqrt(2.0), 1e-12);
 }
 
 TEST(MotionCheck, GrazingACornerExactlyIsTouchingNotColliding) {
@@ -72,6 +74,7 @@ TEST(MotionCheck, GrazingACornerExactlyIsTouchingNotColliding) {
   EXPECT_TRUE(m.collision_free);
   EXPECT_EQ(m.min_clearance, 0.0);
   EXPECT_FALSE(m.collision_segment.has_value());
+  EXPECT_EQ(m.penetration, 0.0);
 }
 
 TEST(MotionCheck, MultiSegmentPathReportsTheWorstSegment) {
@@ -151,6 +154,7 @@ TEST(MotionCheck, PointRobotSweepsASegment) {
   EXPECT_EQ(m.obstacle, "block");
   MotionCheck through = check_motion(s, {{1, 4, 0}, {9, 4, 0}}, {Motion::translate});
   EXPECT_FALSE(through.collision_free);
+  EXPECT_NEAR(through.penetration, 1.0, 1e-12);
   // Sliding along the block's face touches without entering.
   MotionCheck along = check_motion(s, {{1, 3, 0}, {9, 3, 0}}, {Motion::translate});
   EXPECT_TRUE(along.collision_free);

@@ -40,6 +40,12 @@ struct MotionCheck {
   /// The first motion whose swept region enters an obstacle, and that obstacle.
   std::optional<std::size_t> collision_segment;
   std::string collision_obstacle;
+  /// m, the deepest overlap of a swept region with an obstacle piece (the shortest
+  /// translation that would separate them, in floating point); 0 when collision_free.
+  /// A plan that only touches an obstacle in exact arithmetic can overlap it by about
+  /// 1e-15 m once its waypoints are rounded to doubles: collision_free is false, and
+  /// this tells such a graze from a real collision.
+  double penetration = 0.0;
   /// m, clearance of each motion (same exactness rules as `min_clearance`).
   std::vector<double> segment_clearance;
 };
