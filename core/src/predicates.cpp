@@ -38,6 +38,21 @@ inline void two_product(double a, double b, double& p, double& e) {
   e = std::fma(a, b, -p);
 }
 
+/// d + e == a - b exactly, with d = fl(a - b).
+inline void two_diff(double a, double b, double& d, double& e) {
+  d = a - b;
+  const double bv = a - d;
+  const double av = d + bv;
+  e = (a - av) + (bv - b);
+}
+
+/// True when |x| is zero or within [2^-480, 2^480]: products of two such numbers, and
+/// their rounding errors, are exactly representable (no overflow, no underflow).
+inline bool safe_factor(double x) {
+  const double m = std::fabs(x);
+  return m == 0.0 || (m >= 0x1p-480 && m <= 0x1p+480);
+}
+
 /// Adds b to the expansion e[0..n) (non-overlapping components in increasing order of
 /// magnitude) in place, dropping zero components; returns the new length.
 /// Shewchuk's GROW-EXPANSION with zero elimination.
@@ -124,6 +139,23 @@ int exact_sum_of_products(const Term* terms, int count, double* estimate) {
   // sign is unchanged (every product is scaled by the same positive factor) and no
   // product overflows. When the factors' exponents span less than ~480 binades, no
   // product or product error term underflows either, so two-product is exact.
+  bool safe = true;
+  for (int k = 0; k < count && safe; ++k) safe = safe_factor(terms[k].u) && safe_factor(terms[k].v);
+  if (safe && estimate == nullptr) {
+    double h[16];
+    int n = 0;
+    for (int k = 0; k < count; ++k) {
+      double p, e;
+      two_product(terms[k].u, terms[k].v, p, e);
+      if (terms[k].negative) {
+        p = -p;
+        e = -e;
+      }
+      n = grow_expansion(h, n, e);
+      n = grow_expansion(h, n, p);
+    }
+    return sign_of(h[n - 1]);
+  }
   int max_exp = INT32_MIN, min_exp = INT32_MAX;
   for (int k = 0; k < count; ++k) {
     for (double f : {terms[k].u, terms[k].v}) {
@@ -190,6 +222,33 @@ int exact_cross(Vec2 a, Vec2 b, Vec2 c, Vec2 d, double* estimate) {
   return exact_sum_of_products(t, 8, estimate);
 }
 
+/// Exact sign of u1 * v1 - u2 * v2 where every factor is the difference of two
+/// coordinates, when those differences happen to be exact (common for collinear or
+/// grid-aligned input): then two two-products decide. Returns 2 when not applicable.
+int exact_difference_products(double u1a, double u1b, double v1a, double v1b, double u2a, double u2b,
+                              double v2a, double v2b) {
+  double u1, v1, u2, v2, t;
+  two_diff(u1a, u1b, u1, t);
+  if (t != 0.0) return 2;
+  two_diff(v1a, v1b, v1, t);
+  if (t != 0.0) return 2;
+  two_diff(u2a, u2b, u2, t);
+  if (t != 0.0) return 2;
+  two_diff(v2a, v2b, v2, t);
+  if (t != 0.0) return 2;
+  if (!safe_factor(u1) || !safe_factor(v1) || !safe_factor(u2) || !safe_factor(v2)) return 2;
+  double p1, e1, p2, e2;
+  two_product(u1, v1, p1, e1);
+  two_product(u2, v2, p2, e2);
+  double h[4];
+  int n = 0;
+  n = grow_expansion(h, n, e1);
+  n = grow_expansion(h, n, p1);
+  n = grow_expansion(h, n, -e2);
+  n = grow_expansion(h, n, -p2);
+  return sign_of(h[n - 1]);
+}
+
 }  // namespace
 
 int orient2d(Vec2 a, Vec2 b, Vec2 c) {
@@ -200,6 +259,7 @@ int orient2d(Vec2 a, Vec2 b, Vec2 c) {
   if (det > bound) return 1;
   if (-det > bound) return -1;
   if (!finite(a) || !finite(b) || !finite(c)) return 0;
+  if (const int s = exact_difference_products(a.x, c.x, b.y, c.y, a.y, c.y, b.x, c.x); s != 2) return s;
   // (bx - ax)(cy - ay) - (by - ay)(cx - ax), expanded; the ax*ay terms cancel.
   const Term t[6] = {{b.x, c.y, false}, {b.x, a.y, true}, {a.x, c.y, true},
                      {b.y, c.x, true},  {b.y, a.x, false}, {a.y, c.x, false}};
@@ -216,6 +276,8 @@ int dot_sign(Vec2 a, Vec2 b, Vec2 c) {
   if (sum > bound) return 1;
   if (-sum > bound) return -1;
   if (!finite(a) || !finite(b) || !finite(c)) return 0;
+  // (bx - ax)(cx - ax) - (by - ay)(ay - cy)
+  if (const int s = exact_difference_products(b.x, a.x, c.x, a.x, b.y, a.y, a.y, c.y); s != 2) return s;
   // bx cx - bx ax - ax cx + ax^2 + by cy - by ay - ay cy + ay^2
   const Term t[8] = {{b.x, c.x, false}, {b.x, a.x, true}, {a.x, c.x, true}, {a.x, a.x, false},
                      {b.y, c.y, false}, {b.y, a.y, true}, {a.y, c.y, true}, {a.y, a.y, false}};
@@ -231,6 +293,7 @@ int cross_sign(Vec2 a, Vec2 b, Vec2 c, Vec2 d) {
   if (det > bound) return 1;
   if (-det > bound) return -1;
   if (!finite(a) || !finite(b) || !finite(c) || !finite(d)) return 0;
+  if (const int s = exact_difference_products(b.x, a.x, d.y, c.y, b.y, a.y, d.x, c.x); s != 2) return s;
   return exact_cross(a, b, c, d, nullptr);
 }
 
