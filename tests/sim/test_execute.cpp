@@ -2,7 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 
+#include "freeway/core/motion_check.hpp"
+#include "freeway/scenarios/load.hpp"
 #include "freeway/sim/execute.hpp"
 #include "freeway/sim/world.hpp"
 
@@ -103,6 +106,9 @@ TEST(Execute, PassingAWallMeasuresTheAnalyticClearance) {
     EXPECT_EQ(sample.contacts, 0);
   }
   EXPECT_NEAR(ex.final_pose.x, 12.0, 1e-4);
+  // The physics-free check of the same motion agrees.
+  const MotionCheck m = check_motion(s, {s.start, s.goal}, {Motion::translate});
+  EXPECT_NEAR(ex.min_clearance, m.min_clearance, 1e-4);
 }
 
 TEST(Execute, DisturbanceFailsAZeroMarginPlanAndPassesAMarginPlan) {
@@ -356,4 +362,26 @@ TEST(SimOptions, DefaultsScaleWithTheRobot) {
   EXPECT_EQ(b.disturbance, DisturbanceKind::noise);
   EXPECT_EQ(b.disturbance_seed, 42u);
   EXPECT_THROW(SimOptions::from_params({{"control", std::string("torque")}}, small), std::invalid_argument);
+}
+
+TEST(Execute, EveryBundledScenarioHoldsStillAtItsStartWithTheExactClearance) {
+  int count = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(FREEWAY_SCENARIO_DIR)) {
+    if (entry.path().extension() != ".json" ||
+        entry.path().filename().string().find("schema") != std::string::npos)
+      continue;
+    Scenario s = scenarios::load_scenario(entry.path().string());
+    SimOptions o = SimOptions::from_params(s.sim, s);
+    o.time_limit = 0.5;
+    Execution ex = execute(s, make_plan({s.start}, {}), o);
+    EXPECT_EQ(ex.contacts, 0) << s.name;
+    ASSERT_FALSE(ex.trajectory.empty()) << s.name;
+    // The broadphase-restricted clearance equals the clearance against every piece (at
+    // the body's single-precision pose).
+    const MotionCheck m = check_motion(s, {s.start}, {});
+    EXPECT_NEAR(ex.trajectory.front().clearance, m.min_clearance, 1e-6) << s.name;
+    EXPECT_LT(ex.max_tracking_error, 1e-6) << s.name;
+    ++count;
+  }
+  EXPECT_GE(count, 8);
 }
