@@ -283,5 +283,65 @@ TEST(ConvexDecomposition, FiveThousandVerticesIsFast) {
   EXPECT_NEAR(total, area(p), 1e-12 * area(p));
 }
 
+/// Lighter checks for big inputs: piece validity and the area sum.
+void check_pieces_and_area(const Polygon& p, const std::vector<Polygon>& pieces, const std::string& what) {
+  SCOPED_TRACE(what);
+  double total = 0;
+  for (const Polygon& q : pieces) {
+    ASSERT_GE(q.size(), 3u);
+    ASSERT_LE(q.size(), 8u);
+    for (std::size_t i = 0; i < q.size(); ++i) {
+      ASSERT_EQ(orient2d(q.at_cyclic(i + q.size() - 1), q[i], q.at_cyclic(i + 1)), 1);
+    }
+    ASSERT_TRUE(is_convex(q));
+    total += area(q);
+  }
+  EXPECT_NEAR(total, area(p), 1e-11 * area(p));
+}
+
+TEST(ConvexDecomposition, AdversarialLargePolygons) {
+  // Long teeth (huge ear triangles), and a strip whose side is 4000 formerly collinear
+  // vertices after rotation (nearly collinear chains): both stress the ear tests.
+  Polygon comb;
+  for (int i = 0; i < 1250; ++i) {
+    comb.vertices.push_back({1, 2.0 * i});
+    comb.vertices.push_back({1000, 2.0 * i});
+    comb.vertices.push_back({1000, 2.0 * i + 1});
+    comb.vertices.push_back({1, 2.0 * i + 1});
+  }
+  comb.vertices.push_back({0, 2499});
+  comb.vertices.push_back({0, 0});
+  Polygon strip;
+  for (int i = 0; i <= 4000; ++i) strip.vertices.push_back({double(i), 0});
+  strip.vertices.push_back({4000, 1});
+  strip.vertices.push_back({0, 1});
+  const auto t0 = std::chrono::steady_clock::now();
+  for (const auto& [name, p] : {std::pair{"comb", comb}, std::pair{"rotated comb", test::map_polygon(comb, 1.0, 0.7, {0, 0})},
+                                std::pair{"rotated strip", test::map_polygon(strip, 1.0, 0.3, {0, 0})}}) {
+    ASSERT_TRUE(is_simple(p)) << name;
+    check_pieces_and_area(p, convex_decomposition(p), name);
+    EXPECT_EQ(triangulate(p).size(), normalize(p).size() - 2) << name;
+  }
+  const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_LT(ms, 5000.0);
+}
+
+TEST(ConvexDecomposition, NonSimpleInputStillGivesValidPieces) {
+  // Garbage in: coverage is meaningless, but it terminates and every piece is still a
+  // valid convex polygon.
+  std::mt19937 rng(61);
+  std::uniform_real_distribution<double> u(0, 1);
+  for (int k = 0; k < 200; ++k) {
+    Polygon p;
+    for (int i = 0; i < 4 + k % 30; ++i) p.vertices.push_back({u(rng), u(rng)});
+    for (const Polygon& q : convex_decomposition(p)) {
+      ASSERT_GE(q.size(), 3u);
+      ASSERT_LE(q.size(), 8u);
+      ASSERT_TRUE(is_convex(q));
+      ASSERT_GT(signed_area(q), 0.0);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace freeway

@@ -204,6 +204,23 @@ TEST(ConvexDistance, RandomAgainstSampling) {
   EXPECT_GT(overlap, 40);
 }
 
+TEST(ConvexDistance, DegeneratePolygons) {
+  // A one-vertex "polygon" (a point) and a two-vertex one (a segment).
+  const Polygon sq = rectangle(0, 0, 1, 1);
+  auto r = convex_distance(Polygon{{{3, 0.5}}}, sq);
+  EXPECT_DOUBLE_EQ(r.distance, 2.0);
+  EXPECT_EQ(r.a, (Vec2{3, 0.5}));
+  EXPECT_EQ(r.b, (Vec2{1, 0.5}));
+  r = convex_distance(Polygon{{{0.5, 0.5}}}, sq);
+  EXPECT_EQ(r.distance, 0.0);
+  r = convex_distance(Polygon{{{-1, 3}, {2, 3}}}, sq);
+  EXPECT_DOUBLE_EQ(r.distance, 2.0);
+  r = convex_distance(Polygon{{{-1, 0.5}, {2, 0.5}}}, sq);  // segment through the square
+  EXPECT_EQ(r.distance, 0.0);
+  EXPECT_TRUE(contains(sq, r.a));
+  EXPECT_TRUE(std::isinf(convex_distance(Polygon{}, sq).distance));
+}
+
 TEST(ConvexDistance, ConsistentWithSymmetry) {
   std::mt19937 rng(10);
   std::uniform_real_distribution<double> u(-3, 3);

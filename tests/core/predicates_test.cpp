@@ -122,6 +122,13 @@ TEST(Orient2d, RandomWideRangeMatchesReference) {
     }
     if (!std::isfinite(c.x) || !std::isfinite(c.y)) continue;
     ASSERT_EQ(orient2d(a, b, c), ref_orient(a, b, c)) << k;
+    ASSERT_EQ(dot_sign(a, b, c), ref_dot(a, b, c)) << k;
+    const Vec2 d{ulps(c.x + b.x - a.x, pert(rng)), ulps(c.y + b.y - a.y, pert(rng))};  // d - c ~ b - a
+    if (std::isfinite(d.x) && std::isfinite(d.y)) {
+      ASSERT_EQ(cross_sign(a, b, c, d), test::sign(ref_cross_scaled(a, b, c, d))) << k;
+      const double v = cross_exact(a, b, c, d);
+      ASSERT_EQ((v > 0) - (v < 0), test::sign(ref_cross_scaled(a, b, c, d))) << k;
+    }
   }
 }
 
