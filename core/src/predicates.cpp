@@ -32,7 +32,7 @@ inline void two_sum(double a, double b, double& s, double& e) {
 }
 
 /// p + e == a * b exactly, with p = fl(a * b), provided no overflow and the product
-/// is far enough from the underflow range (callers scale their input first).
+/// is far enough from the underflow range (callers check safe_factor() or scale).
 inline void two_product(double a, double b, double& p, double& e) {
   p = a * b;
   e = std::fma(a, b, -p);
@@ -72,8 +72,8 @@ int grow_expansion(double* e, int n, double b) {
 inline int sign_of(double x) { return (x > 0.0) - (x < 0.0); }
 
 /// Exact sign of a sum of terms whose factors span a huge exponent range: every factor
-/// is an integer times a power of two, so each product is a 106-bit integer times
-/// 2^(e >= -2148); the positive and negative parts are summed as wide fixed-point
+/// is an integer times a power of two, so each product is a 106-bit integer times a
+/// power of two; the positive and negative parts are summed as wide fixed-point
 /// integers and compared.
 int wide_sign(const Term* terms, int count) {
   // A factor is m * 2^e with a 53-bit integer m and e in [-1126, 971], so a product is a
@@ -129,33 +129,45 @@ int wide_sign(const Term* terms, int count) {
   return 0;
 }
 
+/// Sums the exact products of terms[0..count), each factor scaled by 2^-scale_exp,
+/// into the expansion h (at most 2 * count components); returns its length.
+int expand_products(const Term* terms, int count, int scale_exp, double* h) {
+  int n = 0;
+  for (int k = 0; k < count; ++k) {
+    double p, e;
+    if (scale_exp == 0) {
+      two_product(terms[k].u, terms[k].v, p, e);
+    } else {
+      two_product(std::ldexp(terms[k].u, -scale_exp), std::ldexp(terms[k].v, -scale_exp), p, e);
+    }
+    if (terms[k].negative) {
+      p = -p;
+      e = -e;
+    }
+    n = grow_expansion(h, n, e);
+    n = grow_expansion(h, n, p);
+  }
+  return n;
+}
+
 /// Exact evaluation of sum_k (+-) u_k * v_k for finite factors (count <= 8).
 /// Returns the sign; when `estimate` is non-null also stores the sum rounded to a
 /// nearby double (relative error a few ulps), clamped so that its sign stays exact:
 /// an underflowing non-zero result becomes the smallest subnormal of that sign, an
 /// overflowing one becomes an infinity.
 int exact_sum_of_products(const Term* terms, int count, double* estimate) {
-  // Scale all factors by a common power of two so that the largest is below 1: the
-  // sign is unchanged (every product is scaled by the same positive factor) and no
-  // product overflows. When the factors' exponents span less than ~480 binades, no
-  // product or product error term underflows either, so two-product is exact.
+  double h[16];
+  // Common case: all factors in the safe range, the products are exact as they are.
+  // The components of the expansion are non-overlapping and increasing in magnitude,
+  // so the largest one carries the sign of the whole sum.
   bool safe = true;
   for (int k = 0; k < count && safe; ++k) safe = safe_factor(terms[k].u) && safe_factor(terms[k].v);
-  if (safe && estimate == nullptr) {
-    double h[16];
-    int n = 0;
-    for (int k = 0; k < count; ++k) {
-      double p, e;
-      two_product(terms[k].u, terms[k].v, p, e);
-      if (terms[k].negative) {
-        p = -p;
-        e = -e;
-      }
-      n = grow_expansion(h, n, e);
-      n = grow_expansion(h, n, p);
-    }
-    return sign_of(h[n - 1]);
-  }
+  if (safe && estimate == nullptr) return sign_of(h[expand_products(terms, count, 0, h) - 1]);
+
+  // Otherwise scale all factors by a common power of two so that the largest is below
+  // 1: the sign is unchanged (every product is scaled by the same positive factor) and
+  // no product overflows. When the factors' exponents span at most 480 binades, no
+  // product or product error term underflows either, so two-product stays exact.
   int max_exp = INT32_MIN, min_exp = INT32_MAX;
   for (int k = 0; k < count; ++k) {
     for (double f : {terms[k].u, terms[k].v}) {
@@ -171,20 +183,7 @@ int exact_sum_of_products(const Term* terms, int count, double* estimate) {
     return 0;
   }
   if (max_exp - min_exp <= 480) {
-    double h[16];
-    int n = 0;
-    for (int k = 0; k < count; ++k) {
-      double p, e;
-      two_product(std::ldexp(terms[k].u, -max_exp), std::ldexp(terms[k].v, -max_exp), p, e);
-      if (terms[k].negative) {
-        p = -p;
-        e = -e;
-      }
-      n = grow_expansion(h, n, e);
-      n = grow_expansion(h, n, p);
-    }
-    // Components are non-overlapping and increasing in magnitude: the largest one
-    // carries the sign of the whole sum.
+    const int n = expand_products(terms, count, max_exp, h);
     const int s = sign_of(h[n - 1]);
     if (estimate) {
       double sum = 0.0;
