@@ -22,7 +22,9 @@ std::string fmt(double v) {
 }
 
 std::string pose_text(const Pose& p) {
-  return "(" + fmt(p.x) + ", " + fmt(p.y) + ", " + fmt(p.theta) + ")";
+  std::ostringstream s;
+  s << std::setprecision(6) << '(' << p.x << ", " << p.y << ", " << p.theta << ')';
+  return s.str();
 }
 
 /// Writes `text` to `path` atomically enough for a CLI: to a temporary file, then
