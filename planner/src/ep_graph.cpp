@@ -1,0 +1,657 @@
+// The EP graph: the generalised Voronoi diagram of the free-space boundary, built with
+// Boost.Polygon's exact Voronoi construction on integer segments, reduced to the parts
+// in free space with clearance >= threshold and sampled with exact clearances.
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <boost/polygon/voronoi.hpp>
+#include <clipper.hpp>
+
+#include "freeway/core/predicates.hpp"
+#include "freeway/planner/ep.hpp"
+
+namespace freeway::planner {
+
+std::string_view to_string(EpType t) {
+  switch (t) {
+    case EpType::edge_edge:
+      return "edge-edge";
+    case EpType::vertex_vertex:
+      return "vertex-vertex";
+    case EpType::vertex_edge:
+      return "vertex-edge";
+  }
+  return "edge-edge";
+}
+
+namespace detail {
+namespace {
+
+using I64 = long long;
+using I128 = __int128;
+
+struct IPt {
+  I64 x = 0, y = 0;
+  bool operator==(const IPt&) const = default;
+  bool operator<(const IPt& o) const { return x != o.x ? x < o.x : y < o.y; }
+};
+
+struct ISeg {
+  IPt a, b;
+};
+
+int orient(IPt a, IPt b, IPt c) {
+  const I128 v = static_cast<I128>(b.x - a.x) * (c.y - a.y) - static_cast<I128>(b.y - a.y) * (c.x - a.x);
+  return (v > 0) - (v < 0);
+}
+
+/// p on the closed segment [a, b] but not one of its ends (exact).
+bool strictly_inside(IPt a, IPt b, IPt p) {
+  if (p == a || p == b || orient(a, b, p) != 0) return false;
+  return std::min(a.x, b.x) <= p.x && p.x <= std::max(a.x, b.x) && std::min(a.y, b.y) <= p.y &&
+         p.y <= std::max(a.y, b.y);
+}
+
+/// The intersection of two properly crossing segments, rounded to the grid.
+IPt crossing_point(const ISeg& s, const ISeg& t) {
+  const long double rx = static_cast<long double>(s.b.x - s.a.x), ry = static_cast<long double>(s.b.y - s.a.y);
+  const long double qx = static_cast<long double>(t.b.x - t.a.x), qy = static_cast<long double>(t.b.y - t.a.y);
+  const long double wx = static_cast<long double>(t.a.x - s.a.x), wy = static_cast<long double>(t.a.y - s.a.y);
+  const long double den = rx * qy - ry * qx;
+  const long double u = (wx * qy - wy * qx) / den;
+  return {static_cast<I64>(std::llround(static_cast<long double>(s.a.x) + u * rx)),
+          static_cast<I64>(std::llround(static_cast<long double>(s.a.y) + u * ry))};
+}
+
+/// Makes the segments meet only at shared endpoints: a segment with another's endpoint
+/// in its interior is split there, properly crossing segments are split at their
+/// rounded crossing (and the check repeated), zero-length and duplicate segments are
+/// removed. Directions are kept. Clipper's output normally passes unchanged.
+void node_segments(std::vector<ISeg>& segs) {
+  for (int round = 0; round < 32; ++round) {
+    const std::size_t n = segs.size();
+    std::vector<std::size_t> order(n);
+    for (std::size_t i = 0; i < n; ++i) order[i] = i;
+    auto xmin = [&](std::size_t i) { return std::min(segs[i].a.x, segs[i].b.x); };
+    std::sort(order.begin(), order.end(), [&](std::size_t i, std::size_t j) { return xmin(i) < xmin(j); });
+    std::vector<std::vector<IPt>> splits;
+    auto add_split = [&](std::size_t i, IPt p) {
+      if (splits.empty()) splits.resize(n);
+      splits[i].push_back(p);
+    };
+    for (std::size_t oi = 0; oi < n; ++oi) {
+      const std::size_t i = order[oi];
+      const ISeg& s = segs[i];
+      const I64 sx1 = std::max(s.a.x, s.b.x);
+      const I64 sy0 = std::min(s.a.y, s.b.y), sy1 = std::max(s.a.y, s.b.y);
+      for (std::size_t oj = oi + 1; oj < n && xmin(order[oj]) <= sx1; ++oj) {
+        const std::size_t j = order[oj];
+        const ISeg& t = segs[j];
+        if (std::max(t.a.y, t.b.y) < sy0 || std::min(t.a.y, t.b.y) > sy1) continue;
+        const int o1 = orient(s.a, s.b, t.a), o2 = orient(s.a, s.b, t.b);
+        const int o3 = orient(t.a, t.b, s.a), o4 = orient(t.a, t.b, s.b);
+        if (o1 * o2 < 0 && o3 * o4 < 0) {
+          const IPt p = crossing_point(s, t);
+          add_split(i, p);
+          add_split(j, p);
+          continue;
+        }
+        if (strictly_inside(s.a, s.b, t.a)) add_split(i, t.a);
+        if (strictly_inside(s.a, s.b, t.b)) add_split(i, t.b);
+        if (strictly_inside(t.a, t.b, s.a)) add_split(j, s.a);
+        if (strictly_inside(t.a, t.b, s.b)) add_split(j, s.b);
+      }
+    }
+    bool changed = !splits.empty();
+    if (changed) {
+      std::vector<ISeg> out;
+      out.reserve(n + 16);
+      for (std::size_t i = 0; i < n; ++i) {
+        if (splits[i].empty()) {
+          out.push_back(segs[i]);
+          continue;
+        }
+        const ISeg s = segs[i];
+        std::vector<IPt>& pts = splits[i];
+        const long double dx = static_cast<long double>(s.b.x - s.a.x), dy = static_cast<long double>(s.b.y - s.a.y);
+        auto key = [&](IPt p) {
+          return static_cast<long double>(p.x - s.a.x) * dx + static_cast<long double>(p.y - s.a.y) * dy;
+        };
+        std::sort(pts.begin(), pts.end(), [&](IPt p, IPt q) { return key(p) < key(q); });
+        IPt prev = s.a;
+        for (const IPt& p : pts) {
+          if (!(p == prev)) out.push_back({prev, p});
+          prev = p;
+        }
+        if (!(prev == s.b)) out.push_back({prev, s.b});
+      }
+      segs = std::move(out);
+    }
+    // Zero-length and duplicate segments (either direction): keep the first.
+    std::vector<std::pair<std::pair<IPt, IPt>, std::size_t>> keys;
+    keys.reserve(segs.size());
+    for (std::size_t i = 0; i < segs.size(); ++i) {
+      if (segs[i].a == segs[i].b) {
+        changed = true;
+        continue;
+      }
+      IPt p = segs[i].a, q = segs[i].b;
+      if (q < p) std::swap(p, q);
+      keys.push_back({{p, q}, i});
+    }
+    std::sort(keys.begin(), keys.end(), [](const auto& u, const auto& v) {
+      if (!(u.first.first == v.first.first)) return u.first.first < v.first.first;
+      if (!(u.first.second == v.first.second)) return u.first.second < v.first.second;
+      return u.second < v.second;
+    });
+    std::vector<char> keep(segs.size(), 0);
+    for (std::size_t k = 0; k < keys.size(); ++k) {
+      if (k > 0 && keys[k].first.first == keys[k - 1].first.first && keys[k].first.second == keys[k - 1].first.second) {
+        changed = true;
+        continue;
+      }
+      keep[keys[k].second] = 1;
+    }
+    if (changed) {
+      std::vector<ISeg> out;
+      out.reserve(segs.size());
+      for (std::size_t i = 0; i < segs.size(); ++i)
+        if (keep[i]) out.push_back(segs[i]);
+      segs = std::move(out);
+    }
+    if (!changed) return;
+  }
+  throw std::runtime_error("EP graph: could not make the boundary segments non-crossing");
+}
+
+/// Sutherland–Hodgman clip of a polygon against a box (only used for polygons reaching
+/// far outside the world, to keep integer coordinates in Clipper's fast range).
+std::vector<Vec2> clip_to_box(const std::vector<Vec2>& poly, const Box& b) {
+  std::vector<Vec2> cur = poly;
+  for (int side = 0; side < 4 && !cur.empty(); ++side) {
+    auto inside = [&](Vec2 p) {
+      switch (side) {
+        case 0: return p.x >= b.min.x;
+        case 1: return p.x <= b.max.x;
+        case 2: return p.y >= b.min.y;
+        default: return p.y <= b.max.y;
+      }
+    };
+    auto cut = [&](Vec2 p, Vec2 q) {
+      double t = 0;
+      switch (side) {
+        case 0: t = (b.min.x - p.x) / (q.x - p.x); break;
+        case 1: t = (b.max.x - p.x) / (q.x - p.x); break;
+        case 2: t = (b.min.y - p.y) / (q.y - p.y); break;
+        default: t = (b.max.y - p.y) / (q.y - p.y); break;
+      }
+      Vec2 r = p + (q - p) * t;
+      if (side < 2) r.x = side == 0 ? b.min.x : b.max.x;
+      else r.y = side == 2 ? b.min.y : b.max.y;
+      return r;
+    };
+    std::vector<Vec2> out;
+    for (std::size_t i = 0; i < cur.size(); ++i) {
+      const Vec2 p = cur[i], q = cur[(i + 1) % cur.size()];
+      const bool ip = inside(p), iq = inside(q);
+      if (ip) out.push_back(p);
+      if (ip != iq) out.push_back(cut(p, q));
+    }
+    cur = std::move(out);
+  }
+  return cur;
+}
+
+}  // namespace
+
+EpSites ep_sites(const EpRegion& region) {
+  const Box& box = region.box;
+  if (!(box.width() > 0) || !(box.height() > 0) || !std::isfinite(box.width()) || !std::isfinite(box.height()))
+    throw std::invalid_argument("EP graph: the world bounds are empty");
+  EpSites out;
+  out.origin = {0.5 * (box.min.x + box.max.x), 0.5 * (box.min.y + box.max.y)};
+  const double half = 0.5 * std::max(box.width(), box.height());
+  const double limit = std::ldexp(1.0, 30);
+  int k = static_cast<int>(std::floor(std::log2(limit / half)));
+  while (half * std::ldexp(1.0, k) > limit) --k;
+  const double per_m = std::ldexp(1.0, k);
+  out.unit = std::ldexp(1.0, -k);
+  auto to_grid = [&](Vec2 p) {
+    return ClipperLib::IntPoint(static_cast<ClipperLib::cInt>(std::llround((p.x - out.origin.x) * per_m)),
+                                static_cast<ClipperLib::cInt>(std::llround((p.y - out.origin.y) * per_m)));
+  };
+
+  // Free space = box minus the union of the obstacles.
+  ClipperLib::Path frame{to_grid(box.min), to_grid({box.max.x, box.min.y}), to_grid(box.max), to_grid({box.min.x, box.max.y})};
+  const Box window{{out.origin.x - 2 * half, out.origin.y - 2 * half}, {out.origin.x + 2 * half, out.origin.y + 2 * half}};
+  ClipperLib::Paths clip;
+  clip.reserve(region.obstacles.size());
+  for (const Polygon& p : region.obstacles) {
+    if (p.size() < 3) continue;
+    const Box bb = bounding_box(p);
+    if (!bb.overlaps(box)) continue;
+    const bool far = !(window.contains(bb.min) && window.contains(bb.max));
+    const std::vector<Vec2> pts = far ? clip_to_box(p.vertices, window) : p.vertices;
+    if (pts.size() < 3) continue;
+    ClipperLib::Path path;
+    path.reserve(pts.size());
+    for (const Vec2& v : pts) path.push_back(to_grid(v));
+    clip.push_back(std::move(path));
+  }
+  std::vector<ISeg> segs;
+  auto add_ring = [&](const ClipperLib::Path& ring, bool hole) {
+    if (ring.size() < 3) return;
+    const bool ccw = ClipperLib::Orientation(ring);  // true: positive area (counter-clockwise)
+    const bool reverse = (ccw == hole);               // outer rings ccw, holes cw: free on the left
+    const std::size_t n = ring.size();
+    for (std::size_t i = 0; i < n; ++i) {
+      const ClipperLib::IntPoint& p = ring[reverse ? n - 1 - i : i];
+      const ClipperLib::IntPoint& q = ring[reverse ? (2 * n - 2 - i) % n : (i + 1) % n];
+      segs.push_back({{p.X, p.Y}, {q.X, q.Y}});
+    }
+  };
+  if (clip.empty()) {
+    add_ring(frame, false);
+  } else {
+    ClipperLib::Clipper c;
+    c.StrictlySimple(true);
+    c.AddPath(frame, ClipperLib::ptSubject, true);
+    c.AddPaths(clip, ClipperLib::ptClip, true);
+    ClipperLib::PolyTree tree;
+    c.Execute(ClipperLib::ctDifference, tree, ClipperLib::pftNonZero, ClipperLib::pftNonZero);
+    for (ClipperLib::PolyNode* node = tree.GetFirst(); node; node = node->GetNext())
+      add_ring(node->Contour, node->IsHole());
+  }
+  node_segments(segs);
+  out.segments.reserve(segs.size());
+  for (const ISeg& s : segs) {
+    out.segments.push_back({static_cast<std::int32_t>(s.a.x), static_cast<std::int32_t>(s.a.y),
+                            static_cast<std::int32_t>(s.b.x), static_cast<std::int32_t>(s.b.y)});
+  }
+  return out;
+}
+
+}  // namespace detail
+
+/// Builds an EpGraph from the Voronoi diagram; all geometry in grid units until finish().
+struct EpGraphBuilder {
+  using VD = boost::polygon::voronoi_diagram<double>;
+  using Cell = VD::cell_type;
+  using VEdge = VD::edge_type;
+  using Vertex = VD::vertex_type;
+  static constexpr std::size_t none = std::numeric_limits<std::size_t>::max();
+
+  EpGraph& g;
+  const detail::EpSites& sites;
+  const VD& vd;
+  double tau;   ///< effective threshold, grid units
+  double tol;   ///< arc tolerance, grid units
+  std::vector<std::size_t> vertex_node;
+
+  /// Segment endpoint incidences for the free-sector test at a vertex site.
+  struct Incident {
+    Vec2 at;
+    Vec2 dir;
+    bool outgoing;
+  };
+  std::vector<Incident> incidents;
+
+  struct Site {
+    bool is_point = false;
+    Vec2 p;     ///< point site
+    Vec2 a, b;  ///< segment site, free on the left of a -> b
+  };
+
+  Site site_of(const Cell& c) const {
+    const auto& s = sites.segments[c.source_index()];
+    Site r;
+    if (c.contains_point()) {
+      r.is_point = true;
+      r.p = c.source_category() == boost::polygon::SOURCE_CATEGORY_SEGMENT_START_POINT ? Vec2{double(s[0]), double(s[1])}
+                                                                                        : Vec2{double(s[2]), double(s[3])};
+    } else {
+      r.a = {double(s[0]), double(s[1])};
+      r.b = {double(s[2]), double(s[3])};
+    }
+    return r;
+  }
+
+  static int half_plane(Vec2 v) { return (v.y > 0 || (v.y == 0 && v.x > 0)) ? 0 : 1; }
+  /// Counter-clockwise angle of a is smaller than that of b (exact), both in [0, 2π).
+  static bool angle_less(Vec2 a, Vec2 b) {
+    const int ha = half_plane(a), hb = half_plane(b);
+    if (ha != hb) return ha < hb;
+    return cross_sign({0, 0}, a, {0, 0}, b) > 0;
+  }
+
+  /// True when direction d from boundary vertex p points into free space: the
+  /// incident segment direction just clockwise of d (or equal) is an outgoing one.
+  bool free_sector(Vec2 p, Vec2 d) const {
+    auto lo = std::lower_bound(incidents.begin(), incidents.end(), p, [](const Incident& i, Vec2 q) {
+      return i.at.x != q.x ? i.at.x < q.x : i.at.y < q.y;
+    });
+    const Incident* best = nullptr;
+    const Incident* last = nullptr;
+    for (auto it = lo; it != incidents.end() && it->at == p; ++it) {
+      if (!last || angle_less(last->dir, it->dir)) last = &*it;
+      if (!angle_less(d, it->dir) && (!best || angle_less(best->dir, it->dir))) best = &*it;
+    }
+    if (!best) best = last;
+    return best && best->outgoing;
+  }
+
+  std::size_t node_for(const Vertex* v, Vec2 pos, double r) {
+    const std::size_t idx = static_cast<std::size_t>(v - &vd.vertices().front());
+    if (vertex_node[idx] == none) {
+      vertex_node[idx] = g.nodes_.size();
+      g.nodes_.push_back({pos, r});
+    }
+    return vertex_node[idx];
+  }
+  std::size_t leaf(Vec2 pos, double r) {
+    g.nodes_.push_back({pos, r});
+    return g.nodes_.size() - 1;
+  }
+
+  /// Appends an edge from pending samples (points, clearances, and the integral of
+  /// 1/R between consecutive samples).
+  void emit(EpType type, std::size_t u, std::size_t v, const std::vector<Vec2>& pts, const std::vector<double>& rs,
+            const std::vector<double>& pieces) {
+    if (u == v || pts.size() < 2) return;
+    EpGraph::Edge e;
+    e.u = u;
+    e.v = v;
+    e.type = type;
+    e.first = g.samples_.size();
+    e.count = pts.size();
+    double s = 0, integral = 0, rmin = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      if (i > 0) {
+        s += distance(pts[i - 1], pts[i]);
+        integral += pieces[i - 1];
+      }
+      rmin = std::min(rmin, rs[i]);
+      g.samples_.push_back({pts[i], rs[i], s, integral});
+    }
+    e.length = s;
+    e.integral = integral;
+    e.min_clearance = rmin;
+    g.edges_.push_back(e);
+  }
+
+  /// ∫ dt / R for R linear from r0 to r1 over length len.
+  static double linear_integral(double len, double r0, double r1) {
+    if (std::abs(r1 - r0) <= 1e-9 * std::max(r0, r1)) return 2.0 * len / (r0 + r1);
+    return len * (std::log(r1) - std::log(r0)) / (r1 - r0);
+  }
+
+  /// A straight Voronoi edge A -> B. Clearance: linear between ra and rb (edge–edge) or
+  /// the distance to point site `focus` (vertex–vertex, and point–segment edges Boost
+  /// reports as linear).
+  void straight(EpType type, const VEdge& ve, Vec2 A, Vec2 B, bool point_site, Vec2 focus, double ra, double rb) {
+    const Vec2 D = B - A;
+    const double len = norm(D);
+    if (!(len > 0)) return;
+    std::vector<std::pair<double, double>> keep;
+    double t_min = -1;
+    auto r_at = [&](double t) {
+      if (point_site) return distance(A + D * t, focus);
+      return ra + t * (rb - ra);
+    };
+    if (point_site) {
+      const double a2 = dot(D, D), b = dot(A - focus, D), c = dot(A - focus, A - focus);
+      t_min = std::clamp(-b / a2, 0.0, 1.0);
+      if (r_at(t_min) >= tau) {
+        keep.push_back({0, 1});
+      } else {
+        const double disc = std::max(0.0, b * b - a2 * (c - tau * tau));
+        const double t1 = (-b - std::sqrt(disc)) / a2, t2 = (-b + std::sqrt(disc)) / a2;
+        if (t1 > 0) keep.push_back({0, std::min(1.0, t1)});
+        if (t2 < 1) keep.push_back({std::max(0.0, t2), 1});
+      }
+    } else {
+      if (ra >= tau && rb >= tau) {
+        keep.push_back({0, 1});
+      } else if (ra >= tau || rb >= tau) {
+        const double t = (tau - ra) / (rb - ra);
+        if (ra >= tau) keep.push_back({0, t});
+        else keep.push_back({t, 1});
+      }
+    }
+    const double min_len = 1e-6;  // grid units
+    Vec2 foot_dir = D / len;
+    for (auto [ta, tb] : keep) {
+      if ((tb - ta) * len < min_len) continue;
+      std::vector<Vec2> pts;
+      std::vector<double> rs;
+      auto add = [&](double t) {
+        pts.push_back(t == 0 ? A : t == 1 ? B : A + D * t);
+        rs.push_back(t == 0 && !point_site ? ra : t == 1 && !point_site ? rb : r_at(t));
+      };
+      add(ta);
+      if (point_site && (t_min - ta) * len > min_len && (tb - t_min) * len > min_len) add(t_min);
+      add(tb);
+      std::vector<double> pieces;
+      for (std::size_t i = 1; i < pts.size(); ++i) {
+        const double l = distance(pts[i - 1], pts[i]);
+        if (!point_site) {
+          pieces.push_back(linear_integral(l, rs[i - 1], rs[i]));
+        } else {
+          const double u0 = dot(pts[i - 1] - focus, foot_dir), u1 = dot(pts[i] - focus, foot_dir);
+          const double h = std::abs(cross(foot_dir, pts[i - 1] - focus));
+          if (h > 1e-12 * std::max(std::abs(u0), std::abs(u1))) {
+            pieces.push_back(std::abs(std::asinh(u1 / h) - std::asinh(u0 / h)));
+          } else {
+            pieces.push_back(std::abs(std::log(std::abs(u1) / std::abs(u0))));
+          }
+        }
+      }
+      const std::size_t u = ta == 0 ? node_for(ve.vertex0(), A, rs.front()) : leaf(pts.front(), rs.front());
+      const std::size_t v = tb == 1 ? node_for(ve.vertex1(), B, rs.back()) : leaf(pts.back(), rs.back());
+      emit(type, u, v, pts, rs, pieces);
+    }
+  }
+
+  /// A parabolic Voronoi edge A -> B between point site F and segment site (a, b).
+  void parabolic(const VEdge& ve, Vec2 A, Vec2 B, Vec2 F, Vec2 a, Vec2 b) {
+    const Vec2 e = (b - a) / norm(b - a);
+    Vec2 n = perp(e);
+    if (dot(F - a, n) < 0) n = -n;
+    const double d = dot(F - a, n), l1 = dot(F - a, e);
+    if (!(d > 1e-9)) return;
+    auto R = [&](double lam) { return (d * d + (lam - l1) * (lam - l1)) / (2 * d); };
+    auto P = [&](double lam) { return a + e * lam + n * R(lam); };
+    const double la = dot(A - a, e), lb = dot(B - a, e);
+    // Free side: a point of the arc strictly to the left of the segment site.
+    if (orient2d(a, b, P(0.5 * (la + lb))) <= 0) return;
+    const double tau_c = tau + tol;
+    const double w2 = 2 * d * tau_c - d * d;
+    const double w = w2 > 0 ? std::sqrt(w2) : 0;
+    const double lo = std::min(la, lb), hi = std::max(la, lb);
+    std::vector<std::pair<double, double>> keep;  // increasing λ
+    if (w <= 0) {
+      keep.push_back({lo, hi});
+    } else {
+      if (lo < l1 - w) keep.push_back({lo, std::min(hi, l1 - w)});
+      if (hi > l1 + w) keep.push_back({std::max(lo, l1 + w), hi});
+    }
+    const bool forward = la <= lb;
+    if (!forward) std::reverse(keep.begin(), keep.end());
+    const double min_len = 1e-6;
+    for (auto [p, q] : keep) {
+      if (q - p < min_len) continue;
+      // Sample [p, q] in increasing λ, each side of the apex from the apex outward: a chord
+      // [x, x + h] moving away from the apex deviates from the arc by h² / (8d) / sqrt(1 + m²)
+      // with m the slope at its midpoint, at least the slope at x.
+      std::vector<double> lams;
+      auto side = [&](double near, double far, std::vector<double>& outv) {
+        outv.push_back(near);
+        double x = near;
+        const double dir = far > near ? 1.0 : -1.0;
+        for (std::size_t guard = 0; guard < 1000000; ++guard) {
+          const double m = std::abs(x - l1) / d;
+          const double h = std::max(std::sqrt(8 * d * tol * std::sqrt(1 + m * m)), 1e-9 * std::abs(far - near));
+          if (std::abs(far - x) <= h) break;
+          x += dir * h;
+          outv.push_back(x);
+        }
+        outv.push_back(far);
+      };
+      if (p < l1 && l1 < q) {
+        std::vector<double> left, right;
+        side(l1, p, left);
+        side(l1, q, right);
+        lams.assign(left.rbegin(), left.rend());
+        lams.insert(lams.end(), right.begin() + 1, right.end());
+      } else if (q <= l1) {
+        std::vector<double> left;
+        side(q, p, left);
+        lams.assign(left.rbegin(), left.rend());
+      } else {
+        side(p, q, lams);
+      }
+      if (!forward) std::reverse(lams.begin(), lams.end());
+      const double start = forward ? p : q, end = forward ? q : p;
+      const bool at_a = start == la, at_b = end == lb;
+      std::vector<Vec2> pts;
+      std::vector<double> rs;
+      pts.reserve(lams.size());
+      rs.reserve(lams.size());
+      for (std::size_t i = 0; i < lams.size(); ++i) {
+        const double lam = lams[i];
+        const bool first = i == 0, last = i + 1 == lams.size();
+        pts.push_back(first && at_a ? A : last && at_b ? B : P(lam));
+        rs.push_back(R(lam));
+      }
+      std::vector<double> pieces;
+      for (std::size_t i = 1; i < lams.size(); ++i)
+        pieces.push_back(2 * std::abs(std::asinh((lams[i] - l1) / d) - std::asinh((lams[i - 1] - l1) / d)));
+      const std::size_t u = at_a ? node_for(ve.vertex0(), A, rs.front()) : leaf(pts.front(), rs.front());
+      const std::size_t v = at_b ? node_for(ve.vertex1(), B, rs.back()) : leaf(pts.back(), rs.back());
+      emit(EpType::vertex_edge, u, v, pts, rs, pieces);
+    }
+  }
+
+  static double line_distance(Vec2 p, Vec2 a, Vec2 b) { return std::abs(cross(b - a, p - a)) / norm(b - a); }
+
+  void run() {
+    for (const auto& s : sites.segments) {
+      const Vec2 a{double(s[0]), double(s[1])}, b{double(s[2]), double(s[3])};
+      incidents.push_back({a, b - a, true});
+      incidents.push_back({b, a - b, false});
+    }
+    std::sort(incidents.begin(), incidents.end(), [](const Incident& i, const Incident& j) {
+      return i.at.x != j.at.x ? i.at.x < j.at.x : i.at.y < j.at.y;
+    });
+    vertex_node.assign(vd.num_vertices(), none);
+    for (const VEdge& ve : vd.edges()) {
+      if (&ve > ve.twin()) continue;  // each twin pair once
+      if (!ve.is_primary() || !ve.is_finite()) continue;
+      const Site s0 = site_of(*ve.cell()), s1 = site_of(*ve.twin()->cell());
+      const Vec2 A{ve.vertex0()->x(), ve.vertex0()->y()}, B{ve.vertex1()->x(), ve.vertex1()->y()};
+      if (A == B) continue;
+      const Vec2 M = (A + B) * 0.5;
+      if (!s0.is_point && !s1.is_point) {
+        if (orient2d(s0.a, s0.b, M) <= 0 || orient2d(s1.a, s1.b, M) <= 0) continue;
+        straight(EpType::edge_edge, ve, A, B, false, {}, line_distance(A, s0.a, s0.b), line_distance(B, s0.a, s0.b));
+      } else if (s0.is_point && s1.is_point) {
+        if (!free_sector(s0.p, M - s0.p) || !free_sector(s1.p, M - s1.p)) continue;
+        straight(EpType::vertex_vertex, ve, A, B, true, s0.p, 0, 0);
+      } else {
+        const Site& pt = s0.is_point ? s0 : s1;
+        const Site& sg = s0.is_point ? s1 : s0;
+        if (ve.is_curved()) {
+          parabolic(ve, A, B, pt.p, sg.a, sg.b);
+        } else {
+          if (orient2d(sg.a, sg.b, M) <= 0) continue;
+          straight(EpType::vertex_edge, ve, A, B, true, pt.p, 0, 0);
+        }
+      }
+    }
+  }
+
+  /// Grid units to metres; adjacency.
+  void finish() {
+    const double u = sites.unit;
+    const Vec2 o = sites.origin;
+    for (EpGraph::Node& n : g.nodes_) {
+      n.position = o + n.position * u;
+      n.clearance *= u;
+    }
+    for (EpGraph::Sample& s : g.samples_) {
+      s.point = o + s.point * u;
+      s.clearance *= u;
+      s.s *= u;
+    }
+    for (EpGraph::Edge& e : g.edges_) {
+      e.length *= u;
+      e.min_clearance *= u;
+      // The ends are the nodes, exactly.
+      g.samples_[e.first].point = g.nodes_[e.u].position;
+      g.samples_[e.first + e.count - 1].point = g.nodes_[e.v].position;
+    }
+    std::vector<std::size_t> deg(g.nodes_.size() + 1, 0);
+    for (const EpGraph::Edge& e : g.edges_) {
+      ++deg[e.u];
+      ++deg[e.v];
+    }
+    g.offsets_.assign(g.nodes_.size() + 1, 0);
+    for (std::size_t i = 0; i < g.nodes_.size(); ++i) g.offsets_[i + 1] = g.offsets_[i] + deg[i];
+    g.adjacency_.assign(g.offsets_.back(), 0);
+    std::vector<std::size_t> fill(g.offsets_.begin(), g.offsets_.end() - 1);
+    for (std::size_t i = 0; i < g.edges_.size(); ++i) {
+      g.adjacency_[fill[g.edges_[i].u]++] = i;
+      g.adjacency_[fill[g.edges_[i].v]++] = i;
+    }
+    g.sites_.reserve(sites.segments.size());
+    for (const auto& s : sites.segments) {
+      g.sites_.push_back({o + Vec2{double(s[0]), double(s[1])} * u, o + Vec2{double(s[2]), double(s[3])} * u});
+    }
+  }
+};
+
+EpGraph::EpGraph(const EpRegion& region, const EpBuildOptions& options) {
+  if (!(options.threshold >= 0) || !std::isfinite(options.threshold))
+    throw std::invalid_argument("EP graph: threshold must be a finite number >= 0");
+  if (!(options.arc_tolerance > 0) || !std::isfinite(options.arc_tolerance))
+    throw std::invalid_argument("EP graph: arc_tolerance must be a finite number > 0");
+  threshold_ = options.threshold;
+  arc_tolerance_ = options.arc_tolerance;
+  const detail::EpSites sites = detail::ep_sites(region);
+  unit_ = sites.unit;
+  EpGraphBuilder::VD vd;
+  if (!sites.segments.empty()) {
+    boost::polygon::voronoi_builder<int> builder;
+    for (const auto& s : sites.segments) builder.insert_segment(s[0], s[1], s[2], s[3]);
+    builder.construct(&vd);
+  }
+  const double extent = std::max(region.box.width(), region.box.height());
+  const double tau = std::max(threshold_, 1e-9 * extent);
+  EpGraphBuilder b{*this, sites, vd, tau / sites.unit, arc_tolerance_ / sites.unit, {}, {}};
+  b.run();
+  b.finish();
+}
+
+std::vector<EpEdge> EpGraph::drawable() const {
+  std::vector<EpEdge> out;
+  out.reserve(edges_.size());
+  for (std::size_t i = 0; i < edges_.size(); ++i) {
+    EpEdge d;
+    const auto [b, e] = samples_of(i);
+    for (const Sample* s = b; s != e; ++s) d.points.push_back(s->point);
+    d.type = std::string(to_string(edges_[i].type));
+    d.min_clearance = edges_[i].min_clearance;
+    out.push_back(std::move(d));
+  }
+  return out;
+}
+
+}  // namespace freeway::planner
