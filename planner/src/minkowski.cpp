@@ -1,7 +1,10 @@
 #include "freeway/planner/minkowski.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstddef>
+
+#include <clipper.hpp>
 
 #include "freeway/core/decomposition.hpp"
 #include "freeway/core/predicates.hpp"
@@ -149,6 +152,37 @@ std::vector<Polygon> minkowski_sum(const Polygon& a, const Polygon& b) {
   if (ca && cb) return {minkowski_sum_convex(na, nb)};
   return minkowski_sum_pieces(ca ? std::vector<Polygon>{na} : convex_decomposition(na),
                               cb ? std::vector<Polygon>{nb} : convex_decomposition(nb));
+}
+
+std::vector<Polygon> minkowski_sum_clipper(const Polygon& a, const Polygon& b) {
+  const Polygon na = normalize(a), nb = normalize(b);
+  if (na.size() < 3 || nb.size() < 3) return minkowski_sum(a, b);
+  double M = 0.0;
+  for (const Polygon* p : {&na, &nb})
+    for (const Vec2& v : p->vertices) M = std::max({M, std::abs(v.x), std::abs(v.y)});
+  int e = 0;
+  std::frexp(2.0 * M, &e);  // sums stay below 2^e
+  const double scale = std::ldexp(1.0, 52 - e);
+  auto to_path = [&](const Polygon& p) {
+    ClipperLib::Path path;
+    for (const Vec2& v : p.vertices) path.emplace_back(std::llround(v.x * scale), std::llround(v.y * scale));
+    return path;
+  };
+  ClipperLib::Paths sum;
+  ClipperLib::MinkowskiSum(to_path(nb), to_path(na), sum, true);
+  std::vector<Polygon> parts;
+  parts.reserve(sum.size() + 2);
+  for (const ClipperLib::Path& path : sum) {
+    Polygon p;
+    for (const ClipperLib::IntPoint& ip : path) p.vertices.push_back({static_cast<double>(ip.X) / scale, static_cast<double>(ip.Y) / scale});
+    parts.push_back(std::move(p));
+  }
+  Polygon a_at = na, b_at = nb;
+  for (Vec2& v : a_at.vertices) v += nb[0];
+  for (Vec2& v : b_at.vertices) v += na[0];
+  parts.push_back(std::move(a_at));
+  parts.push_back(std::move(b_at));
+  return polygon_union(parts);
 }
 
 Polygon reflected_robot(const Polygon& robot, double theta) {

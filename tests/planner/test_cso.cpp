@@ -249,8 +249,8 @@ TEST(CsoPlanner, SpaceIsReusedAcrossQueries) {
 }
 
 TEST(CsoPlanner, BundledScenariosMeetTheirExpectations) {
-  for (const char* name : {"figure1-triangle", "narrow-gap", "triangle-field", "bug-trap", "rooms-doors", "maze",
-                           "unreachable", "open-space"}) {
+  for (const char* name : {"figure1-triangle", "narrow-gap", "triangle-field", "bug-trap", "rooms-doors",
+                           "corridor-passage", "maze", "unreachable", "open-space"}) {
     const fw::Scenario s = fw::scenarios::load_scenario(std::string(FREEWAY_SCENARIO_DIR) + "/" + name + ".json");
     const fw::Plan p = run(s);
     const fw::Expectation& e = s.expect.for_method("cso");
@@ -270,11 +270,13 @@ TEST(CsoPlanner, BundledScenariosMeetTheirExpectations) {
 }
 
 TEST(CsoPlanner, ZeroWidthPassageIsClosed) {
-  // corridor-passage: a 0.6 m passage for a 0.5 m square robot. Without margin the
-  // C-space passage is 2.95 < y < 3.05 and the straight path of 18 m is found. With the
-  // scenario's margin of 0.05 m the grown jaws meet along y = 3 (they overlap slightly,
-  // as the margin polygon contains the disk): like a pinch, a zero-width passage is closed.
-  const fw::Scenario s = fw::scenarios::load_scenario(std::string(FREEWAY_SCENARIO_DIR) + "/corridor-passage.json");
+  // A 0.6 m passage for a 0.5 m square robot. Without margin the C-space passage is
+  // 2.95 < y < 3.05 and the straight path of 18 m is found. With a margin of 0.05 m the
+  // grown jaws meet along y = 3 (they overlap slightly, as the margin polygon contains
+  // the disk): like a pinch, a zero-width passage is closed.
+  auto s = scene({{0, 0}, {20, 6}}, fw::rectangle(-0.25, -0.25, 0.5, 0.5),
+                 {fw::rectangle(9, 0, 1, 2.7), fw::rectangle(9, 3.3, 1, 2.7)}, {1, 3, 0}, {19, 3, 0});
+  s.planner["margin"] = 0.05;
   const fw::Plan p0 = run(s, {{"margin", 0.0}});
   ASSERT_EQ(p0.status, fw::PlanStatus::found);
   EXPECT_NEAR(p0.length, 18.0, 1e-9);
