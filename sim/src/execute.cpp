@@ -170,18 +170,19 @@ class ClearanceProbe : public b2QueryCallback {
 
     double radius = std::isfinite(hint) && hint > 0.0 ? hint : 0.05;
     for (;;) {
-      candidates_.clear();
-      const double r = radius * (1.0 + 1e-6) + 1e-4;  // float rounding of the query box
-      b2AABB q;
-      q.lowerBound = detail::to_b2({rb.min.x - r, rb.min.y - r});
-      q.upperBound = detail::to_b2({rb.max.x + r, rb.max.y + r});
-      scene_.world.QueryAABB(this, q);
+      // Every piece within `radius` of the robot has its box within `radius` of the
+      // robot's box, so it is among the candidates of any earlier query whose box
+      // covers the robot's box grown by `radius`; otherwise query again, with room to
+      // move before the next query.
+      if (!covers(rb, radius)) query(rb, 2.0 * radius + 0.1);
       // Nearest bound first; ties by index, so the order never depends on the tree.
       ranked_.clear();
       for (std::size_t idx : candidates_) {
+        const double gap = box_gap(rb, scene_.pieces[idx].box);
+        if (gap > radius) continue;
         double lb = kInf;
         for (std::size_t k = 0; k < robot_pieces; ++k) lb = std::min(lb, bound(k, idx));
-        lb = std::max(lb, box_gap(rb, scene_.pieces[idx].box));
+        lb = std::max(lb, gap);
         if (lb <= radius) ranked_.push_back({lb, idx});
       }
       std::sort(ranked_.begin(), ranked_.end());
@@ -219,7 +220,30 @@ class ClearanceProbe : public b2QueryCallback {
   }
 
  private:
+  bool covers(const Box& rb, double radius) const {
+    return queried_ && covered_.min.x <= rb.min.x - radius && covered_.min.y <= rb.min.y - radius &&
+           covered_.max.x >= rb.max.x + radius && covered_.max.y >= rb.max.y + radius;
+  }
+
+  /// Candidates: every static piece whose broadphase box meets the robot's box grown
+  /// by `radius`.
+  void query(const Box& rb, double radius) {
+    candidates_.clear();
+    covered_ = {{rb.min.x - radius, rb.min.y - radius}, {rb.max.x + radius, rb.max.y + radius}};
+    // Slack for the single-precision query box.
+    const double extent = std::max({std::abs(covered_.min.x), std::abs(covered_.min.y),
+                                    std::abs(covered_.max.x), std::abs(covered_.max.y)});
+    const double slack = 1e-3 + 1e-6 * extent;
+    b2AABB q;
+    q.lowerBound = detail::to_b2({covered_.min.x - slack, covered_.min.y - slack});
+    q.upperBound = detail::to_b2({covered_.max.x + slack, covered_.max.y + slack});
+    scene_.world.QueryAABB(this, q);
+    queried_ = true;
+  }
+
   const detail::Scene& scene_;
+  Box covered_;
+  bool queried_ = false;
   std::vector<Polygon> local_;
   std::vector<Polygon> world_;
   std::vector<Axes> world_axes_;
