@@ -5,6 +5,8 @@ add_library(freeway_planner
   src/roadmap.cpp
   src/cso.cpp
   src/search.cpp
-  src/ep_graph.cpp)
+  src/ep_graph.cpp
+  src/ep_space.cpp
+  src/ep_planner.cpp)
 target_include_directories(freeway_planner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(freeway_planner PUBLIC freeway_core PRIVATE PkgConfig::POLYCLIPPING Boost::headers)

@@ -1,0 +1,159 @@
+// The "ep" planner: options, the process-wide preprocessing cache and the Plan.
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "freeway/planner/ep.hpp"
+
+namespace freeway::planner {
+namespace detail {
+namespace {
+
+/// Everything an EpSpace depends on, compared exactly.
+struct EpCacheKey {
+  Box bounds;
+  std::vector<Polygon> obstacles;
+  Polygon robot;
+  EpMode mode = EpMode::rotate_anywhere;
+  double margin = 0, arc_tolerance = 0, theta = 0;
+  bool operator==(const EpCacheKey&) const = default;
+};
+
+EpCacheKey ep_key_of(const Scenario& s, EpMode mode, double margin, double arc_tolerance, double theta) {
+  EpCacheKey k;
+  k.bounds = s.bounds;
+  for (const Obstacle& o : s.obstacles) k.obstacles.push_back(o.polygon);
+  k.robot = s.robot.polygon;
+  k.mode = mode;
+  k.margin = margin;
+  k.arc_tolerance = arc_tolerance;
+  k.theta = mode == EpMode::fixed ? theta : 0.0;
+  return k;
+}
+
+std::mutex ep_cache_mutex;
+std::shared_ptr<const EpSpace> ep_cached_space;
+EpCacheKey ep_cached_key;
+
+std::shared_ptr<const EpSpace> ep_space_for(const Scenario& s, EpMode mode, double margin, double arc_tolerance,
+                                            double theta) {
+  EpCacheKey key = ep_key_of(s, mode, margin, arc_tolerance, theta);
+  {
+    std::lock_guard<std::mutex> lock(ep_cache_mutex);
+    if (ep_cached_space && ep_cached_key == key) return ep_cached_space;
+  }
+  auto space = std::make_shared<const EpSpace>(s, mode, margin, arc_tolerance, theta);
+  std::lock_guard<std::mutex> lock(ep_cache_mutex);
+  ep_cached_space = space;
+  ep_cached_key = std::move(key);
+  return space;
+}
+
+EpObjective parse_objective(const std::string& s) {
+  if (s == "max-clearance") return EpObjective::max_clearance;
+  if (s == "weighted") return EpObjective::weighted;
+  return EpObjective::shortest;
+}
+
+}  // namespace
+}  // namespace detail
+
+Plan EpPlanner::plan(const Scenario& s, const ParamMap& options) {
+  Plan plan;
+  plan.scenario = s.name;
+  plan.method = "ep";
+  const SearchAlgorithm algorithm =
+      parse_search(param_string(options, "search", "astar")).value_or(SearchAlgorithm::astar);
+  plan.search = std::string(to_string(algorithm));
+  const double margin = std::max(0.0, param_number(options, "margin", param_number(s.planner, "margin", 0.0)));
+  const double tol = param_number(options, "arc_tolerance", 1e-3);
+  const double arc_tolerance = tol > 0 && std::isfinite(tol) ? tol : 1e-3;
+  const EpMode mode = param_string(options, "mode", "rotate-anywhere") == "fixed" ? EpMode::fixed : EpMode::rotate_anywhere;
+  EpQueryOptions q;
+  q.objective = detail::parse_objective(param_string(options, "objective", "shortest"));
+  q.search = algorithm;
+  q.clearance_weight = std::max(0.0, param_number(options, "clearance_weight", 1.0));
+  const bool geometry = param_bool(options, "geometry", false);
+  plan.margin = margin;
+  const double theta = s.start.theta;
+
+  const std::shared_ptr<const EpSpace> space = detail::ep_space_for(s, mode, margin, arc_tolerance, theta);
+  const EpQueryResult r = space->query(s.start.position(), s.goal.position(), q);
+  plan.status = r.status;
+  plan.message = r.message;
+  plan.stats.preprocess_ms = space->preprocess_ms();
+  plan.stats.query_ms = r.query_ms;
+  plan.stats.nodes = space->graph().nodes().size();
+  plan.stats.edges = space->graph().edges().size();
+  plan.stats.expanded = r.expanded;
+  if (r.status == PlanStatus::found) {
+    for (const Vec2& p : r.path) plan.waypoints.push_back({p.x, p.y, theta});
+    plan.motions.assign(plan.waypoints.size() - 1, Motion::translate);
+    double s_along = 0;
+    for (std::size_t i = 0; i < r.path.size(); ++i) {
+      if (i > 0) s_along += distance(r.path[i - 1], r.path[i]);
+      plan.clearance_profile.push_back({s_along, r.clearance[i]});
+    }
+    double clearance = space->translation_clearance(plan.waypoints);
+    if (s.goal.theta != theta) {
+      if (mode == EpMode::rotate_anywhere) {
+        // Turning in place at the goal: the robot stays inside the disk of its radius
+        // around the reference point, whose clearance is at least radius + margin.
+        plan.waypoints.push_back({s.goal.x, s.goal.y, s.goal.theta});
+        plan.motions.push_back(Motion::rotate);
+        plan.clearance_profile.push_back({s_along, r.clearance.back()});
+        clearance = std::min(clearance, std::max(0.0, space->clearance(s.goal.position()) - s.robot.radius()));
+      } else {
+        plan.message = "fixed orientation: the goal orientation is not honoured";
+      }
+    }
+    plan.length = path_length(plan.waypoints);
+    if (std::isfinite(clearance)) plan.min_clearance = clearance;
+  }
+  if (geometry) {
+    PlanGeometry g;
+    g.ep_graph = space->graph().drawable();
+    g.roadmap = r.connections;
+    plan.geometry = std::move(g);
+  }
+  return plan;
+}
+
+PlannerInfo ep_planner_info() {
+  using K = ParamSpec::Kind;
+  PlannerInfo info;
+  info.name = "ep";
+  info.summary =
+      "equidistant paths (\"freeways\"): routes along the generalised Voronoi diagram of the obstacles and walls, "
+      "pruned below robot radius + margin so the robot may turn anywhere on it; shortest, max-clearance or "
+      "clearance-weighted";
+  info.params = {
+      ParamSpec{"objective", K::choice, ParamValue{std::string("shortest")},
+                "shortest: length along the EP; max-clearance: largest bottleneck clearance, then length; weighted: "
+                "length + clearance_weight * integral of 1/clearance",
+                {"shortest", "max-clearance", "weighted"}},
+      ParamSpec{"search", K::choice, ParamValue{std::string("astar")}, "graph search on the EP graph",
+                {"astar", "dijkstra", "bfs", "best-first"}},
+      ParamSpec{"margin", K::number, ParamValue{0.0},
+                "safety margin in metres kept beyond the robot radius (scenario planner.margin when set)", {}, 0.0, 1e6},
+      ParamSpec{"clearance_weight", K::number, ParamValue{1.0},
+                "weight (metres) of the integral of 1/clearance in the weighted objective", {}, 0.0, 1e6},
+      ParamSpec{"arc_tolerance", K::number, ParamValue{1e-3},
+                "largest distance in metres between a sampled parabolic arc and the true curve", {}, 1e-6, 1e3},
+      ParamSpec{"mode", K::choice, ParamValue{std::string("rotate-anywhere")},
+                "rotate-anywhere: EP of the obstacles, pruned below robot radius + margin, the robot turns at the "
+                "goal; fixed: EP of the C-obstacles at the start orientation, pruned below the margin",
+                {"rotate-anywhere", "fixed"}},
+      ParamSpec{"geometry", K::boolean, ParamValue{false}, "include the EP graph and the start/goal connectors in the plan",
+                {}},
+  };
+  info.make = [] { return std::make_unique<EpPlanner>(); };
+  return info;
+}
+
+}  // namespace freeway::planner
