@@ -589,11 +589,14 @@ Execution execute(const Scenario& s, const Plan& plan, const SimOptions& opt) {
                          "\") is below the required " + metres(ex.required_clearance));
   }
   if (!ex.reached_goal) {
-    std::string r = "did not reach the goal within " + seconds(ex.time_limit) + ": ended " +
-                    metres(ex.goal_position_error) + " from it (tolerance " +
-                    metres(opt.position_tolerance) + ")";
-    if (check_angle) {
-      r += " and " + format_g(ex.goal_angle_error, 4) + " rad off its heading (tolerance " +
+    std::string r = "did not reach the goal within " + seconds(ex.time_limit) + ":";
+    if (ex.goal_position_error > opt.position_tolerance) {
+      r += " ended " + metres(ex.goal_position_error) + " from it (tolerance " +
+           metres(opt.position_tolerance) + ")";
+    }
+    if (ex.goal_angle_error > opt.angle_tolerance) {
+      if (ex.goal_position_error > opt.position_tolerance) r += " and";
+      r += " " + format_g(ex.goal_angle_error, 4) + " rad off its heading (tolerance " +
            format_g(opt.angle_tolerance, 4) + " rad)";
     }
     ex.reasons.push_back(r);

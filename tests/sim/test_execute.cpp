@@ -286,12 +286,13 @@ TEST(Execute, GoalNotReachedIsAReason) {
   Scenario s = make_scenario(square(0.2), {}, {2, 5, 0}, {12, 5, 0});
   SimOptions o = plain_options(s);
   o.time_limit = 8.0;
+  o.position_tolerance = 0.02;
   Execution ex = execute(s, straight(s.start, {6, 5, 0}, 0.3), o);
   EXPECT_FALSE(ex.pass);
   EXPECT_FALSE(ex.reached_goal);
   EXPECT_NEAR(ex.sim_time, 8.0, 1e-9);
   ASSERT_EQ(ex.reasons.size(), 1u);
-  EXPECT_NE(ex.reasons[0].find("did not reach the goal within 8 s"), std::string::npos) << ex.reasons[0];
+  EXPECT_EQ(ex.reasons[0], "did not reach the goal within 8 s: ended 6 m from it (tolerance 0.02 m)");
   EXPECT_NEAR(ex.goal_position_error, 6.0, 1e-4);
 }
 
