@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 #include <numbers>
 #include <string>
 
@@ -34,14 +33,25 @@ int circle_segments(double radius) {
 
 }  // namespace
 
-void Canvas::clear() {
+void Canvas::clear(Rgba background) {
   vertices_.clear();
   commands_.clear();
+  background_ = background;
+  static_set_ = false;
+  static_vertices_ = static_commands_ = 0;
 }
 
-void Canvas::begin(Pass p) {
-  if (commands_.empty() || commands_.back().pass != p) {
-    commands_.push_back({p, vertices_.size(), 0});
+void Canvas::end_static() {
+  static_set_ = true;
+  static_vertices_ = vertices_.size();
+  static_commands_ = commands_.size();
+}
+
+void Canvas::begin(Pass p, bool blend, bool lines) {
+  // A command never spans the static/dynamic boundary.
+  if (commands_.empty() || (static_set_ && commands_.size() == static_commands_) || commands_.back().pass != p || commands_.back().blend != blend ||
+      commands_.back().lines != lines) {
+    commands_.push_back({p, blend, lines, vertices_.size(), 0});
   }
 }
 
@@ -51,7 +61,7 @@ void Canvas::push(Vec2 p, Rgba c) {
 }
 
 void Canvas::triangle(Vec2 a, Vec2 b, Vec2 c, Rgba col) {
-  begin(Pass::color);
+  begin(Pass::color, col.a != 255);
   push(a, col);
   push(b, col);
   push(c, col);
@@ -70,32 +80,104 @@ void Canvas::convex(const std::vector<Vec2>& pts, Rgba col) {
   for (std::size_t i = 1; i + 1 < pts.size(); ++i) triangle(pts[0], pts[i], pts[i + 1], col);
 }
 
-void Canvas::even_odd(const std::vector<std::vector<Vec2>>& rings, Rgba col) {
-  double x0 = std::numeric_limits<double>::infinity(), y0 = x0;
-  double x1 = -x0, y1 = -x0;
-  bool any = false;
-  for (const auto& ring : rings) {
-    if (ring.size() < 3) continue;
-    if (!any) begin(Pass::stencil_mark);
-    any = true;
-    for (std::size_t i = 1; i + 1 < ring.size(); ++i) {
-      push(ring[0], col);
-      push(ring[i], col);
-      push(ring[i + 1], col);
+namespace {
+
+struct Bounds {
+  double x0, y0, x1, y1;
+  bool overlaps(const Bounds& o) const {
+    return x0 <= o.x1 && o.x0 <= x1 && y0 <= o.y1 && o.y0 <= y1;
+  }
+};
+
+Bounds bounds_of(const std::vector<Vec2>& ring) {
+  Bounds b{ring[0].x, ring[0].y, ring[0].x, ring[0].y};
+  for (const Vec2& p : ring) {
+    b.x0 = std::min(b.x0, p.x);
+    b.y0 = std::min(b.y0, p.y);
+    b.x1 = std::max(b.x1, p.x);
+    b.y1 = std::max(b.y1, p.y);
+  }
+  return b;
+}
+
+/// Strictly convex or with collinear vertices, either orientation, no self-overlap
+/// (turns all of one sign and winding once).
+bool convex_ring(const std::vector<Vec2>& r) {
+  const std::size_t n = r.size();
+  int sign = 0;
+  double turning = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec2 a = r[i], b = r[(i + 1) % n], c = r[(i + 2) % n];
+    const Vec2 u = b - a, v = c - b;
+    const double k = cross(u, v);
+    if (k != 0.0) {
+      const int s = k > 0 ? 1 : -1;
+      if (sign != 0 && s != sign) return false;
+      sign = s;
+    } else if (dot(u, v) < 0.0) {
+      return false;  // folds back on itself
     }
-    for (const Vec2& p : ring) {
-      x0 = std::min(x0, p.x);
-      y0 = std::min(y0, p.y);
-      x1 = std::max(x1, p.x);
-      y1 = std::max(y1, p.y);
+    turning += std::atan2(k, dot(u, v));
+  }
+  return sign != 0 && std::abs(std::abs(turning) - 2.0 * std::numbers::pi) < 1e-6;
+}
+
+}  // namespace
+
+void Canvas::even_odd(const std::vector<std::vector<Vec2>>& rings, Rgba col) {
+  std::vector<std::size_t> idx;
+  std::vector<Bounds> boxes;
+  for (std::size_t i = 0; i < rings.size(); ++i) {
+    if (rings[i].size() < 3) continue;
+    idx.push_back(i);
+    boxes.push_back(bounds_of(rings[i]));
+  }
+  // A ring that shares no bounding-box area with another cannot interact with it under
+  // the even-odd rule; when it is also convex, its fan is exactly its region.
+  std::vector<char> alone(idx.size(), 1);
+  std::vector<std::size_t> order(idx.size());
+  for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+  std::sort(order.begin(), order.end(),
+            [&](std::size_t a, std::size_t b) { return boxes[a].x0 < boxes[b].x0; });
+  for (std::size_t a = 0; a < order.size(); ++a) {
+    for (std::size_t b = a + 1; b < order.size() && boxes[order[b]].x0 <= boxes[order[a]].x1; ++b) {
+      if (boxes[order[a]].overlaps(boxes[order[b]])) alone[order[a]] = alone[order[b]] = 0;
     }
   }
-  if (!any) return;
-  // The cover quad encloses every marked sample (with a pixel to spare), so the cover
-  // pass leaves the stencil all zero again.
-  begin(Pass::stencil_cover);
-  const Vec2 a{x0 - 1, y0 - 1}, b{x1 + 1, y0 - 1}, c{x1 + 1, y1 + 1}, d{x0 - 1, y1 + 1};
-  for (Vec2 p : {a, b, c, a, c, d}) push(p, col);
+  std::vector<const std::vector<Vec2>*> rest;
+  for (std::size_t k = 0; k < idx.size(); ++k) {
+    const auto& ring = rings[idx[k]];
+    if (alone[k] && convex_ring(ring)) {
+      convex(ring, col);
+    } else {
+      rest.push_back(&ring);
+    }
+  }
+  if (!rest.empty()) stencil_fill(rest, col);
+}
+
+void Canvas::stencil_fill(const std::vector<const std::vector<Vec2>*>& rings, Rgba col) {
+  // Mark: a fan over every ring inverts the stencil bit, leaving it set exactly where an
+  // odd number of fan triangles overlap (the even-odd interior). Cover: the same
+  // triangles again, so every marked sample is reached (and nothing outside the fans
+  // is touched); the first hit blends and clears the bit, so each sample is blended
+  // once and the stencil is all zero afterwards.
+  const std::size_t first = vertices_.size();
+  begin(Pass::stencil_mark, false);
+  for (const auto* ring : rings) {
+    for (std::size_t i = 1; i + 1 < ring->size(); ++i) {
+      push((*ring)[0], col);
+      push((*ring)[i], col);
+      push((*ring)[i + 1], col);
+    }
+  }
+  const std::size_t last = vertices_.size();
+  begin(Pass::stencil_cover, col.a != 255);
+  vertices_.reserve(last + (last - first));
+  for (std::size_t i = first; i < last; ++i) {
+    vertices_.push_back(vertices_[i]);
+    ++commands_.back().count;
+  }
 }
 
 void Canvas::line(Vec2 a, Vec2 b, double width, Rgba col) {
@@ -104,6 +186,12 @@ void Canvas::line(Vec2 a, Vec2 b, double width, Rgba col) {
   if (len <= 0.0) return;
   const Vec2 n = perp(d) * (0.5 * width / len);
   quad(a + n, b + n, b - n, a - n, col);
+}
+
+void Canvas::hairline(Vec2 a, Vec2 b, Rgba col) {
+  begin(Pass::color, col.a != 255, true);
+  push(a, col);
+  push(b, col);
 }
 
 void Canvas::polyline(const std::vector<Vec2>& pts, double width, Rgba col, bool closed,

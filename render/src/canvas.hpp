@@ -25,13 +25,17 @@ enum class Pass { color, stencil_mark, stencil_cover };
 
 struct DrawCmd {
   Pass pass;
+  bool blend;         ///< false when every vertex is opaque (blending off is faster)
+  bool lines;         ///< GL_LINES of width 1 (else GL_TRIANGLES)
   std::size_t first;  ///< first vertex
-  std::size_t count;  ///< vertices (a multiple of 3)
+  std::size_t count;  ///< vertices (a multiple of 3, or of 2 for lines)
 };
 
 class Canvas {
  public:
-  void clear();
+  /// Empties the canvas and sets the colour the frame starts with.
+  void clear(Rgba background);
+  Rgba background() const { return background_; }
 
   void triangle(Vec2 a, Vec2 b, Vec2 c, Rgba col);
   /// Quadrilateral a-b-c-d (convex, in order).
@@ -40,9 +44,14 @@ class Canvas {
   /// A convex polygon (a triangle fan).
   void convex(const std::vector<Vec2>& pts, Rgba col);
   /// The even-odd region of all rings together (any orientation, holes, non-convex).
+  /// Rings whose bounding boxes meet no other ring's and that are convex are filled
+  /// directly; the rest with the stencil (mark with GL_INVERT, then cover).
   void even_odd(const std::vector<std::vector<Vec2>>& rings, Rgba col);
   /// A segment drawn as a quad `width` pixels wide.
   void line(Vec2 a, Vec2 b, double width, Rgba col);
+  /// A segment one pixel wide, drawn as a GL line (one primitive per segment, which
+  /// the rasterizer handles much faster than a thin two-triangle quad).
+  void hairline(Vec2 a, Vec2 b, Rgba col);
   /// Segments between consecutive points (and last to first when closed); with
   /// round_joins a disc covers every vertex (use for opaque colours only).
   void polyline(const std::vector<Vec2>& pts, double width, Rgba col, bool closed,
@@ -59,15 +68,26 @@ class Canvas {
   /// Height of capital letters at scale 1, pixels.
   static constexpr double kCapHeight = 7.0;
 
+  /// Marks the end of the static part: what was added so far is the same from frame
+  /// to frame of a run (world, obstacles, roadmap, path), what follows changes.
+  void end_static();
+  /// Vertices and commands of the static part (everything when end_static() was not called).
+  std::size_t static_vertices() const { return static_set_ ? static_vertices_ : vertices_.size(); }
+  std::size_t static_commands() const { return static_set_ ? static_commands_ : commands_.size(); }
+
   const std::vector<Vertex>& vertices() const { return vertices_; }
   const std::vector<DrawCmd>& commands() const { return commands_; }
 
  private:
-  void begin(Pass p);
+  void begin(Pass p, bool blend, bool lines = false);
+  void stencil_fill(const std::vector<const std::vector<Vec2>*>& rings, Rgba col);
   void push(Vec2 p, Rgba c);
 
   std::vector<Vertex> vertices_;
   std::vector<DrawCmd> commands_;
+  Rgba background_{};
+  bool static_set_ = false;
+  std::size_t static_vertices_ = 0, static_commands_ = 0;
 };
 
 }  // namespace freeway::render::detail

@@ -14,6 +14,13 @@ Rgba lerp(Rgba a, Rgba b, double t) {
   return {mix(a.r, b.r), mix(a.g, b.g), mix(a.b, b.b), mix(a.a, b.a)};
 }
 
+/// `top` blended over the opaque colour `bottom`.
+Rgba opaque_over(Rgba top, Rgba bottom) {
+  Rgba out = lerp(bottom, top, top.a / 255.0);
+  out.a = 255;
+  return out;
+}
+
 /// Everything the layer functions share.
 struct Ctx {
   const FrameLayers& f;
@@ -66,9 +73,17 @@ struct Ctx {
   }
 };
 
-void draw_world(Ctx& x, const Box& view) {
+/// The letterbox: up to four bars around the view (the frame starts as background,
+/// which is cheaper than filling the view).
+void draw_letterbox(Ctx& x, const Box& view) {
   const Vec2 a = x.px(view.min), b = x.px(view.max);
-  x.c.rect(a.x, b.y, b.x, a.y, x.pal.background);
+  const double W = x.cam.width, H = x.cam.height;
+  const double left = std::clamp(a.x, 0.0, W), right = std::clamp(b.x, 0.0, W);
+  const double top = std::clamp(b.y, 0.0, H), bottom = std::clamp(a.y, 0.0, H);
+  if (top > 0) x.c.rect(0, 0, W, top, x.pal.letterbox);
+  if (bottom < H) x.c.rect(0, bottom, W, H, x.pal.letterbox);
+  if (left > 0) x.c.rect(0, top, left, bottom, x.pal.letterbox);
+  if (right < W) x.c.rect(right, top, W, bottom, x.pal.letterbox);
 }
 
 void draw_bounds(Ctx& x, const Box& view) {
@@ -287,19 +302,22 @@ void compose(const FrameLayers& f, const RenderOptions& o, const Camera& cam, Ca
   const Palette& p = o.palette;
   const Box view = frame_view(f);
 
-  draw_world(x, view);
+  c.clear(p.background);
+  draw_letterbox(x, view);
 
   // C-obstacles under the obstacles they grow from.
   if (!f.cso_rings.empty()) {
     std::vector<std::vector<Vec2>> rings;
     rings.reserve(f.cso_rings.size());
     for (const auto& ring : f.cso_rings) rings.push_back(x.pixels(ring));
-    c.even_odd(rings, p.cso);
+    // The first layer over the uniform background: blend once here, draw opaque.
+    c.even_odd(rings, opaque_over(p.cso, p.background));
   }
   draw_obstacles(x);
   draw_bounds(x, view);
 
-  for (const auto& [a, b] : f.roadmap) c.line(x.px(a), x.px(b), 1.0 * u, p.roadmap);
+  // Hairlines at every resolution: the roadmap can have thousands of edges.
+  for (const auto& [a, b] : f.roadmap) c.hairline(x.px(a), x.px(b), p.roadmap);
   for (const auto& alt : f.alternatives) {
     c.polyline(x.pixels(alt, 0.5), 1.5 * u, p.alternative, false, false);
   }
@@ -312,6 +330,11 @@ void compose(const FrameLayers& f, const RenderOptions& o, const Camera& cam, Ca
     c.polyline(pts, 6.5 * u, p.path_edge, false, true);
     c.polyline(pts, 4.0 * u, p.path, false, true);
   }
+  draw_names(x);
+  // Everything above changes rarely between the frames of a run; the renderer keeps
+  // its pixels and redraws only what follows when it is unchanged.
+  c.end_static();
+
   for (const Pose& g : f.ghost_poses) draw_robot(x, g, p.ghost, {p.ghost.r, p.ghost.g, p.ghost.b, 110}, false);
   if (!f.trail.empty()) c.polyline(x.pixels(f.trail, 1.0), 2.0 * u, p.trail, false, true);
   if (f.robot_pose) draw_robot(x, *f.robot_pose, p.robot, p.robot_edge, true);
@@ -329,7 +352,6 @@ void compose(const FrameLayers& f, const RenderOptions& o, const Camera& cam, Ca
     c.disc(x.px(q), 4.5 * u, p.contact);
   }
 
-  draw_names(x);
   if (!f.overlay_lines.empty()) draw_panel_text(x, 8.0 * u, 8.0 * u, f.overlay_lines);
   if (o.legend) draw_legend(x);
 }

@@ -7,8 +7,8 @@
 
 namespace freeway::render::detail {
 
-/// Appends every layer of `f`, bottom to top, to `c` (the clear colour is the
-/// palette's letterbox).
+/// Clears `c` and fills it with every layer of `f`, bottom to top. The frame starts
+/// as the palette's background (free space); the letterbox is drawn around the view.
 void compose(const FrameLayers& f, const RenderOptions& o, const Camera& cam, Canvas& c);
 
 /// The witness colour for a clearance: low at 0, mid at reference/2, high from reference.

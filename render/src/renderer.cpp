@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <cstring>
+#include <vector>
 #include <string>
 
 #include "canvas.hpp"
@@ -23,7 +25,7 @@ const char* kVertexShader = R"(
 in vec2 a_pos;
 in vec4 a_color;
 uniform vec2 u_size;
-out vec4 v_color;
+flat out vec4 v_color;
 void main() {
   v_color = a_color;
   gl_Position = vec4(a_pos.x / u_size.x * 2.0 - 1.0, 1.0 - a_pos.y / u_size.y * 2.0, 0.0, 1.0);
@@ -31,7 +33,7 @@ void main() {
 )";
 
 const char* kFragmentShader = R"(
-in vec4 v_color;
+flat in vec4 v_color;
 out vec4 o_color;
 void main() { o_color = v_color; }
 )";
@@ -52,9 +54,15 @@ struct Renderer::Impl {
   GlApi gl;
   GLuint ms_fbo = 0, ms_color = 0, ms_depth_stencil = 0;  // multisampled target (samples > 1)
   GLuint fbo = 0, color = 0, depth_stencil = 0;           // single-sample target / resolve
+  GLuint cache_fbo = 0, cache_color = 0;                  // static layers (target's samples)
+  bool cache_valid = false;
+  std::vector<Vertex> cached_vertices;
+  std::vector<DrawCmd> cached_commands;
+  Rgba cached_background{};
   GLuint program = 0, vao = 0, vbo = 0;
   GLint u_size = -1;
   int samples = 1;
+  bool first_frame = true;
   std::string description;
   Canvas canvas;
 
@@ -89,10 +97,10 @@ struct Renderer::Impl {
     if (program) gl.glDeleteProgram(program);
     if (vbo) gl.glDeleteBuffers(1, &vbo);
     if (vao) gl.glDeleteVertexArrays(1, &vao);
-    const GLuint fbos[] = {ms_fbo, fbo};
-    const GLuint rbs[] = {ms_color, ms_depth_stencil, color, depth_stencil};
-    gl.glDeleteFramebuffers(2, fbos);
-    gl.glDeleteRenderbuffers(4, rbs);
+    const GLuint fbos[] = {ms_fbo, fbo, cache_fbo};
+    const GLuint rbs[] = {ms_color, ms_depth_stencil, color, depth_stencil, cache_color};
+    gl.glDeleteFramebuffers(3, fbos);
+    gl.glDeleteRenderbuffers(5, rbs);
   }
 
   GLuint compile(GLenum type, const std::string& source) {
@@ -206,6 +214,14 @@ struct Renderer::Impl {
       check_complete("multisampled");
       samples = std::max(1, int(got));
     }
+    if (opt.cache_static) {
+      gl.glGenFramebuffers(1, &cache_fbo);
+      gl.glBindFramebuffer(GL_FRAMEBUFFER, cache_fbo);
+      cache_color = renderbuffer(want, GL_RGBA8);
+      gl.glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER,
+                                   cache_color);
+      check_complete("cache");
+    }
     if (GLenum err = gl.glGetError(); err != GL_NO_ERROR) {
       throw RenderError("OpenGL error " + std::to_string(err) + " while creating framebuffers");
     }
@@ -234,6 +250,50 @@ struct Renderer::Impl {
     }
   }
 
+  bool blending = true;
+  bool stencil_dirty = true;
+
+  /// Replays commands [from, to).
+  void run(const Canvas& c, std::size_t from, std::size_t to) {
+    const auto& cmds = c.commands();
+    for (std::size_t i = from; i < to; ++i) {
+      const DrawCmd& cmd = cmds[i];
+      if (cmd.count == 0) continue;
+      set_pass(cmd.pass);
+      if (cmd.blend != blending) {
+        blending = cmd.blend;
+        blending ? gl.glEnable(GL_BLEND) : gl.glDisable(GL_BLEND);
+      }
+      gl.glDrawArrays(cmd.lines ? GL_LINES : GL_TRIANGLES, GLint(cmd.first), GLsizei(cmd.count));
+    }
+  }
+
+  /// Copies colour from one framebuffer to another of the same size: sample by sample
+  /// when both have the same sample count, else resolving (averaging) the samples.
+  void copy(GLuint from, GLuint to) {
+    gl.glBindFramebuffer(GL_READ_FRAMEBUFFER, from);
+    gl.glBindFramebuffer(GL_DRAW_FRAMEBUFFER, to);
+    gl.glBlitFramebuffer(0, 0, opt.width, opt.height, 0, 0, opt.width, opt.height,
+                         GL_COLOR_BUFFER_BIT, GL_NEAREST);
+  }
+
+  /// True when the static part of `c` is exactly what the cache holds.
+  bool same_static(const Canvas& c) const {
+    const std::size_t nv = c.static_vertices(), nc = c.static_commands();
+    if (nv != cached_vertices.size() || nc != cached_commands.size()) return false;
+    if (!(c.background() == cached_background)) return false;
+    if (nv && std::memcmp(c.vertices().data(), cached_vertices.data(), nv * sizeof(Vertex)) != 0)
+      return false;
+    for (std::size_t i = 0; i < nc; ++i) {
+      const DrawCmd& a = c.commands()[i];
+      const DrawCmd& b = cached_commands[i];
+      if (a.pass != b.pass || a.blend != b.blend || a.lines != b.lines || a.first != b.first ||
+          a.count != b.count)
+        return false;
+    }
+    return true;
+  }
+
   void draw(const Canvas& c, Image& out) {
     if (!backend->make_current(opt.width, opt.height)) {
       throw RenderError("cannot make the OpenGL context current: " + backend->error());
@@ -241,13 +301,6 @@ struct Renderer::Impl {
     const GLuint target = samples > 1 ? ms_fbo : fbo;
     gl.glBindFramebuffer(GL_FRAMEBUFFER, target);
     gl.glViewport(0, 0, opt.width, opt.height);
-    const Rgba bg = opt.palette.letterbox;
-    gl.glClearColor(bg.r / 255.0f, bg.g / 255.0f, bg.b / 255.0f, 1.0f);
-    gl.glClearStencil(0);
-    gl.glStencilMask(0xff);
-    gl.glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
-    gl.glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
-
     gl.glDisable(GL_DEPTH_TEST);
     gl.glDisable(GL_CULL_FACE);
     gl.glEnable(GL_BLEND);
@@ -259,19 +312,40 @@ struct Renderer::Impl {
     const auto& v = c.vertices();
     gl.glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(v.size() * sizeof(Vertex)), v.data(),
                     GL_STREAM_DRAW);
-    for (const DrawCmd& cmd : c.commands()) {
-      if (cmd.count == 0) continue;
-      set_pass(cmd.pass);
-      gl.glDrawArrays(GL_TRIANGLES, GLint(cmd.first), GLsizei(cmd.count));
-    }
-    set_pass(Pass::color);
+    blending = true;
 
-    if (samples > 1) {
-      gl.glBindFramebuffer(GL_READ_FRAMEBUFFER, ms_fbo);
-      gl.glBindFramebuffer(GL_DRAW_FRAMEBUFFER, fbo);
-      gl.glBlitFramebuffer(0, 0, opt.width, opt.height, 0, 0, opt.width, opt.height,
-                           GL_COLOR_BUFFER_BIT, GL_NEAREST);
+    const std::size_t split = c.static_commands();
+    if (opt.cache_static && cache_valid && same_static(c)) {
+      copy(cache_fbo, target);
+      gl.glBindFramebuffer(GL_FRAMEBUFFER, target);
+    } else {
+      const Rgba bg = c.background();
+      gl.glClearColor(bg.r / 255.0f, bg.g / 255.0f, bg.b / 255.0f, 1.0f);
+      gl.glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+      // The stencil is all zero after every frame (see Canvas::stencil_fill), so it
+      // needs clearing only at the start.
+      GLbitfield mask = GL_COLOR_BUFFER_BIT;
+      if (stencil_dirty) {
+        gl.glClearStencil(0);
+        gl.glStencilMask(0xff);
+        mask |= GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT;
+      }
+      gl.glClear(mask);
+      stencil_dirty = false;
+      run(c, 0, split);
+      if (opt.cache_static) {
+        copy(target, cache_fbo);
+        gl.glBindFramebuffer(GL_FRAMEBUFFER, target);
+        const std::size_t nv = c.static_vertices();
+        cached_vertices.assign(v.begin(), v.begin() + nv);
+        cached_commands.assign(c.commands().begin(), c.commands().begin() + split);
+        cached_background = c.background();
+        cache_valid = true;
+      }
     }
+    run(c, split, c.commands().size());
+    set_pass(Pass::color);
+    if (samples > 1) copy(ms_fbo, fbo);  // the MSAA resolve
     gl.glBindFramebuffer(GL_READ_FRAMEBUFFER, fbo);
     gl.glReadBuffer(GL_COLOR_ATTACHMENT0);
     out.width = opt.width;
@@ -280,6 +354,8 @@ struct Renderer::Impl {
     gl.glPixelStorei(GL_PACK_ALIGNMENT, 1);
     gl.glReadPixels(0, 0, opt.width, opt.height, GL_RGB, GL_UNSIGNED_BYTE, out.pixels.data());
     if (GLenum err = gl.glGetError(); err != GL_NO_ERROR) {
+      cache_valid = false;
+      stencil_dirty = true;
       throw RenderError("OpenGL error " + std::to_string(err) + " while rendering");
     }
     out.flip_rows();  // glReadPixels returns the bottom row first
@@ -307,7 +383,6 @@ Image Renderer::render(const FrameLayers& layers) {
 
 void Renderer::render_into(const FrameLayers& layers, Image& out) {
   Canvas& c = impl_->canvas;
-  c.clear();
   detail::compose(layers, impl_->opt, camera(layers), c);
   impl_->draw(c, out);
 }

@@ -154,6 +154,28 @@ TEST(Renderer, CObstacleRingsUseEvenOddWithHoles) {
   EXPECT_EQ(at_world(img, cam, {0.5, 0.5}), rgb(pal.background));  // outside
 }
 
+TEST(Renderer, OverlappingCObstacleRingsCancelAndLoneConvexRingsFill) {
+  RenderOptions o = small_options();
+  o.legend = false;
+  const Palette& pal = o.palette;
+  Renderer r(o);
+  FrameLayers f;
+  f.view = Box{{0, 0}, {10, 10}};
+  f.cso_rings = {
+      {{1, 1}, {5, 1}, {5, 5}, {1, 5}},
+      {{3, 3}, {7, 3}, {7, 7}, {3, 7}},  // overlaps the first: the overlap is even
+      {{8, 8}, {9.5, 8}, {8.75, 9.5}},   // alone and convex
+  };
+  const Image img = r.render(f);
+  const Camera cam = r.camera(f);
+  const Rgb filled = over(pal.cso, rgb(pal.background));
+  EXPECT_LE(diff(at_world(img, cam, {2, 2}), filled), 1);
+  EXPECT_LE(diff(at_world(img, cam, {6, 6}), filled), 1);
+  EXPECT_EQ(at_world(img, cam, {4, 4}), rgb(pal.background));
+  EXPECT_LE(diff(at_world(img, cam, {8.75, 8.5}), filled), 1);
+  EXPECT_EQ(at_world(img, cam, {8.2, 9.3}), rgb(pal.background));
+}
+
 TEST(Renderer, NonConvexCObstacleRingLeavesItsNotchEmpty) {
   RenderOptions o = small_options();
   o.legend = false;
@@ -293,6 +315,43 @@ TEST(Renderer, StillShowsTheWholeRunWithGhosts) {
   EXPECT_EQ(at_world(img, cam, {8.0, 9.0}), rgb(pal.trail));
   EXPECT_LE(diff(at_world(img, cam, {5.5, 9.2}), over(pal.ghost, rgb(pal.background))), 1);
   EXPECT_LE(diff(at_world(img, cam, {18.7, 9.2}), over(pal.robot, rgb(pal.background))), 1);
+}
+
+TEST(Renderer, CachedStaticLayersGiveTheSameImage) {
+  const Scenario s = test_scenario();
+  RenderOptions cached = small_options(), uncached = small_options();
+  uncached.cache_static = false;
+  Renderer a(cached), b(uncached);
+  FrameLayers f;
+  f.scenario = &s;
+  f.cso_rings = {{{0.5, 0.5}, {3.5, 0.5}, {3.5, 3.5}, {0.5, 3.5}}, u_shape(5.5, 0.5).vertices};
+  f.roadmap = {{{0.2, 5}, {19.8, 5}}, {{4.5, 0.2}, {4.5, 9.8}}};
+  f.path = {{1, 9, 0}, {19, 9, 0}};
+  for (int k = 0; k < 4; ++k) {
+    f.robot_pose = Pose{1.0 + 4.0 * k, 9.0, 0.3 * k};
+    f.trail = {{1, 9, 0}, *f.robot_pose};
+    f.overlay_lines = {"frame " + std::to_string(k)};
+    const Image x = a.render(f), y = b.render(f);
+    ASSERT_EQ(x.pixels.size(), y.pixels.size());
+    EXPECT_TRUE(x.pixels == y.pixels) << "frame " << k;
+  }
+}
+
+TEST(Renderer, ChangedStaticLayersAreRedrawn) {
+  const Scenario s = test_scenario();
+  const RenderOptions o = small_options();
+  const Palette& pal = o.palette;
+  Renderer r(o);
+  FrameLayers f;
+  f.scenario = &s;
+  f.path = {{1, 9, 0}, {19, 9, 0}};
+  Image img = r.render(f);
+  const Camera cam = r.camera(f);
+  EXPECT_EQ(at_world(img, cam, {10.0, 9.0}), rgb(pal.path));
+  f.path = {{1, 8.2, 0}, {19, 8.2, 0}};
+  img = r.render(f);
+  EXPECT_EQ(at_world(img, cam, {10.0, 9.0}), rgb(pal.background));
+  EXPECT_EQ(at_world(img, cam, {10.0, 8.2}), rgb(pal.path));
 }
 
 TEST(Renderer, TwoRenderersCanAlternate) {

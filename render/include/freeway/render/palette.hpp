@@ -19,8 +19,12 @@ struct Palette {
   Rgba obstacle{84, 94, 116};           ///< obstacle fill
   Rgba obstacle_edge{40, 45, 60};       ///< obstacle outline
   Rgba obstacle_label{236, 238, 244};   ///< obstacle names
-  Rgba cso{236, 132, 52, 90};           ///< C-obstacles (translucent)
-  Rgba roadmap{90, 135, 210, 150};      ///< roadmap edges (thin)
+  /// C-obstacles, translucent over the background (blended once on the CPU: they are
+  /// the first layer over the uniform background, so they are drawn opaque).
+  Rgba cso{236, 132, 52, 90};
+  /// Roadmap edges (one-pixel lines). Opaque by default: blending thousands of
+  /// edges per sample costs more than the rest of the frame; any alpha works.
+  Rgba roadmap{146, 176, 224};
   Rgba alternative{150, 90, 196, 230};  ///< alternative routes (thin)
   Rgba path{255, 204, 0};               ///< the chosen path (yellow)
   Rgba path_edge{110, 84, 0};           ///< dark rim under the path for contrast

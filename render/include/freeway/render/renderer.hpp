@@ -27,6 +27,10 @@ struct RenderOptions {
   bool legend = true;                  ///< draw the legend (bottom right)
   double margin_px = 16.0;             ///< free border around the world bounds, pixels
   double clearance_reference = 0.5;    ///< clearance (m) at which the witness turns green
+  /// Keep the pixels of the layers that rarely change (world, C-obstacles, obstacles,
+  /// roadmap, alternatives, path, names) and redraw only the rest while their geometry
+  /// stays identical to the previous frame's. The image is the same either way.
+  bool cache_static = true;
 };
 
 /// Draws FrameLayers with OpenGL into an off-screen multisampled framebuffer and reads
