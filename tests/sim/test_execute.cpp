@@ -386,3 +386,15 @@ TEST(Execute, EveryBundledScenarioHoldsStillAtItsStartWithTheExactClearance) {
   }
   EXPECT_GE(count, 8);
 }
+
+TEST(Execute, NonConvexRobotIsMeasuredByAllItsPieces) {
+  // An L-shaped robot: its tall arm (top at y + 0.3) passes 0.2 m under the wall.
+  const Polygon ell{{{-0.3, -0.3}, {0.3, -0.3}, {0.3, -0.1}, {-0.1, -0.1}, {-0.1, 0.3}, {-0.3, 0.3}}};
+  Scenario s = make_scenario(ell, {{"wall", rectangle(6, 5.5, 2, 1), {}}}, {2, 5, 0}, {12, 5, 0});
+  ASSERT_GE(s.robot.pieces.size(), 2u);
+  Execution ex = execute(s, straight(s.start, s.goal, 0.2), plain_options(s));
+  EXPECT_TRUE(ex.pass) << (ex.reasons.empty() ? "" : ex.reasons[0]);
+  EXPECT_NEAR(ex.min_clearance, 0.2, 1e-4);
+  EXPECT_NEAR(ex.min_clearance_at.robot_point.y, 5.3, 1e-4);
+  EXPECT_NEAR(check_motion(s, {s.start, s.goal}, {Motion::translate}).min_clearance, 0.2, 1e-12);
+}
