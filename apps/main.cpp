@@ -6,31 +6,96 @@
 #include <vector>
 
 #include "freeway/harness/commands.hpp"
+#include "freeway/harness/run.hpp"
+
+namespace {
+
+using freeway::ParamMap;
+
+/// The planner flags shared by `plan` and `run`; only flags the user gave become
+/// overrides, so scenario defaults and declared defaults apply otherwise.
+struct PlannerFlags {
+  std::string method, search, objective;
+  double margin = 0, clearance_weight = 0, arc_tolerance = 0, resolution = 0;
+  int alternatives = 0;
+  bool geometry = false;
+  CLI::Option *method_opt, *search_opt, *objective_opt, *margin_opt, *cw_opt, *arc_opt,
+      *res_opt, *alt_opt, *geom_opt;
+
+  void add(CLI::App* app) {
+    method_opt = app->add_option("--method", method, "Planner (see `freeway methods`; default cso)");
+    search_opt = app->add_option("--search", search, "Graph search: astar, dijkstra, bfs, best-first");
+    margin_opt = app->add_option("--margin", margin, "Safety margin in metres (>= 0)");
+    alt_opt = app->add_option("--alternatives", alternatives, "Up to K further distinct routes");
+    objective_opt = app->add_option("--objective", objective, "EP route objective: shortest, max-clearance, weighted");
+    cw_opt = app->add_option("--clearance-weight", clearance_weight, "EP weighted objective: lambda");
+    arc_opt = app->add_option("--arc-tolerance", arc_tolerance, "EP parabolic arc sampling deviation, metres");
+    res_opt = app->add_option("--resolution", resolution, "Grid cell size, metres");
+    geom_opt = app->add_flag("--geometry", geometry, "Include C-obstacles and roadmap in the plan");
+  }
+  ParamMap overrides() const {
+    ParamMap m;
+    if (*search_opt) m["search"] = search;
+    if (*margin_opt) m["margin"] = margin;
+    if (*alt_opt) m["alternatives"] = static_cast<double>(alternatives);
+    if (*objective_opt) m["objective"] = objective;
+    if (*cw_opt) m["clearance_weight"] = clearance_weight;
+    if (*arc_opt) m["arc_tolerance"] = arc_tolerance;
+    if (*res_opt) m["resolution"] = resolution;
+    if (*geom_opt) m["geometry"] = geometry;
+    return m;
+  }
+  std::optional<std::string> chosen_method() const {
+    return *method_opt ? std::optional<std::string>(method) : std::nullopt;
+  }
+};
+
+void add_size_flags(CLI::App* app, freeway::harness::VisualOutputs& v) {
+  app->add_option("--width", v.width, "Image width, pixels (default 1280)");
+  app->add_option("--height", v.height, "Image height, pixels (default 720)");
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   using namespace freeway;
-  CLI::App app{"freeway: plan paths for polygon robots in 2D worlds and verify them"};
+  CLI::App app{"freeway: plan paths for polygon robots in 2D worlds and verify them in Box2D"};
   app.require_subcommand(0, 1);
   bool version = false;
   app.add_flag("--version", version, "Print the version and exit");
 
   std::vector<std::string> validate_files;
   auto* validate = app.add_subcommand("validate", "Check scenario files and summarise them");
-  validate->add_option("scenario", validate_files, "Scenario JSON files")->required()->check(CLI::ExistingFile);
+  validate->add_option("scenario", validate_files, "Scenario JSON files")->required();
 
   harness::PlanCommand plan_cmd;
-  std::string method, search;
-  double margin = 0;
-  int alternatives = 0;
-  bool geometry = false;
+  PlannerFlags plan_flags;
   auto* plan = app.add_subcommand("plan", "Plan a path for a scenario and print the plan JSON");
-  plan->add_option("scenario", plan_cmd.scenario_path, "Scenario JSON file")->required()->check(CLI::ExistingFile);
-  auto* method_opt = plan->add_option("--method", method, "Planner (see `freeway methods`; default cso)");
-  auto* search_opt = plan->add_option("--search", search, "Graph search: astar, dijkstra, bfs, best-first");
-  auto* margin_opt = plan->add_option("--margin", margin, "Safety margin in metres (>= 0)");
-  auto* alt_opt = plan->add_option("--alternatives", alternatives, "Up to K further distinct routes");
-  auto* geom_opt = plan->add_flag("--geometry", geometry, "Include C-obstacles and roadmap in the plan");
+  plan->add_option("scenario", plan_cmd.scenario_path, "Scenario JSON file")->required();
+  plan_flags.add(plan);
   plan->add_option("-o,--output", plan_cmd.output, "Write the plan JSON here instead of stdout");
+  plan->add_option("--still", plan_cmd.visuals.still, "Write a PNG of the plan with every layer");
+  add_size_flags(plan, plan_cmd.visuals);
+
+  harness::RunCommand run_cmd;
+  PlannerFlags run_flags;
+  auto* run = app.add_subcommand("run", "Plan (or take --plan) and execute in Box2D; print the run JSON");
+  run->add_option("scenario", run_cmd.scenario_path, "Scenario JSON file")->required();
+  run_flags.add(run);
+  run->add_option("--plan", run_cmd.plan_path, "Execute this plan JSON instead of planning");
+  run->add_option("-o,--output", run_cmd.output, "Write the run JSON here instead of stdout");
+  run->add_option("--trajectory", run_cmd.trajectory_csv, "Write t,x,y,theta,clearance,contacts per step");
+  run->add_option("--frames", run_cmd.visuals.frames_dir, "Write PNG frames into this folder");
+  run->add_option("--every", run_cmd.visuals.every, "Keep every N-th frame as PNG")->check(CLI::PositiveNumber);
+  run->add_option("--video", run_cmd.visuals.video, "Write an mp4 video (needs ffmpeg)");
+  run->add_option("--fps", run_cmd.visuals.fps, "Video frames per simulated second (default 30)")->check(CLI::PositiveNumber);
+  run->add_option("--still", run_cmd.visuals.still, "Write a PNG of the whole run");
+  add_size_flags(run, run_cmd.visuals);
+
+  std::string check_scenario, check_plan;
+  auto* check = app.add_subcommand("check", "Exact continuous collision check of a plan, no physics");
+  check->add_option("scenario", check_scenario, "Scenario JSON file")->required();
+  check->add_option("plan", check_plan, "Plan JSON file")->required();
 
   auto* methods = app.add_subcommand("methods", "List the planners and their parameters");
 
@@ -46,13 +111,16 @@ int main(int argc, char** argv) {
   }
   if (*validate) return harness::validate(validate_files, std::cout, std::cerr);
   if (*plan) {
-    if (*method_opt) plan_cmd.method = method;
-    if (*search_opt) plan_cmd.overrides["search"] = search;
-    if (*margin_opt) plan_cmd.overrides["margin"] = margin;
-    if (*alt_opt) plan_cmd.overrides["alternatives"] = static_cast<double>(alternatives);
-    if (*geom_opt) plan_cmd.overrides["geometry"] = geometry;
+    plan_cmd.method = plan_flags.chosen_method();
+    plan_cmd.overrides = plan_flags.overrides();
     return harness::plan(plan_cmd, std::cout, std::cerr);
   }
+  if (*run) {
+    run_cmd.method = run_flags.chosen_method();
+    run_cmd.overrides = run_flags.overrides();
+    return harness::run(run_cmd, std::cout, std::cerr);
+  }
+  if (*check) return harness::check(check_scenario, check_plan, std::cout, std::cerr);
   if (*methods) return harness::list_methods(std::cout);
   std::cout << app.help();
   return harness::exit_bad_input;

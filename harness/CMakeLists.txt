@@ -1,5 +1,6 @@
 add_library(freeway_harness
-  src/commands.cpp)
+  src/commands.cpp
+  src/run.cpp)
 target_include_directories(freeway_harness PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(freeway_harness
   PUBLIC freeway_core freeway_scenarios

@@ -10,6 +10,7 @@
 #include "freeway/planner/planner.hpp"
 #include "freeway/scenarios/load.hpp"
 #include "freeway/scenarios/plan_io.hpp"
+#include "harness_detail.hpp"
 
 namespace freeway::harness {
 
@@ -27,8 +28,16 @@ std::string pose_text(const Pose& p) {
   return s.str();
 }
 
-/// Writes `text` to `path` atomically enough for a CLI: to a temporary file, then
-/// renamed, so a failed write never leaves a half plan behind.
+std::string param_text(const ParamValue& v) {
+  if (const bool* b = std::get_if<bool>(&v)) return *b ? "true" : "false";
+  if (const double* d = std::get_if<double>(&v)) return fmt(*d);
+  return std::get<std::string>(v);
+}
+
+}  // namespace
+
+namespace detail {
+
 bool write_file(const std::string& path, const std::string& text, std::ostream& err) {
   const std::string tmp = path + ".tmp";
   {
@@ -45,13 +54,36 @@ bool write_file(const std::string& path, const std::string& text, std::ostream& 
   return true;
 }
 
-std::string param_text(const ParamValue& v) {
-  if (const bool* b = std::get_if<bool>(&v)) return *b ? "true" : "false";
-  if (const double* d = std::get_if<double>(&v)) return fmt(*d);
-  return std::get<std::string>(v);
+std::optional<Plan> make_plan(const Scenario& s, const std::optional<std::string>& method_arg,
+                              ParamMap overrides, bool with_geometry, std::string& error) {
+  const std::string method =
+      method_arg ? *method_arg : param_string(s.planner, "method", std::string("cso"));
+  const planner::PlannerInfo* info = planner::find_planner(method);
+  if (!info) {
+    std::vector<std::string> names;
+    for (const auto& p : planner::registry()) names.push_back(p.name);
+    std::string near = scenarios::nearest_name(method, names);
+    error = "unknown method \"" + method + "\"";
+    if (!near.empty()) error += "; did you mean \"" + near + "\"?";
+    error += " (see `freeway methods`)";
+    return std::nullopt;
+  }
+  if (with_geometry && !overrides.count("geometry")) {
+    for (const auto& spec : info->params) {
+      if (spec.name == "geometry") overrides["geometry"] = true;
+    }
+  }
+  ParamMap options;
+  try {
+    options = planner::resolve_options(*info, s.planner, overrides);
+  } catch (const std::invalid_argument& e) {
+    error = e.what();
+    return std::nullopt;
+  }
+  return info->make()->plan(s, options);
 }
 
-}  // namespace
+}  // namespace detail
 
 std::string summary_line(const Scenario& s) {
   std::size_t obstacle_vertices = 0, pieces = 0;
@@ -96,35 +128,23 @@ int plan(const PlanCommand& cmd, std::ostream& out, std::ostream& err) {
     for (const auto& issue : e.issues()) err << issue.to_string() << "\n";
     return exit_bad_input;
   }
-  const std::string method =
-      cmd.method ? *cmd.method : param_string(s.planner, "method", std::string("cso"));
-  const planner::PlannerInfo* info = planner::find_planner(method);
-  if (!info) {
-    std::vector<std::string> names;
-    for (const auto& p : planner::registry()) names.push_back(p.name);
-    std::string near = scenarios::nearest_name(method, names);
-    err << "freeway: unknown method \"" << method << "\"";
-    if (!near.empty()) err << "; did you mean \"" << near << "\"?";
-    err << " (see `freeway methods`)\n";
+  std::string error;
+  std::optional<Plan> p =
+      detail::make_plan(s, cmd.method, cmd.overrides, !cmd.visuals.still.empty(), error);
+  if (!p) {
+    err << cmd.scenario_path << ": " << error << "\n";
     return exit_bad_input;
   }
-  ParamMap options;
-  try {
-    options = planner::resolve_options(*info, s.planner, cmd.overrides);
-  } catch (const std::invalid_argument& e) {
-    err << cmd.scenario_path << ": " << e.what() << "\n";
-    return exit_bad_input;
-  }
-  Plan p = info->make()->plan(s, options);
-  const std::string text = scenarios::plan_to_json(p).dump(2) + "\n";
+  const std::string text = scenarios::plan_to_json(*p).dump(2) + "\n";
   if (cmd.output.empty()) {
     out << text;
-  } else if (!write_file(cmd.output, text, err)) {
+  } else if (!detail::write_file(cmd.output, text, err)) {
     return exit_bad_input;
   }
-  if (!p.found()) {
-    err << s.name << ": " << to_string(p.status);
-    if (!p.message.empty()) err << ": " << p.message;
+  render_plan_still(s, *p, cmd.visuals, err);
+  if (!p->found()) {
+    err << s.name << ": " << to_string(p->status);
+    if (!p->message.empty()) err << ": " << p->message;
     err << "\n";
     return exit_negative;
   }

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "freeway/core/scenario.hpp"
+#include "freeway/harness/run.hpp"
 
 namespace freeway::harness {
 
@@ -26,6 +27,7 @@ struct PlanCommand {
   std::optional<std::string> method;  ///< default: the scenario's planner.method, else "cso"
   ParamMap overrides;                 ///< planner options given on the command line
   std::string output;                 ///< plan JSON file; "" writes to `out`
+  VisualOutputs visuals;              ///< only `still` applies to a plan
 };
 
 /// `freeway plan`: loads, plans and writes the plan JSON. Exit 0 when a path was found,
