@@ -1,6 +1,7 @@
 #include "freeway/render/renderer.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <vector>
@@ -56,6 +57,12 @@ struct Renderer::Impl {
   GLuint fbo = 0, color = 0, depth_stencil = 0;           // single-sample target / resolve
   GLuint cache_fbo = 0, cache_color = 0;                  // static layers (target's samples)
   bool cache_valid = false;
+  // Tiles (kTile x kTile pixels, rows top to bottom) the dynamic layers covered in the
+  // previous frame and in this one. While the cache holds, only these are restored
+  // from the cache and resolved; everywhere else the frame equals the static layers.
+  static constexpr int kTile = 32;
+  int tiles_x = 0, tiles_y = 0;
+  std::vector<char> dirty_prev, dirty_cur, dirty_both;
   std::vector<Vertex> cached_vertices;
   std::vector<DrawCmd> cached_commands;
   Rgba cached_background{};
@@ -178,6 +185,65 @@ struct Renderer::Impl {
     }
   }
 
+  /// Marks the tiles under the bounding box (padded for anti-aliasing) of every
+  /// primitive of commands [from, end) in dirty_cur.
+  void mark_dynamic(const Canvas& c, std::size_t from) {
+    std::fill(dirty_cur.begin(), dirty_cur.end(), 0);
+    const auto& v = c.vertices();
+    for (std::size_t i = from; i < c.commands().size(); ++i) {
+      const DrawCmd& cmd = c.commands()[i];
+      const std::size_t step = cmd.lines ? 2 : 3;
+      for (std::size_t k = cmd.first; k + step <= cmd.first + cmd.count; k += step) {
+        float x0 = v[k].x, x1 = x0, y0 = v[k].y, y1 = y0;
+        for (std::size_t j = 1; j < step; ++j) {
+          x0 = std::min(x0, v[k + j].x);
+          x1 = std::max(x1, v[k + j].x);
+          y0 = std::min(y0, v[k + j].y);
+          y1 = std::max(y1, v[k + j].y);
+        }
+        const int tx0 = std::clamp(int(std::floor((x0 - 2.0f) / kTile)), 0, tiles_x - 1);
+        const int tx1 = std::clamp(int(std::floor((x1 + 2.0f) / kTile)), 0, tiles_x - 1);
+        const int ty0 = std::clamp(int(std::floor((y0 - 2.0f) / kTile)), 0, tiles_y - 1);
+        const int ty1 = std::clamp(int(std::floor((y1 + 2.0f) / kTile)), 0, tiles_y - 1);
+        if (x1 + 2.0f < 0 || y1 + 2.0f < 0 || x0 - 2.0f > opt.width || y0 - 2.0f > opt.height)
+          continue;
+        for (int ty = ty0; ty <= ty1; ++ty)
+          for (int tx = tx0; tx <= tx1; ++tx) dirty_cur[std::size_t(ty) * tiles_x + tx] = 1;
+      }
+    }
+  }
+
+  /// Copies (or resolves) the marked tiles from one framebuffer to another: runs of
+  /// marked tiles along a row, merged with the rows below while they match.
+  void copy_tiles(GLuint from, GLuint to, const std::vector<char>& tiles) {
+    gl.glBindFramebuffer(GL_READ_FRAMEBUFFER, from);
+    gl.glBindFramebuffer(GL_DRAW_FRAMEBUFFER, to);
+    std::vector<char> done(tiles.size(), 0);
+    for (int ty = 0; ty < tiles_y; ++ty) {
+      for (int tx = 0; tx < tiles_x; ++tx) {
+        const std::size_t i = std::size_t(ty) * tiles_x + tx;
+        if (!tiles[i] || done[i]) continue;
+        int tx1 = tx;
+        while (tx1 + 1 < tiles_x && tiles[i + (tx1 + 1 - tx)] && !done[i + (tx1 + 1 - tx)]) ++tx1;
+        int ty1 = ty;
+        auto row_matches = [&](int row) {
+          for (int x = tx; x <= tx1; ++x) {
+            const std::size_t j = std::size_t(row) * tiles_x + x;
+            if (!tiles[j] || done[j]) return false;
+          }
+          return true;
+        };
+        while (ty1 + 1 < tiles_y && row_matches(ty1 + 1)) ++ty1;
+        for (int y = ty; y <= ty1; ++y)
+          for (int x = tx; x <= tx1; ++x) done[std::size_t(y) * tiles_x + x] = 1;
+        const int x0 = tx * kTile, x1 = std::min(opt.width, (tx1 + 1) * kTile);
+        const int top = ty * kTile, bottom = std::min(opt.height, (ty1 + 1) * kTile);
+        const int gy0 = opt.height - bottom, gy1 = opt.height - top;  // GL rows go up
+        gl.glBlitFramebuffer(x0, gy0, x1, gy1, x0, gy0, x1, gy1, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+      }
+    }
+  }
+
   void build_targets() {
     GLint max_size = 0, max_samples = 0;
     gl.glGetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &max_size);
@@ -214,6 +280,10 @@ struct Renderer::Impl {
       check_complete("multisampled");
       samples = std::max(1, int(got));
     }
+    tiles_x = (opt.width + kTile - 1) / kTile;
+    tiles_y = (opt.height + kTile - 1) / kTile;
+    dirty_prev.assign(std::size_t(tiles_x) * tiles_y, 0);
+    dirty_cur = dirty_both = dirty_prev;
     if (opt.cache_static) {
       gl.glGenFramebuffers(1, &cache_fbo);
       gl.glBindFramebuffer(GL_FRAMEBUFFER, cache_fbo);
@@ -316,8 +386,19 @@ struct Renderer::Impl {
 
     const std::size_t split = c.static_commands();
     if (opt.cache_static && cache_valid && same_static(c)) {
-      copy(cache_fbo, target);
+      // The target holds the static layers plus last frame's dynamic ones, which lie
+      // within dirty_prev: put the static pixels back there, draw, and resolve only
+      // where something may have changed.
+      mark_dynamic(c, split);
+      for (std::size_t i = 0; i < dirty_both.size(); ++i) {
+        dirty_both[i] = dirty_prev[i] || dirty_cur[i];
+      }
+      copy_tiles(cache_fbo, target, dirty_prev);
       gl.glBindFramebuffer(GL_FRAMEBUFFER, target);
+      run(c, split, c.commands().size());
+      set_pass(Pass::color);
+      if (samples > 1) copy_tiles(ms_fbo, fbo, dirty_both);  // the MSAA resolve
+      std::swap(dirty_prev, dirty_cur);
     } else {
       const Rgba bg = c.background();
       gl.glClearColor(bg.r / 255.0f, bg.g / 255.0f, bg.b / 255.0f, 1.0f);
@@ -341,11 +422,13 @@ struct Renderer::Impl {
         cached_commands.assign(c.commands().begin(), c.commands().begin() + split);
         cached_background = c.background();
         cache_valid = true;
+        mark_dynamic(c, split);
+        std::swap(dirty_prev, dirty_cur);
       }
+      run(c, split, c.commands().size());
+      set_pass(Pass::color);
+      if (samples > 1) copy(ms_fbo, fbo);  // the MSAA resolve
     }
-    run(c, split, c.commands().size());
-    set_pass(Pass::color);
-    if (samples > 1) copy(ms_fbo, fbo);  // the MSAA resolve
     gl.glBindFramebuffer(GL_READ_FRAMEBUFFER, fbo);
     gl.glReadBuffer(GL_COLOR_ATTACHMENT0);
     out.width = opt.width;

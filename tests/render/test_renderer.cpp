@@ -317,9 +317,12 @@ TEST(Renderer, StillShowsTheWholeRunWithGhosts) {
   EXPECT_LE(diff(at_world(img, cam, {18.7, 9.2}), over(pal.robot, rgb(pal.background))), 1);
 }
 
-TEST(Renderer, CachedStaticLayersGiveTheSameImage) {
+class CacheTest : public ::testing::TestWithParam<int> {};
+
+TEST_P(CacheTest, CachedStaticLayersGiveTheSameImage) {
   const Scenario s = test_scenario();
   RenderOptions cached = small_options(), uncached = small_options();
+  cached.samples = uncached.samples = GetParam();
   uncached.cache_static = false;
   Renderer a(cached), b(uncached);
   FrameLayers f;
@@ -327,15 +330,32 @@ TEST(Renderer, CachedStaticLayersGiveTheSameImage) {
   f.cso_rings = {{{0.5, 0.5}, {3.5, 0.5}, {3.5, 3.5}, {0.5, 3.5}}, u_shape(5.5, 0.5).vertices};
   f.roadmap = {{{0.2, 5}, {19.8, 5}}, {{4.5, 0.2}, {4.5, 9.8}}};
   f.path = {{1, 9, 0}, {19, 9, 0}};
-  for (int k = 0; k < 4; ++k) {
-    f.robot_pose = Pose{1.0 + 4.0 * k, 9.0, 0.3 * k};
-    f.trail = {{1, 9, 0}, *f.robot_pose};
-    f.overlay_lines = {"frame " + std::to_string(k)};
+  // A run with moving, appearing and vanishing dynamic layers and one change of the
+  // static layers (the path) half way.
+  for (int k = 0; k < 10; ++k) {
+    f.path = k < 5 ? std::vector<Pose>{{1, 9, 0}, {19, 9, 0}}
+                   : std::vector<Pose>{{1, 8, 0}, {19, 8.5, 0}};
+    if (k == 3 || k == 7) {
+      f.robot_pose.reset();
+      f.trail.clear();
+      f.contacts.clear();
+      f.clearance_witness.reset();
+      f.overlay_lines.clear();
+    } else {
+      f.robot_pose = Pose{1.0 + 2.0 * k, 9.0 - 0.5 * k, 0.3 * k};
+      f.trail = {{1, 9, 0}, {2, 8, 0}, *f.robot_pose};
+      f.overlay_lines = {"frame " + std::to_string(k)};
+      if (k % 2) f.contacts = {{1.5 + 2.0 * k, 9.0 - 0.5 * k}};
+      else f.contacts.clear();
+      f.clearance_witness = std::pair{f.robot_pose->position(), Vec2{3, 3}};
+    }
     const Image x = a.render(f), y = b.render(f);
     ASSERT_EQ(x.pixels.size(), y.pixels.size());
     EXPECT_TRUE(x.pixels == y.pixels) << "frame " << k;
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(Samples, CacheTest, ::testing::Values(1, 4));
 
 TEST(Renderer, ChangedStaticLayersAreRedrawn) {
   const Scenario s = test_scenario();
