@@ -7,6 +7,7 @@ add_library(freeway_planner
   src/search.cpp
   src/ep_graph.cpp
   src/ep_space.cpp
-  src/ep_planner.cpp)
+  src/ep_planner.cpp
+  src/grid.cpp)
 target_include_directories(freeway_planner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(freeway_planner PUBLIC freeway_core PRIVATE PkgConfig::POLYCLIPPING Boost::headers)
