@@ -1,5 +1,6 @@
 add_library(freeway_scenarios
   src/load.cpp
-  src/plan_io.cpp)
+  src/plan_io.cpp
+  src/movingai.cpp)
 target_include_directories(freeway_scenarios PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(freeway_scenarios PUBLIC freeway_core nlohmann_json::nlohmann_json)
