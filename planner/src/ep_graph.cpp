@@ -289,12 +289,18 @@ struct EpGraphBuilder {
   using Vertex = VD::vertex_type;
   static constexpr std::size_t none = std::numeric_limits<std::size_t>::max();
 
+  EpGraphBuilder(EpGraph& graph, const detail::EpSites& s, const VD& diagram, double threshold, double tolerance)
+      : g(graph), sites(s), vd(diagram), tau(threshold), tol(tolerance) {}
+
   EpGraph& g;
   const detail::EpSites& sites;
   const VD& vd;
   double tau;   ///< effective threshold, grid units
   double tol;   ///< arc tolerance, grid units
   std::vector<std::size_t> vertex_node;
+  // Scratch buffers for one edge piece, reused.
+  std::vector<Vec2> pts;
+  std::vector<double> rs, pieces, lams, side_a, side_b;
 
   /// Segment endpoint incidences for the free-sector test at a vertex site.
   struct Incident {
@@ -363,8 +369,7 @@ struct EpGraphBuilder {
 
   /// Appends an edge from pending samples (points, clearances, and the integral of
   /// 1/R between consecutive samples).
-  void emit(EpType type, std::size_t u, std::size_t v, const std::vector<Vec2>& pts, const std::vector<double>& rs,
-            const std::vector<double>& pieces) {
+  void emit(EpType type, std::size_t u, std::size_t v) {
     if (u == v || pts.size() < 2) return;
     EpGraph::Edge e;
     e.u = u;
@@ -430,8 +435,9 @@ struct EpGraphBuilder {
     Vec2 foot_dir = D / len;
     for (auto [ta, tb] : keep) {
       if ((tb - ta) * len < min_len) continue;
-      std::vector<Vec2> pts;
-      std::vector<double> rs;
+      pts.clear();
+      rs.clear();
+      pieces.clear();
       auto add = [&](double t) {
         pts.push_back(t == 0 ? A : t == 1 ? B : A + D * t);
         rs.push_back(t == 0 && !point_site ? ra : t == 1 && !point_site ? rb : r_at(t));
@@ -439,7 +445,6 @@ struct EpGraphBuilder {
       add(ta);
       if (point_site && (t_min - ta) * len > min_len && (tb - t_min) * len > min_len) add(t_min);
       add(tb);
-      std::vector<double> pieces;
       for (std::size_t i = 1; i < pts.size(); ++i) {
         const double l = distance(pts[i - 1], pts[i]);
         if (!point_site) {
@@ -456,7 +461,7 @@ struct EpGraphBuilder {
       }
       const std::size_t u = ta == 0 ? node_for(ve.vertex0(), A, rs.front()) : leaf(pts.front(), rs.front());
       const std::size_t v = tb == 1 ? node_for(ve.vertex1(), B, rs.back()) : leaf(pts.back(), rs.back());
-      emit(type, u, v, pts, rs, pieces);
+      emit(type, u, v);
     }
   }
 
@@ -491,7 +496,7 @@ struct EpGraphBuilder {
       // Sample [p, q] in increasing λ, each side of the apex from the apex outward: a chord
       // [x, x + h] moving away from the apex deviates from the arc by h² / (8d) / sqrt(1 + m²)
       // with m the slope at its midpoint, at least the slope at x.
-      std::vector<double> lams;
+      lams.clear();
       auto side = [&](double near, double far, std::vector<double>& outv) {
         outv.push_back(near);
         double x = near;
@@ -506,37 +511,36 @@ struct EpGraphBuilder {
         outv.push_back(far);
       };
       if (p < l1 && l1 < q) {
-        std::vector<double> left, right;
-        side(l1, p, left);
-        side(l1, q, right);
-        lams.assign(left.rbegin(), left.rend());
-        lams.insert(lams.end(), right.begin() + 1, right.end());
+        side_a.clear();
+        side_b.clear();
+        side(l1, p, side_a);
+        side(l1, q, side_b);
+        lams.assign(side_a.rbegin(), side_a.rend());
+        lams.insert(lams.end(), side_b.begin() + 1, side_b.end());
       } else if (q <= l1) {
-        std::vector<double> left;
-        side(q, p, left);
-        lams.assign(left.rbegin(), left.rend());
+        side_a.clear();
+        side(q, p, side_a);
+        lams.assign(side_a.rbegin(), side_a.rend());
       } else {
         side(p, q, lams);
       }
       if (!forward) std::reverse(lams.begin(), lams.end());
       const double start = forward ? p : q, end = forward ? q : p;
       const bool at_a = start == la, at_b = end == lb;
-      std::vector<Vec2> pts;
-      std::vector<double> rs;
-      pts.reserve(lams.size());
-      rs.reserve(lams.size());
+      pts.clear();
+      rs.clear();
+      pieces.clear();
       for (std::size_t i = 0; i < lams.size(); ++i) {
         const double lam = lams[i];
         const bool first = i == 0, last = i + 1 == lams.size();
         pts.push_back(first && at_a ? A : last && at_b ? B : P(lam));
         rs.push_back(R(lam));
       }
-      std::vector<double> pieces;
       for (std::size_t i = 1; i < lams.size(); ++i)
         pieces.push_back(2 * std::abs(std::asinh((lams[i] - l1) / d) - std::asinh((lams[i - 1] - l1) / d)));
       const std::size_t u = at_a ? node_for(ve.vertex0(), A, rs.front()) : leaf(pts.front(), rs.front());
       const std::size_t v = at_b ? node_for(ve.vertex1(), B, rs.back()) : leaf(pts.back(), rs.back());
-      emit(EpType::vertex_edge, u, v, pts, rs, pieces);
+      emit(EpType::vertex_edge, u, v);
     }
   }
 
@@ -552,6 +556,9 @@ struct EpGraphBuilder {
       return i.at.x != j.at.x ? i.at.x < j.at.x : i.at.y < j.at.y;
     });
     vertex_node.assign(vd.num_vertices(), none);
+    g.nodes_.reserve(vd.num_vertices());
+    g.edges_.reserve(vd.num_edges() / 4);
+    g.samples_.reserve(vd.num_edges() * 2);
     for (const VEdge& ve : vd.edges()) {
       if (&ve > ve.twin()) continue;  // each twin pair once
       if (!ve.is_primary() || !ve.is_finite()) continue;
@@ -635,7 +642,7 @@ EpGraph::EpGraph(const EpRegion& region, const EpBuildOptions& options) {
   }
   const double extent = std::max(region.box.width(), region.box.height());
   const double tau = std::max(threshold_, 1e-9 * extent);
-  EpGraphBuilder b{*this, sites, vd, tau / sites.unit, arc_tolerance_ / sites.unit, {}, {}};
+  EpGraphBuilder b(*this, sites, vd, tau / sites.unit, arc_tolerance_ / sites.unit);
   b.run();
   b.finish();
 }
