@@ -613,6 +613,8 @@ const std::vector<KeyRule>& key_rules() {
       {"planner", "theta_slices", Kind::integer, Lower::at_least, 1},
       {"planner", "rotation_weight", Kind::number, Lower::at_least, 0},
       {"planner", "time_limit", Kind::number, Lower::above, 0},
+      {"planner", "geometry", Kind::boolean},
+      {"planner", "mode", Kind::string, Lower::none, 0, {"rotate-anywhere", "fixed"}},
       // sim
       {"sim", "dt", Kind::number, Lower::above, 0},
       {"sim", "control", Kind::string, Lower::none, 0, {"velocity", "force"}},
@@ -629,7 +631,7 @@ const std::vector<KeyRule>& key_rules() {
       {"sim", "disturbance", Kind::string, Lower::none, 0, {"none", "constant", "noise"}},
       {"sim", "disturbance_force_x", Kind::number},
       {"sim", "disturbance_force_y", Kind::number},
-      {"sim", "disturbance_noise", Kind::number},
+      {"sim", "disturbance_noise", Kind::number, Lower::at_least, 0},
       {"sim", "disturbance_seed", Kind::integer, Lower::at_least, 0},
       // render
       {"render", "width", Kind::integer, Lower::at_least, 16},
