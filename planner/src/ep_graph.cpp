@@ -561,6 +561,9 @@ struct EpGraphBuilder {
     g.samples_.reserve(vd.num_edges() * 2);
     for (const VEdge& ve : vd.edges()) {
       if (&ve > ve.twin()) continue;  // each twin pair once
+      // Secondary edges join a segment to its own endpoint (clearance 0 there). Infinite
+      // edges reach outside the walls, so they lie outside the (bounded) free space: a
+      // Voronoi edge meets the boundary only at input vertices, so it lies in one face.
       if (!ve.is_primary() || !ve.is_finite()) continue;
       const Site s0 = site_of(*ve.cell()), s1 = site_of(*ve.twin()->cell());
       const Vec2 A{ve.vertex0()->x(), ve.vertex0()->y()}, B{ve.vertex1()->x(), ve.vertex1()->y()};

@@ -718,7 +718,7 @@ EpQueryResult EpSpace::query(Vec2 start, Vec2 goal, const EpQueryOptions& option
     floor_clearance = detail::widest(o, S, G, r.expanded);
     if (!(floor_clearance > -kInf)) return done(PlanStatus::no_path, "the equidistant-path graph does not connect start and goal");
   }
-  const View view{o, options.objective, options.clearance_weight, floor_clearance};
+  const View view{o, options.objective, std::max(0.0, options.clearance_weight), floor_clearance};
   const SearchResult sr = search(view, S, G, options.search);
   r.expanded += sr.expanded;
   if (!sr.found) return done(PlanStatus::no_path, "the equidistant-path graph does not connect start and goal");
