@@ -51,7 +51,7 @@ struct FrameLayers {
 
 /// Facts for the standard text overlay; empty/absent fields are left out.
 struct OverlayInfo {
-  std::string scenario;
+  std::string scenario;              ///< scenario name
   std::string planner;               ///< method (and search) name
   std::optional<double> time;        ///< simulated time, seconds
   std::optional<double> clearance;   ///< current or minimum clearance, metres

@@ -7,6 +7,7 @@
 
 namespace freeway::render {
 
+/// An 8-bit RGB colour.
 struct Rgb {
   std::uint8_t r = 0, g = 0, b = 0;
   bool operator==(const Rgb&) const = default;
@@ -14,13 +15,16 @@ struct Rgb {
 
 /// An 8-bit RGB image, rows top to bottom.
 struct Image {
-  int width = 0;
-  int height = 0;
+  int width = 0;   ///< pixels
+  int height = 0;  ///< pixels
   std::vector<std::uint8_t> pixels;  ///< width * height * 3 bytes
 
   Image() = default;
+  /// A w x h image filled with `fill`.
   Image(int w, int h, Rgb fill = {});
+  /// The pixel in column x, row y (row 0 at the top); no bounds check.
   Rgb at(int x, int y) const;
+  /// Sets the pixel in column x, row y; no bounds check.
   void set(int x, int y, Rgb c);
   /// Reverses the row order (OpenGL's glReadPixels returns rows bottom-up).
   void flip_rows();

@@ -41,7 +41,9 @@ class Renderer {
  public:
   /// A renderer for width x height images with the default options.
   Renderer(int width, int height);
+  /// A renderer with the given options (default: 1280 x 720, 4x MSAA).
   explicit Renderer(const RenderOptions& options = {});
+  /// Releases the OpenGL context and its framebuffers.
   ~Renderer();
   Renderer(Renderer&&) noexcept;
   Renderer& operator=(Renderer&&) noexcept;
@@ -53,10 +55,13 @@ class Renderer {
   /// Renders into `out`, reusing its storage (resized to width x height).
   void render_into(const FrameLayers& layers, Image& out);
 
+  /// Image width, pixels.
   int width() const;
+  /// Image height, pixels.
   int height() const;
   /// MSAA samples actually in use (1 when multisampling is off).
   int samples() const;
+  /// The options the renderer was made with.
   const RenderOptions& options() const;
   /// The camera a frame with these layers is drawn with.
   Camera camera(const FrameLayers& layers) const;

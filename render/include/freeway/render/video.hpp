@@ -51,6 +51,7 @@ class VideoWriter {
 
   /// Frames accepted by write() so far.
   std::size_t frames() const;
+  /// The output file.
   const std::string& path() const;
 
  private:
