@@ -17,7 +17,8 @@ namespace detail {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr std::size_t kBins = 512;  // angular occlusion bins per visibility sweep
+constexpr std::size_t kBins = 1024;  // angular occlusion bins per visibility sweep
+constexpr std::uint32_t kNoVertex = std::numeric_limits<std::uint32_t>::max();
 
 struct VecKey {
   std::uint64_t x, y;
@@ -57,13 +58,16 @@ struct Occurrence {
 
 /// Per-query mutable buffers (edge stamps, occlusion bins).
 struct Scratch {
-  std::vector<std::uint32_t> stamp;
+  std::vector<std::uint32_t> stamp;       // per region edge
+  std::vector<std::uint32_t> cell_stamp;  // per grid cell (sweeps only)
   std::uint32_t generation = 0;
   std::vector<double> bins;
-  explicit Scratch(std::size_t edges) : stamp(edges, 0), bins(kBins, kInf) {}
+  std::vector<std::uint32_t> ring_a, ring_b, visible_cells;
+  Scratch(std::size_t edges, std::size_t cells) : stamp(edges, 0), cell_stamp(cells, 0), bins(kBins, kInf) {}
   void next() {
     if (++generation == 0) {
       std::fill(stamp.begin(), stamp.end(), 0);
+      std::fill(cell_stamp.begin(), cell_stamp.end(), 0);
       generation = 1;
     }
   }
@@ -278,6 +282,8 @@ class RoadmapIndex {
     }
   }
 
+  std::size_t cell_count() const { return static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny); }
+
   std::size_t cell_of(Vec2 p) const {
     return static_cast<std::size_t>(row(p.y)) * static_cast<std::size_t>(nx) + static_cast<std::size_t>(col(p.x));
   }
@@ -331,106 +337,164 @@ class RoadmapIndex {
   // ---- visibility sweep ---------------------------------------------------------------
   /// Calls f(node) for every node that may be visible from s: nodes are skipped only when
   /// a region edge provably separates them from s (the segment would cross that edge
-  /// properly). Cells are visited in square rings around s; the sweep ends when every
-  /// direction is blocked nearer than the next ring.
+  /// properly). The sweep floods outwards over grid cells in square rings around s and
+  /// enters a cell only when some direction into it is not yet blocked nearer than the
+  /// cell: the work follows what s can see, not the size of the world.
+  ///
+  /// Occlusion is kept per angular bin (a pseudo-angle, monotone in the true angle): the
+  /// squared distance beyond which a region edge spanning the whole bin blocks every ray
+  /// of the bin. Margins of 1e-9 (angle) and 1e-12 (relative distance) keep the pruning
+  /// on the safe side of rounding; every candidate is then tested exactly.
+  ///
+  /// With `tangent_at` set to a node's vertex, only directions along which a segment can
+  /// be tangent there are swept (both it and its opposite must avoid every region
+  /// corner at the vertex): the other bins start out blocked.
   template <class F>
-  void for_each_candidate(Vec2 s, Scratch& sc, F&& f) const {
+  void for_each_candidate(Vec2 s, Scratch& sc, F&& f, std::uint32_t tangent_at = kNoVertex) const {
     std::fill(sc.bins.begin(), sc.bins.end(), kInf);
-    std::size_t unblocked = kBins;
     sc.next();
-    const double bw = 2.0 * std::numbers::pi / static_cast<double>(kBins);
-    const int cx = col(s.x), cy = row(s.y);
-    const double step = std::min(cw, ch);
+    const std::uint32_t gen = sc.generation;
+    constexpr double per = static_cast<double>(kBins) / 4.0;  // bins per pseudo-angle unit
+    // Pseudo-angle in [0, 4): monotone in atan2 over the full turn.
+    auto pseudo = [](double dx, double dy) {
+      const double t = dy / (std::abs(dx) + std::abs(dy));
+      return dx >= 0 ? (dy >= 0 ? t : 4.0 + t) : 2.0 - t;
+    };
+    auto bin_of = [&](double a) {
+      const long k = static_cast<long>(std::floor(a * per));
+      return static_cast<std::size_t>(((k % static_cast<long>(kBins)) + static_cast<long>(kBins)) % static_cast<long>(kBins));
+    };
+    auto block = [&](double lo, double hi, double D) {  // bins inside (lo, hi), lo < hi < lo + 4
+      const long k0 = static_cast<long>(std::ceil((lo + 1e-9) * per));
+      const long k1 = static_cast<long>(std::floor((hi - 1e-9) * per)) - 1;
+      for (long k = k0; k <= k1; ++k) {
+        double& bin = sc.bins[static_cast<std::size_t>(k % static_cast<long>(kBins))];
+        bin = std::min(bin, D);
+      }
+    };
+    if (tangent_at != kNoVertex) {
+      for (std::uint32_t k = occ_begin[tangent_at]; k < occ_begin[tangent_at + 1]; ++k) {
+        const Occurrence& o = occs[k];
+        if (orient2d(o.prev, s, o.next) <= 0) continue;
+        // The corner runs counter-clockwise from next to prev (below half a turn).
+        for (const double sign : {1.0, -1.0}) {
+          const double a0 = pseudo(sign * (o.next.x - s.x), sign * (o.next.y - s.y));
+          double a1 = pseudo(sign * (o.prev.x - s.x), sign * (o.prev.y - s.y));
+          if (a1 < a0) a1 += 4.0;
+          block(a0, a1, -1.0);
+        }
+      }
+    }
     auto add_edge = [&](const Edge& e) {
       Vec2 a = verts[e.a], b = verts[e.b];
       const int o = orient2d(s, a, b);
       if (o == 0) return;
       if (o < 0) std::swap(a, b);
-      const double aa = std::atan2(a.y - s.y, a.x - s.x);
-      double ab = std::atan2(b.y - s.y, b.x - s.x);
-      if (ab < aa) ab += 2.0 * std::numbers::pi;
-      const double lo = aa + 1e-9, hi = ab - 1e-9;
-      if (!(hi > lo)) return;
-      const double D = std::max(distance(s, a), distance(s, b)) * (1.0 + 1e-12);
-      const long k0 = static_cast<long>(std::ceil((lo + std::numbers::pi) / bw));
-      const long k1 = static_cast<long>(std::floor((hi + std::numbers::pi) / bw)) - 1;
+      const double aa = pseudo(a.x - s.x, a.y - s.y);
+      double ab = pseudo(b.x - s.x, b.y - s.y);
+      if (ab < aa) ab += 4.0;
+      block(aa, ab, std::max(norm2(a - s), norm2(b - s)) * (1.0 + 1e-12));
+    };
+    const int cx = col(s.x), cy = row(s.y);
+    auto ring_of = [&](int x, int y) { return std::max(std::abs(x - cx), std::abs(y - cy)); };
+    /// Some ray into the cell is not blocked before the cell.
+    auto cell_visible = [&](int x, int y) {
+      if (ring_of(x, y) <= 1) return true;
+      const double x0 = g0.x + x * cw, x1 = x0 + cw, y0 = g0.y + y * ch, y1 = y0 + ch;
+      const double dx = s.x < x0 ? x0 - s.x : (s.x > x1 ? s.x - x1 : 0.0);
+      const double dy = s.y < y0 ? y0 - s.y : (s.y > y1 ? s.y - y1 : 0.0);
+      const double near2 = (dx * dx + dy * dy) * (1.0 - 1e-12);
+      // Angular span of the cell (it does not contain s, so it is below half a turn).
+      const double c = pseudo(0.5 * (x0 + x1) - s.x, 0.5 * (y0 + y1) - s.y);
+      double lo = 8, hi = -8;
+      for (const Vec2 q : {Vec2{x0, y0}, Vec2{x1, y0}, Vec2{x1, y1}, Vec2{x0, y1}}) {
+        double a = pseudo(q.x - s.x, q.y - s.y) - c;
+        if (a > 2.0) a -= 4.0;
+        if (a < -2.0) a += 4.0;
+        lo = std::min(lo, a);
+        hi = std::max(hi, a);
+      }
+      const long k0 = static_cast<long>(std::floor((c + lo - 1e-9) * per));
+      const long k1 = static_cast<long>(std::floor((c + hi + 1e-9) * per));
       for (long k = k0; k <= k1; ++k) {
-        double& bin = sc.bins[static_cast<std::size_t>(k % static_cast<long>(kBins))];
-        if (D < bin) {
-          if (bin == kInf) --unblocked;
-          bin = D;
+        if (sc.bins[static_cast<std::size_t>(((k % static_cast<long>(kBins)) + static_cast<long>(kBins)) % static_cast<long>(kBins))] > near2) {
+          return true;
         }
       }
+      return false;
     };
-    auto visit_ring = [&](int r, auto&& per_cell) {
-      auto cell = [&](int x, int y) {
-        if (x < 0 || y < 0 || x >= nx || y >= ny) return;
-        per_cell(static_cast<std::size_t>(y) * static_cast<std::size_t>(nx) + static_cast<std::size_t>(x));
-      };
-      if (r == 0) {
-        cell(cx, cy);
-        return;
-      }
-      for (int x = cx - r; x <= cx + r; ++x) {
-        cell(x, cy - r);
-        cell(x, cy + r);
-      }
-      for (int y = cy - r + 1; y <= cy + r - 1; ++y) {
-        cell(cx - r, y);
-        cell(cx + r, y);
-      }
-    };
-    const int rmax = std::max({cx, nx - 1 - cx, cy, ny - 1 - cy});
-    for (int r = 0; r <= rmax; ++r) {
-      if (unblocked == 0 && r >= 2) {
-        const double farthest = *std::max_element(sc.bins.begin(), sc.bins.end());
-        if ((r - 1) * step > farthest) break;
-      }
-      visit_ring(r, [&](std::size_t k) {
+    std::vector<std::uint32_t>& current = sc.ring_a;
+    std::vector<std::uint32_t>& next = sc.ring_b;
+    std::vector<std::uint32_t>& seen = sc.visible_cells;
+    current.clear();
+    next.clear();
+    auto cell_id = [&](int x, int y) { return static_cast<std::uint32_t>(y * nx + x); };
+    current.push_back(cell_id(cx, cy));
+    sc.cell_stamp[cell_id(cx, cy)] = gen;
+    for (int r = 0; !current.empty(); ++r) {
+      seen.clear();
+      for (std::size_t qi = 0; qi < current.size(); ++qi) {
+        const std::uint32_t k = current[qi];
+        const int x = static_cast<int>(k % static_cast<std::uint32_t>(nx)), y = static_cast<int>(k / static_cast<std::uint32_t>(nx));
+        if (!cell_visible(x, y)) continue;
+        seen.push_back(k);
         for (std::uint32_t i = cell_edge_begin[k]; i < cell_edge_begin[k + 1]; ++i) {
           const std::uint32_t id = cell_edges[i];
-          if (sc.stamp[id] == sc.generation) continue;
-          sc.stamp[id] = sc.generation;
+          if (sc.stamp[id] == gen) continue;
+          sc.stamp[id] = gen;
           add_edge(edges[id]);
         }
-      });
-      visit_ring(r, [&](std::size_t k) {
+        for (int ddy = -1; ddy <= 1; ++ddy) {
+          for (int ddx = -1; ddx <= 1; ++ddx) {
+            const int xx = x + ddx, yy = y + ddy;
+            if (xx < 0 || yy < 0 || xx >= nx || yy >= ny) continue;
+            const std::uint32_t kk = cell_id(xx, yy);
+            if (sc.cell_stamp[kk] == gen) continue;
+            const int rr = ring_of(xx, yy);
+            if (rr < r) continue;
+            sc.cell_stamp[kk] = gen;
+            (rr == r ? current : next).push_back(kk);
+          }
+        }
+      }
+      for (const std::uint32_t k : seen) {
         for (std::uint32_t i = cell_node_begin[k]; i < cell_node_begin[k + 1]; ++i) {
           const std::uint32_t u = cell_nodes[i];
           const Vec2 w = verts[node_vertex[u]];
-          const double d = distance(s, w);
-          if (d > 0) {
-            const double ang = std::atan2(w.y - s.y, w.x - s.x);
-            const std::size_t k2 = std::min(kBins - 1, static_cast<std::size_t>(std::max(0.0, std::floor((ang + std::numbers::pi) / bw))));
-            if (d > sc.bins[k2]) continue;
-          }
+          const double d2 = norm2(w - s);
+          if (d2 > 0 && d2 > sc.bins[bin_of(pseudo(w.x - s.x, w.y - s.y))]) continue;
           f(u);
         }
-      });
+      }
+      std::swap(current, next);
+      next.clear();
     }
   }
 
   void build_edges() {
-    Scratch sc(edges.size());
-    Scratch seg(edges.size());
+    Scratch sc(edges.size(), cell_count());
+    Scratch seg(edges.size(), 0);
     for (std::uint32_t u = 0; u < node_vertex.size(); ++u) {
       const std::uint32_t vu = node_vertex[u];
       const Vec2 p = verts[vu];
-      for_each_candidate(p, sc, [&](std::uint32_t w) {
+      for_each_candidate(
+          p, sc,
+          [&](std::uint32_t w) {
         if (w <= u) return;
         const std::uint32_t vw = node_vertex[w];
         const Vec2 q = verts[vw];
         if (!passes(vu, p, q) || !passes(vw, q, p)) return;
         if (!segment_free(p, q, true, true, seg)) return;
         graph.add_edge(u, w, distance(p, q));
-      });
+          },
+          vu);
     }
   }
 
   std::vector<std::pair<std::size_t, double>> connections(Vec2 p) const {
     std::vector<std::pair<std::size_t, double>> out;
-    Scratch sc(edges.size());
-    Scratch seg(edges.size());
+    Scratch sc(edges.size(), cell_count());
+    Scratch seg(edges.size(), 0);
     for_each_candidate(p, sc, [&](std::uint32_t w) {
       const std::uint32_t vw = node_vertex[w];
       const Vec2 q = verts[vw];
@@ -462,7 +526,7 @@ std::size_t VisibilityRoadmap::edge_count() const { return index_->graph.edge_co
 std::size_t VisibilityRoadmap::node_ring(std::size_t u) const { return index_->node_ring[u]; }
 
 bool VisibilityRoadmap::segment_free(Vec2 p, Vec2 q) const {
-  detail::Scratch sc(index_->edges.size());
+  detail::Scratch sc(index_->edges.size(), 0);
   return index_->segment_free(p, q, false, false, sc);
 }
 
