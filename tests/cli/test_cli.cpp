@@ -107,3 +107,77 @@ TEST(Cli, MethodsListsTheCsoPlanner) {
   EXPECT_THAT(r.out, HasSubstr("cso"));
   EXPECT_THAT(r.out, HasSubstr("margin"));
 }
+
+namespace {
+
+nlohmann::json read_json(const std::string& path) { return nlohmann::json::parse(std::ifstream(path)); }
+
+/// The run record without wall-clock timings.
+nlohmann::json without_timings(nlohmann::json run) {
+  run["plan"]["stats"].erase("preprocess_ms");
+  run["plan"]["stats"].erase("query_ms");
+  return run;
+}
+
+}  // namespace
+
+TEST(Cli, RunExecutesThePlanInBox2DAndPasses) {
+  const std::string out = temp_file("corridor.run.json");
+  const std::string traj = temp_file("corridor.traj.csv");
+  Result r = run("run " + scenario("corridor-passage") + " -o " + out + " --trajectory " + traj);
+  ASSERT_EQ(r.code, 0) << r.out;
+  nlohmann::json rec = read_json(out);
+  EXPECT_EQ(rec["format"], "freeway/run@1");
+  EXPECT_EQ(rec["verdict"], "pass");
+  EXPECT_EQ(rec["sim"]["contacts"], 0);
+  EXPECT_TRUE(rec["sim"]["reached_goal"].get<bool>());
+  EXPECT_NEAR(rec["sim"]["skin"].get<double>(), 0.01, 1e-6);
+  // The straight path through the 0.7 m passage keeps 0.1 m on both sides.
+  EXPECT_NEAR(rec["sim"]["min_clearance"].get<double>(), 0.1, 1e-3);
+  std::ifstream csv(traj);
+  std::string header;
+  std::getline(csv, header);
+  EXPECT_EQ(header, "t,x,y,theta,clearance,contacts");
+  std::size_t rows = 0;
+  for (std::string line; std::getline(csv, line);) ++rows;
+  EXPECT_EQ(rows, rec["sim"]["steps"].get<std::size_t>() + 1);
+}
+
+TEST(Cli, RunOfAPlanThroughAnObstacleFailsWithAContact) {
+  const std::string plan = temp_file("through.plan.json");
+  std::ofstream(plan) << R"({"format": "freeway/plan@1", "scenario": "figure1-triangle",
+    "method": "file", "status": "found", "length": 8,
+    "waypoints": [[1, 3, 0], [9, 3, 0]], "motions": ["translate"]})";
+  const std::string out = temp_file("through.run.json");
+  Result r = run("run " + scenario("figure1-triangle") + " --plan " + plan + " -o " + out);
+  EXPECT_EQ(r.code, 1) << r.out;
+  nlohmann::json rec = read_json(out);
+  EXPECT_EQ(rec["verdict"], "fail");
+  EXPECT_GT(rec["sim"]["contacts"].get<int>(), 0);
+  EXPECT_EQ(rec["sim"]["first_contact"]["name"], "block");
+  Result c = run("check " + scenario("figure1-triangle") + " " + plan);
+  EXPECT_EQ(c.code, 1);
+  EXPECT_THAT(c.out, HasSubstr("\"collision_free\": false"));
+}
+
+TEST(Cli, CheckAgreesWithThePlannersClearance) {
+  const std::string plan = temp_file("gap.plan.json");
+  ASSERT_EQ(run("plan " + scenario("narrow-gap") + " -o " + plan).code, 0);
+  Result c = run("check " + scenario("narrow-gap") + " " + plan);
+  EXPECT_EQ(c.code, 0) << c.out;
+  EXPECT_THAT(c.out, HasSubstr("\"agrees\": true"));
+  EXPECT_THAT(c.out, HasSubstr("\"collision_free\": true"));
+}
+
+TEST(Cli, TwoRunsGiveIdenticalRecordsApartFromTimings) {
+  const std::string a = temp_file("det-a.json"), b = temp_file("det-b.json");
+  ASSERT_EQ(run("run " + scenario("maze") + " --margin 0.05 -o " + a).code, 0);
+  ASSERT_EQ(run("run " + scenario("maze") + " --margin 0.05 -o " + b).code, 0);
+  EXPECT_EQ(without_timings(read_json(a)), without_timings(read_json(b)));
+}
+
+TEST(Cli, ValidateOfAMissingFileNamesItAndExits2) {
+  Result r = run("validate /nonexistent/scenario.json");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_THAT(r.out, HasSubstr("/nonexistent/scenario.json: cannot read file"));
+}
