@@ -5,11 +5,14 @@
 #include <optional>
 #include <string>
 
+#include <nlohmann/json.hpp>
+
 #include "freeway/core/plan.hpp"
 #include "freeway/core/scenario.hpp"
 #include "freeway/harness/run.hpp"
 #include "freeway/render/frame.hpp"
 #include "freeway/render/renderer.hpp"
+#include "freeway/sim/execute.hpp"
 
 namespace freeway::harness::detail {
 
@@ -22,6 +25,11 @@ std::optional<Plan> make_plan(const Scenario& s, const std::optional<std::string
 /// Writes `text` to `path` through a temporary file renamed into place, so a failed
 /// write never leaves half a file. Reports failure on `err`.
 bool write_file(const std::string& path, const std::string& text, std::ostream& err);
+
+/// The `sim` object of a run record (format freeway/run@1).
+nlohmann::json execution_json(const sim::Execution& e);
+nlohmann::json vec_json(Vec2 v);
+nlohmann::json pose_json(const Pose& p);
 
 render::FrameLayers plan_layers(const Scenario& s, const Plan& plan);
 render::RenderOptions render_options(const Scenario& s, const VisualOutputs& v);

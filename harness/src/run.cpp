@@ -26,55 +26,14 @@ namespace freeway::harness {
 
 using nlohmann::json;
 
-namespace {
-
+namespace detail {
 json vec_json(Vec2 v) { return json::array({v.x, v.y}); }
 json pose_json(const Pose& p) { return json::array({p.x, p.y, p.theta}); }
+}  // namespace detail
 
-json execution_json(const sim::Execution& e) {
-  json j;
-  j["dt"] = e.dt;
-  j["steps"] = e.steps;
-  j["sim_time"] = e.sim_time;
-  j["reference_duration"] = e.reference_duration;
-  j["time_limit"] = e.time_limit;
-  j["control"] = e.control;
-  j["disturbance"] = e.disturbance;
-  j["skin"] = e.skin;
-  if (e.point_robot_radius) j["point_robot_radius"] = *e.point_robot_radius;
-  j["contacts"] = e.contacts;
-  j["contact_steps"] = e.contact_steps;
-  if (e.first_contact) {
-    j["first_contact"] = {{"t", e.first_contact->t},
-                          {"point", vec_json(e.first_contact->point)},
-                          {"name", e.first_contact->obstacle}};
-  } else {
-    j["first_contact"] = nullptr;
-  }
-  json by = json::array();
-  for (const auto& c : e.contacts_by_obstacle) {
-    by.push_back({{"name", c.obstacle}, {"count", c.count}, {"first_t", c.first_t}});
-  }
-  j["contacts_by_obstacle"] = by;
-  j["min_clearance"] = e.min_clearance;
-  j["min_clearance_at"] = {{"t", e.min_clearance_at.t},
-                           {"robot", vec_json(e.min_clearance_at.robot_point)},
-                           {"obstacle", vec_json(e.min_clearance_at.obstacle_point)},
-                           {"name", e.min_clearance_at.obstacle}};
-  j["required_clearance"] = e.required_clearance;
-  j["allowed_tracking_error"] = e.allowed_tracking_error;
-  j["max_step_displacement"] = e.max_step_displacement;
-  j["continuity_bound"] = e.continuity_bound;
-  j["substepped_steps"] = e.substepped_steps;
-  j["max_tracking_error"] = e.max_tracking_error;
-  j["rms_tracking_error"] = e.rms_tracking_error;
-  j["reached_goal"] = e.reached_goal;
-  j["final_pose"] = pose_json(e.final_pose);
-  j["goal_position_error"] = e.goal_position_error;
-  j["goal_angle_error"] = e.goal_angle_error;
-  if (!e.notes.empty()) j["notes"] = e.notes;
-  return j;
-}
+namespace {
+using detail::vec_json;
+using detail::pose_json;
 
 bool write_trajectory_csv(const std::string& path, const sim::Execution& e, std::ostream& err) {
   std::ofstream f(path);
@@ -122,6 +81,51 @@ std::string planner_label(const Plan& p) {
 }  // namespace
 
 namespace detail {
+
+json execution_json(const sim::Execution& e) {
+  json j;
+  j["dt"] = e.dt;
+  j["steps"] = e.steps;
+  j["sim_time"] = e.sim_time;
+  j["reference_duration"] = e.reference_duration;
+  j["time_limit"] = e.time_limit;
+  j["control"] = e.control;
+  j["disturbance"] = e.disturbance;
+  j["skin"] = e.skin;
+  if (e.point_robot_radius) j["point_robot_radius"] = *e.point_robot_radius;
+  j["contacts"] = e.contacts;
+  j["contact_steps"] = e.contact_steps;
+  if (e.first_contact) {
+    j["first_contact"] = {{"t", e.first_contact->t},
+                          {"point", vec_json(e.first_contact->point)},
+                          {"name", e.first_contact->obstacle}};
+  } else {
+    j["first_contact"] = nullptr;
+  }
+  json by = json::array();
+  for (const auto& c : e.contacts_by_obstacle) {
+    by.push_back({{"name", c.obstacle}, {"count", c.count}, {"first_t", c.first_t}});
+  }
+  j["contacts_by_obstacle"] = by;
+  j["min_clearance"] = e.min_clearance;
+  j["min_clearance_at"] = {{"t", e.min_clearance_at.t},
+                           {"robot", vec_json(e.min_clearance_at.robot_point)},
+                           {"obstacle", vec_json(e.min_clearance_at.obstacle_point)},
+                           {"name", e.min_clearance_at.obstacle}};
+  j["required_clearance"] = e.required_clearance;
+  j["allowed_tracking_error"] = e.allowed_tracking_error;
+  j["max_step_displacement"] = e.max_step_displacement;
+  j["continuity_bound"] = e.continuity_bound;
+  j["substepped_steps"] = e.substepped_steps;
+  j["max_tracking_error"] = e.max_tracking_error;
+  j["rms_tracking_error"] = e.rms_tracking_error;
+  j["reached_goal"] = e.reached_goal;
+  j["final_pose"] = pose_json(e.final_pose);
+  j["goal_position_error"] = e.goal_position_error;
+  j["goal_angle_error"] = e.goal_angle_error;
+  if (!e.notes.empty()) j["notes"] = e.notes;
+  return j;
+}
 
 render::FrameLayers plan_layers(const Scenario& s, const Plan& plan) {
   render::FrameLayers layers;
@@ -294,7 +298,7 @@ int run(const RunCommand& cmd, std::ostream& out, std::ostream& err) {
     try {
       sim::SimOptions options = sim::SimOptions::from_params(s.sim, s);
       sim::Execution e = sim::execute(s, plan, options);
-      record["sim"] = execution_json(e);
+      record["sim"] = detail::execution_json(e);
       record["verdict"] = e.verdict;
       record["reasons"] = e.reasons;
       code = e.pass ? exit_ok : exit_negative;
