@@ -281,6 +281,24 @@ TEST(GridSearch, OctileHeuristicIsExactOnAnEmptyGridAndAdmissible) {
     }
 }
 
+TEST(GridGraph, HeuristicDecodesCellsOfAnyWidth) {
+  std::mt19937 rng(12);
+  for (int w : {1, 2, 3, 7, 512, 1000, 65537, 3000000}) {
+    const int h = std::max(1, 6000000 / w);
+    OccupancyGrid g(w, std::min(h, 8), 1.0);
+    GridGraph graph(g);
+    std::uniform_int_distribution<std::size_t> pick(0, g.cell_count() - 1);
+    for (int i = 0; i < 2000; ++i) {
+      const std::size_t a = i == 0 ? g.cell_count() - 1 : pick(rng), b = i < 2 ? 0 : pick(rng);
+      const auto [ax, ay] = g.cell_of_index(a);
+      const auto [bx, by] = g.cell_of_index(b);
+      const int dx = std::abs(ax - bx), dy = std::abs(ay - by);
+      const double want = std::abs(dx - dy) + kSqrt2 * std::min(dx, dy);
+      ASSERT_DOUBLE_EQ(graph.heuristic(a, b), want) << "width " << w << " ids " << a << ", " << b;
+    }
+  }
+}
+
 TEST(GridSearch, EdgeCases) {
   OccupancyGrid g(5, 5, 1.0);
   for (int y = 0; y < 5; ++y) g.set_blocked(2, y);  // a wall splitting the grid
