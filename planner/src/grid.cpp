@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <stdexcept>
 #include <string>
 
@@ -212,9 +213,10 @@ std::vector<ParamSpec> grid_param_specs() {
     p.name = "resolution";
     p.kind = ParamSpec::Kind::number;
     p.default_value = 0.0;
-    p.help = "Grid cell size in metres; 0 = automatic (bounds/200, at most half the robot radius, "
-             "at most the map cell, at least bounds/2000)";
+    p.help = "grid cell size in metres; 0 = automatic: L/200 for the larger bounds side L, at most half "
+             "the robot radius, the map cell and a quarter of the narrowest free gap, at least L/2000";
     p.min = 0.0;
+    p.max = 1e6;
     specs.push_back(p);
   }
   {
@@ -222,7 +224,7 @@ std::vector<ParamSpec> grid_param_specs() {
     p.name = "search";
     p.kind = ParamSpec::Kind::choice;
     p.default_value = std::string("astar");
-    p.help = "Graph search over the grid";
+    p.help = "graph search over the grid cells";
     p.choices = {"astar", "dijkstra", "bfs", "best-first"};
     specs.push_back(p);
   }
@@ -231,8 +233,9 @@ std::vector<ParamSpec> grid_param_specs() {
     p.name = "margin";
     p.kind = ParamSpec::Kind::number;
     p.default_value = 0.0;
-    p.help = "Safety margin around the C-obstacles, metres";
+    p.help = "safety margin in metres: obstacles and walls grown by this distance before rasterising";
     p.min = 0.0;
+    p.max = 1e6;
     specs.push_back(p);
   }
   {
@@ -240,10 +243,21 @@ std::vector<ParamSpec> grid_param_specs() {
     p.name = "geometry";
     p.kind = ParamSpec::Kind::boolean;
     p.default_value = false;
-    p.help = "Include the C-obstacle pieces in the plan";
+    p.help = "include the rasterised C-obstacle pieces in the plan";
     specs.push_back(p);
   }
   return specs;
+}
+
+PlannerInfo grid_planner_info() {
+  PlannerInfo info;
+  info.name = "grid";
+  info.summary = "8-connected occupancy grid over conservatively rasterised C-obstacles (no corner "
+                 "cutting), searched cell to cell; reports the Freeman chain code; the robot translates "
+                 "at its start orientation";
+  info.params = grid_param_specs();
+  info.make = [] { return std::make_unique<GridPlanner>(); };
+  return info;
 }
 
 GridPlanOptions grid_options(const ParamMap& options) {

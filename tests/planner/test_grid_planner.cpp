@@ -198,6 +198,20 @@ TEST(GridPlanner, OptionsAndRegistryInterface) {
   EXPECT_EQ(specs[2].name, "margin");
   EXPECT_EQ(specs[3].name, "geometry");
 
+  const PlannerInfo info = grid_planner_info();
+  EXPECT_EQ(info.name, "grid");
+  EXPECT_EQ(info.params.size(), specs.size());
+  ASSERT_TRUE(info.make);
+  EXPECT_NE(dynamic_cast<GridPlanner*>(info.make().get()), nullptr);
+  // The registry's option resolution accepts the declared names and values.
+  const ParamMap resolved = resolve_options(info, {{"margin", 0.05}, {"alternatives", 2.0}},
+                                            {{"search", std::string("dijkstra")}, {"resolution", 0.5}});
+  EXPECT_EQ(std::get<std::string>(resolved.at("search")), "dijkstra");
+  EXPECT_DOUBLE_EQ(std::get<double>(resolved.at("margin")), 0.05);
+  EXPECT_DOUBLE_EQ(grid_options(resolved).resolution, 0.5);
+  EXPECT_THROW(resolve_options(info, {}, {{"resolution", -1.0}}), std::invalid_argument);
+  EXPECT_THROW(resolve_options(info, {}, {{"search", std::string("a-star")}}), std::invalid_argument);
+
   Scenario s = make_scenario({{0, 0}, {10, 10}}, {1, 1, 0}, {9, 9, 0}, {rectangle(4, 4, 2, 2)});
   GridPlanner planner;
   Plan p = planner.plan(s, m);

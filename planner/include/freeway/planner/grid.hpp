@@ -192,8 +192,13 @@ struct GridPlanOptions {
 /// negative resolution or margin.
 GridPlanOptions grid_options(const ParamMap& options);
 
-/// The declared parameters of the grid planner.
+/// The declared parameters of the grid planner: resolution (metres, 0 = automatic),
+/// search, margin (metres), geometry.
 std::vector<ParamSpec> grid_param_specs();
+
+/// The registry entry for "grid": name, summary, grid_param_specs() and a factory
+/// making a GridPlanner.
+PlannerInfo grid_planner_info();
 
 /// The automatic cell size for a scenario, metres: L/200 with L the larger side of the
 /// bounds, reduced to half the robot radius for a polygon robot, to the map cell when
