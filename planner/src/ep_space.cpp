@@ -135,7 +135,7 @@ struct EpSpaceData {
   Tree truth_tree;
 
   // Free-space test.
-  std::vector<const Obstacle*> obstacles;  // rotate-anywhere
+  std::vector<Obstacle> obstacles;         // rotate-anywhere (copies: the space outlives its scenario)
   Tree obstacle_tree;
   std::optional<CObstacleRegion> region;   // fixed
   bool fits = true;                        // the robot fits in the world (fixed mode)
@@ -230,8 +230,8 @@ struct EpSpaceData {
     obstacle_tree.query(boost::geometry::index::intersects(detail::bp(p)),
                         boost::make_function_output_iterator([&](const Item& it) {
                           if (!hit.empty()) return;
-                          if (locate(obstacles[it.second]->polygon, p) == PointLocation::inside)
-                            hit = "it lies inside obstacle \"" + obstacles[it.second]->name + "\"";
+                          if (locate(obstacles[it.second].polygon, p) == PointLocation::inside)
+                            hit = "it lies inside obstacle \"" + obstacles[it.second].name + "\"";
                         }));
     return hit;
   }
@@ -580,7 +580,7 @@ EpSpace::EpSpace(const Scenario& s, EpMode mode, double margin, double arc_toler
   if (mode == EpMode::rotate_anywhere) {
     std::vector<Item> items;
     for (std::size_t i = 0; i < s.obstacles.size(); ++i) {
-      m.obstacles.push_back(&s.obstacles[i]);
+      m.obstacles.push_back({s.obstacles[i].name, s.obstacles[i].polygon, {}});
       items.push_back({detail::box_of(bounding_box(s.obstacles[i].polygon)), i});
     }
     m.obstacle_tree = Tree(items.begin(), items.end());

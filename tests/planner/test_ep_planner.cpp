@@ -331,6 +331,16 @@ TEST(EpPlanner, PreprocessingIsReusedAcrossQueries) {
   const Plan p2 = planner.plan(moved, options());
   EXPECT_EQ(p1.stats.preprocess_ms, p2.stats.preprocess_ms);
   EXPECT_NE(p1.waypoints.front(), p2.waypoints.front());
+  // The kept preprocessing does not refer to the scenario it was built from.
+  {
+    const Scenario first = two_ways();
+    EXPECT_TRUE(planner.plan(first, options("weighted")).found());
+  }
+  Scenario inside = two_ways();
+  inside.start = {10, 3, 0};
+  const Plan p3 = planner.plan(inside, options("weighted"));
+  EXPECT_EQ(p3.status, PlanStatus::invalid_start);
+  EXPECT_NE(p3.message.find("\"o0\""), std::string::npos) << p3.message;
 }
 
 TEST(EpPlanner, StartOnTheGraphAndStartEqualsGoal) {

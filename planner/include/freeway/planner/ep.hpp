@@ -130,7 +130,9 @@ class EpGraph {
 /// How the robot is treated: `rotate_anywhere` builds the GVD of the obstacles for the
 /// reference point and prunes below robot radius + margin, so the robot may turn anywhere
 /// on the graph; `fixed` builds the GVD of the C-obstacles at the start orientation
-/// (cspace.hpp) and prunes below the margin (less conservative for long robots; the robot
+/// (cspace.hpp, grown by the reflected robot only) and prunes below the margin: a
+/// reference position at distance >= margin from the C-obstacles is exactly a robot pose
+/// at distance >= margin from the obstacles (less conservative for long robots; the robot
 /// never turns).
 enum class EpMode { rotate_anywhere, fixed };
 std::string_view to_string(EpMode m);  ///< "rotate-anywhere", "fixed"
