@@ -10,6 +10,7 @@
 
 #include "freeway/core/distance.hpp"
 #include "freeway/core/predicates.hpp"
+#include "freeway/planner/cso.hpp"
 #include "freeway/planner/cspace.hpp"
 
 namespace freeway::planner {
@@ -439,14 +440,19 @@ GridPlanResult plan_grid(const Scenario& scenario, const GridPlanOptions& option
     plan.status = PlanStatus::found;
     const double theta = scenario.start.theta;
     plan.waypoints.push_back(scenario.start);
-    for (const Vec2& p : turn_points(grid, path)) plan.waypoints.push_back({p.x, p.y, theta});
+    // Within one closed free cell any segment is free: no detour through the centre.
+    if (path.cells.size() > 1)
+      for (const Vec2& p : turn_points(grid, path)) plan.waypoints.push_back({p.x, p.y, theta});
     plan.waypoints.push_back({scenario.goal.x, scenario.goal.y, theta});
-    // Drop repeats (a pose exactly at its cell centre).
-    plan.waypoints.erase(std::unique(plan.waypoints.begin(), plan.waypoints.end()), plan.waypoints.end());
+    // Drop repeats (a pose exactly at its cell centre), keeping at least two waypoints.
+    plan.waypoints.erase(std::unique(plan.waypoints.begin() + 1, plan.waypoints.end()), plan.waypoints.end());
+    if (plan.waypoints.size() >= 3 && plan.waypoints[0] == plan.waypoints[1])
+      plan.waypoints.erase(plan.waypoints.begin() + 1);
     plan.motions.assign(plan.waypoints.size() - 1, Motion::translate);
     plan.length = path_length(plan.waypoints);
   }
   plan.stats.query_ms = elapsed_ms(t1);
+  if (plan.found()) plan.min_clearance = path_clearance(scenario, plan.waypoints);
   if (options.geometry) plan.geometry = geometry_of(std::move(pieces));
   result.path = std::move(path);
   result.grid = std::move(grid);

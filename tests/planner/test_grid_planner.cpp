@@ -177,6 +177,25 @@ TEST(GridPlanner, StartAndGoalInOneCell) {
   expect_well_formed(s, r);
   EXPECT_EQ(r.path.cells.size(), 1u);
   EXPECT_EQ(r.path.chain_code, "");
+  EXPECT_EQ(r.plan.waypoints.size(), 2u);  // straight from start to goal
+  EXPECT_DOUBLE_EQ(r.plan.length, std::hypot(0.1, 0.2));
+  // Start == goal: two equal waypoints, length 0.
+  s.goal = s.start;
+  r = plan_grid(s, o);
+  ASSERT_TRUE(r.plan.found());
+  EXPECT_EQ(r.plan.waypoints.size(), 2u);
+  EXPECT_EQ(r.plan.length, 0.0);
+}
+
+TEST(GridPlanner, ReportsClearance) {
+  Scenario s = make_scenario({{0, 0}, {10, 10}}, {1, 5, 0}, {9, 5, 0}, {rectangle(4, 5.5, 2, 2)});
+  GridPlanOptions o;
+  o.resolution = 0.5;
+  GridPlanResult r = plan_grid(s, o);
+  ASSERT_TRUE(r.plan.found());
+  ASSERT_TRUE(r.plan.min_clearance.has_value());
+  EXPECT_GE(*r.plan.min_clearance, 0.0);
+  EXPECT_LE(*r.plan.min_clearance, 0.5 + 1e-12);  // the straight line passes 0.5 below it
 }
 
 TEST(GridPlanner, OptionsAndRegistryInterface) {

@@ -222,8 +222,10 @@ struct GridPlanResult {
 /// Plans on the grid for the scenario's start heading (translations only).
 ///
 /// The Plan: waypoints = start pose, the centres of the path cells where the chain code
-/// changes direction (collinear runs merged), goal position; every waypoint carries the
-/// start heading and every motion is a translation. `length` = path_length(waypoints),
+/// changes direction (collinear runs merged; none when start and goal share a cell),
+/// goal position; every waypoint carries the start heading and every motion is a
+/// translation (a goal heading other than the start's is not turned to).
+/// min_clearance is path_clearance() of the waypoints. `length` = path_length(waypoints),
 /// the true polyline length including the start and goal offsets from their cell
 /// centres; the chain-code length between cell centres is `path.length`. Status
 /// invalid_start / invalid_goal when the pose lies outside the grid or in a blocked cell
