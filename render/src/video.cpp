@@ -93,6 +93,8 @@ struct VideoWriter::Impl {
 
   std::string prefix() const { return "cannot write video " + path + ": "; }
 
+  ~Impl() { finish(); }
+
   void start() {
     const auto exe = find_executable(opt.ffmpeg);
     if (!exe) {
@@ -241,11 +243,12 @@ VideoWriter::VideoWriter(const std::string& path, int width, int height,
   impl_->start();
 }
 
-VideoWriter::~VideoWriter() {
-  if (impl_) impl_->finish();
-}
+VideoWriter::~VideoWriter() = default;  // Impl's destructor finishes the video
+VideoWriter::VideoWriter(VideoWriter&&) noexcept = default;
+VideoWriter& VideoWriter::operator=(VideoWriter&&) noexcept = default;
 
 void VideoWriter::write(const Image& frame) {
+  if (!impl_) throw VideoError("cannot write video: moved-from writer");
   Impl& d = *impl_;
   if (d.closed) throw VideoError(d.prefix() + "writer already closed");
   if (frame.width != d.width || frame.height != d.height ||
@@ -277,12 +280,16 @@ void VideoWriter::write(const Image& frame) {
 }
 
 void VideoWriter::close() {
+  if (!impl_) return;
   const std::string what = impl_->finish();
   if (!what.empty()) throw VideoError(what);
 }
 
-std::size_t VideoWriter::frames() const { return impl_->frames; }
-const std::string& VideoWriter::path() const { return impl_->path; }
+std::size_t VideoWriter::frames() const { return impl_ ? impl_->frames : 0; }
+const std::string& VideoWriter::path() const {
+  static const std::string none;
+  return impl_ ? impl_->path : none;
+}
 
 std::size_t video_frame_count(double duration, double fps) {
   if (!(duration >= 0.0) || !(fps > 0.0)) return 0;

@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <optional>
 #include <string>
 
 #include "freeway/render/renderer.hpp"
@@ -167,6 +168,27 @@ TEST(VideoWriter, FfmpegFailureIsReportedWithoutKillingTheProcess) {
         << e.what();
   }
   EXPECT_TRUE(thrown);
+}
+
+TEST(VideoWriter, CanBeMovedWhileRunning) {
+  if (!find_executable("ffmpeg") || !find_executable("ffprobe")) GTEST_SKIP() << "no ffmpeg";
+  const fs::path dir = temp_dir("move");
+  std::optional<VideoWriter> holder;
+  {
+    VideoWriter video((dir / "m.mp4").string(), 64, 48, {.fps = 10.0});
+    video.write(Image(64, 48, {200, 0, 0}));
+    holder.emplace(std::move(video));
+    EXPECT_EQ(video.frames(), 0u);
+    video.close();  // no-op on the moved-from writer
+  }
+  holder->write(Image(64, 48, {0, 200, 0}));
+  EXPECT_EQ(holder->frames(), 2u);
+  holder->close();
+  const std::string probe = run("ffprobe -v error -count_frames -select_streams v:0 "
+                                "-show_entries stream=nb_read_frames -of csv=p=0 '" +
+                                (dir / "m.mp4").string() + "'");
+  EXPECT_EQ(probe, "2\n");
+  fs::remove_all(dir);
 }
 
 TEST(VideoWriter, RejectsFramesOfTheWrongSize) {

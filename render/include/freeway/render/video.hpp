@@ -41,6 +41,10 @@ class VideoWriter {
   ~VideoWriter();
   VideoWriter(const VideoWriter&) = delete;
   VideoWriter& operator=(const VideoWriter&) = delete;
+  /// Moves the running encoder; the moved-from writer only accepts close() and frames().
+  VideoWriter(VideoWriter&&) noexcept;
+  /// Finishes this writer's video (never throwing), then takes over `other`'s.
+  VideoWriter& operator=(VideoWriter&&) noexcept;
 
   /// Queues one frame (rows top to bottom, exactly width x height). Throws VideoError
   /// when ffmpeg has stopped accepting input or the size differs.
