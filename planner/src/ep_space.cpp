@@ -418,7 +418,6 @@ Connection connect(const EpSpaceData& m, Vec2 p, double tau) {
     Attach best;
     m.edge_tree.query(boost::geometry::index::intersects(BSeg(detail::bp(p), detail::bp(far))),
                       boost::make_function_output_iterator([&](const Item& it) {
-                        const EpGraph::Edge& e = g.edges()[it.second];
                         const auto [sb, se] = g.samples_of(it.second);
                         for (const EpGraph::Sample* s = sb; s + 1 != se; ++s) {
                           const Vec2 c0 = s->point, c1 = (s + 1)->point, w = c1 - c0;
@@ -435,7 +434,6 @@ Connection connect(const EpSpaceData& m, Vec2 p, double tau) {
                             best.point = c0 + w * best.f;
                           }
                         }
-                        (void)e;
                       }));
     if (std::isfinite(best_t)) {
       const Attach at = normalised(g, best);
@@ -697,6 +695,8 @@ EpQueryResult EpSpace::query(Vec2 start, Vec2 goal, const EpQueryOptions& option
   const Connection cg = connect(m, goal, tau);
   if (!cg.ok) return done(PlanStatus::no_path, "the goal cannot be connected to the equidistant-path graph");
   r.connections = {{start, cs.at.point}, {goal, cg.at.point}};
+  r.start_retracted = cs.retracted;
+  r.goal_retracted = cg.retracted;
 
   Overlay o{g, {}, {}};
   const std::size_t S = o.add_node(start), G = o.add_node(goal);

@@ -357,6 +357,22 @@ TEST(EpPlanner, StartOnTheGraphAndStartEqualsGoal) {
   EXPECT_EQ(p.waypoints.front().position(), p.waypoints.back().position());
 }
 
+TEST(EpPlanner, StartTouchingAnObstacleJoinsTheNearestVisibleSample) {
+  // A point robot may touch: clearance 0 at the start, no direction to retract along.
+  const Scenario s = make_scenario({{0, 0}, {20, 10}}, {7, 3, 0}, {18, 1, 0}, {rectangle(7, 0.6, 6, 6.4)});
+  const EpSpace space(s, EpMode::rotate_anywhere, 0.0, 1e-3);
+  const EpQueryResult r = space.query(s.start.position(), s.goal.position(), {});
+  ASSERT_EQ(r.status, PlanStatus::found) << r.message;
+  EXPECT_FALSE(r.start_retracted);
+  EXPECT_TRUE(r.goal_retracted);
+  EXPECT_NEAR(r.clearance.front(), 0.0, 1e-12);
+  EXPECT_LT(r.path[1].x, 7.0);  // on the free side
+  EpPlanner planner;
+  const Plan p = planner.plan(s, options());
+  expect_well_formed(s, p);
+  expect_keeps_reported_clearance(s, p);
+}
+
 TEST(EpPlanner, RandomScenesKeepTheReportedClearance) {
   EpPlanner planner;
   std::mt19937 rng(11);

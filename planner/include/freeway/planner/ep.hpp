@@ -162,6 +162,9 @@ struct EpQueryResult {
   std::size_t expanded = 0;          ///< nodes expanded by the searches
   double query_ms = 0;
   std::vector<std::pair<Vec2, Vec2>> connections;  ///< start and goal connectors (m)
+  /// True when the start (goal) joined the graph by the retraction straight away from its
+  /// nearest obstacle point, false when by the nearest visible EP sample.
+  bool start_retracted = false, goal_retracted = false;
 };
 
 namespace detail {
