@@ -8,6 +8,8 @@
 #include <vector>
 
 #include "freeway/planner/cso.hpp"
+#include "freeway/planner/ep.hpp"
+#include "freeway/planner/grid.hpp"
 #include "freeway/planner/planner.hpp"
 
 namespace freeway::planner {
@@ -119,6 +121,8 @@ ParamValue checked(const ParamSpec& spec, const ParamValue& v, const std::string
 std::vector<PlannerInfo> make_registry() {
   std::vector<PlannerInfo> r;
   r.push_back(cso_planner_info());
+  r.push_back(ep_planner_info());
+  r.push_back(grid_planner_info());
   return r;
 }
 
