@@ -58,6 +58,7 @@ class SearchWorkspace {
       generation_ = 1;
     }
     heap_.clear();
+    has_next_ = false;
     fifo_.clear();
   }
 
@@ -82,14 +83,38 @@ class SearchWorkspace {
   void push(double key, float tie, std::size_t node) {
     const auto kb = std::bit_cast<std::uint64_t>(key + 0.0);  // + 0.0 turns -0 into +0
     const auto tb = std::bit_cast<std::uint32_t>(tie + 0.0f);
-    const auto order = (static_cast<unsigned __int128>(kb) << 64) | (static_cast<std::uint64_t>(tb) << 32) |
-                       static_cast<std::uint32_t>(node);
-    sift_up(heap_.size(), {order});
+    HeapEntry e{(static_cast<unsigned __int128>(kb) << 64) | (static_cast<std::uint64_t>(tb) << 32) |
+                static_cast<std::uint32_t>(node)};
+    // An entry below everything queued waits in `next_` instead of the heap: A*
+    // usually expands such a node right away, which then costs no heap operation.
+    // The order entries come out in is the heap's order all the same.
+    if (has_next_) {
+      if (e.order < next_.order) std::swap(next_, e);
+      heap_push(e);
+    } else if (heap_.empty() || e.order < heap_.front().order) {
+      next_ = e;
+      has_next_ = true;
+    } else {
+      heap_push(e);
+    }
   }
-  /// Removes and returns the smallest entry. Bottom-up: the hole left at the root
-  /// descends along the smaller children to a leaf (one branch-free comparison per
-  /// level), then the last entry is sifted up from there.
+  /// Removes and returns the smallest entry.
   HeapEntry pop() {
+    if (has_next_) {
+      has_next_ = false;
+      return next_;
+    }
+    return heap_pop();
+  }
+  bool heap_empty() const { return !has_next_ && heap_.empty(); }
+
+  std::vector<std::uint32_t>& fifo() { return fifo_; }
+
+ private:
+  void heap_push(HeapEntry e) { sift_up(heap_.size(), e); }
+  /// Bottom-up pop: the hole left at the root descends along the smaller children to a
+  /// leaf (one branch-free comparison per level), then the last entry is sifted up.
+  HeapEntry heap_pop() {
     const HeapEntry top = heap_.front();
     const HeapEntry last = heap_.back();
     heap_.pop_back();
@@ -104,11 +129,6 @@ class SearchWorkspace {
     sift_up(hole, last);
     return top;
   }
-  bool heap_empty() const { return heap_.empty(); }
-
-  std::vector<std::uint32_t>& fifo() { return fifo_; }
-
- private:
   /// Places `e` at index `i` (== size() to append) and moves it up to its place.
   void sift_up(std::size_t i, HeapEntry e) {
     if (i == heap_.size()) heap_.push_back(e);
@@ -123,6 +143,8 @@ class SearchWorkspace {
 
   std::vector<NodeState> states_;
   std::vector<HeapEntry> heap_;
+  HeapEntry next_{};        // the smallest entry when has_next_; never also in heap_
+  bool has_next_ = false;
   std::vector<std::uint32_t> fifo_;
   std::uint32_t generation_ = 0;
 };
