@@ -1,6 +1,8 @@
 add_library(freeway_scenarios
   src/load.cpp
   src/plan_io.cpp
-  src/movingai.cpp)
+  src/movingai.cpp
+  src/sweep.cpp
+  src/generators.cpp)
 target_include_directories(freeway_scenarios PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(freeway_scenarios PUBLIC freeway_core nlohmann_json::nlohmann_json)
