@@ -7,6 +7,8 @@
 
 #include "freeway/harness/commands.hpp"
 #include "freeway/harness/run.hpp"
+#include "freeway/harness/report.hpp"
+#include "freeway/harness/sweep.hpp"
 
 namespace {
 
@@ -99,6 +101,29 @@ int main(int argc, char** argv) {
 
   auto* methods = app.add_subcommand("methods", "List the planners and their parameters");
 
+  harness::SweepCommand sweep_cmd;
+  std::string sweep_shard;
+  double sweep_timeout = 0;
+  bool sweep_in_process = false;
+  auto* sweep = app.add_subcommand("sweep", "Run a sweep file: many runs on a worker pool, results and reports in --out");
+  sweep->add_option("sweep", sweep_cmd.sweep_path, "Sweep JSON file (freeway/sweep@1)")->required();
+  sweep->add_option("--out", sweep_cmd.out_dir, "Folder for results.jsonl and the reports")->required();
+  sweep->add_option("--jobs", sweep_cmd.jobs, "Workers (default: the number of cores)")->check(CLI::PositiveNumber);
+  sweep->add_flag("--resume", sweep_cmd.resume, "Continue an interrupted sweep: skip the runs already in --out");
+  auto* shard_opt = sweep->add_option("--shard", sweep_shard, "Run only the K-th of N shards (K/N, 1-based)");
+  auto* timeout_opt = sweep->add_option("--timeout", sweep_timeout, "Seconds per run before it is stopped")->check(CLI::PositiveNumber);
+  sweep->add_flag("--in-process", sweep_in_process, "Run in worker threads instead of child processes (no crash isolation)");
+
+  std::vector<std::string> merge_dirs;
+  std::string merge_out;
+  auto* merge = app.add_subcommand("merge", "Join the results of sweep shards and write their reports");
+  merge->add_option("dirs", merge_dirs, "Sweep folders (shards)")->required();
+  merge->add_option("--out", merge_out, "Folder for the merged results and reports")->required();
+
+  std::string report_dir;
+  auto* report = app.add_subcommand("report", "Rebuild the reports of a sweep folder from its results.jsonl");
+  report->add_option("dir", report_dir, "Sweep folder")->required();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -122,6 +147,23 @@ int main(int argc, char** argv) {
   }
   if (*check) return harness::check(check_scenario, check_plan, std::cout, std::cerr);
   if (*methods) return harness::list_methods(std::cout);
+  if (*sweep) {
+    if (*shard_opt) {
+      const auto shard = harness::parse_shard(sweep_shard);
+      if (!shard) {
+        std::cerr << "freeway sweep: --shard expects K/N with 1 <= K <= N, got " << sweep_shard << "\n";
+        return harness::exit_bad_input;
+      }
+      sweep_cmd.shard_index = shard->first;
+      sweep_cmd.shard_count = shard->second;
+    }
+    if (*timeout_opt) sweep_cmd.timeout = sweep_timeout;
+    sweep_cmd.isolate = !sweep_in_process;
+    sweep_cmd.version = FREEWAY_VERSION;
+    return harness::sweep(sweep_cmd, std::cout, std::cerr);
+  }
+  if (*merge) return harness::merge(merge_dirs, merge_out, std::cout, std::cerr);
+  if (*report) return harness::report(report_dir, std::cout, std::cerr);
   std::cout << app.help();
   return harness::exit_bad_input;
 }
