@@ -88,6 +88,24 @@ void BM_MinkowskiStar(benchmark::State& state) {
 }
 BENCHMARK(BM_MinkowskiStar)->Args({200, 8})->Args({200, 200})->Unit(benchmark::kMillisecond);
 
+/// The two methods behind cso(): union of pairwise convex-piece sums, reduced convolution.
+void BM_MinkowskiStar_Pieces(benchmark::State& state) {
+  fw::Polygon o, r;
+  star_operands(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)), o, r);
+  const auto po = fw::convex_decomposition(fw::normalize(o));
+  const auto pr = fw::convex_decomposition(fw::normalize(fp::reflected_robot(r, 0.0)));
+  for (auto _ : state) benchmark::DoNotOptimize(fp::minkowski_sum_pieces(po, pr));
+}
+BENCHMARK(BM_MinkowskiStar_Pieces)->Args({200, 8})->Args({50, 50})->Args({200, 200})->Unit(benchmark::kMillisecond);
+
+void BM_MinkowskiStar_Reduced(benchmark::State& state) {
+  fw::Polygon o, r;
+  star_operands(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)), o, r);
+  const fw::Polygon reflected = fp::reflected_robot(r, 0.0);
+  for (auto _ : state) benchmark::DoNotOptimize(fp::minkowski_sum_reduced(o, reflected));
+}
+BENCHMARK(BM_MinkowskiStar_Reduced)->Args({200, 8})->Args({50, 50})->Args({200, 200})->Unit(benchmark::kMillisecond);
+
 void BM_MinkowskiStar_ClipperBaseline(benchmark::State& state) {
   fw::Polygon o, r;
   star_operands(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)), o, r);

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <functional>
+#include <limits>
 #include <numbers>
 #include <unordered_map>
 #include <utility>
@@ -116,6 +118,63 @@ void split_touching(std::vector<Polygon>& rings) {
   rings = std::move(out);
 }
 
+/// Non-zero union of many paths, as a balanced tree of Clipper unions over spatially
+/// coherent batches (Morton order of the bounding-box centres). One sweep over all paths
+/// keeps every path's edges in its active list across the whole height of the input;
+/// batches keep those lists short and each merge sees only the batches' boundaries.
+ClipperLib::Paths tree_union(ClipperLib::Paths in) {
+  constexpr std::size_t kBatch = 64;
+  auto run = [](const ClipperLib::Paths& a, const ClipperLib::Paths* b) {
+    ClipperLib::Clipper c;
+    c.AddPaths(a, ClipperLib::ptSubject, true);
+    if (b) c.AddPaths(*b, ClipperLib::ptSubject, true);
+    ClipperLib::Paths out;
+    c.Execute(ClipperLib::ctUnion, out, ClipperLib::pftNonZero, ClipperLib::pftNonZero);
+    return out;
+  };
+  if (in.size() <= kBatch) return run(in, nullptr);
+  // Morton codes of the path centres on a 2^16 grid over the input's box.
+  ClipperLib::cInt x0 = std::numeric_limits<ClipperLib::cInt>::max(), y0 = x0, x1 = std::numeric_limits<ClipperLib::cInt>::min(), y1 = x1;
+  std::vector<std::pair<double, double>> centre(in.size());
+  for (std::size_t i = 0; i < in.size(); ++i) {
+    ClipperLib::cInt a = std::numeric_limits<ClipperLib::cInt>::max(), b = a, c = std::numeric_limits<ClipperLib::cInt>::min(), d = c;
+    for (const auto& p : in[i]) {
+      a = std::min(a, p.X), b = std::min(b, p.Y), c = std::max(c, p.X), d = std::max(d, p.Y);
+    }
+    centre[i] = {0.5 * (static_cast<double>(a) + static_cast<double>(c)), 0.5 * (static_cast<double>(b) + static_cast<double>(d))};
+    x0 = std::min(x0, a), y0 = std::min(y0, b), x1 = std::max(x1, c), y1 = std::max(y1, d);
+  }
+  auto spread = [](std::uint64_t v) {
+    v &= 0xFFFF;
+    v = (v | (v << 8)) & 0x00FF00FF;
+    v = (v | (v << 4)) & 0x0F0F0F0F;
+    v = (v | (v << 2)) & 0x33333333;
+    v = (v | (v << 1)) & 0x55555555;
+    return v;
+  };
+  const double w = std::max(1.0, static_cast<double>(x1) - static_cast<double>(x0));
+  const double h = std::max(1.0, static_cast<double>(y1) - static_cast<double>(y0));
+  std::vector<std::pair<std::uint64_t, std::size_t>> order(in.size());
+  for (std::size_t i = 0; i < in.size(); ++i) {
+    const auto gx = static_cast<std::uint64_t>((centre[i].first - static_cast<double>(x0)) / w * 65535.0);
+    const auto gy = static_cast<std::uint64_t>((centre[i].second - static_cast<double>(y0)) / h * 65535.0);
+    order[i] = {spread(gx) | (spread(gy) << 1), i};
+  }
+  std::sort(order.begin(), order.end());
+  std::vector<ClipperLib::Paths> level;
+  for (std::size_t i = 0; i < order.size(); i += kBatch) {
+    ClipperLib::Paths batch;
+    for (std::size_t j = i; j < std::min(order.size(), i + kBatch); ++j) batch.push_back(std::move(in[order[j].second]));
+    level.push_back(run(batch, nullptr));
+  }
+  while (level.size() > 1) {
+    std::vector<ClipperLib::Paths> up;
+    for (std::size_t i = 0; i < level.size(); i += 2) up.push_back(i + 1 < level.size() ? run(level[i], &level[i + 1]) : std::move(level[i]));
+    level = std::move(up);
+  }
+  return std::move(level[0]);
+}
+
 /// The robot's convex pieces at theta, reflected and grown by the margin polygon; empty
 /// for a point robot without margin (no growth at all).
 std::vector<Polygon> robot_kernels(const Scenario& s, double theta, double margin) {
@@ -208,6 +267,13 @@ Box free_box(const Scenario& s, double theta, double margin) {
 }
 
 std::vector<Polygon> polygon_union(const std::vector<Polygon>& polygons) {
+  return detail::polygon_union_filtered(polygons, nullptr);
+}
+
+namespace detail {
+
+std::vector<Polygon> polygon_union_filtered(const std::vector<Polygon>& polygons,
+                                            const std::function<bool(const Polygon&)>& keep_hole) {
   // Clipper: a robust integer sweep (Vatti) whose union of many overlapping convex
   // pieces is fast and returns oriented outer boundaries and holes. Coordinates are
   // scaled by a power of two (exact multiplication) so that the largest magnitude is
@@ -221,7 +287,7 @@ std::vector<Polygon> polygon_union(const std::vector<Polygon>& polygons) {
   std::frexp(M, &e);  // M < 2^e
   const double scale = std::ldexp(1.0, 52 - e);
   using Key = std::pair<ClipperLib::cInt, ClipperLib::cInt>;
-  std::unordered_map<Key, Vec2, detail::IntPointHash> original;
+  std::unordered_map<Key, Vec2, IntPointHash> original;
   ClipperLib::Paths in;
   in.reserve(polygons.size());
   for (const Polygon& p : polygons) {
@@ -235,15 +301,7 @@ std::vector<Polygon> polygon_union(const std::vector<Polygon>& polygons) {
     }
     in.push_back(std::move(path));
   }
-  ClipperLib::Paths out;
-  {
-    ClipperLib::Clipper c;
-    c.AddPaths(in, ClipperLib::ptSubject, true);
-    c.Execute(ClipperLib::ctUnion, out, ClipperLib::pftNonZero, ClipperLib::pftNonZero);
-  }
-  std::vector<Polygon> rings;
-  rings.reserve(out.size());
-  for (const ClipperLib::Path& path : out) {
+  auto to_doubles = [&](const ClipperLib::Path& path) {
     std::vector<Vec2> v;
     v.reserve(path.size());
     for (const ClipperLib::IntPoint& ip : path) {
@@ -251,12 +309,29 @@ std::vector<Polygon> polygon_union(const std::vector<Polygon>& polygons) {
       v.push_back(it != original.end() ? it->second
                                        : Vec2{static_cast<double>(ip.X) / scale, static_cast<double>(ip.Y) / scale});
     }
-    std::vector<Vec2> c = detail::clean_ring(v);
+    return v;
+  };
+  std::vector<Polygon> rings;
+  auto emit = [&](const ClipperLib::Path& path) {
+    std::vector<Vec2> c = clean_ring(to_doubles(path));
     if (c.size() >= 3) rings.push_back(Polygon{std::move(c)});
+  };
+  ClipperLib::Paths out = tree_union(std::move(in));
+  rings.reserve(out.size());
+  for (const ClipperLib::Path& path : out) emit(path);
+  if (keep_hole) {
+    // Drop the refused holes, then unite again: whatever was nested inside a dropped
+    // hole now lies in its outer ring twice and merges away under the non-zero rule.
+    // (Clipper's own nesting tree costs a point-in-polygon test per pair of rings.)
+    const std::size_t before = rings.size();
+    std::erase_if(rings, [&](const Polygon& r) { return signed_area(r) < 0 && !keep_hole(r); });
+    if (rings.size() != before) return polygon_union_filtered(rings, nullptr);
   }
-  detail::split_touching(rings);
+  split_touching(rings);
   return rings;
 }
+
+}  // namespace detail
 
 PointLocation CObstacleRegion::locate(Vec2 p) const {
   long winding = 0;

@@ -3,11 +3,13 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 
 #include <clipper.hpp>
 
 #include "freeway/core/decomposition.hpp"
 #include "freeway/core/predicates.hpp"
+#include "freeway/core/segment.hpp"
 #include "freeway/planner/cspace.hpp"
 
 namespace freeway::planner {
@@ -56,6 +58,83 @@ Polygon strict_convex(const std::vector<Vec2>& cyc) {
     return convex_hull(v);
   }
   return Polygon{std::move(s)};
+}
+
+/// Uniform grid over a polygon's edges, for overlap tests against many placements.
+class EdgeBuckets {
+ public:
+  explicit EdgeBuckets(const Polygon& p) : p_(p) {
+    box_ = bounding_box(p);
+    n_ = std::max<std::size_t>(1, static_cast<std::size_t>(std::sqrt(static_cast<double>(p.size()))));
+    w_ = std::max(box_.width(), 1e-300) / static_cast<double>(n_);
+    h_ = std::max(box_.height(), 1e-300) / static_cast<double>(n_);
+    cells_.resize(n_ * n_);
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const Vec2 a = p[i], b = p.at_cyclic(i + 1);
+      for_cells(std::min(a.x, b.x), std::min(a.y, b.y), std::max(a.x, b.x), std::max(a.y, b.y),
+                [&](std::size_t k) { cells_[k].push_back(static_cast<std::uint32_t>(i)); });
+    }
+  }
+  /// True when the closed segment [a, b] meets some edge of the polygon.
+  bool hits(Vec2 a, Vec2 b) const {
+    bool hit = false;
+    for_cells(std::min(a.x, b.x), std::min(a.y, b.y), std::max(a.x, b.x), std::max(a.y, b.y), [&](std::size_t k) {
+      for (std::uint32_t i = 0; !hit && i < cells_[k].size(); ++i) {
+        const std::uint32_t e = cells_[k][i];
+        hit = segments_intersect(a, b, p_[e], p_.at_cyclic(e + 1));
+      }
+    });
+    return hit;
+  }
+
+ private:
+  template <class F>
+  void for_cells(double x0, double y0, double x1, double y1, F&& f) const {
+    if (x1 < box_.min.x || y1 < box_.min.y || x0 > box_.max.x || y0 > box_.max.y) return;
+    const std::size_t c0 = index(x0, box_.min.x, w_), c1 = index(x1, box_.min.x, w_);
+    const std::size_t r0 = index(y0, box_.min.y, h_), r1 = index(y1, box_.min.y, h_);
+    for (std::size_t r = r0; r <= r1; ++r)
+      for (std::size_t c = c0; c <= c1; ++c) f(r * n_ + c);
+  }
+  std::size_t index(double v, double lo, double step) const {
+    const double t = std::floor((v - lo) / step);
+    return t <= 0 ? 0 : std::min(n_ - 1, static_cast<std::size_t>(t));
+  }
+  const Polygon& p_;
+  Box box_;
+  std::size_t n_ = 1;
+  double w_ = 1, h_ = 1;
+  std::vector<std::vector<std::uint32_t>> cells_;
+};
+
+/// x lies in A ⊕ B (closed) iff A and x − B share a point.
+bool in_sum(const Polygon& A, const EdgeBuckets& edges_a, const Polygon& B, Vec2 x) {
+  Polygon C;
+  C.vertices.reserve(B.size());
+  for (const Vec2& v : B.vertices) C.vertices.push_back(x - v);
+  for (std::size_t i = 0; i < C.size(); ++i) {
+    if (edges_a.hits(C[i], C.at_cyclic(i + 1))) return true;
+  }
+  return contains(A, C[0]) || contains(C, A[0]);
+}
+
+/// A point strictly inside a closed ring (either orientation; it may touch itself at
+/// vertices): an edge midpoint nudged a little to the ring's inner side, checked by
+/// exact point location, trying edges from the longest.
+Vec2 interior_point(const Polygon& ring) {
+  const double s = signed_area(ring) < 0 ? -1.0 : 1.0;  // inner side: left for CCW
+  std::vector<std::size_t> order(ring.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  auto len2 = [&](std::size_t i) { return norm2(ring.at_cyclic(i + 1) - ring[i]); };
+  std::sort(order.begin(), order.end(), [&](std::size_t i, std::size_t j) { return len2(i) > len2(j); });
+  for (std::size_t i : order) {
+    const Vec2 a = ring[i], b = ring.at_cyclic(i + 1);
+    for (double t : {1e-6, 1e-9, 1e-3}) {
+      const Vec2 p = (a + b) * 0.5 + perp(b - a) * (s * t);
+      if (locate(ring, p) == PointLocation::inside) return p;
+    }
+  }
+  return ring[0];
 }
 
 }  // namespace detail
@@ -150,6 +229,11 @@ std::vector<Polygon> minkowski_sum(const Polygon& a, const Polygon& b) {
   }
   const bool ca = is_convex(na), cb = is_convex(nb);
   if (ca && cb) return {minkowski_sum_convex(na, nb)};
+  // Measured (docs/performance.md): with one convex operand the union of piecewise sums
+  // is fastest (200 x 8 vertices: 1.5 ms against 4.8 ms); with both non-convex the
+  // reduced convolution wins (50 x 50: 7.5 ms against 9.6 ms, 200 x 200: 250 against
+  // 280 ms) and its part count grows with the fitting edge-vertex pairs only.
+  if (!ca && !cb) return minkowski_sum_reduced(na, nb);
   return minkowski_sum_pieces(ca ? std::vector<Polygon>{na} : convex_decomposition(na),
                               cb ? std::vector<Polygon>{nb} : convex_decomposition(nb));
 }
@@ -183,6 +267,51 @@ std::vector<Polygon> minkowski_sum_clipper(const Polygon& a, const Polygon& b) {
   parts.push_back(std::move(a_at));
   parts.push_back(std::move(b_at));
   return polygon_union(parts);
+}
+
+std::vector<Polygon> minkowski_sum_reduced(const Polygon& a, const Polygon& b) {
+  const Polygon A = normalize(a), B = normalize(b);
+  if (A.size() < 3 || B.size() < 3) return minkowski_sum(a, b);
+  std::vector<Polygon> parts;
+  parts.reserve(A.size() + B.size() + 2);
+  auto add_parallelogram = [&](Vec2 e0, Vec2 e1, Vec2 f0, Vec2 f1) {
+    Polygon q{{e0 + f0, e1 + f0, e1 + f1, e0 + f1}};
+    const int o = cross_sign(e0, e1, f0, f1);
+    if (o == 0) return false;
+    if (o < 0) std::reverse(q.vertices.begin(), q.vertices.end());
+    parts.push_back(std::move(q));
+    return true;
+  };
+  // Reduced convolution: edge e of one polygon placed at a convex vertex v of the other
+  // whose edge directions bracket e's (counter-clockwise, closed). Each such segment
+  // e + v is covered by the parallelogram e ⊕ (an edge at v not parallel to e).
+  auto convolve = [&](const Polygon& P, const Polygon& Q, bool p_first) {
+    const std::size_t n = P.size(), m = Q.size();
+    for (std::size_t j = 0; j < m; ++j) {
+      const Vec2 qp = Q[(j + m - 1) % m], qv = Q[j], qn = Q[(j + 1) % m];
+      if (orient2d(qp, qv, qn) <= 0) continue;  // reflex vertices contribute nothing
+      for (std::size_t i = 0; i < n; ++i) {
+        const Vec2 e0 = P[i], e1 = P[(i + 1) % n];
+        if (cross_sign(qp, qv, e0, e1) < 0 || cross_sign(e0, e1, qv, qn) < 0) continue;
+        if (p_first ? !add_parallelogram(e0, e1, qp, qv) : !add_parallelogram(qp, qv, e0, e1)) {
+          p_first ? add_parallelogram(e0, e1, qv, qn) : add_parallelogram(qv, qn, e0, e1);
+        }
+      }
+    }
+  };
+  convolve(A, B, true);
+  convolve(B, A, false);
+  Polygon a_at = A, b_at = B;
+  for (Vec2& v : a_at.vertices) v += B[0];
+  for (Vec2& v : b_at.vertices) v += A[0];
+  parts.push_back(std::move(a_at));
+  parts.push_back(std::move(b_at));
+  // The union lies inside the sum and contains its boundary, so each of its holes lies
+  // wholly inside or wholly outside the sum: one overlap test per hole decides.
+  const detail::EdgeBuckets edges_a(A);
+  return detail::polygon_union_filtered(parts, [&](const Polygon& hole) {
+    return !detail::in_sum(A, edges_a, B, detail::interior_point(hole));
+  });
 }
 
 Polygon reflected_robot(const Polygon& robot, double theta) {

@@ -190,3 +190,37 @@ TEST(CSpace, CircumscribedDiskContainsTheCircle) {
   }
   EXPECT_EQ(fp::margin_polygon_vertices(0.0), 0u);
 }
+
+TEST(MinkowskiNonConvex, ReducedConvolutionAgreesWithSampledOverlap) {
+  std::mt19937 rng(23);
+  for (int trial = 0; trial < 10; ++trial) {
+    const fw::Polygon a = random_star(rng, 10 + 3 * trial, 2.0, {0.5, 0});
+    const fw::Polygon b = random_star(rng, 6 + trial, 1.0, {0, 0.3});
+    const auto rings = fp::minkowski_sum_reduced(a, b);
+    fp::CObstacleRegion region;
+    region.rings = rings;
+    const fw::Polygon rb = fw::reflected(b);  // x in A + B iff A meets x - B
+    std::uniform_real_distribution<double> u(-3.8, 3.8);
+    for (int k = 0; k < 2500; ++k) {
+      const fw::Vec2 x{u(rng), u(rng)};
+      if (ring_distance(rings, x) < 1e-6) continue;
+      const bool in_sum = region.locate(x) == fw::PointLocation::inside;
+      ASSERT_EQ(in_sum, overlap(a, translated(rb, x))) << "trial " << trial << " at (" << x.x << ", " << x.y << ")";
+    }
+    // Same set as the union of piecewise sums.
+    double area_r = 0, area_p = 0;
+    for (const auto& r : rings) area_r += fw::signed_area(r);
+    for (const auto& r : fp::minkowski_sum_pieces(fw::convex_decomposition(fw::normalize(a)), fw::convex_decomposition(fw::normalize(b))))
+      area_p += fw::signed_area(r);
+    EXPECT_NEAR(area_r, area_p, 1e-9 * area_p);
+  }
+}
+
+TEST(MinkowskiNonConvex, ClipperBaselineAgrees) {
+  std::mt19937 rng(29);
+  const fw::Polygon a = random_star(rng, 30, 2.0, {0, 0}), b = random_star(rng, 8, 0.7, {0, 0});
+  double a1 = 0, a2 = 0;
+  for (const auto& r : fp::minkowski_sum(a, b)) a1 += fw::signed_area(r);
+  for (const auto& r : fp::minkowski_sum_clipper(a, b)) a2 += fw::signed_area(r);
+  EXPECT_NEAR(a1, a2, 1e-9 * a1);
+}

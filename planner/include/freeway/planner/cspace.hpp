@@ -8,6 +8,7 @@
 /// free. Lengths are metres, angles radians.
 
 #include <cstddef>
+#include <functional>
 #include <vector>
 
 #include "freeway/core/geometry.hpp"
@@ -71,5 +72,13 @@ CObstacleRegion union_region(const std::vector<Polygon>& pieces, const Box& free
 /// of two chosen so that the largest magnitude fits in 2^52 (relative rounding below
 /// 1e-15 of the extent); output vertices that are input vertices come back bit-exact.
 std::vector<Polygon> polygon_union(const std::vector<Polygon>& polygons);
+
+namespace detail {
+/// polygon_union whose holes are offered to `keep_hole` (a null function keeps all):
+/// a hole refused is filled, together with everything nested inside it. Holes are
+/// passed as simple clockwise rings.
+std::vector<Polygon> polygon_union_filtered(const std::vector<Polygon>& polygons,
+                                            const std::function<bool(const Polygon&)>& keep_hole);
+}  // namespace detail
 
 }  // namespace freeway::planner

@@ -25,14 +25,22 @@ Polygon minkowski_sum_convex(const Polygon& a, const Polygon& b);
 /// A ⊕ B of two sets each given by convex counter-clockwise pieces (for instance the
 /// pieces of convex_decomposition): the union of all pairwise convex sums, as oriented
 /// rings (outer counter-clockwise, holes clockwise; see polygon_union in cspace.hpp).
-/// Chosen over a reduced convolution because the union is done by Clipper in one sweep
-/// and measured fast enough for the sizes used here (see docs/performance.md).
 std::vector<Polygon> minkowski_sum_pieces(const std::vector<Polygon>& a_pieces,
                                           const std::vector<Polygon>& b_pieces);
 
 /// A ⊕ B of two simple polygons (any orientation, convex or not), as oriented rings.
-/// Convex pairs use minkowski_sum_convex; others are decomposed into convex pieces.
+/// Two convex operands use minkowski_sum_convex; one non-convex operand the union of
+/// piecewise convex sums (minkowski_sum_pieces); two non-convex operands the reduced
+/// convolution (minkowski_sum_reduced). The split was chosen by measurement, see
+/// docs/performance.md.
 std::vector<Polygon> minkowski_sum(const Polygon& a, const Polygon& b);
+
+/// A ⊕ B of two simple polygons by the reduced convolution: the edge-at-convex-vertex
+/// pairs whose directions fit (a superset of the sum's boundary), each covered by a
+/// parallelogram inside the sum, united with both operands placed at a vertex of the
+/// other; every hole of that union is then kept or filled by one exact overlap test of
+/// an interior point. Oriented rings as minkowski_sum.
+std::vector<Polygon> minkowski_sum_reduced(const Polygon& a, const Polygon& b);
 
 /// Baseline for benchmarks and tests: Clipper's MinkowskiSum (the union of every
 /// edge-pair quadrilateral, n·m of them) united with both operands placed at a vertex of
