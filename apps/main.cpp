@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "freeway/harness/commands.hpp"
+#include "freeway/harness/movingai.hpp"
 #include "freeway/harness/run.hpp"
 #include "freeway/harness/report.hpp"
 #include "freeway/harness/sweep.hpp"
@@ -101,6 +102,15 @@ int main(int argc, char** argv) {
 
   auto* methods = app.add_subcommand("methods", "List the planners and their parameters");
 
+  harness::MovingAICommand mai_cmd;
+  auto* mai = app.add_subcommand("movingai", "Run every query of a MovingAI .scen file against its published optimum");
+  mai->add_option("map", mai_cmd.map_path, "MovingAI .map file")->required();
+  mai->add_option("scen", mai_cmd.scen_path, "MovingAI .scen file")->required();
+  mai->add_option("--method", mai_cmd.method, "grid (cells, octile optimum) or cso (corner points, any-angle)")
+      ->check(CLI::IsMember({"grid", "cso"}));
+  mai->add_option("--limit", mai_cmd.limit, "Only the first N queries");
+  mai->add_option("-o,--output", mai_cmd.output, "Write the CSV here instead of stdout");
+
   harness::SweepCommand sweep_cmd;
   std::string sweep_shard;
   double sweep_timeout = 0;
@@ -147,6 +157,7 @@ int main(int argc, char** argv) {
   }
   if (*check) return harness::check(check_scenario, check_plan, std::cout, std::cerr);
   if (*methods) return harness::list_methods(std::cout);
+  if (*mai) return harness::movingai(mai_cmd, std::cout, std::cerr);
   if (*sweep) {
     if (*shard_opt) {
       const auto shard = harness::parse_shard(sweep_shard);
