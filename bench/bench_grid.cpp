@@ -84,6 +84,9 @@ void all_queries(benchmark::State& state, fp::SearchAlgorithm algorithm) {
   }
   state.SetLabel(name + ", " + std::to_string(d->queries.size()) + " queries");
   fp::SearchWorkspace ws;
+  // Warm-up: the workspace's first use allocates and faults in O(cells) memory.
+  fp::find_grid_path(*d->graph, {d->queries[0].sx, d->queries[0].sy}, {d->queries[0].gx, d->queries[0].gy},
+                     algorithm, ws);
   std::vector<double> cpu, wall;
   double expanded = 0;
   for (auto _ : state) {
