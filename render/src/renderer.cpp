@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <vector>
@@ -185,32 +186,71 @@ struct Renderer::Impl {
     }
   }
 
-  /// Marks the tiles under the bounding box (padded for anti-aliasing) of every
-  /// primitive of commands [from, end) in dirty_cur.
+  /// Marks in dirty_cur the tiles that every primitive of commands [from, end) may
+  /// touch: those its bounding box meets (padded for anti-aliasing) that no edge of the
+  /// primitive separates from it, so a long thin line marks only the tiles along it.
   void mark_dynamic(const Canvas& c, std::size_t from) {
     std::fill(dirty_cur.begin(), dirty_cur.end(), 0);
+    constexpr double pad = 2.0;
     const auto& v = c.vertices();
+    Vec2 p[3];
     for (std::size_t i = from; i < c.commands().size(); ++i) {
       const DrawCmd& cmd = c.commands()[i];
-      const std::size_t step = cmd.lines ? 2 : 3;
-      for (std::size_t k = cmd.first; k + step <= cmd.first + cmd.count; k += step) {
-        float x0 = v[k].x, x1 = x0, y0 = v[k].y, y1 = y0;
-        for (std::size_t j = 1; j < step; ++j) {
-          x0 = std::min(x0, v[k + j].x);
-          x1 = std::max(x1, v[k + j].x);
-          y0 = std::min(y0, v[k + j].y);
-          y1 = std::max(y1, v[k + j].y);
+      const std::size_t n = cmd.lines ? 2 : 3;
+      for (std::size_t k = cmd.first; k + n <= cmd.first + cmd.count; k += n) {
+        double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
+        for (std::size_t j = 0; j < n; ++j) {
+          p[j] = {v[k + j].x, v[k + j].y};
+          x0 = std::min(x0, p[j].x);
+          x1 = std::max(x1, p[j].x);
+          y0 = std::min(y0, p[j].y);
+          y1 = std::max(y1, p[j].y);
         }
-        const int tx0 = std::clamp(int(std::floor((x0 - 2.0f) / kTile)), 0, tiles_x - 1);
-        const int tx1 = std::clamp(int(std::floor((x1 + 2.0f) / kTile)), 0, tiles_x - 1);
-        const int ty0 = std::clamp(int(std::floor((y0 - 2.0f) / kTile)), 0, tiles_y - 1);
-        const int ty1 = std::clamp(int(std::floor((y1 + 2.0f) / kTile)), 0, tiles_y - 1);
-        if (x1 + 2.0f < 0 || y1 + 2.0f < 0 || x0 - 2.0f > opt.width || y0 - 2.0f > opt.height)
+        if (x1 + pad < 0 || y1 + pad < 0 || x0 - pad > opt.width || y0 - pad > opt.height)
           continue;
-        for (int ty = ty0; ty <= ty1; ++ty)
-          for (int tx = tx0; tx <= tx1; ++tx) dirty_cur[std::size_t(ty) * tiles_x + tx] = 1;
+        const int tx0 = std::clamp(int(std::floor((x0 - pad) / kTile)), 0, tiles_x - 1);
+        const int tx1 = std::clamp(int(std::floor((x1 + pad) / kTile)), 0, tiles_x - 1);
+        const int ty0 = std::clamp(int(std::floor((y0 - pad) / kTile)), 0, tiles_y - 1);
+        const int ty1 = std::clamp(int(std::floor((y1 + pad) / kTile)), 0, tiles_y - 1);
+        const bool small = tx1 - tx0 <= 1 && ty1 - ty0 <= 1;
+        for (int ty = ty0; ty <= ty1; ++ty) {
+          for (int tx = tx0; tx <= tx1; ++tx) {
+            char& d = dirty_cur[std::size_t(ty) * tiles_x + tx];
+            if (d) continue;
+            if (small || touches(p, n, tx * kTile - pad, ty * kTile - pad,
+                                 (tx + 1) * kTile + pad, (ty + 1) * kTile + pad)) {
+              d = 1;
+            }
+          }
+        }
       }
     }
+  }
+
+  /// False only when an edge of the triangle (n = 3) or the line of the one-pixel
+  /// segment (n = 2) has the whole box [x0, x1] x [y0, y1] strictly on its far side.
+  static bool touches(const Vec2* p, std::size_t n, double x0, double y0, double x1, double y1) {
+    const Vec2 corners[4] = {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}};
+    auto separated = [&](Vec2 a, Vec2 b, double side, double margin) {
+      // side: +1/-1 for the half-plane of the primitive (0: both sides, a line).
+      const Vec2 nrm = perp(b - a);
+      const double len = norm(nrm);
+      if (len == 0.0) return false;
+      bool all_pos = true, all_neg = true;
+      for (const Vec2& q : corners) {
+        const double s = dot(nrm, q - a) / len;
+        all_pos = all_pos && s > margin;
+        all_neg = all_neg && s < -margin;
+      }
+      return side > 0 ? all_neg : side < 0 ? all_pos : (all_pos || all_neg);
+    };
+    if (n == 2) return !separated(p[0], p[1], 0.0, 1.0);
+    for (int e = 0; e < 3; ++e) {
+      const Vec2 a = p[e], b = p[(e + 1) % 3], c = p[(e + 2) % 3];
+      const double side = cross(b - a, c - a);
+      if (side != 0.0 && separated(a, b, side, 0.0)) return false;
+    }
+    return true;
   }
 
   /// Copies (or resolves) the marked tiles from one framebuffer to another: runs of
@@ -322,6 +362,7 @@ struct Renderer::Impl {
 
   bool blending = true;
   bool stencil_dirty = true;
+  std::vector<std::uint8_t> readback;  // RGBA rows, bottom first
 
   /// Replays commands [from, to).
   void run(const Canvas& c, std::size_t from, std::size_t to) {
@@ -435,13 +476,28 @@ struct Renderer::Impl {
     out.height = opt.height;
     out.pixels.resize(std::size_t(opt.width) * opt.height * 3);
     gl.glPixelStorei(GL_PACK_ALIGNMENT, 1);
-    gl.glReadPixels(0, 0, opt.width, opt.height, GL_RGB, GL_UNSIGNED_BYTE, out.pixels.data());
+    // RGBA matches the framebuffer's format, so the read is a plain copy; dropping alpha
+    // and reversing the rows (glReadPixels returns the bottom row first) is done here in
+    // one pass, which is several times cheaper than letting GL convert to RGB.
+    readback.resize(std::size_t(opt.width) * opt.height * 4);
+    gl.glReadPixels(0, 0, opt.width, opt.height, GL_RGBA, GL_UNSIGNED_BYTE, readback.data());
     if (GLenum err = gl.glGetError(); err != GL_NO_ERROR) {
       cache_valid = false;
       stencil_dirty = true;
       throw RenderError("OpenGL error " + std::to_string(err) + " while rendering");
     }
-    out.flip_rows();  // glReadPixels returns the bottom row first
+    const std::size_t w = std::size_t(opt.width);
+    for (int y = 0; y < opt.height; ++y) {
+      const std::uint8_t* src = readback.data() + std::size_t(opt.height - 1 - y) * w * 4;
+      std::uint8_t* dst = out.pixels.data() + std::size_t(y) * w * 3;
+      const bool last_row = y + 1 == opt.height;
+      // Four bytes per pixel written three apart: each store's fourth byte is
+      // overwritten by the next pixel (or the next row); the very last pixel is
+      // copied exactly so nothing is written past the image.
+      const std::size_t n = last_row ? w - 1 : w;
+      for (std::size_t x = 0; x < n; ++x) std::memcpy(dst + 3 * x, src + 4 * x, 4);
+      if (last_row) std::memcpy(dst + 3 * (w - 1), src + 4 * (w - 1), 3);
+    }
   }
 };
 
