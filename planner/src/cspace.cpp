@@ -123,7 +123,7 @@ void split_touching(std::vector<Polygon>& rings) {
 /// keeps every path's edges in its active list across the whole height of the input;
 /// batches keep those lists short and each merge sees only the batches' boundaries.
 ClipperLib::Paths tree_union(ClipperLib::Paths in) {
-  constexpr std::size_t kBatch = 64;
+  constexpr std::size_t kBatch = 8;
   auto run = [](const ClipperLib::Paths& a, const ClipperLib::Paths* b) {
     ClipperLib::Clipper c;
     c.AddPaths(a, ClipperLib::ptSubject, true);

@@ -229,11 +229,11 @@ std::vector<Polygon> minkowski_sum(const Polygon& a, const Polygon& b) {
   }
   const bool ca = is_convex(na), cb = is_convex(nb);
   if (ca && cb) return {minkowski_sum_convex(na, nb)};
-  // Measured (docs/performance.md): with one convex operand the union of piecewise sums
-  // is fastest (200 x 8 vertices: 1.5 ms against 4.8 ms); with both non-convex the
-  // reduced convolution wins (50 x 50: 7.5 ms against 9.6 ms, 200 x 200: 250 against
-  // 280 ms) and its part count grows with the fitting edge-vertex pairs only.
-  if (!ca && !cb) return minkowski_sum_reduced(na, nb);
+  // Chosen by measurement (docs/performance.md): with Clipper's union run as a tree
+  // over small spatially coherent batches, the union of pairwise convex sums is as fast
+  // as the reduced convolution for two 200-vertex stars (about 160 ms each) and faster
+  // for smaller or convex operands (200 x 8: 1 ms against 7 ms), and needs no hole
+  // classification, so it is used throughout; minkowski_sum_reduced stays available.
   return minkowski_sum_pieces(ca ? std::vector<Polygon>{na} : convex_decomposition(na),
                               cb ? std::vector<Polygon>{nb} : convex_decomposition(nb));
 }
