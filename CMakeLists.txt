@@ -12,6 +12,8 @@ endif()
 # -ffp-contract=off: no fused multiply-add contraction, so results do not depend on
 # the compiler's choice and the exact predicates' error bounds hold.
 add_compile_options(-Wall -Wextra -ffp-contract=off)
+# Boost 1.74's own headers include its deprecated ones; keep the build output clean.
+add_compile_definitions(BOOST_ALLOW_DEPRECATED_HEADERS)
 
 option(FREEWAY_BUILD_TESTS "Build the test suite" ON)
 option(FREEWAY_BUILD_BENCH "Build the Google Benchmark programs" ON)
