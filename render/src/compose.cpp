@@ -303,7 +303,6 @@ void compose(const FrameLayers& f, const RenderOptions& o, const Camera& cam, Ca
   const Box view = frame_view(f);
 
   c.clear(p.background);
-  draw_letterbox(x, view);
 
   // C-obstacles under the obstacles they grow from.
   if (!f.cso_rings.empty()) {
@@ -314,6 +313,9 @@ void compose(const FrameLayers& f, const RenderOptions& o, const Camera& cam, Ca
     c.even_odd(rings, opaque_over(p.cso, p.background));
   }
   draw_obstacles(x);
+  // The letterbox hides what the C-obstacles and obstacles have outside the view (the
+  // planner's ring around the world bounds, for one).
+  draw_letterbox(x, view);
   draw_bounds(x, view);
 
   // Hairlines at every resolution: the roadmap can have thousands of edges.

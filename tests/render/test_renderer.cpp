@@ -176,6 +176,24 @@ TEST(Renderer, OverlappingCObstacleRingsCancelAndLoneConvexRingsFill) {
   EXPECT_EQ(at_world(img, cam, {8.2, 9.3}), rgb(pal.background));
 }
 
+TEST(Renderer, LayersOutsideTheViewAreHiddenByTheLetterbox) {
+  const Scenario s = test_scenario();
+  RenderOptions o = small_options();
+  o.legend = false;
+  const Palette& pal = o.palette;
+  Renderer r(o);
+  FrameLayers f;
+  f.scenario = &s;
+  // The free space is a hole in a C-obstacle ring around the world bounds.
+  f.cso_rings = {{{-5, -5}, {25, -5}, {25, 15}, {-5, 15}}, {{0.3, 0.3}, {19.7, 0.3}, {19.7, 9.7}, {0.3, 9.7}}};
+  const Image img = r.render(f);
+  const Camera cam = r.camera(f);
+  EXPECT_EQ(img.at(320, 4), rgb(pal.letterbox));
+  EXPECT_EQ(img.at(320, 355), rgb(pal.letterbox));
+  EXPECT_LE(diff(at_world(img, cam, {10, 0.15}), over(pal.cso, rgb(pal.background))), 1);
+  EXPECT_EQ(at_world(img, cam, {4.5, 5}), rgb(pal.background));
+}
+
 TEST(Renderer, NonConvexCObstacleRingLeavesItsNotchEmpty) {
   RenderOptions o = small_options();
   o.legend = false;
