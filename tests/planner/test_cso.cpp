@@ -21,7 +21,11 @@ fw::Scenario scene(fw::Box bounds, fw::Polygon robot, std::vector<fw::Polygon> o
   s.name = "test";
   s.bounds = bounds;
   s.robot.polygon = std::move(robot);
-  for (std::size_t i = 0; i < obstacles.size(); ++i) s.obstacles.push_back({"o" + std::to_string(i), obstacles[i], {}});
+  for (std::size_t i = 0; i < obstacles.size(); ++i) {
+    std::string name = "o";
+    name += std::to_string(i);
+    s.obstacles.push_back({name, obstacles[i], {}});
+  }
   s.start = start;
   s.goal = goal;
   fw::finalize(s);
