@@ -15,7 +15,7 @@ function(freeway_module_test module)
     FREEWAY_FIXTURE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fixtures"
     FREEWAY_MOVINGAI_DIR="${FREEWAY_MOVINGAI_DIR}"
     FREEWAY_BINARY="$<TARGET_FILE:freeway>")
-  if(module STREQUAL "cli")
+  if(module STREQUAL "cli" OR module STREQUAL "harness")
     add_dependencies(test_${module} freeway)
   endif()
   gtest_discover_tests(test_${module} DISCOVERY_TIMEOUT 60
