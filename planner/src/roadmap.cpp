@@ -235,12 +235,17 @@ class RoadmapIndex {
     const double dx = q.x - p.x, dy = q.y - p.y;
     for (int c = c0; c <= c1; ++c) {
       double lo = y0, hi = y1;
-      if (c0 != c1) {
+      const double slope = dy / dx;
+      if (c0 != c1 && std::isfinite(slope)) {
+        // The segment's y-range over this column's (widened) x-range; a vertical or
+        // nearly vertical segment keeps its whole y-range.
         const double xa = std::max(x0, g0.x + c * cw - ex), xb = std::min(x1, g0.x + (c + 1) * cw + ex);
-        const double ya = p.y + (xa - p.x) * (dy / dx), yb = p.y + (xb - p.x) * (dy / dx);
-        lo = std::max(y0, std::min(ya, yb));
-        hi = std::min(y1, std::max(ya, yb));
-        if (lo > hi) std::swap(lo, hi);
+        const double ya = p.y + (xa - p.x) * slope, yb = p.y + (xb - p.x) * slope;
+        if (std::isfinite(ya) && std::isfinite(yb)) {
+          lo = std::max(y0, std::min(ya, yb));
+          hi = std::min(y1, std::max(ya, yb));
+          if (lo > hi) std::swap(lo, hi);
+        }
       }
       const int r0 = row(lo - ey), r1 = row(hi + ey);
       for (int r = r0; r <= r1; ++r) {
