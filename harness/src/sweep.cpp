@@ -467,14 +467,17 @@ class ResultsFile {
       error = "cannot open " + path + ": " + std::strerror(errno);
       return false;
     }
-    if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
-      error = "another sweep is writing to " + path;
-      return false;
+    // A run's child process of a sweep that was just killed may hold the file for a
+    // moment after its parent is gone: wait a little before giving up.
+    for (int attempt = 0; ::flock(fd_, LOCK_EX | LOCK_NB) != 0; ++attempt) {
+      if (errno != EWOULDBLOCK || attempt == 50) {
+        error = "another sweep is writing to " + path;
+        return false;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
     }
     return true;
   }
-  int fd() const { return fd_; }
-
   bool append(const std::string& line) {
     std::lock_guard<std::mutex> lock(mutex_);
     const char* p = line.data();
@@ -611,8 +614,7 @@ std::string signal_text(int sig) {
 /// Runs `run` in a forked child that sends its record back through a pipe. A child that
 /// does not answer within `timeout` seconds is killed; one that dies is recorded as
 /// crashed. Falls back to running in this thread when no process can be made.
-json run_isolated(const SweepSpec& spec, const SweepRun& run, const RunPictures& pics, std::optional<double> timeout,
-                  int results_fd) {
+json run_isolated(const SweepSpec& spec, const SweepRun& run, const RunPictures& pics, std::optional<double> timeout) {
   const auto t0 = Clock::now();
   int fds[2];
   if (::pipe2(fds, O_CLOEXEC) != 0) return run_one(spec, run, pics);
@@ -623,8 +625,12 @@ json run_isolated(const SweepSpec& spec, const SweepRun& run, const RunPictures&
     return run_one(spec, run, pics);
   }
   if (pid == 0) {
-    ::close(fds[0]);
-    if (results_fd >= 0) ::close(results_fd);  // the lock stays with the sweep
+    // Keep only the standard streams and this run's pipe: the results file (and its
+    // lock) stays with the sweep, and the pipes of runs that other workers started at
+    // the same time must not stay open here, or their readers would wait for this run.
+    const unsigned keep = static_cast<unsigned>(fds[1]);
+    if (keep > 3) ::close_range(3, keep - 1, 0);
+    ::close_range(keep + 1, ~0u, 0);
     ::signal(SIGPIPE, SIG_DFL);
     std::string text = run_one(spec, run, pics).dump();
     const char* p = text.data();
@@ -895,7 +901,7 @@ int sweep(const SweepCommand& cmd, std::ostream& out, std::ostream& err) {
       const SweepRun& run = *pending[k];
       json rec;
       if (cmd.isolate) {
-        rec = run_isolated(sw.spec, run, pics, timeout, file.fd());
+        rec = run_isolated(sw.spec, run, pics, timeout);
       } else {
         const auto t0 = Clock::now();
         rec = run_one(sw.spec, run, pics);
