@@ -80,7 +80,14 @@ std::optional<Plan> make_plan(const Scenario& s, const std::optional<std::string
     error = e.what();
     return std::nullopt;
   }
-  return info->make()->plan(s, options);
+  try {
+    return info->make()->plan(s, options);
+  } catch (const std::exception& e) {
+    // Planners report expected outcomes as statuses; what they throw is a request they
+    // cannot serve (for example a grid resolution too fine for memory).
+    error = "method " + method + " cannot plan this request: " + e.what();
+    return std::nullopt;
+  }
 }
 
 }  // namespace detail

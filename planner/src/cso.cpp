@@ -253,7 +253,16 @@ std::optional<double> path_clearance(const Scenario& s, const std::vector<Pose>&
   for (const Obstacle& o : s.obstacles) {
     for (const Polygon& p : detail::pieces_of(o.polygon, o.pieces)) obstacles.push_back({p, bounding_box(p)});
   }
-  if (obstacles.empty()) return std::nullopt;
+  // The outside of the world bounds counts like an obstacle, as in the simulator and the
+  // exact motion check: four slabs as thick as the world is large.
+  const Box& b = s.bounds;
+  const double t = std::max(b.width(), b.height());
+  for (const Polygon& wall : {rectangle(b.min.x - t, b.min.y - t, b.width() + 2 * t, t),
+                              rectangle(b.min.x - t, b.max.y, b.width() + 2 * t, t),
+                              rectangle(b.min.x - t, b.min.y, t, b.height()),
+                              rectangle(b.max.x, b.min.y, t, b.height())}) {
+    obstacles.push_back({wall, bounding_box(wall)});
+  }
   const std::vector<Polygon> robot = s.robot.is_point() ? std::vector<Polygon>{Polygon{{Vec2{0, 0}}}}
                                                         : detail::pieces_of(s.robot.polygon, s.robot.pieces);
   auto box_gap = [](const Box& a, const Box& b) {

@@ -450,6 +450,8 @@ GridPlanResult plan_grid(const Scenario& scenario, const GridPlanOptions& option
       plan.waypoints.erase(plan.waypoints.begin() + 1);
     plan.motions.assign(plan.waypoints.size() - 1, Motion::translate);
     plan.length = path_length(plan.waypoints);
+    plan.chain_code = path.chain_code;
+    plan.cells = path.cells.size();
   }
   plan.stats.query_ms = elapsed_ms(t1);
   if (plan.found()) plan.min_clearance = path_clearance(scenario, plan.waypoints);

@@ -181,3 +181,39 @@ TEST(Cli, ValidateOfAMissingFileNamesItAndExits2) {
   EXPECT_EQ(r.code, 2);
   EXPECT_THAT(r.out, HasSubstr("/nonexistent/scenario.json: cannot read file"));
 }
+
+TEST(Cli, GridPlanCarriesItsFreemanChainCode) {
+  const std::string out = temp_file("grid.plan.json");
+  Result r = run("plan " + scenario("open-space") + " --method grid --resolution 0.5 -o " + out);
+  ASSERT_EQ(r.code, 0) << r.out;
+  nlohmann::json plan = read_json(out);
+  EXPECT_EQ(plan["method"], "grid");
+  const std::string code = plan["chain_code"].get<std::string>();
+  ASSERT_FALSE(code.empty());
+  std::size_t even = 0, odd = 0;
+  for (char c : code) {
+    ASSERT_TRUE(c >= '0' && c <= '7') << code;
+    ((c - '0') % 2 ? odd : even) += 1;
+  }
+  EXPECT_EQ(plan["cells"].get<std::size_t>(), code.size() + 1);
+  // Start (1, 2) and goal (7, 9.3) lie in cells (2, 4) and (14, 18): 12 diagonal and 2
+  // straight moves at 0.5 m.
+  EXPECT_EQ(odd, 12u);
+  EXPECT_EQ(even, 2u);
+}
+
+TEST(Cli, EpRunPassesInBox2D) {
+  const std::string out = temp_file("ep.run.json");
+  Result r = run("run " + scenario("rooms-doors") + " --method ep -o " + out);
+  ASSERT_EQ(r.code, 0) << r.out;
+  nlohmann::json rec = read_json(out);
+  EXPECT_EQ(rec["plan"]["method"], "ep");
+  EXPECT_EQ(rec["verdict"], "pass");
+  EXPECT_FALSE(rec["plan"]["clearance_profile"].empty());
+}
+
+TEST(Cli, APlannerThatCannotServeTheRequestIsBadInputNotACrash) {
+  Result r = run("plan " + scenario("open-space") + " --method grid --resolution 0.0001");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_THAT(r.out, HasSubstr("grid cannot plan this request"));
+}

@@ -113,7 +113,10 @@ TEST(CsoPlanner, FreeBoxFollowsTheRobotExtent) {
   const fw::Plan p = run(s);
   ASSERT_EQ(p.status, fw::PlanStatus::found);
   EXPECT_NEAR(p.length, 8.0, 1e-12);
-  EXPECT_FALSE(p.min_clearance.has_value());  // no obstacles
+  // No obstacles: the walls are nearest, 0.7 m from the triangle's side corners at the
+  // start (x = 1 - 0.3) and at the goal (x = 9 + 0.3).
+  ASSERT_TRUE(p.min_clearance.has_value());
+  EXPECT_NEAR(*p.min_clearance, 0.7, 1e-12);
 }
 
 TEST(CsoPlanner, PinchBlocksTheDiagonal) {

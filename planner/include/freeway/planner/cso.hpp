@@ -65,8 +65,9 @@ class CsoSpace {
 /// translation path: for every segment each convex robot piece is swept (the convex hull
 /// of the piece at both ends, exact for a translation) and measured against every
 /// obstacle piece with convex_distance. Every waypoint's heading is taken as the robot's
-/// orientation on the segment that starts there. nullopt when there are no obstacles
-/// or no waypoints. World bounds are not obstacles here.
+/// orientation on the segment that starts there. The outside of the world bounds counts
+/// as an obstacle (as in the simulator and check_motion). nullopt when there are no
+/// waypoints.
 std::optional<double> path_clearance(const Scenario& scenario, const std::vector<Pose>& waypoints);
 
 /// The planner behind the registry's "cso" entry. Options: search (astar, dijkstra,
