@@ -250,7 +250,7 @@ std::string y_grid(const Axis& y, double x0, double x1, const std::string& unit)
   for (double t : y.ticks()) {
     const double py = y.map(t);
     o << "<line x1='" << x0 << "' x2='" << x1 << "' y1='" << py << "' y2='" << py << "' class='grid'/>"
-      << "<text x='" << x0 - 6 << "' y='" << py + 4 << "' text-anchor='end' class='tick'>" << fmt(t) << "</text>";
+      << "<text x='" << x0 - 6 << "' y='" << py + 4 << "' text-anchor='end' class='tick'>" << fmt(t, 6) << "</text>";
   }
   o << "<text x='14' y='" << (y.px_lo + y.px_hi) / 2 << "' transform='rotate(-90 14 " << (y.px_lo + y.px_hi) / 2
     << ")' text-anchor='middle' class='axis'>" << esc(unit) << "</text>";
@@ -259,8 +259,8 @@ std::string y_grid(const Axis& y, double x0, double x1, const std::string& unit)
 
 std::string x_label(double x, double y, const std::string& text) {
   std::ostringstream o;
-  o << "<text x='" << x << "' y='" << y << "' transform='rotate(-25 " << x << " " << y
-    << ")' text-anchor='end' class='tick'>" << esc(text) << "</text>";
+  o << "<text x='" << x << "' y='" << y << "' transform='rotate(-35 " << x << " " << y
+    << ")' text-anchor='end' class='tick' font-size='10'>" << esc(text) << "</text>";
   return o.str();
 }
 
@@ -359,7 +359,7 @@ std::string scatter(const std::vector<json>& records, const std::vector<std::str
   o << "<text x='" << W / 2 << "' y='18' text-anchor='middle' class='title'>Planning time against obstacle vertices</text>";
   o << y_grid(y, left, W - right, "planning time, ms");
   for (double t : x.ticks()) {
-    o << "<text x='" << x.map(t) << "' y='" << H - bottom + 16 << "' text-anchor='middle' class='tick'>" << fmt(t)
+    o << "<text x='" << x.map(t) << "' y='" << H - bottom + 16 << "' text-anchor='middle' class='tick'>" << fmt(t, 6)
       << "</text>";
   }
   o << "<text x='" << (left + W - right) / 2 << "' y='" << H - 12 << "' text-anchor='middle' class='axis'>obstacle "
