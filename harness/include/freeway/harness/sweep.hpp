@@ -87,6 +87,7 @@ struct SweepCommand {
   /// run over the timeout is stopped. false: in the worker thread; a run over the
   /// timeout is then recorded as a timeout only once it has finished.
   bool isolate = true;
+  /// How progress is shown on stderr.
   enum class Progress { automatic, bar, lines, none };
   Progress progress = Progress::automatic;  ///< automatic: a bar on a terminal, else lines
   bool reports = true;           ///< write the reports at the end

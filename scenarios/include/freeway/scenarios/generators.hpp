@@ -21,8 +21,10 @@ namespace freeway::scenarios {
 
 /// A declared generator parameter.
 struct GeneratorParam {
+  /// number: any finite value in [min, max]; integer: also whole; choice: one of
+  /// `choices`; path: a non-empty file path.
   enum class Kind { number, integer, choice, path };
-  std::string name;
+  std::string name;                  ///< the key in a sweep entry's "params"
   Kind kind = Kind::number;
   ParamValue default_value;          ///< unused for a required parameter
   std::string help;
@@ -35,9 +37,9 @@ struct GeneratorParam {
 /// A registered generator: its name (also the family of the scenarios it makes) and
 /// declared parameters.
 struct GeneratorInfo {
-  std::string name;
-  std::string summary;
-  std::vector<GeneratorParam> params;
+  std::string name;                    ///< e.g. "field"; the family of its scenarios
+  std::string summary;                 ///< one line for humans
+  std::vector<GeneratorParam> params;  ///< declared parameters, robot parameters last
 };
 
 /// Every generator, in a stable order: field, rooms, maze, corridor, bugtrap, movingai.
