@@ -18,12 +18,12 @@ using freeway::ParamMap;
 /// The planner flags shared by `plan` and `run`; only flags the user gave become
 /// overrides, so scenario defaults and declared defaults apply otherwise.
 struct PlannerFlags {
-  std::string method, search, objective;
+  std::string method, search, objective, mode;
   double margin = 0, clearance_weight = 0, arc_tolerance = 0, resolution = 0;
   int alternatives = 0;
   bool geometry = false;
   CLI::Option *method_opt, *search_opt, *objective_opt, *margin_opt, *cw_opt, *arc_opt,
-      *res_opt, *alt_opt, *geom_opt;
+      *res_opt, *alt_opt, *geom_opt, *mode_opt;
 
   void add(CLI::App* app) {
     method_opt = app->add_option("--method", method, "Planner (see `freeway methods`; default cso)");
@@ -34,6 +34,7 @@ struct PlannerFlags {
     cw_opt = app->add_option("--clearance-weight", clearance_weight, "EP weighted objective: lambda");
     arc_opt = app->add_option("--arc-tolerance", arc_tolerance, "EP parabolic arc sampling deviation, metres");
     res_opt = app->add_option("--resolution", resolution, "Grid cell size, metres");
+    mode_opt = app->add_option("--mode", mode, "EP mode: rotate-anywhere or fixed (orientation)");
     geom_opt = app->add_flag("--geometry", geometry, "Include C-obstacles and roadmap in the plan");
   }
   ParamMap overrides() const {
@@ -45,6 +46,7 @@ struct PlannerFlags {
     if (*cw_opt) m["clearance_weight"] = clearance_weight;
     if (*arc_opt) m["arc_tolerance"] = arc_tolerance;
     if (*res_opt) m["resolution"] = resolution;
+    if (*mode_opt) m["mode"] = mode;
     if (*geom_opt) m["geometry"] = geometry;
     return m;
   }

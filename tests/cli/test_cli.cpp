@@ -217,3 +217,24 @@ TEST(Cli, APlannerThatCannotServeTheRequestIsBadInputNotACrash) {
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_THAT(r.out, HasSubstr("grid cannot plan this request"));
 }
+
+TEST(Cli, MissingFfmpegIsReportedAndTheRunRecordIsStillWritten) {
+  const std::string out = temp_file("noffmpeg.run.json");
+  std::filesystem::remove(out);
+  const std::string empty_dir = temp_file("empty-path");
+  std::filesystem::create_directories(empty_dir);
+  const std::string cmd = "env PATH=" + empty_dir + " " + std::string(FREEWAY_BINARY) + " run " +
+                          scenario("open-space") + " --margin 0.05 -o " + out + " --video " +
+                          temp_file("noffmpeg.mp4") + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string text;
+  std::array<char, 4096> buf;
+  std::size_t n;
+  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) text.append(buf.data(), n);
+  const int status = pclose(p);
+  EXPECT_EQ(WEXITSTATUS(status), 0) << text;
+  EXPECT_THAT(text, HasSubstr("ffmpeg"));
+  EXPECT_THAT(text, HasSubstr("no video written"));
+  ASSERT_TRUE(std::filesystem::exists(out));
+  EXPECT_EQ(read_json(out)["verdict"], "pass");
+}
