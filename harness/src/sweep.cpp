@@ -741,6 +741,8 @@ class Progress {
     std::ostringstream counts;
     counts << "pass " << c.pass << "  fail " << c.fail << "  error " << c.errors;
     if (mode_ == SweepCommand::Progress::bar) {
+      if (!final && std::chrono::duration<double>(Clock::now() - last_line_).count() < 0.1) return;
+      last_line_ = Clock::now();
       constexpr int width = 28;
       const int filled = total_ ? static_cast<int>(width * finished / total_) : width;
       err_ << "\r[" << std::string(filled, '#') << std::string(width - filled, '-') << "] " << finished << "/" << total_
