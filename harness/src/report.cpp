@@ -257,10 +257,26 @@ std::string y_grid(const Axis& y, double x0, double x1, const std::string& unit)
   return o.str();
 }
 
+/// A label under a chart's x axis, centred, broken before each "(" into lines of its
+/// own (planner labels such as "ep(objective=max-clearance)" are long).
 std::string x_label(double x, double y, const std::string& text) {
+  std::vector<std::string> lines;
+  std::string line;
+  for (char c : text) {
+    if (c == '(' && !line.empty()) {
+      while (!line.empty() && line.back() == ' ') line.pop_back();
+      lines.push_back(line);
+      line.clear();
+    }
+    line += c;
+  }
+  if (!line.empty()) lines.push_back(line);
   std::ostringstream o;
-  o << "<text x='" << x << "' y='" << y << "' transform='rotate(-35 " << x << " " << y
-    << ")' text-anchor='end' class='tick' font-size='10'>" << esc(text) << "</text>";
+  o << "<text x='" << x << "' y='" << y << "' text-anchor='middle' class='tick' font-size='10'>";
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    o << "<tspan x='" << x << "' dy='" << (i == 0 ? 0 : 12) << "'>" << esc(lines[i]) << "</tspan>";
+  }
+  o << "</text>";
   return o.str();
 }
 
@@ -301,7 +317,7 @@ std::string box_plot(const std::string& title, const std::vector<std::string>& g
           << "' fill-opacity='0.5'/>";
       }
     }
-    o << x_label(cx + 4, H - bottom + 16, groups[i] + " (n=" + std::to_string(v.size()) + ")");
+    o << x_label(cx, H - bottom + 16, groups[i] + " (n=" + std::to_string(v.size()) + ")");
   }
   o << "</svg><figcaption>" << esc(title) << ": box = quartiles, bar = median, whiskers = min and max"
     << (log ? ", log scale" : "") << ".</figcaption></figure>\n";
@@ -338,10 +354,15 @@ std::string pass_rate_bars(const std::vector<std::string>& families, const std::
         << std::max(0.5, y.map(0) - py) << "' fill='" << colour(p) << "'><title>" << esc(families[f]) << ", "
         << esc(planners[p]) << ": " << it->second.first << " of " << it->second.second << " pass</title></rect>";
     }
-    o << x_label(left + slot * (f + 0.5) + 4, H - bottom + 16, families[f]);
+    o << x_label(left + slot * (f + 0.5), H - bottom + 16, families[f]);
   }
   o << "</svg><figcaption>Share of runs that passed the physics-verified execution, per scenario family and "
-       "planner.</figcaption></figure>\n";
+       "planner:";
+  for (std::size_t p = 0; p < planners.size(); ++p) {
+    o << " <span style='display:inline-block;width:10px;height:10px;background:" << colour(p) << "'></span> "
+      << esc(planners[p]);
+  }
+  o << ".</figcaption></figure>\n";
   return o.str();
 }
 
@@ -517,7 +538,8 @@ std::string report_html(const std::vector<json>& records, const json& summary, c
        "table{border-collapse:collapse;font-size:13px;margin:8px 0}"
        "th,td{border:1px solid #ccc;padding:3px 7px;text-align:right}th{background:#f3f3f3}"
        "td:first-child,th:first-child{text-align:left}"
-       ".charts{display:flex;flex-wrap:wrap;gap:12px}figure{margin:0;border:1px solid #e3e3e3;padding:6px}"
+       ".charts{display:flex;flex-wrap:wrap;gap:12px}figure{margin:0;border:1px solid #e3e3e3;padding:6px;"
+       "flex:1 1 520px;max-width:640px}figure svg{width:100%;height:auto}"
        "figcaption{font-size:12px;color:#555;max-width:620px}"
        "svg .grid{stroke:#e6e6e6}svg .tick{font-size:11px;fill:#444}svg .axis{font-size:12px;fill:#222}"
        "svg .title{font-size:14px;font-weight:600}"
