@@ -4,6 +4,7 @@
 // value and a reason; all problems found in one pass are reported together.
 
 #include "freeway/scenarios/load.hpp"
+#include "freeway/scenarios/movingai.hpp"
 
 #include <algorithm>
 #include <cctype>
@@ -1008,6 +1009,15 @@ Scenario parse_scenario(std::string_view text, const std::string& file, const st
   Scenario s = read_scenario(issues, doc, base_dir);
   issues.throw_if_any();
   s.source = file;
+  if (s.map) {
+    // The grid's blocked cells become obstacles, merged into rectangles; a malformed map
+    // file throws its own InputError naming that file and line.
+    const GridMap grid = read_movingai_map(s.map->path);
+    std::size_t i = 0;
+    for (Polygon& cells : blocked_cells_as_polygons(grid, s.map->cell)) {
+      s.obstacles.push_back({"map-" + std::to_string(i++), std::move(cells), {}});
+    }
+  }
   finalize(s);
   return s;
 }

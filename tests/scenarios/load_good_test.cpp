@@ -46,7 +46,10 @@ TEST_F(FullScenario, RobotIsNormalisedCounterClockwise) {
 }
 
 TEST_F(FullScenario, Obstacles) {
-  ASSERT_EQ(s().obstacles.size(), 4u);
+  // Four from the file, then the blocked cells of tiny.map merged into rectangles.
+  ASSERT_EQ(s().obstacles.size(), 6u);
+  EXPECT_EQ(s().obstacles[4].name, "map-0");
+  EXPECT_EQ(s().obstacles[5].name, "map-1");
   EXPECT_EQ(s().obstacles[0].name, "wall-a");
   EXPECT_EQ(s().obstacles[1].name, "box");
   EXPECT_EQ(s().obstacles[2].name, "obstacle-2");  // default name from the index
