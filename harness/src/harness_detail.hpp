@@ -31,6 +31,10 @@ nlohmann::json execution_json(const sim::Execution& e);
 nlohmann::json vec_json(Vec2 v);
 nlohmann::json pose_json(const Pose& p);
 
+/// Closest robot and obstacle points at a pose, over all pieces (for video frames: the
+/// simulator measured the run's minimum with its own witness).
+std::optional<std::pair<Vec2, Vec2>> witness_at(const Scenario& s, const Pose& pose);
+
 render::FrameLayers plan_layers(const Scenario& s, const Plan& plan);
 render::RenderOptions render_options(const Scenario& s, const VisualOutputs& v);
 

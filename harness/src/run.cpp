@@ -49,6 +49,15 @@ bool write_trajectory_csv(const std::string& path, const sim::Execution& e, std:
   return static_cast<bool>(f);
 }
 
+
+std::string planner_label(const Plan& p) {
+  return p.search.empty() ? p.method : p.method + " (" + p.search + ")";
+}
+
+}  // namespace
+
+namespace detail {
+
 /// Closest robot/obstacle points at a pose, over all pieces (frames only: the sim
 /// measured the run's minimum with its own witness).
 std::optional<std::pair<Vec2, Vec2>> witness_at(const Scenario& s, const Pose& pose) {
@@ -73,14 +82,6 @@ std::optional<std::pair<Vec2, Vec2>> witness_at(const Scenario& s, const Pose& p
   }
   return w;
 }
-
-std::string planner_label(const Plan& p) {
-  return p.search.empty() ? p.method : p.method + " (" + p.search + ")";
-}
-
-}  // namespace
-
-namespace detail {
 
 json execution_json(const sim::Execution& e) {
   json j;
@@ -225,7 +226,7 @@ void render_run(const Scenario& s, const Plan& plan, const sim::Execution& e,
     render::FrameLayers layers = base;
     layers.trail.assign(poses.begin(), poses.begin() + fs.sample + 1);
     layers.robot_pose = sample.pose;
-    layers.clearance_witness = witness_at(s, sample.pose);
+    layers.clearance_witness = detail::witness_at(s, sample.pose);
     layers.clearance = sample.clearance;
     if (e.first_contact && e.first_contact->t <= fs.time) {
       layers.contacts.push_back(e.first_contact->point);

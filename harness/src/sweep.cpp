@@ -245,29 +245,6 @@ bool sampled_for_video(const std::string& id, double fraction) {
   return static_cast<double>(v >> 11) * 0x1.0p-53 < fraction;
 }
 
-/// Closest robot/obstacle points at a pose over all pieces (for video frames).
-std::optional<std::pair<Vec2, Vec2>> witness_at(const Scenario& s, const Pose& pose) {
-  double best = 1e300;
-  std::optional<std::pair<Vec2, Vec2>> w;
-  std::vector<Polygon> robot;
-  if (s.robot.is_point()) {
-    robot.push_back(Polygon{{pose.position()}});
-  } else {
-    for (const Polygon& p : s.robot.pieces) robot.push_back(transformed(p, pose));
-  }
-  for (const Obstacle& o : s.obstacles) {
-    for (const Polygon& piece : o.pieces) {
-      for (const Polygon& r : robot) {
-        const DistanceResult d = convex_distance(r, piece);
-        if (d.distance < best) {
-          best = d.distance;
-          w = std::make_pair(d.a, d.b);
-        }
-      }
-    }
-  }
-  return w;
-}
 
 /// Renderers are used by one thread at a time (runs in worker threads share this lock).
 std::mutex& render_mutex() {
@@ -315,7 +292,7 @@ void render_execution(const Scenario& s, const Plan& plan, const sim::Execution&
       render::FrameLayers layers = base;
       layers.trail.assign(poses.begin(), poses.begin() + static_cast<std::ptrdiff_t>(fs.sample) + 1);
       layers.robot_pose = sample.pose;
-      layers.clearance_witness = witness_at(s, sample.pose);
+      layers.clearance_witness = detail::witness_at(s, sample.pose);
       layers.clearance = sample.clearance;
       if (e.first_contact && e.first_contact->t <= fs.time) layers.contacts.push_back(e.first_contact->point);
       const bool last = fs.frame + 1 == schedule.size();
