@@ -19,11 +19,12 @@ using freeway::ParamMap;
 /// overrides, so scenario defaults and declared defaults apply otherwise.
 struct PlannerFlags {
   std::string method, search, objective, mode;
-  double margin = 0, clearance_weight = 0, arc_tolerance = 0, resolution = 0;
+  double margin = 0, clearance_weight = 0, arc_tolerance = 0, resolution = 0, time_limit = 0;
   int alternatives = 0;
+  long long node_budget = 0, seed = 0;
   bool geometry = false;
   CLI::Option *method_opt, *search_opt, *objective_opt, *margin_opt, *cw_opt, *arc_opt,
-      *res_opt, *alt_opt, *geom_opt, *mode_opt;
+      *res_opt, *alt_opt, *geom_opt, *mode_opt, *time_opt, *budget_opt, *seed_opt;
 
   void add(CLI::App* app) {
     method_opt = app->add_option("--method", method, "Planner (see `freeway methods`; default cso)");
@@ -36,6 +37,10 @@ struct PlannerFlags {
     res_opt = app->add_option("--resolution", resolution, "Grid cell size, metres");
     mode_opt = app->add_option("--mode", mode, "EP mode: rotate-anywhere or fixed (orientation)");
     geom_opt = app->add_flag("--geometry", geometry, "Include C-obstacles and roadmap in the plan");
+    time_opt = app->add_option("--time-limit", time_limit, "Seconds before the planner gives up with status timeout");
+    budget_opt = app->add_option("--node-budget", node_budget,
+                                 "Graph nodes built plus expanded before the planner gives up with status timeout");
+    seed_opt = app->add_option("--seed", seed, "Random seed of a sampling planner");
   }
   ParamMap overrides() const {
     ParamMap m;
@@ -48,6 +53,9 @@ struct PlannerFlags {
     if (*res_opt) m["resolution"] = resolution;
     if (*mode_opt) m["mode"] = mode;
     if (*geom_opt) m["geometry"] = geometry;
+    if (*time_opt) m["time_limit"] = time_limit;
+    if (*budget_opt) m["node_budget"] = static_cast<double>(node_budget);
+    if (*seed_opt) m["seed"] = static_cast<double>(seed);
     return m;
   }
   std::optional<std::string> chosen_method() const {

@@ -1,5 +1,6 @@
 add_library(freeway_planner
   src/registry.cpp
+  src/budget.cpp
   src/minkowski.cpp
   src/cspace.cpp
   src/roadmap.cpp

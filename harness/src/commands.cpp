@@ -81,7 +81,7 @@ std::optional<Plan> make_plan(const Scenario& s, const std::optional<std::string
     return std::nullopt;
   }
   try {
-    return info->make()->plan(s, options);
+    return planner::run_planner(*info, s, options);
   } catch (const std::exception& e) {
     // Planners report expected outcomes as statuses; what they throw is a request they
     // cannot serve (for example a grid resolution too fine for memory).

@@ -16,6 +16,7 @@
 #include "freeway/core/decomposition.hpp"
 #include "freeway/core/predicates.hpp"
 #include "freeway/core/segment.hpp"
+#include "freeway/planner/budget.hpp"
 #include "freeway/planner/minkowski.hpp"
 
 namespace freeway::planner {
@@ -125,6 +126,7 @@ void split_touching(std::vector<Polygon>& rings) {
 ClipperLib::Paths tree_union(ClipperLib::Paths in) {
   constexpr std::size_t kBatch = 8;
   auto run = [](const ClipperLib::Paths& a, const ClipperLib::Paths* b) {
+    check_budget();
     ClipperLib::Clipper c;
     c.AddPaths(a, ClipperLib::ptSubject, true);
     if (b) c.AddPaths(*b, ClipperLib::ptSubject, true);
@@ -240,6 +242,7 @@ std::vector<Polygon> c_obstacle_pieces(const Scenario& s, double theta, double m
       return;
     }
     for (const Polygon& k : kernels) {
+      check_budget();
       Polygon sum = minkowski_sum_convex(piece, k);
       if (sum.size() >= 3) out.push_back(std::move(sum));
     }

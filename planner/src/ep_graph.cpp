@@ -16,6 +16,7 @@
 #include <clipper.hpp>
 
 #include "freeway/core/predicates.hpp"
+#include "freeway/planner/budget.hpp"
 #include "freeway/planner/ep.hpp"
 
 namespace freeway::planner {
@@ -561,6 +562,7 @@ struct EpGraphBuilder {
     g.samples_.reserve(vd.num_edges() * 2);
     for (const VEdge& ve : vd.edges()) {
       if (&ve > ve.twin()) continue;  // each twin pair once
+      check_budget();
       // Secondary edges join a segment to its own endpoint (clearance 0 there). Infinite
       // edges reach outside the walls, so they lie outside the (bounded) free space: a
       // Voronoi edge meets the boundary only at input vertices, so it lies in one face.
@@ -636,6 +638,7 @@ EpGraph::EpGraph(const EpRegion& region, const EpBuildOptions& options) {
   threshold_ = options.threshold;
   arc_tolerance_ = options.arc_tolerance;
   const detail::EpSites sites = detail::ep_sites(region);
+  check_budget();
   unit_ = sites.unit;
   EpGraphBuilder::VD vd;
   if (!sites.segments.empty()) {

@@ -22,6 +22,7 @@
 #include "freeway/core/distance.hpp"
 #include "freeway/core/segment.hpp"
 #include "freeway/planner/cspace.hpp"
+#include "freeway/planner/budget.hpp"
 #include "freeway/planner/ep.hpp"
 
 namespace freeway::planner {
@@ -346,6 +347,7 @@ double widest(const Overlay& o, std::size_t s, std::size_t t, std::size_t& expan
     if (done[u] || b != best[u]) continue;
     done[u] = 1;
     ++expanded;
+    check_budget();
     if (u == t) break;
     o.for_each_arc(u, [&](const Arc& a) {
       const double nb = std::min(b, a.clearance);

@@ -1,3 +1,4 @@
+#include "freeway/planner/budget.hpp"
 #include "freeway/planner/grid.hpp"
 
 #include <algorithm>
@@ -111,7 +112,8 @@ std::size_t rasterize_convex(OccupancyGrid& grid, const Polygon& convex) {
   const auto [x0, x1] = index_range(minx, maxx, o.x, grid.width());
   const auto [y0, y1] = index_range(miny, maxy, o.y, grid.height());
   std::size_t added = 0;
-  for (int y = y0; y <= y1; ++y)
+  for (int y = y0; y <= y1; ++y) {
+    check_budget(static_cast<std::size_t>(x1 - x0 + 1));
     for (int x = x0; x <= x1; ++x) {
       if (grid.blocked(x, y)) continue;
       if (convex_overlaps_open_box(convex, grid.cell_box(x, y))) {
@@ -119,6 +121,7 @@ std::size_t rasterize_convex(OccupancyGrid& grid, const Polygon& convex) {
         ++added;
       }
     }
+  }
   return added;
 }
 

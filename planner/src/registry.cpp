@@ -10,6 +10,7 @@
 #include "freeway/planner/cso.hpp"
 #include "freeway/planner/ep.hpp"
 #include "freeway/planner/grid.hpp"
+#include "freeway/planner/budget.hpp"
 #include "freeway/planner/planner.hpp"
 
 namespace freeway::planner {
@@ -126,11 +127,58 @@ std::vector<PlannerInfo> make_registry() {
   return r;
 }
 
+/// Declares the resource limits every planner honours (unless it declares its own
+/// parameter of that name, as the sampling planners do for their time budget).
+std::vector<PlannerInfo> with_resource_limits(std::vector<PlannerInfo> r) {
+  using K = ParamSpec::Kind;
+  for (PlannerInfo& info : r) {
+    auto declared = [&](const std::string& n) {
+      return std::any_of(info.params.begin(), info.params.end(), [&](const ParamSpec& s) { return s.name == n; });
+    };
+    if (!declared("time_limit")) {
+      info.params.push_back(ParamSpec{"time_limit", K::number, ParamValue{0.0},
+                                      "seconds of wall-clock time before the planner gives up with status "
+                                      "timeout (0: no limit)",
+                                      {}, 0.0, 1e9});
+    }
+    if (!declared("node_budget")) {
+      info.params.push_back(ParamSpec{"node_budget", K::integer, ParamValue{0.0},
+                                      "graph nodes built plus search expansions before the planner gives up "
+                                      "with status timeout (0: no limit)",
+                                      {}, 0.0, 1e15});
+    }
+  }
+  return r;
+}
+
 }  // namespace detail
 
 const std::vector<PlannerInfo>& registry() {
-  static const std::vector<PlannerInfo> r = detail::make_registry();
+  static const std::vector<PlannerInfo> r = detail::with_resource_limits(detail::make_registry());
   return r;
+}
+
+Plan run_planner(const PlannerInfo& info, const Scenario& scenario, const ParamMap& options) {
+  BudgetLimits limits;
+  limits.time_limit_s = std::max(0.0, param_number(options, "time_limit", 0.0));
+  limits.node_budget = static_cast<std::uint64_t>(std::max(0.0, param_number(options, "node_budget", 0.0)));
+  ScopedBudget budget(limits);
+  try {
+    return info.make()->plan(scenario, options);
+  } catch (const BudgetExceeded& e) {
+    Plan plan;
+    plan.scenario = scenario.name;
+    plan.method = info.name;
+    plan.search = param_string(options, "search", "");
+    plan.status = PlanStatus::timeout;
+    plan.margin = std::max(0.0, param_number(options, "margin", param_number(scenario.planner, "margin", 0.0)));
+    std::ostringstream os;
+    os << e.what() << " after " << budget.elapsed_s() << " s and " << budget.work()
+       << " nodes built or expanded; no plan";
+    plan.message = os.str();
+    plan.stats.expanded = static_cast<std::size_t>(budget.work());
+    return plan;
+  }
 }
 
 const PlannerInfo* find_planner(const std::string& name) {

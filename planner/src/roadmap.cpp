@@ -1,3 +1,4 @@
+#include "freeway/planner/budget.hpp"
 #include "freeway/planner/roadmap.hpp"
 
 #include <algorithm>
@@ -480,6 +481,7 @@ class RoadmapIndex {
     Scratch sc(edges.size(), cell_count());
     Scratch seg(edges.size(), 0);
     for (std::uint32_t u = 0; u < node_vertex.size(); ++u) {
+      check_budget();
       const std::uint32_t vu = node_vertex[u];
       const Vec2 p = verts[vu];
       for_each_candidate(

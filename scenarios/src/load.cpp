@@ -614,6 +614,8 @@ const std::vector<KeyRule>& key_rules() {
       {"planner", "theta_slices", Kind::integer, Lower::at_least, 1},
       {"planner", "rotation_weight", Kind::number, Lower::at_least, 0},
       {"planner", "time_limit", Kind::number, Lower::above, 0},
+      {"planner", "node_budget", Kind::integer, Lower::at_least, 0},
+      {"planner", "seed", Kind::integer, Lower::at_least, 0},
       {"planner", "geometry", Kind::boolean},
       {"planner", "mode", Kind::string, Lower::none, 0, {"rotate-anywhere", "fixed"}},
       // sim

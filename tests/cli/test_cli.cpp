@@ -95,6 +95,22 @@ TEST(Cli, PlanPrintsToStdoutAndExits1WithoutAPath) {
   EXPECT_THAT(r.out, HasSubstr("\"status\": \"no_path\""));
 }
 
+TEST(Cli, AnExhaustedNodeBudgetOrTimeLimitIsStatusTimeoutWithExit1) {
+  for (const std::string method : {"cso", "ep", "grid"}) {
+    Result r = run("plan " + scenario("maze") + " --method " + method + " --node-budget 5");
+    EXPECT_EQ(r.code, 1) << method;
+    EXPECT_THAT(r.out, HasSubstr("\"status\": \"timeout\"")) << method;
+    EXPECT_THAT(r.out, HasSubstr("node budget of 5 exhausted")) << method;
+  }
+  Result t = run("plan " + scenario("maze") + " --time-limit 1e-9");
+  EXPECT_EQ(t.code, 1);
+  EXPECT_THAT(t.out, HasSubstr("time limit of 1e-09 s reached"));
+  // A generous limit changes nothing.
+  Result ok = run("plan " + scenario("maze") + " --time-limit 60 --node-budget 100000000");
+  EXPECT_EQ(ok.code, 0);
+  EXPECT_EQ(run("plan " + scenario("maze") + " --time-limit -1").code, 2);
+}
+
 TEST(Cli, BadOptionValueIsBadInput) {
   Result r = run("plan " + scenario("open-space") + " --margin -1");
   EXPECT_EQ(r.code, 2);

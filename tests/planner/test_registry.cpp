@@ -38,7 +38,12 @@ TEST(Registry, HoldsTheCsoPlanner) {
   EXPECT_EQ(fp::find_planner("no-such-planner"), nullptr);
   std::vector<std::string> names;
   for (const auto& p : info.params) names.push_back(p.name);
-  EXPECT_EQ(names, (std::vector<std::string>{"search", "margin", "alternatives", "geometry"}));
+  const std::vector<std::string> first{"search", "margin", "alternatives", "geometry"};
+  ASSERT_GE(names.size(), first.size());
+  EXPECT_EQ(std::vector<std::string>(names.begin(), names.begin() + 4), first);
+  // The resource limits every planner honours come last.
+  EXPECT_EQ(names[names.size() - 2], "time_limit");
+  EXPECT_EQ(names.back(), "node_budget");
   // Names are unique across the registry.
   for (std::size_t i = 0; i < fp::registry().size(); ++i)
     for (std::size_t j = i + 1; j < fp::registry().size(); ++j) EXPECT_NE(fp::registry()[i].name, fp::registry()[j].name);
@@ -50,7 +55,9 @@ TEST(Registry, DefaultsAreDeclared) {
   EXPECT_EQ(std::get<double>(o.at("margin")), 0.0);
   EXPECT_EQ(std::get<double>(o.at("alternatives")), 0.0);
   EXPECT_EQ(std::get<bool>(o.at("geometry")), false);
-  EXPECT_EQ(o.size(), 4u);
+  EXPECT_EQ(std::get<double>(o.at("time_limit")), 0.0);
+  EXPECT_EQ(std::get<double>(o.at("node_budget")), 0.0);
+  EXPECT_EQ(o.size(), cso().params.size());
 }
 
 TEST(Registry, OverridesBeatScenarioDefaultsWhichBeatDeclaredOnes) {
@@ -69,7 +76,7 @@ TEST(Registry, ScenarioKeysForOtherPlannersAreIgnored) {
   const fw::ParamMap o = fp::resolve_options(cso(), scenario, {});
   EXPECT_EQ(o.count("method"), 0u);
   EXPECT_EQ(o.count("resolution"), 0u);
-  EXPECT_EQ(o.size(), 4u);
+  EXPECT_EQ(o.size(), cso().params.size());
 }
 
 TEST(Registry, UnknownOverrideSuggestsTheNearestName) {

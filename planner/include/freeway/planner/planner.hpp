@@ -46,6 +46,12 @@ const std::vector<PlannerInfo>& registry();
 /// The planner with that name, or nullptr.
 const PlannerInfo* find_planner(const std::string& name);
 
+/// Runs one request of `info`'s planner under the resource limits in `options`
+/// (`time_limit` seconds and `node_budget`, declared for every planner; 0 means none):
+/// when they are exhausted the answer is a Plan with status timeout and a message
+/// saying which limit was reached, after how long and how much work.
+Plan run_planner(const PlannerInfo& info, const Scenario& scenario, const ParamMap& options);
+
 /// Merges scenario defaults (scenario.planner) and explicit overrides over the declared
 /// defaults, checking names, kinds, choices and ranges. Throws std::invalid_argument
 /// with a message naming the parameter on a bad value or unknown name.

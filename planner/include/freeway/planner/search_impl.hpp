@@ -22,6 +22,8 @@
 #include <stdexcept>
 #include <vector>
 
+#include "freeway/planner/budget.hpp"
+
 namespace freeway::planner {
 
 /// Reusable per-node buffers for search(). Passing the same workspace to many
@@ -184,6 +186,7 @@ SearchResult best_cost(const G& graph, std::size_t start, std::size_t goal, Sear
     if (ws.closed(u)) continue;
     ws.close(u);
     ++r.expanded;
+    check_budget();
     if (u == goal) {
       reconstruct(ws, start, goal, r);
       return r;
@@ -226,6 +229,7 @@ SearchResult greedy(const G& graph, std::size_t start, std::size_t goal, SearchW
     if (ws.closed(u)) continue;
     ws.close(u);
     ++r.expanded;
+    check_budget();
     if (u == goal) {
       reconstruct(ws, start, goal, r);
       return r;
@@ -258,6 +262,7 @@ SearchResult breadth_first(const G& graph, std::size_t start, std::size_t goal, 
     const std::size_t u = fifo[head];
     ws.close(u);
     ++r.expanded;
+    check_budget();
     if (u == goal) {
       reconstruct(ws, start, goal, r);
       return r;
