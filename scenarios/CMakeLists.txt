@@ -1,4 +1,5 @@
 add_library(freeway_scenarios
+  src/json_issues.cpp
   src/load.cpp
   src/plan_io.cpp
   src/movingai.cpp

@@ -5,6 +5,7 @@
 
 #include "freeway/scenarios/load.hpp"
 #include "freeway/scenarios/movingai.hpp"
+#include "json_issues.hpp"
 
 #include <algorithm>
 #include <cctype>
@@ -25,6 +26,10 @@
 namespace freeway::scenarios {
 
 using json = nlohmann::json;
+using detail::child;
+using detail::describe;
+using detail::format_number;
+using detail::in_quotes;
 
 // ---------------------------------------------------------------------------------------
 // InputIssue / InputError
@@ -132,28 +137,6 @@ std::string read_text_file(const std::string& path) {
 }
 
 namespace {
-
-std::string escape_pointer_token(std::string_view key) {
-  std::string out;
-  for (char c : key) {
-    if (c == '~') {
-      out += "~0";
-    } else if (c == '/') {
-      out += "~1";
-    } else {
-      out += c;
-    }
-  }
-  return out;
-}
-
-std::string child(const std::string& pointer, std::string_view key) {
-  return pointer + "/" + escape_pointer_token(key);
-}
-
-std::string child(const std::string& pointer, std::size_t index) {
-  return pointer + "/" + std::to_string(index);
-}
 
 /// Builds the document like nlohmann's own DOM parser, but knows the JSON pointer of the
 /// value being read, so that duplicate keys and overflowing numbers can be located.
@@ -363,58 +346,6 @@ namespace {
 
 constexpr double kCoordinateLimit = 1e6;
 
-std::string format_number(double v) {
-  if (std::isnan(v)) return "NaN";
-  if (std::isinf(v)) return v > 0 ? "infinity" : "-infinity";
-  char buf[64];
-  const double a = std::fabs(v);
-  if (v == 0.0 || (a >= 1e-4 && a < 1e6)) {
-    auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed);
-    return std::string(buf, r.ptr);
-  }
-  auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::scientific);
-  std::string s(buf, r.ptr);
-  // "2e+06" -> "2e6", "1.5e-07" -> "1.5e-7"
-  const auto e = s.find('e');
-  std::string mantissa = s.substr(0, e);
-  std::string exponent = s.substr(e + 1);
-  bool neg = false;
-  if (!exponent.empty() && (exponent[0] == '+' || exponent[0] == '-')) {
-    neg = exponent[0] == '-';
-    exponent.erase(0, 1);
-  }
-  exponent.erase(0, std::min(exponent.find_first_not_of('0'), exponent.size() - 1));
-  return mantissa + "e" + (neg ? "-" : "") + exponent;
-}
-
-std::string in_quotes(std::string_view s) { return json(std::string(s)).dump(); }
-
-std::string type_name(const json& j) {
-  switch (j.type()) {
-    case json::value_t::null: return "null";
-    case json::value_t::boolean: return "boolean";
-    case json::value_t::number_integer:
-    case json::value_t::number_unsigned:
-    case json::value_t::number_float: return "number";
-    case json::value_t::string: return "string";
-    case json::value_t::array: return "array";
-    case json::value_t::object: return "object";
-    case json::value_t::binary: return "binary";
-    case json::value_t::discarded: break;
-  }
-  return "nothing";
-}
-
-/// "string", "an empty array", "an array of 3 elements", ...
-std::string describe(const json& j) {
-  if (j.is_array()) {
-    if (j.empty()) return "an empty array";
-    if (j.size() == 1) return "an array of 1 element";
-    return "an array of " + std::to_string(j.size()) + " elements";
-  }
-  return type_name(j);
-}
-
 std::string join(const std::vector<std::string>& items, std::string_view sep) {
   std::string out;
   for (const auto& item : items) {
@@ -427,75 +358,23 @@ std::string join(const std::vector<std::string>& items, std::string_view sep) {
 /// The option blocks ("planner", "sim", "render") other than `except` that know `key`.
 std::vector<std::string> option_blocks_with(std::string_view key, std::string_view except);
 
-class Issues {
+class Issues : public detail::JsonIssues {
  public:
-  explicit Issues(std::string file) : file_(std::move(file)) {}
-
-  void add(const std::string& pointer, std::string message) {
-    issues_.push_back(InputIssue{file_, pointer, std::move(message)});
-  }
-  bool empty() const { return issues_.empty(); }
-  std::size_t count() const { return issues_.size(); }
-  void throw_if_any() {
-    if (!issues_.empty()) throw InputError(std::move(issues_));
-  }
+  using JsonIssues::JsonIssues;
 
   // --- shapes of values -----------------------------------------------------------------
-
-  bool object(const json& j, const std::string& pointer) {
-    if (j.is_object()) return true;
-    add(pointer, "expected an object, got " + describe(j));
-    return false;
-  }
 
   /// Reports every key of `obj` not in `known`: with the option block it belongs to when it
   /// is an option of another block, else with the nearest known key, else with the list.
   void keys(const json& obj, const std::string& pointer, const std::vector<std::string>& known,
             std::string_view block = {}) {
-    for (const auto& [key, value] : obj.items()) {
-      if (std::find(known.begin(), known.end(), key) != known.end()) continue;
-      std::string message = "unknown key " + in_quotes(key);
+    JsonIssues::keys(obj, pointer, known, "key", [&](const std::string& key) {
       const std::vector<std::string> homes = option_blocks_with(key, block);
-      const std::string near = nearest_name(key, known);
-      if (!homes.empty()) {
-        std::vector<std::string> q;
-        for (const auto& h : homes) q.push_back(in_quotes(h));
-        message += "; it is an option of " + join(q, " and ");
-      } else if (!near.empty()) {
-        message += "; did you mean " + in_quotes(near) + "?";
-      } else {
-        std::vector<std::string> q;
-        for (const auto& k : known) q.push_back(in_quotes(k));
-        message += "; known keys: " + join(q, ", ");
-      }
-      add(child(pointer, key), std::move(message));
-    }
-  }
-
-  /// The value of a required key, or nullptr (reported) when it is missing.
-  const json* required(const json& obj, const std::string& pointer, const std::string& key) {
-    auto it = obj.find(key);
-    if (it != obj.end()) return &*it;
-    add(pointer, "missing required key " + in_quotes(key));
-    return nullptr;
-  }
-
-  static const json* optional(const json& obj, const std::string& key) {
-    auto it = obj.find(key);
-    return it == obj.end() ? nullptr : &*it;
-  }
-
-  std::optional<double> number(const json& j, const std::string& pointer) {
-    if (!j.is_number()) {
-      add(pointer, "expected a number, got " + describe(j));
-      return std::nullopt;
-    }
-    const double v = j.get<double>();
-    if (!std::isfinite(v)) {
-      add(pointer, "number is not finite");
-      return std::nullopt;
-    }
-    return v;
+      if (homes.empty()) return std::string();
+      std::vector<std::string> q;
+      for (const auto& h : homes) q.push_back(in_quotes(h));
+      return "it is an option of " + join(q, " and ");
+    });
   }
 
   std::optional<double> coordinate(const json& j, const std::string& pointer) {
@@ -505,12 +384,6 @@ class Issues {
       return std::nullopt;
     }
     return v;
-  }
-
-  std::optional<std::string> string(const json& j, const std::string& pointer) {
-    if (j.is_string()) return j.get<std::string>();
-    add(pointer, "expected a string, got " + describe(j));
-    return std::nullopt;
   }
 
   /// An array of exactly `n` coordinates (n = 2 for a point).
@@ -577,10 +450,6 @@ class Issues {
     }
     return p;
   }
-
- private:
-  std::string file_;
-  std::vector<InputIssue> issues_;
 };
 
 // ---------------------------------------------------------------------------------------

@@ -7,10 +7,14 @@
 #include <optional>
 
 #include "freeway/scenarios/load.hpp"
+#include "json_issues.hpp"
 
 namespace freeway::scenarios {
 
 using json = nlohmann::json;
+using detail::child;
+using detail::describe;
+using detail::in_quotes;
 
 namespace {
 
@@ -86,100 +90,10 @@ json plan_to_json(const Plan& plan) {
 
 namespace {
 
-std::string escape_pointer_token(std::string_view key) {
-  std::string out;
-  for (char c : key) {
-    if (c == '~') {
-      out += "~0";
-    } else if (c == '/') {
-      out += "~1";
-    } else {
-      out += c;
-    }
-  }
-  return out;
-}
-
-std::string child(const std::string& p, std::string_view key) { return p + "/" + escape_pointer_token(key); }
-std::string child(const std::string& p, std::size_t i) { return p + "/" + std::to_string(i); }
-
-std::string in_quotes(std::string_view s) { return json(std::string(s)).dump(); }
-
-std::string describe(const json& j) {
-  switch (j.type()) {
-    case json::value_t::null: return "null";
-    case json::value_t::boolean: return "boolean";
-    case json::value_t::number_integer:
-    case json::value_t::number_unsigned:
-    case json::value_t::number_float: return "number";
-    case json::value_t::string: return "string";
-    case json::value_t::object: return "object";
-    case json::value_t::binary: return "binary";
-    case json::value_t::discarded: return "nothing";
-    case json::value_t::array: break;
-  }
-  if (j.empty()) return "an empty array";
-  if (j.size() == 1) return "an array of 1 element";
-  return "an array of " + std::to_string(j.size()) + " elements";
-}
-
 /// Checks values against the plan format, collecting every problem.
-class PlanReader {
+class PlanReader : public detail::JsonIssues {
  public:
-  explicit PlanReader(std::string file) : file_(std::move(file)) {}
-
-  void add(const std::string& pointer, std::string message) {
-    issues_.push_back(InputIssue{file_, pointer, std::move(message)});
-  }
-  void throw_if_any() {
-    if (!issues_.empty()) throw InputError(std::move(issues_));
-  }
-
-  bool object(const json& j, const std::string& p) {
-    if (j.is_object()) return true;
-    add(p, "expected an object, got " + describe(j));
-    return false;
-  }
-
-  void keys(const json& obj, const std::string& p, const std::vector<std::string>& known) {
-    for (const auto& [key, value] : obj.items()) {
-      if (std::find(known.begin(), known.end(), key) != known.end()) continue;
-      std::string message = "unknown key " + in_quotes(key);
-      const std::string near = nearest_name(key, known);
-      if (!near.empty()) {
-        message += "; did you mean " + in_quotes(near) + "?";
-      } else {
-        message += "; known keys: ";
-        for (std::size_t i = 0; i < known.size(); ++i) message += (i ? ", " : "") + in_quotes(known[i]);
-      }
-      add(child(p, key), std::move(message));
-    }
-  }
-
-  const json* required(const json& obj, const std::string& p, const std::string& key) {
-    auto it = obj.find(key);
-    if (it != obj.end()) return &*it;
-    add(p, "missing required key " + in_quotes(key));
-    return nullptr;
-  }
-
-  static const json* optional(const json& obj, const std::string& key) {
-    auto it = obj.find(key);
-    return it == obj.end() ? nullptr : &*it;
-  }
-
-  std::optional<double> number(const json& j, const std::string& p) {
-    if (!j.is_number()) {
-      add(p, "expected a number, got " + describe(j));
-      return std::nullopt;
-    }
-    const double v = j.get<double>();
-    if (!std::isfinite(v)) {
-      add(p, "number is not finite");
-      return std::nullopt;
-    }
-    return v;
-  }
+  using JsonIssues::JsonIssues;
 
   std::optional<double> non_negative(const json& j, const std::string& p) {
     auto v = number(j, p);
@@ -198,12 +112,6 @@ class PlanReader {
       return std::nullopt;
     }
     return static_cast<std::size_t>(*v);
-  }
-
-  std::optional<std::string> string(const json& j, const std::string& p) {
-    if (j.is_string()) return j.get<std::string>();
-    add(p, "expected a string, got " + describe(j));
-    return std::nullopt;
   }
 
   std::optional<Vec2> point(const json& j, const std::string& p) {
@@ -324,9 +232,9 @@ class PlanReader {
 
     bool waypoints_ok = true;
     if (const json* v = optional(j, "waypoints")) {
-      const std::size_t before = issues_.size();
+      const std::size_t before = JsonIssues::count();
       plan.waypoints = poses(*v, "/waypoints");
-      waypoints_ok = issues_.size() == before;
+      waypoints_ok = JsonIssues::count() == before;
     }
     if (waypoints_ok && plan.found() && plan.waypoints.empty()) {
       add(optional(j, "waypoints") ? "/waypoints" : root, "a found plan needs at least one waypoint");
@@ -456,9 +364,6 @@ class PlanReader {
     return plan;
   }
 
- private:
-  std::string file_;
-  std::vector<InputIssue> issues_;
 };
 
 }  // namespace

@@ -1,6 +1,7 @@
 // Reading sweep files (format "freeway/sweep@1") with strict validation.
 
 #include "freeway/scenarios/sweep.hpp"
+#include "json_issues.hpp"
 
 #include <glob.h>
 
@@ -17,6 +18,11 @@
 namespace freeway::scenarios {
 
 using json = nlohmann::json;
+using detail::child;
+using detail::describe;
+using detail::format_number;
+using detail::in_quotes;
+using detail::join_quoted;
 namespace fs = std::filesystem;
 
 std::string to_string(PictureMode m) {
@@ -32,94 +38,10 @@ namespace {
 
 constexpr std::string_view kSweepFormat = "freeway/sweep@1";
 
-std::string in_quotes(std::string_view s) { return json(std::string(s)).dump(); }
-
-std::string escape_token(std::string_view key) {
-  std::string out;
-  for (char c : key) {
-    if (c == '~') out += "~0";
-    else if (c == '/') out += "~1";
-    else out += c;
-  }
-  return out;
-}
-std::string child(const std::string& p, std::string_view key) { return p + "/" + escape_token(key); }
-std::string child(const std::string& p, std::size_t i) { return p + "/" + std::to_string(i); }
-
-std::string describe(const json& j) {
-  switch (j.type()) {
-    case json::value_t::null: return "null";
-    case json::value_t::boolean: return "boolean";
-    case json::value_t::number_integer:
-    case json::value_t::number_unsigned:
-    case json::value_t::number_float: return "number";
-    case json::value_t::string: return "string";
-    case json::value_t::array:
-      if (j.empty()) return "an empty array";
-      return j.size() == 1 ? "an array of 1 element" : "an array of " + std::to_string(j.size()) + " elements";
-    case json::value_t::object: return "object";
-    default: return "nothing";
-  }
-}
-
-std::string format_number(double v) {
-  char buf[64];
-  auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
-}
-
-std::string join_quoted(const std::vector<std::string>& names) {
-  std::string out;
-  for (const auto& n : names) out += (out.empty() ? "" : ", ") + in_quotes(n);
-  return out;
-}
-
-class Issues {
+class Issues : public detail::JsonIssues {
  public:
-  explicit Issues(std::string file) : file_(std::move(file)) {}
-  void add(const std::string& pointer, std::string message) {
-    issues_.push_back(InputIssue{file_, pointer, std::move(message)});
-  }
-  void add(InputIssue issue) { issues_.push_back(std::move(issue)); }
-  std::size_t count() const { return issues_.size(); }
-  void throw_if_any() {
-    if (!issues_.empty()) throw InputError(std::move(issues_));
-  }
+  using JsonIssues::JsonIssues;
 
-  bool object(const json& j, const std::string& p) {
-    if (j.is_object()) return true;
-    add(p, "expected an object, got " + describe(j));
-    return false;
-  }
-  bool array(const json& j, const std::string& p) {
-    if (j.is_array()) return true;
-    add(p, "expected an array, got " + describe(j));
-    return false;
-  }
-  std::optional<std::string> string(const json& j, const std::string& p, bool nonempty = false) {
-    if (!j.is_string()) {
-      add(p, "expected a string, got " + describe(j));
-      return std::nullopt;
-    }
-    std::string s = j.get<std::string>();
-    if (nonempty && s.empty()) {
-      add(p, "must not be empty");
-      return std::nullopt;
-    }
-    return s;
-  }
-  std::optional<double> number(const json& j, const std::string& p) {
-    if (!j.is_number()) {
-      add(p, "expected a number, got " + describe(j));
-      return std::nullopt;
-    }
-    const double v = j.get<double>();
-    if (!std::isfinite(v)) {
-      add(p, "number is not finite");
-      return std::nullopt;
-    }
-    return v;
-  }
   std::optional<std::int64_t> integer(const json& j, const std::string& p, double min, double max) {
     if (!j.is_number()) {
       add(p, "expected an integer, got " + describe(j));
@@ -157,25 +79,6 @@ class Issues {
     add(p, msg);
     return std::nullopt;
   }
-  /// Every key of `obj` not in `known`, with the nearest known key or the list.
-  void keys(const json& obj, const std::string& p, const std::vector<std::string>& known, std::string_view what = "key") {
-    for (const auto& [key, value] : obj.items()) {
-      if (std::find(known.begin(), known.end(), key) != known.end()) continue;
-      std::string msg = "unknown " + std::string(what) + " " + in_quotes(key);
-      const std::string near = nearest_name(key, known);
-      if (!near.empty()) {
-        msg += "; did you mean " + in_quotes(near) + "?";
-      } else {
-        msg += "; known " + std::string(what) + "s: " + join_quoted(known);
-      }
-      add(child(p, key), msg);
-    }
-  }
-  const std::string& file() const { return file_; }
-
- private:
-  std::string file_;
-  std::vector<InputIssue> issues_;
 };
 
 const std::vector<std::string>& top_level_keys() {
