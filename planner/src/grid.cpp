@@ -173,6 +173,156 @@ double chain_length(const std::string& chain_code, double cell) {
   return cell * (static_cast<double>(even) + GridGraph::kSqrt2 * static_cast<double>(odd));
 }
 
+namespace {
+
+/// A* over jump points: jump point search (Harabor and Grastien) in its variant without
+/// corner cutting, read off the graph's allowed-move masks. Straight jumps stop at the
+/// goal and where a side cell is free beside the current cell but not beside the previous
+/// one (a forced neighbour); diagonal jumps stop at the goal and where a straight jump
+/// along either of their components stops; a diagonal move has no forced neighbours when
+/// corners may not be cut. A jump point reached by a straight move keeps that direction
+/// plus its forced sides and the diagonals towards them, one reached diagonally keeps the
+/// diagonal and its two components, and the start keeps every allowed move. The open
+/// list, its order (f, h, id), lazy deletion and reopening are those of the search
+/// family's A* (search_impl.hpp).
+class JumpPointSearch {
+ public:
+  static constexpr std::size_t kNone = std::numeric_limits<std::size_t>::max();
+
+  JumpPointSearch(const GridGraph& graph, std::size_t goal) : graph_(graph), goal_(goal) {
+    for (int d = 0; d < 8; ++d) {
+      const auto [dx, dy] = GridGraph::kSteps[d];
+      offset_[d] = static_cast<std::ptrdiff_t>(dy) * graph.width() + dx;
+      weight_[d] = (d % 2 == 0) ? graph.cell() : GridGraph::kSqrt2 * graph.cell();
+    }
+  }
+
+  SearchResult run(std::size_t start, SearchWorkspace& ws) const {
+    SearchResult r;
+    ws.begin(graph_.node_count());
+    ws.touch(start).g = 0.0;
+    const double h0 = graph_.heuristic(start, goal_);
+    ws.push(h0, static_cast<float>(h0), start);
+    while (!ws.heap_empty()) {
+      const std::size_t u = ws.pop().node();
+      if (ws.closed(u)) continue;
+      ws.close(u);
+      ++r.expanded;
+      check_budget();
+      if (u == goal_) {
+        reconstruct(ws, start, r);
+        return r;
+      }
+      const std::uint32_t parent = ws.state(u).parent;
+      unsigned successors = this->successors(u, parent == SearchWorkspace::none ? -1 : direction(parent, u));
+      const double gu = ws.state(u).g;
+      while (successors != 0) {
+        const int d = __builtin_ctz(successors);
+        successors &= successors - 1;
+        std::size_t steps = 0;
+        const std::size_t v = (d % 2 == 0) ? straight(u, d, steps) : diagonal(u, d, steps);
+        if (v == kNone) continue;
+        const double gv = gu + static_cast<double>(steps) * weight_[d];
+        SearchWorkspace::NodeState& sv = ws.touch(v);
+        if (!(gv < sv.g)) continue;
+        if (ws.closed(v)) {
+          if (!(gv < sv.g - search_detail::kReopenTolerance * sv.g)) continue;
+          ws.reopen(v);
+        }
+        sv.g = gv;
+        sv.parent = static_cast<std::uint32_t>(u);
+        const double h = graph_.heuristic(v, goal_);
+        ws.push(gv + h, static_cast<float>(h), v);
+      }
+    }
+    return r;
+  }
+
+ private:
+  static constexpr unsigned bit(int d) { return 1u << (d & 7); }
+
+  /// The chain code of the straight or diagonal line from node a to node b.
+  int direction(std::size_t a, std::size_t b) const {
+    const auto w = static_cast<std::uint32_t>(graph_.width());
+    const std::uint32_t ya = graph_.row_of(static_cast<std::uint32_t>(a));
+    const std::uint32_t yb = graph_.row_of(static_cast<std::uint32_t>(b));
+    const auto xa = static_cast<std::int64_t>(a - std::size_t{ya} * w);
+    const auto xb = static_cast<std::int64_t>(b - std::size_t{yb} * w);
+    const int dx = (xb > xa) - (xb < xa);
+    const int dy = (yb > ya) - (yb < ya);
+    return chain_digit(dx, dy);
+  }
+
+  /// Pruned successor directions of node u entered along direction d (-1: the start).
+  unsigned successors(std::size_t u, int d) const {
+    const unsigned m = graph_.moves(u);
+    if (d < 0) return m;
+    if (d % 2 == 1) return m & (bit(d) | bit(d + 7) | bit(d + 1));
+    const unsigned forced = m & ~static_cast<unsigned>(graph_.moves(u - static_cast<std::size_t>(offset_[d])));
+    unsigned s = bit(d);
+    if (forced & bit(d + 2)) s |= bit(d + 2) | bit(d + 1);
+    if (forced & bit(d + 6)) s |= bit(d + 6) | bit(d + 7);
+    return m & s;
+  }
+
+  /// Jumps from u along the straight direction d; kNone when a blocked cell ends the run.
+  std::size_t straight(std::size_t u, int d, std::size_t& steps) const {
+    const unsigned sides = bit(d + 2) | bit(d + 6);
+    const auto o = static_cast<std::size_t>(offset_[d]);
+    unsigned mp = graph_.moves(u);
+    for (;;) {
+      if (!(mp & bit(d))) return kNone;
+      u += o;
+      ++steps;
+      if (u == goal_) return u;
+      const unsigned mn = graph_.moves(u);
+      if (mn & ~mp & sides) return u;
+      mp = mn;
+    }
+  }
+
+  /// Jumps from u along the diagonal direction d.
+  std::size_t diagonal(std::size_t u, int d, std::size_t& steps) const {
+    const auto o = static_cast<std::size_t>(offset_[d]);
+    for (;;) {
+      if (!(graph_.moves(u) & bit(d))) return kNone;
+      u += o;
+      ++steps;
+      if (u == goal_) return u;
+      std::size_t ignored = 0;
+      if (straight(u, (d + 7) & 7, ignored) != kNone || straight(u, (d + 1) & 7, ignored) != kNone) return u;
+    }
+  }
+
+  /// The cell path: jump points from the parents, the cells between them filled in.
+  void reconstruct(SearchWorkspace& ws, std::size_t start, SearchResult& r) const {
+    r.found = true;
+    r.cost = ws.state(goal_).g;
+    std::vector<std::size_t> jumps;
+    for (std::size_t u = goal_;; u = ws.state(u).parent) {
+      jumps.push_back(u);
+      if (u == start || ws.state(u).parent == SearchWorkspace::none) break;
+    }
+    std::reverse(jumps.begin(), jumps.end());
+    r.path.clear();
+    r.path.push_back(jumps.front());
+    for (std::size_t i = 1; i < jumps.size(); ++i) {
+      const auto o = static_cast<std::size_t>(offset_[direction(jumps[i - 1], jumps[i])]);
+      for (std::size_t u = jumps[i - 1]; u != jumps[i];) {
+        u += o;
+        r.path.push_back(u);
+      }
+    }
+  }
+
+  const GridGraph& graph_;
+  std::size_t goal_;
+  std::array<std::ptrdiff_t, 8> offset_{};
+  std::array<double, 8> weight_{};
+};
+
+}  // namespace
+
 GridPath find_grid_path(const GridGraph& graph, std::pair<int, int> start, std::pair<int, int> goal,
                         SearchAlgorithm algorithm, SearchWorkspace& workspace) {
   GridPath out;
@@ -184,7 +334,9 @@ GridPath find_grid_path(const GridGraph& graph, std::pair<int, int> start, std::
   const std::size_t s = static_cast<std::size_t>(start.second) * w + static_cast<std::size_t>(start.first);
   const std::size_t g = static_cast<std::size_t>(goal.second) * w + static_cast<std::size_t>(goal.first);
   if (!graph.is_free(s) || !graph.is_free(g)) return out;
-  const SearchResult r = search(graph, s, g, algorithm, workspace);
+  if (graph.node_count() > SearchWorkspace::max_nodes) throw std::length_error("search: more than 2^32 - 2 nodes");
+  const SearchResult r = algorithm == SearchAlgorithm::astar ? JumpPointSearch(graph, g).run(s, workspace)
+                                                             : search(graph, s, g, algorithm, workspace);
   out.expanded = r.expanded;
   if (!r.found) return out;
   out.cells.reserve(r.path.size());

@@ -174,6 +174,16 @@ double chain_length(const std::string& chain_code, double cell);
 /// Searches the grid from cell `start` to cell `goal`. Returns cells empty when no path
 /// exists or either cell is blocked or outside (expanded is still reported). Pass a
 /// workspace to reuse buffers across queries.
+///
+/// A* runs over jump points (jump point search without corner cutting): the same moves,
+/// costs, heuristic and open-list order as the search family's A* on the graph, with the
+/// successors of a node pruned to the directions a shortest path can continue in and
+/// every direction followed until the next cell where it may turn (a jump point). The
+/// length is a shortest one, the same number as plain A* (two chain lengths
+/// a + b·√2 agree only with the same counts a and b); among equally short paths it may
+/// return another one, and `expanded` counts jump points. Plain A* over every cell is
+/// search(graph, ...) of the search family. Dijkstra, BFS and best-first use the search
+/// family directly.
 GridPath find_grid_path(const GridGraph& graph, std::pair<int, int> start, std::pair<int, int> goal,
                         SearchAlgorithm algorithm, SearchWorkspace& workspace);
 GridPath find_grid_path(const GridGraph& graph, std::pair<int, int> start, std::pair<int, int> goal,
