@@ -10,6 +10,7 @@
 #include "freeway/planner/cso.hpp"
 #include "freeway/planner/ep.hpp"
 #include "freeway/planner/grid.hpp"
+#include "freeway/planner/ompl_planners.hpp"
 #include "freeway/planner/budget.hpp"
 #include "freeway/planner/planner.hpp"
 
@@ -124,6 +125,9 @@ std::vector<PlannerInfo> make_registry() {
   r.push_back(cso_planner_info());
   r.push_back(ep_planner_info());
   r.push_back(grid_planner_info());
+#ifdef FREEWAY_WITH_OMPL
+  for (PlannerInfo& info : ompl_planner_infos()) r.push_back(std::move(info));
+#endif
   return r;
 }
 
