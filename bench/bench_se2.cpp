@@ -1,0 +1,185 @@
+// SE(2) planning: freeway's cso planner with rotation against OMPL's RRT* and PRM* (1 s
+// budget each; RRT-Connect and BIT* at 1 s for reference) on the bundled scenarios that
+// need turning: the goal orientation differs from the start's, or translation alone
+// finds no path. One cost for all: translation + w * rotation, w the robot's radius (or
+// the scenario's planner.rotation_weight).
+//   ./build/bench/bench_se2                              all (about a minute)
+//   ./build/bench/bench_se2 --benchmark_filter=piano     one scenario
+// Every run is one plan from scratch: the cso planner's process-wide preprocessing cache
+// is emptied before each run (by planning another world, untimed); `cso-warm` repeats the
+// same request so the cache is reused. OMPL runs use seeds 1..N (N = iterations).
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "freeway/core/motion_check.hpp"
+#include "freeway/core/plan.hpp"
+#include "freeway/core/scenario.hpp"
+#include "freeway/planner/planner.hpp"
+#include "freeway/scenarios/load.hpp"
+
+namespace fw = freeway;
+namespace fp = freeway::planner;
+
+namespace {
+
+constexpr int kRuns = 5;
+
+struct Method {
+  std::string label;   ///< benchmark name part
+  std::string planner; ///< registry name
+  fw::ParamMap overrides;
+  bool evict = false;  ///< empty the planner's cache before each run
+};
+
+struct Outcome {
+  int runs = 0, found = 0, sound = 0;
+  double length_sum = 0.0, ms_sum = 0.0;
+  std::string last_status, last_message;
+  double mean_length() const { return found ? length_sum / found : NAN; }
+  double mean_ms() const { return runs ? ms_sum / runs : NAN; }
+};
+
+std::map<std::string, std::map<std::string, Outcome>>& outcomes() {
+  static std::map<std::string, std::map<std::string, Outcome>> o;
+  return o;
+}
+
+bool declares(const fp::PlannerInfo& info, const std::string& name) {
+  for (const fp::ParamSpec& p : info.params) {
+    if (p.name == name) return true;
+  }
+  return false;
+}
+
+fw::Scenario bundled(const std::string& name) {
+  return fw::scenarios::load_scenario(std::string(FREEWAY_SCENARIO_DIR) + "/" + name + ".json");
+}
+
+/// Bundled scenarios whose goal turns the robot, or that translation alone cannot solve.
+std::vector<std::string> turning_scenarios() {
+  std::vector<std::string> names;
+  const fp::PlannerInfo* cso = fp::find_planner("cso");
+  for (const auto& e : std::filesystem::directory_iterator(FREEWAY_SCENARIO_DIR)) {
+    const std::string file = e.path().filename().string();
+    if (e.path().extension() != ".json" || file.find("schema") != std::string::npos) continue;
+    const fw::Scenario s = fw::scenarios::load_scenario(e.path().string());
+    if (s.expect.status.value_or("found") != "found") continue;
+    bool turning = std::remainder(s.goal.theta - s.start.theta, 2.0 * M_PI) != 0.0;
+    if (!turning && cso) {
+      fw::ParamMap translation_only;
+      if (declares(*cso, "rotation")) translation_only["rotation"] = false;
+      const fw::Plan p = cso->make()->plan(s, fp::resolve_options(*cso, s.planner, translation_only));
+      turning = p.status == fw::PlanStatus::no_path;
+    }
+    if (turning) names.push_back(e.path().stem().string());
+  }
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+void BM_SE2(benchmark::State& state, std::string scenario, Method method) {
+  const fw::Scenario s = bundled(scenario);
+  const fw::Scenario other = bundled("figure1-triangle");
+  const fp::PlannerInfo* info = fp::find_planner(method.planner);
+  Outcome& out = outcomes()[scenario][method.label];
+  out = Outcome{};
+  double rotation_weight = s.robot.radius();
+  for (auto _ : state) {
+    fw::ParamMap overrides = method.overrides;
+    if (declares(*info, "seed")) overrides["seed"] = static_cast<double>(out.runs + 1);
+    const fw::ParamMap options = fp::resolve_options(*info, s.planner, overrides);
+    if (const auto it = options.find("rotation_weight"); it != options.end()) {
+      if (const double* w = std::get_if<double>(&it->second); w && *w >= 0.0) rotation_weight = *w;
+    }
+    if (method.evict) {
+      state.PauseTiming();
+      benchmark::DoNotOptimize(info->make()->plan(other, fp::resolve_options(*info, other.planner, {})));
+      state.ResumeTiming();
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    const fw::Plan p = info->make()->plan(s, options);
+    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    state.PauseTiming();
+    ++out.runs;
+    out.ms_sum += ms;
+    out.last_status = std::string(fw::to_string(p.status));
+    out.last_message = p.message;
+    if (p.found()) {
+      ++out.found;
+      out.length_sum += p.length;
+      const fw::MotionCheck c = fw::check_motion(s, p.waypoints, p.motions);
+      if (c.collision_free || c.penetration <= 1e-9) ++out.sound;
+    }
+    state.ResumeTiming();
+  }
+  state.counters["success"] = out.runs ? static_cast<double>(out.found) / out.runs : 0.0;
+  state.counters["length_m"] = out.found ? out.mean_length() : 0.0;
+  state.counters["plan_ms"] = out.mean_ms();
+  state.counters["sound"] = out.found ? static_cast<double>(out.sound) / out.found : 0.0;
+  state.counters["w"] = rotation_weight;
+  state.SetLabel(out.last_status + (out.last_message.empty() ? "" : ": " + out.last_message.substr(0, 60)));
+}
+
+std::vector<Method> methods() {
+  std::vector<Method> m;
+  if (const fp::PlannerInfo* cso = fp::find_planner("cso")) {
+    fw::ParamMap o;
+    if (declares(*cso, "rotation")) o["rotation"] = true;
+    m.push_back({"cso", "cso", o, true});
+    m.push_back({"cso-warm", "cso", o, false});
+  }
+  for (const char* name : {"ompl-rrtstar", "ompl-prmstar", "ompl-rrtconnect", "ompl-bitstar"}) {
+    if (fp::find_planner(name)) m.push_back({name, name, {{"time_limit", 1.0}}, false});
+  }
+  return m;
+}
+
+void print_summary() {
+  std::printf("\nSE(2) target: cso's path no longer than RRT*'s 1 s result, in <= 1/10 of its time\n");
+  for (const auto& [scenario, by_method] : outcomes()) {
+    const auto cso = by_method.find("cso");
+    const auto rrt = by_method.find("ompl-rrtstar");
+    if (cso == by_method.end() || rrt == by_method.end()) continue;
+    const Outcome& c = cso->second;
+    const Outcome& r = rrt->second;
+    if (c.found < c.runs) {
+      std::printf("  %-16s cso %s (%s): target not met\n", scenario.c_str(), c.last_status.c_str(),
+                  c.last_message.c_str());
+      continue;
+    }
+    const bool shorter = r.found == 0 || c.mean_length() <= r.mean_length() + 1e-9;
+    const bool faster = c.mean_ms() <= r.mean_ms() / 10.0;
+    std::printf("  %-16s length %.4f vs %.4f m (%+.2f %%), time %.2f vs %.1f ms (%.4f of RRT*'s): %s\n",
+                scenario.c_str(), c.mean_length(), r.mean_length(),
+                100.0 * (c.mean_length() - r.mean_length()) / r.mean_length(), c.mean_ms(), r.mean_ms(),
+                c.mean_ms() / r.mean_ms(), shorter && faster ? "met" : "not met");
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  for (const std::string& scenario : turning_scenarios()) {
+    for (const Method& m : methods()) {
+      benchmark::RegisterBenchmark(("BM_SE2/" + scenario + "/" + m.label).c_str(), BM_SE2, scenario, m)
+          ->Iterations(kRuns)
+          ->Unit(benchmark::kMillisecond)
+          ->UseRealTime();
+    }
+  }
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  print_summary();
+  return 0;
+}
