@@ -248,6 +248,9 @@ Pose pose_of(const ob::State* s) {
 /// in place first, then the translation, each over its share of the edge's cost. A part
 /// of an edge is then a part of its motion (a shortcut through a point on an edge
 /// sweeps no new ground), and a steered state lies on the motion from its tree parent.
+/// The interpolation is not symmetric but motion validity is (EdgeValidator checks both
+/// directions), which is what RRT* relies on when it reuses a check for the reverse
+/// edge of a space that reports symmetric interpolation, as SE(2) does.
 class EdgeSE2Space : public ob::SE2StateSpace {
  public:
   void interpolate(const ob::State* from, const ob::State* to, double t, ob::State* state) const override {
@@ -475,6 +478,18 @@ void shorten(og::PathGeometric& path, const ob::SpaceInformationPtr& si, const o
   simplifier.collapseCloseVertices(path);
 }
 
+/// The planner's tree or roadmap edges, projected to the plane.
+PlanGeometry geometry_of(const ob::PlannerData& data) {
+  PlanGeometry g;
+  std::vector<unsigned int> out;
+  for (unsigned int i = 0; i < data.numVertices(); ++i) {
+    const Pose a = pose_of(data.getVertex(i).getState());
+    data.getEdges(i, out);
+    for (unsigned int j : out) g.roadmap.emplace_back(a.position(), pose_of(data.getVertex(j).getState()).position());
+  }
+  return g;
+}
+
 std::string seconds_text(double s) {
   std::ostringstream os;
   os << s << " s";
@@ -641,22 +656,18 @@ Plan OmplPlanner::plan(const Scenario& s, const ParamMap& options) {
   }
   plan.stats.query_ms = ms_since(t1);
 
-  ob::PlannerData data(si);
-  planner->getPlannerData(data);
-  plan.stats.nodes = data.numVertices();
-  plan.stats.edges = data.numEdges();
-  if (geometry) {
-    PlanGeometry g;
-    std::vector<unsigned int> out;
-    for (unsigned int i = 0; i < data.numVertices(); ++i) {
-      const Pose a = pose_of(data.getVertex(i).getState());
-      data.getEdges(i, out);
-      for (unsigned int j : out) {
-        const Pose b = pose_of(data.getVertex(j).getState());
-        g.roadmap.emplace_back(a.position(), b.position());
-      }
-    }
-    plan.geometry = std::move(g);
+  // PRM*'s roadmap is large (hundreds of thousands of edges after a second): its own
+  // counters instead of a copy of the graph unless the edges are asked for.
+  const auto* prm = dynamic_cast<const og::PRM*>(planner.get());
+  if (prm && !geometry) {
+    plan.stats.nodes = prm->milestoneCount();
+    plan.stats.edges = prm->edgeCount();
+  } else {
+    ob::PlannerData data(si);
+    planner->getPlannerData(data);
+    plan.stats.nodes = data.numVertices();
+    plan.stats.edges = data.numEdges();
+    if (geometry) plan.geometry = geometry_of(data);
   }
   return plan;
 }
