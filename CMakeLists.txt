@@ -29,6 +29,32 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(POLYCLIPPING REQUIRED IMPORTED_TARGET polyclipping)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 
+# OMPL baselines (planner/src/ompl_planners.cpp). Debian's libompl-dev has no imported
+# target, and its omplConfig.cmake and ompl.pc name a hard-coded libboost_filesystem.so
+# (and ODE), so the header and the library are found directly: libompl.so carries its
+# own Boost dependencies.
+find_path(FREEWAY_OMPL_INCLUDE_DIR ompl/base/SpaceInformation.h PATH_SUFFIXES ompl-1.5 ompl-1.6 ompl)
+find_library(FREEWAY_OMPL_LIBRARY NAMES ompl)
+if(FREEWAY_OMPL_INCLUDE_DIR AND FREEWAY_OMPL_LIBRARY)
+  set(freeway_ompl_found ON)
+else()
+  set(freeway_ompl_found OFF)
+endif()
+option(FREEWAY_WITH_OMPL "Build the OMPL planners (ompl-rrtconnect, ompl-rrtstar, ompl-prmstar, ompl-bitstar)"
+       ${freeway_ompl_found})
+if(FREEWAY_WITH_OMPL)
+  if(NOT freeway_ompl_found)
+    message(FATAL_ERROR "FREEWAY_WITH_OMPL is ON but OMPL was not found: install libompl-dev or pass -DFREEWAY_WITH_OMPL=OFF")
+  endif()
+  find_path(FREEWAY_EIGEN_INCLUDE_DIR Eigen/Core PATH_SUFFIXES eigen3)
+  set(OMPL_INCLUDE_DIRS ${FREEWAY_OMPL_INCLUDE_DIR})
+  if(FREEWAY_EIGEN_INCLUDE_DIR)
+    list(APPEND OMPL_INCLUDE_DIRS ${FREEWAY_EIGEN_INCLUDE_DIR})
+  endif()
+  set(OMPL_LIBRARIES ${FREEWAY_OMPL_LIBRARY} Threads::Threads)
+  message(STATUS "OMPL planners: ${FREEWAY_OMPL_LIBRARY}")
+endif()
+
 set(FREEWAY_SCENARIO_DIR "${CMAKE_SOURCE_DIR}/scenarios/data")
 
 add_subdirectory(core)
