@@ -5,6 +5,7 @@ add_library(freeway_planner
   src/cspace.cpp
   src/roadmap.cpp
   src/cso.cpp
+  src/se2.cpp
   src/search.cpp
   src/ep_graph.cpp
   src/ep_space.cpp

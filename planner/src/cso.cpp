@@ -11,6 +11,7 @@
 #include "freeway/core/decomposition.hpp"
 #include "freeway/core/distance.hpp"
 #include "freeway/planner/minkowski.hpp"
+#include "freeway/planner/se2.hpp"
 
 namespace freeway::planner {
 namespace detail {
@@ -307,6 +308,36 @@ Plan CsoPlanner::plan(const Scenario& s, const ParamMap& options) {
   const bool geometry = param_bool(options, "geometry", false);
   plan.margin = margin;
   const double theta = s.start.theta;
+  if (param_bool(options, "rotation", param_bool(s.planner, "rotation", true))) {
+    Se2Options o;
+    o.margin = margin;
+    o.theta_slices = static_cast<std::size_t>(std::max(1.0, param_number(options, "theta_slices", param_number(s.planner, "theta_slices", 32.0))));
+    o.rotation_weight = param_number(options, "rotation_weight", param_number(s.planner, "rotation_weight", -1.0));
+    o.search = algorithm;
+    o.alternatives = alternatives;
+    o.geometry = geometry;
+    return plan_se2(s, o);
+  }
+
+  // Translation only: the goal orientation must be the start's.
+  if (std::remainder(s.goal.theta - theta, 2.0 * M_PI) != 0.0) {
+    const auto t0 = detail::Clock::now();
+    const std::shared_ptr<const CsoSpace> space = detail::space_for(s, theta, margin);
+    plan.stats.preprocess_ms = space->preprocess_ms();
+    if (!space->region().is_free(s.start.position())) {
+      plan.status = PlanStatus::invalid_start;
+      plan.message = "the robot at the start overlaps an obstacle or leaves the world bounds";
+    } else if (!c_obstacle_region(s, s.goal.theta, margin).is_free(s.goal.position())) {
+      plan.status = PlanStatus::invalid_goal;
+      plan.message = "the robot at the goal overlaps an obstacle or leaves the world bounds";
+    } else {
+      plan.status = PlanStatus::no_path;
+      plan.message = "the goal orientation differs from the start's and translation alone cannot turn the robot "
+                     "(rotation is off)";
+    }
+    plan.stats.query_ms = detail::ms_since(t0);
+    return plan;
+  }
 
   const std::shared_ptr<const CsoSpace> space = detail::space_for(s, theta, margin);
   const CsoQueryResult q = space->query(s.start.position(), s.goal.position(), algorithm, alternatives);
@@ -339,7 +370,7 @@ Plan CsoPlanner::plan(const Scenario& s, const ParamMap& options) {
       for (const Vec2& p : route) poses.push_back({p.x, p.y, theta});
       plan.alternatives.push_back(std::move(poses));
     }
-    if (s.goal.theta != theta) plan.message = "translation only: goal orientation not honoured";
+    plan.waypoints.back().theta = s.goal.theta;  // the same heading, as the goal writes it
   }
   if (geometry) {
     PlanGeometry g;
@@ -356,7 +387,7 @@ PlannerInfo cso_planner_info() {
   PlannerInfo info;
   info.name = "cso";
   info.summary = "C-obstacles (Minkowski sums with the reflected robot) and exact shortest paths on the "
-                 "reduced visibility graph; the robot translates at its start orientation";
+                 "reduced visibility graph; with rotation, K orientation slices joined by checked rotations in place";
   info.params = {
       ParamSpec{"search", K::choice, ParamValue{std::string("astar")}, "graph search on the roadmap",
                 {"astar", "dijkstra", "bfs", "best-first"}},
@@ -366,6 +397,16 @@ PlannerInfo cso_planner_info() {
                 {}, 0.0, 1e6},
       ParamSpec{"alternatives", K::integer, ParamValue{0.0}, "number of further distinct routes to report", {}, 0.0, 1000.0},
       ParamSpec{"geometry", K::boolean, ParamValue{false}, "include C-obstacle outlines and roadmap edges in the plan", {}},
+      ParamSpec{"rotation", K::boolean, ParamValue{true},
+                "plan in SE(2): translations at K orientations joined by checked rotations in place (false: "
+                "translation at the start orientation only)",
+                {}},
+      ParamSpec{"theta_slices", K::integer, ParamValue{32.0},
+                "K, orientations theta_start + 2 pi k / K the robot translates at (rotation on)", {}, 1.0, 4096.0},
+      ParamSpec{"rotation_weight", K::number, ParamValue{-1.0},
+                "metres of cost per radian turned; -1 (any negative value): the robot's radius about its reference "
+                "point (scenario planner.rotation_weight when set)",
+                {}, -1.0, 1e6},
   };
   info.make = [] { return std::make_unique<CsoPlanner>(); };
   return info;

@@ -2,6 +2,7 @@
 // margins, alternatives and the Plan fields.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "freeway/core/plan.hpp"
@@ -203,12 +204,18 @@ TEST(CsoPlanner, SearchAlgorithmsAgreeOrStayValid) {
   }
 }
 
-TEST(CsoPlanner, GoalOrientationIsNotHonoured) {
+TEST(CsoPlanner, GoalOrientationNeedsRotation) {
   const auto s = scene({{0, 0}, {10, 10}}, fw::rectangle(-0.2, -0.1, 0.4, 0.2), {fw::rectangle(4, 4, 2, 2)}, {2, 5, 0.5}, {8, 5, 1.0});
+  // Translation alone cannot turn the robot to the goal's orientation.
+  const fw::Plan off = run(s, {{"rotation", false}});
+  EXPECT_EQ(off.status, fw::PlanStatus::no_path);
+  EXPECT_NE(off.message.find("translation alone cannot turn"), std::string::npos) << off.message;
+  // With rotation (the default) the plan ends at the goal pose, turning in place.
   const fw::Plan p = run(s);
   ASSERT_EQ(p.status, fw::PlanStatus::found);
-  EXPECT_EQ(p.message, "translation only: goal orientation not honoured");
-  for (const auto& w : p.waypoints) EXPECT_EQ(w.theta, 0.5);
+  EXPECT_EQ(p.waypoints.front(), s.start);
+  EXPECT_EQ(p.waypoints.back(), s.goal);
+  EXPECT_NE(std::find(p.motions.begin(), p.motions.end(), fw::Motion::rotate), p.motions.end());
 }
 
 TEST(CsoPlanner, GeometryAndAlternatives) {
