@@ -1,7 +1,10 @@
-// Every bundled solvable scenario: a CSO plan with margin 0.05 m and an EP plan both
-// survive execution in Box2D, and the exact motion check confirms their clearance.
+// Every bundled solvable scenario: a CSO plan with margin 0.05 m (turning where the
+// scenario needs it) and an EP plan both survive execution in Box2D, and the exact motion
+// check confirms their clearance; the piano mover turns round its corner in Box2D.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <sstream>
 #include <string>
@@ -47,9 +50,18 @@ TEST(BundledRuns, CsoWithMargin005AndEpBothPassInBox2D) {
       freeway::ParamMap overrides;
       if (method == "cso") overrides["margin"] = 0.05;
       // Where the scenario says the rotate-anywhere freeways are cut (a passage too
-      // narrow to turn in), the fixed-orientation EP mode must get through.
+      // narrow to turn in), the fixed-orientation EP mode must get through, unless the
+      // robot must turn on the way (the piano mover): then EP answers as expected.
       freeway::Scenario s = freeway::scenarios::load_scenario(f);
-      if (method == "ep" && s.expect.for_method("ep").status.value_or("found") != "found") {
+      const std::string ep_status = s.expect.for_method("ep").status.value_or("found");
+      if (method == "ep" && ep_status != "found") {
+        if (std::remainder(s.goal.theta - s.start.theta, 2 * M_PI) != 0.0) {
+          int code = -1;
+          nlohmann::json rec = run_json(f, method, overrides, code);
+          EXPECT_EQ(code, 1) << f;
+          EXPECT_EQ(rec["plan"]["status"], ep_status) << f;
+          continue;
+        }
         overrides["mode"] = std::string("fixed");
       }
       int code = -1;
@@ -66,4 +78,20 @@ TEST(BundledRuns, CsoWithMargin005AndEpBothPassInBox2D) {
           << method << " on " << f;
     }
   }
+}
+
+TEST(BundledRuns, PianoMoverTurnsRoundTheCornerInBox2D) {
+  const std::string f = std::string(FREEWAY_SCENARIO_DIR) + "/piano-mover.json";
+  int code = -1;
+  nlohmann::json rec = run_json(f, "cso", {}, code);  // the scenario's margin, 0.05 m
+  EXPECT_EQ(code, 0) << rec["reasons"].dump();
+  EXPECT_EQ(rec["verdict"], "pass");
+  ASSERT_EQ(rec["plan"]["status"], "found");
+  const auto& motions = rec["plan"]["motions"];
+  EXPECT_NE(std::find(motions.begin(), motions.end(), "rotate"), motions.end());
+  EXPECT_EQ(rec["sim"]["contacts"], 0);
+  // Translation alone cannot turn the robot: no plan, exit code 1.
+  rec = run_json(f, "cso", {{"rotation", false}}, code);
+  EXPECT_EQ(code, 1);
+  EXPECT_EQ(rec["plan"]["status"], "no_path");
 }
