@@ -18,13 +18,14 @@ using freeway::ParamMap;
 /// The planner flags shared by `plan` and `run`; only flags the user gave become
 /// overrides, so scenario defaults and declared defaults apply otherwise.
 struct PlannerFlags {
-  std::string method, search, objective, mode;
-  double margin = 0, clearance_weight = 0, arc_tolerance = 0, resolution = 0, time_limit = 0;
-  int alternatives = 0;
+  std::string method, search, objective, mode, rotation;
+  double margin = 0, clearance_weight = 0, arc_tolerance = 0, resolution = 0, time_limit = 0, rotation_weight = 0;
+  int alternatives = 0, theta_slices = 0;
   long long node_budget = 0, seed = 0;
   bool geometry = false;
   CLI::Option *method_opt, *search_opt, *objective_opt, *margin_opt, *cw_opt, *arc_opt,
-      *res_opt, *alt_opt, *geom_opt, *mode_opt, *time_opt, *budget_opt, *seed_opt;
+      *res_opt, *alt_opt, *geom_opt, *mode_opt, *time_opt, *budget_opt, *seed_opt, *rotation_opt, *slices_opt,
+      *rw_opt;
 
   void add(CLI::App* app) {
     method_opt = app->add_option("--method", method, "Planner (see `freeway methods`; default cso)");
@@ -41,6 +42,11 @@ struct PlannerFlags {
     budget_opt = app->add_option("--node-budget", node_budget,
                                  "Graph nodes built plus expanded before the planner gives up with status timeout");
     seed_opt = app->add_option("--seed", seed, "Random seed of a sampling planner");
+    rotation_opt = app->add_option("--rotation", rotation, "CSO: plan with rotations in place (on) or translate only (off)")
+                       ->check(CLI::IsMember({"on", "off"}));
+    slices_opt = app->add_option("--theta-slices", theta_slices, "CSO with rotation: orientations K (default 32)");
+    rw_opt = app->add_option("--rotation-weight", rotation_weight,
+                             "Metres of cost per radian turned (default: the robot's radius)");
   }
   ParamMap overrides() const {
     ParamMap m;
@@ -56,6 +62,9 @@ struct PlannerFlags {
     if (*time_opt) m["time_limit"] = time_limit;
     if (*budget_opt) m["node_budget"] = static_cast<double>(node_budget);
     if (*seed_opt) m["seed"] = static_cast<double>(seed);
+    if (*rotation_opt) m["rotation"] = rotation == "on";
+    if (*slices_opt) m["theta_slices"] = static_cast<double>(theta_slices);
+    if (*rw_opt) m["rotation_weight"] = rotation_weight;
     return m;
   }
   std::optional<std::string> chosen_method() const {
