@@ -23,6 +23,7 @@
 #include "freeway/planner/cspace.hpp"
 #include "freeway/planner/ep.hpp"
 #include "freeway/planner/minkowski.hpp"
+#include "freeway/planner/roadmap.hpp"
 
 namespace freeway::planner {
 namespace {
@@ -223,7 +224,7 @@ Circle make_circle(double theta_start, double theta_goal, std::size_t K) {
 }
 
 // ---------------------------------------------------------------------------------------
-// Process-wide cache: the slices (CSO spaces) and rotation points of the last world.
+// Process-wide cache: the slices and rotation points of the last world.
 
 struct WorldKey {
   Box bounds;
@@ -233,16 +234,25 @@ struct WorldKey {
   bool operator==(const WorldKey&) const = default;
 };
 
+/// One orientation's configuration space: the C-obstacle region (with the margin),
+/// built when the slice is first asked for, and its visibility roadmap, built when a
+/// search first reaches the slice.
+struct SliceData {
+  double theta = 0;
+  CObstacleRegion region;
+  std::shared_ptr<const VisibilityRoadmap> roadmap;  ///< null until built (under world_mutex)
+};
+
 struct World {
   WorldKey key;
-  std::map<double, std::shared_ptr<const CsoSpace>> spaces;
+  std::map<double, std::shared_ptr<SliceData>> slices;
   /// Rotation points by source and parameters (see plan_se2).
   std::map<std::string, std::shared_ptr<const std::vector<Vec2>>> points;
 };
 
 std::mutex world_mutex;
 std::shared_ptr<World> current_world;
-constexpr std::size_t kMaxCachedSpaces = 4096;
+constexpr std::size_t kMaxCached = 4096;
 
 std::shared_ptr<World> world_for(const Scenario& s, double margin) {
   WorldKey key{s.bounds, s.robot.polygon, {}, margin};
@@ -255,31 +265,49 @@ std::shared_ptr<World> world_for(const Scenario& s, double margin) {
   return current_world;
 }
 
-/// The CSO space of a slice: cached, or built now (its time added to `built_ms`).
-std::shared_ptr<const CsoSpace> slice_space(World& w, const Scenario& s, double theta, double margin, double& built_ms) {
+/// The slice at `theta`: cached, or its region built now (the time added to `built_ms`).
+std::shared_ptr<SliceData> slice_at(World& w, const Scenario& s, double theta, double margin, double& built_ms) {
   {
     std::lock_guard<std::mutex> lock(world_mutex);
-    const auto it = w.spaces.find(theta);
-    if (it != w.spaces.end()) return it->second;
+    const auto it = w.slices.find(theta);
+    if (it != w.slices.end()) return it->second;
   }
-  auto space = std::make_shared<const CsoSpace>(s, theta, margin);
-  built_ms += space->preprocess_ms();
+  const auto t0 = Clock::now();
+  auto slice = std::make_shared<SliceData>();
+  slice->theta = theta;
+  slice->region = c_obstacle_region(s, theta, margin);
+  built_ms += ms_since(t0);
   std::lock_guard<std::mutex> lock(world_mutex);
-  if (w.spaces.size() >= kMaxCachedSpaces) w.spaces.clear();
-  w.spaces.emplace(theta, space);
-  return space;
+  if (w.slices.size() >= kMaxCached) w.slices.clear();
+  return w.slices.emplace(theta, slice).first->second;
+}
+
+/// The slice's roadmap, built now if it is not yet (the time added to `built_ms`).
+std::shared_ptr<const VisibilityRoadmap> roadmap_of(SliceData& slice, double& built_ms) {
+  {
+    std::lock_guard<std::mutex> lock(world_mutex);
+    if (slice.roadmap) return slice.roadmap;
+  }
+  const auto t0 = Clock::now();
+  auto roadmap = std::make_shared<const VisibilityRoadmap>(slice.region);
+  built_ms += ms_since(t0);
+  std::lock_guard<std::mutex> lock(world_mutex);
+  if (!slice.roadmap) slice.roadmap = std::move(roadmap);
+  return slice.roadmap;
 }
 
 /// Largest number of points gvd_points returns before it samples more sparsely.
 constexpr std::size_t kMaxDiagramPoints = 4096;
 
 /// Points along the generalised Voronoi diagram of a free region (the box minus the
-/// obstacles): its vertices, and points along its edges spaced by the local clearance
+/// obstacles): its junctions and ends, and points along its edges spaced by the local clearance
 /// clamped to [lo, hi], or a quarter of the clearance where that is more than hi (dense
-/// where the free space is narrow, sparse where it is wide). When that gives more than
-/// kMaxDiagramPoints, lo and hi are doubled until it does not. Empty when the box is
-/// empty or the diagram cannot be built.
-std::vector<Vec2> gvd_points(const EpRegion& region, double lo, double hi) {
+/// where the free space is narrow, sparse where it is wide). Clearance is counted beyond
+/// `margin`: the region's obstacles grown by the margin have the same diagram, less
+/// the parts with clearance below the margin, which are left out. When that gives more
+/// than kMaxDiagramPoints, lo and hi are doubled until it does not. Empty when the box
+/// is empty or the diagram cannot be built.
+std::vector<Vec2> gvd_points(const EpRegion& region, double margin, double lo, double hi) {
   std::vector<Vec2> out;
   if (!(region.box.width() > 0) || !(region.box.height() > 0)) return out;
   EpGraph g;
@@ -290,21 +318,75 @@ std::vector<Vec2> gvd_points(const EpRegion& region, double lo, double hi) {
   } catch (const std::exception&) {
     return out;  // no diagram: the other rotation points remain
   }
+  // Chains of edges through nodes of degree 2 (where the nearest pair of boundary
+  // features changes, at every vertex of a rounded corner, say) are sampled as one
+  // polyline; the other nodes (junctions and ends) are points themselves.
+  const std::size_t nodes = g.nodes().size();
+  std::vector<std::size_t> degree(nodes, 0);
+  for (const EpGraph::Edge& e : g.edges()) {
+    ++degree[e.u];
+    ++degree[e.v];
+  }
+  struct Mark {
+    Vec2 point;
+    double clearance, s;
+  };
+  std::vector<std::vector<Mark>> chains;
+  std::vector<char> used(g.edges().size(), 0);
+  auto walk = [&](std::size_t from, std::size_t e) {
+    std::vector<Mark> chain;
+    for (;;) {
+      used[e] = 1;
+      const EpGraph::Edge& edge = g.edges()[e];
+      const auto [b, end] = g.samples_of(e);
+      std::vector<const EpGraph::Sample*> seq;
+      for (const EpGraph::Sample* it = b; it < end; ++it) seq.push_back(it);
+      if (edge.u != from) std::reverse(seq.begin(), seq.end());
+      for (const EpGraph::Sample* it : seq) {
+        const double s0 = chain.empty() ? 0.0 : chain.back().s + distance(chain.back().point, it->point);
+        chain.push_back({it->point, it->clearance - margin, s0});
+      }
+      const std::size_t next = edge.u == from ? edge.v : edge.u;
+      if (degree[next] != 2) break;
+      const auto [ib, ie] = g.incident(next);
+      std::size_t follow = e;
+      for (const std::size_t* it = ib; it < ie; ++it) {
+        if (*it != e && !used[*it]) follow = *it;
+      }
+      if (follow == e) break;
+      from = next;
+      e = follow;
+    }
+    chains.push_back(std::move(chain));
+  };
+  for (std::size_t u = 0; u < nodes; ++u) {
+    if (degree[u] == 2) continue;
+    const auto [ib, ie] = g.incident(u);
+    for (const std::size_t* it = ib; it < ie; ++it) {
+      if (!used[*it]) walk(u, *it);
+    }
+  }
+  for (std::size_t e = 0; e < g.edges().size(); ++e) {
+    if (!used[e]) walk(g.edges()[e].u, e);  // a loop of degree-2 nodes
+  }
   for (int round = 0; round < 64; ++round) {
     out.clear();
-    for (const EpGraph::Node& n : g.nodes()) out.push_back(n.position);
+    for (std::size_t u = 0; u < nodes; ++u) {
+      if (degree[u] != 2 && g.nodes()[u].clearance >= margin) out.push_back(g.nodes()[u].position);
+    }
     auto spacing = [&](double c) { return std::max(lo, std::min(c, std::max(hi, 0.25 * c))); };
-    for (std::size_t e = 0; e < g.edges().size() && out.size() <= kMaxDiagramPoints; ++e) {
-      const auto [b, end] = g.samples_of(e);
-      const double L = g.edges()[e].length;
-      double next = b->s + spacing(b->clearance);
-      for (const EpGraph::Sample* it = b; it + 1 < end && out.size() <= kMaxDiagramPoints; ++it) {
-        const EpGraph::Sample& p = *it;
-        const EpGraph::Sample& q = *(it + 1);
-        while (next < q.s && next < b->s + L - 0.5 * lo && out.size() <= kMaxDiagramPoints) {
+    for (const auto& chain : chains) {
+      if (chain.size() < 2 || out.size() > kMaxDiagramPoints) continue;
+      const double L = chain.back().s;
+      double next = spacing(chain.front().clearance);
+      for (std::size_t k = 0; k + 1 < chain.size() && out.size() <= kMaxDiagramPoints; ++k) {
+        const Mark& p = chain[k];
+        const Mark& q = chain[k + 1];
+        while (next < q.s && next < L - 0.5 * lo && out.size() <= kMaxDiagramPoints) {
           const double u = q.s > p.s ? std::clamp((next - p.s) / (q.s - p.s), 0.0, 1.0) : 0.0;
-          out.push_back(p.point + (q.point - p.point) * u);
-          next += spacing(p.clearance + (q.clearance - p.clearance) * u);
+          const double c = p.clearance + (q.clearance - p.clearance) * u;
+          if (c >= 0) out.push_back(p.point + (q.point - p.point) * u);
+          next += spacing(c);
         }
       }
     }
@@ -315,11 +397,15 @@ std::vector<Vec2> gvd_points(const EpRegion& region, double lo, double hi) {
   return out;
 }
 
-/// Rotation points of one slice: its roadmap corners pushed off the C-obstacle boundary
-/// along the outward bisector, and the Voronoi diagram of its free space.
-std::vector<Vec2> slice_points(const CObstacleRegion& region, const Se2Options& o, double r) {
+/// Rotation points of one slice: the Voronoi diagram of its free space (computed on the
+/// C-obstacles without the margin, whose diagram is the same and has far fewer sites
+/// than the margin's rounded corners give) and, optionally, its roadmap corners pushed
+/// off the C-obstacle boundary along the outward bisector.
+std::vector<Vec2> slice_points(const Scenario& s, const SliceData& slice, double margin, const Se2Options& o, double r) {
   std::vector<Vec2> out;
+  const CObstacleRegion& region = slice.region;
   for (const Polygon& ring : region.rings) {
+    if (o.push_distances.empty()) break;
     const std::size_t n = ring.size();
     for (std::size_t i = 0; i < n; ++i) {
       const Vec2 a = ring[(i + n - 1) % n], v = ring[i], b = ring[(i + 1) % n];
@@ -337,7 +423,9 @@ std::vector<Vec2> slice_points(const CObstacleRegion& region, const Se2Options& 
     }
   }
   if (o.cspace_gvd) {
-    const std::vector<Vec2> g = gvd_points({region.free_box, region.rings}, o.sample_min * r, o.sample_max * r);
+    const CObstacleRegion bare = margin > 0 ? c_obstacle_region(s, slice.theta, 0.0) : CObstacleRegion{};
+    const CObstacleRegion& base = margin > 0 ? bare : region;
+    const std::vector<Vec2> g = gvd_points({base.free_box, base.rings}, margin, o.sample_min * r, o.sample_max * r);
     out.insert(out.end(), g.begin(), g.end());
   }
   return out;
@@ -357,7 +445,7 @@ PointsPtr cached_points(World& w, const std::string& key, double& built_ms, Make
   auto pts = std::make_shared<const std::vector<Vec2>>(make());
   built_ms += ms_since(t0);
   std::lock_guard<std::mutex> lock(world_mutex);
-  if (w.points.size() >= kMaxCachedSpaces) w.points.clear();
+  if (w.points.size() >= kMaxCached) w.points.clear();
   w.points.emplace(key, pts);
   return pts;
 }
@@ -462,16 +550,19 @@ class NearestGrid {
 
 class Se2Graph {
  public:
-  Se2Graph(const Sweeper& sweeper, const Circle& circle, std::vector<std::shared_ptr<const CsoSpace>> slices,
+  Se2Graph(const Sweeper& sweeper, const Circle& circle, std::vector<std::shared_ptr<SliceData>> slices,
            std::vector<Vec2> points, std::size_t goal_point, double need, double weight, std::size_t neighbours,
            std::size_t node_neighbours)
       : sweeper_(sweeper), circle_(circle), slices_(std::move(slices)), points_(std::move(points)),
         goal_point_(goal_point), need_(need), w_(weight), neighbours_(neighbours),
         node_neighbours_(node_neighbours) {
+    // Each slice reserves as many ids as its region has vertices, more than its roadmap
+    // can have nodes, so that roadmaps need not exist before the search reaches them.
     const std::size_t S = slices_.size();
+    roadmaps_.resize(S);
     for (std::size_t s = 0; s < S; ++s) {
       rbase_.push_back(total_);
-      total_ += slices_[s]->roadmap().node_count();
+      total_ += slices_[s]->region.vertex_count();
     }
     cbase_ = total_;
     total_ += S * points_.size();
@@ -505,7 +596,7 @@ class Se2Graph {
     ensure(s);
     if (u < cbase_) {
       const std::size_t base = rbase_[s];
-      slices_[s]->roadmap().graph().for_each_neighbor(u - base, [&](std::size_t v, double w) { f(v + base, w); });
+      roadmaps_[s]->graph().for_each_neighbor(u - base, [&](std::size_t v, double w) { f(v + base, w); });
     }
     for (const auto& [v, w] : extra_[u]) f(v, w);
     if (u >= cbase_ && circle_.gaps() > 0) {
@@ -529,7 +620,7 @@ class Se2Graph {
   Vec2 position(std::size_t u) const {
     if (u >= cbase_) return points_[point_of(u)];
     const std::size_t s = slice_of(u);
-    return slices_[s]->roadmap().graph().position(u - rbase_[s]);
+    return roadmaps_[s]->graph().position(u - rbase_[s]);
   }
   double theta_of(std::size_t u) const { return circle_.theta[circle_.slice[slice_of(u)]]; }
 
@@ -547,10 +638,19 @@ class Se2Graph {
   std::size_t edges_built() const {
     std::size_t e = added_edges_ + rotation_edges_;
     for (std::size_t s = 0; s < slices_.size(); ++s) {
-      if (ready_[s]) e += slices_[s]->roadmap().edge_count();
+      if (ready_[s]) e += roadmaps_[s]->edge_count();
     }
     return e;
   }
+  /// Nodes of the slices reached and rotation points in every slice.
+  std::size_t nodes_built() const {
+    std::size_t n = (total_ - cbase_);
+    for (std::size_t s = 0; s < slices_.size(); ++s) {
+      if (ready_[s]) n += roadmaps_[s]->node_count();
+    }
+    return n;
+  }
+  double roadmap_ms() const { return roadmap_ms_; }
   std::size_t slices_connected() const { return static_cast<std::size_t>(std::count(ready_.begin(), ready_.end(), 1)); }
   std::size_t cells_checked() const { return cells_checked_; }
 
@@ -599,8 +699,12 @@ class Se2Graph {
   void ensure(std::size_t s) const {
     if (ready_[s]) return;
     ready_[s] = 1;
-    const CsoSpace& space = *slices_[s];
-    const CObstacleRegion& region = space.region();
+    roadmaps_[s] = roadmap_of(*slices_[s], roadmap_ms_);
+    if (roadmaps_[s]->node_count() > slices_[s]->region.vertex_count()) {
+      throw std::logic_error("SE(2) planner: a roadmap has more nodes than its region has vertices");
+    }
+    const VisibilityRoadmap& roadmap = *roadmaps_[s];
+    const CObstacleRegion& region = slices_[s]->region;
     const std::size_t S = slices_.size();
     std::vector<std::size_t> active;
     const FreeTest is_free(region);
@@ -614,7 +718,7 @@ class Se2Graph {
     auto special = [&](std::size_t i) { return i == 0 || i == goal_point_; };
     for (std::size_t i : active) {
       if (!special(i)) continue;
-      for (const auto& [u, len] : space.roadmap().connections(points_[i])) add_edge(node(i, s), rbase_[s] + u, len);
+      for (const auto& [u, len] : roadmap.connections(points_[i])) add_edge(node(i, s), rbase_[s] + u, len);
     }
     // Straight segments, where free: the start and goal to every active point; every
     // other point to its nearest active points and its nearest roadmap nodes.
@@ -632,7 +736,7 @@ class Se2Graph {
     }
     std::vector<char> is_active(points_.size(), 0);
     for (std::size_t i : active) is_active[i] = 1;
-    const AdjacencyGraph& rg = space.roadmap().graph();
+    const AdjacencyGraph& rg = roadmap.graph();
     std::vector<Vec2> node_pos(rg.node_count());
     for (std::size_t u = 0; u < rg.node_count(); ++u) node_pos[u] = rg.position(u);
     const NearestGrid near_nodes(node_pos);
@@ -653,14 +757,16 @@ class Se2Graph {
     pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
     for (const auto& [a, b] : pairs) {
       const Vec2 p = position(a), q = position(b);
-      if (space.roadmap().segment_free(p, q)) add_edge(a, b, distance(p, q));
+      if (roadmap.segment_free(p, q)) add_edge(a, b, distance(p, q));
     }
 
   }
 
   const Sweeper& sweeper_;
   const Circle& circle_;
-  std::vector<std::shared_ptr<const CsoSpace>> slices_;
+  std::vector<std::shared_ptr<SliceData>> slices_;
+  mutable std::vector<std::shared_ptr<const VisibilityRoadmap>> roadmaps_;
+  mutable double roadmap_ms_ = 0;
   std::vector<Vec2> points_;
   std::size_t goal_point_;
   double need_, w_;
@@ -839,33 +945,35 @@ Plan plan_se2(const Scenario& s, const Se2Options& o) {
   const double w = effective_rotation_weight(s, o.rotation_weight);
   if (s.robot.is_point()) return point_robot_plan(s, o, std::move(plan), w);
 
-  // Slices and their CSO spaces.
+  // Slices (their C-obstacle regions; roadmaps come when the search reaches them).
   const Circle circle = make_circle(s.start.theta, s.goal.theta, o.theta_slices);
   const std::shared_ptr<World> world = world_for(s, o.margin);
   double built_ms = 0;
-  std::vector<std::shared_ptr<const CsoSpace>> slices;
+  std::vector<std::shared_ptr<SliceData>> slices;
   for (std::size_t k = 0; k < circle.slices(); ++k) {
-    slices.push_back(slice_space(*world, s, circle.theta[circle.slice[k]], o.margin, built_ms));
+    check_budget();
+    slices.push_back(slice_at(*world, s, circle.theta[circle.slice[k]], o.margin, built_ms));
   }
-  const CsoSpace& first = *slices[0];
-  const CsoSpace& last = *slices[circle.goal_slice];
+  const CObstacleRegion& first = slices[0]->region;
+  const CObstacleRegion& last = slices[circle.goal_slice]->region;
+  double roadmap_ms = 0;
   auto finish = [&](Plan p) {
     if (o.geometry) {
       PlanGeometry g;
-      g.cso = first.region().rings;
-      g.roadmap = first.roadmap().edge_segments();
+      g.cso = first.rings;
+      g.roadmap = roadmap_of(*slices[0], roadmap_ms)->edge_segments();
       p.geometry = std::move(g);
     }
-    p.stats.preprocess_ms = built_ms;
-    p.stats.query_ms = std::max(0.0, ms_since(t0) - built_ms);
+    p.stats.preprocess_ms = built_ms + roadmap_ms;
+    p.stats.query_ms = std::max(0.0, ms_since(t0) - p.stats.preprocess_ms);
     return p;
   };
-  if (!first.region().is_free(s.start.position())) {
+  if (!first.is_free(s.start.position())) {
     plan.status = PlanStatus::invalid_start;
     plan.message = kInvalidStart;
     return finish(std::move(plan));
   }
-  if (!last.region().is_free(s.goal.position())) {
+  if (!last.is_free(s.goal.position())) {
     plan.status = PlanStatus::invalid_goal;
     plan.message = kInvalidGoal;
     return finish(std::move(plan));
@@ -905,15 +1013,16 @@ Plan plan_se2(const Scenario& s, const Se2Options& o) {
   }();
   for (std::size_t k = 0; k < slices.size(); ++k) {
     char key[64];
-    std::snprintf(key, sizeof key, "slice %a ", slices[k]->theta());
-    const auto pts = cached_points(*world, key + params, built_ms, [&] { return snapped(slice_points(slices[k]->region(), o, r)); });
+    std::snprintf(key, sizeof key, "slice %a ", slices[k]->theta);
+    const auto pts = cached_points(*world, key + params, built_ms,
+                                   [&] { return snapped(slice_points(s, *slices[k], o.margin, o, r)); });
     extra.insert(extra.end(), pts->begin(), pts->end());
   }
   if (o.workspace_gvd) {
     const auto pts = cached_points(*world, "workspace " + params, built_ms, [&] {
       EpRegion region{s.bounds, {}};
       for (const Obstacle& ob : s.obstacles) region.obstacles.push_back(ob.polygon);
-      return snapped(gvd_points(region, o.sample_min * r, o.sample_max * r));
+      return snapped(gvd_points(region, o.margin, o.sample_min * r, o.sample_max * r));
     });
     extra.insert(extra.end(), pts->begin(), pts->end());
   }
@@ -932,7 +1041,8 @@ Plan plan_se2(const Scenario& s, const Se2Options& o) {
   const Se2Graph graph(sweeper, circle, slices, points, goal_point, need, w, o.neighbours, o.node_neighbours);
   const std::size_t start_node = graph.node(0, 0), goal_node = graph.node(goal_point, circle.goal_slice);
   const SearchResult res = search(graph, start_node, goal_node, o.search);
-  plan.stats.nodes = graph.node_count();
+  roadmap_ms += graph.roadmap_ms();
+  plan.stats.nodes = graph.nodes_built();
   plan.stats.edges = graph.edges_built();
   plan.stats.expanded = res.expanded;
   if (!res.found) {
@@ -979,7 +1089,8 @@ Plan plan_se2(const Scenario& s, const Se2Options& o) {
   plan.min_clearance = motion_clearance(s, plan.waypoints, plan.motions);
   const bool single_slice = std::find(plan.motions.begin(), plan.motions.end(), Motion::rotate) == plan.motions.end();
   if (o.alternatives > 0 && single_slice && circle.goal_slice == 0) {
-    const CsoQueryResult q = first.query(s.start.position(), s.goal.position(), o.search, o.alternatives);
+    const CsoSpace space(s, s.start.theta, o.margin);
+    const CsoQueryResult q = space.query(s.start.position(), s.goal.position(), o.search, o.alternatives);
     for (const auto& route : q.alternatives) {
       std::vector<Pose> poses;
       for (const Vec2& p : route) poses.push_back({p.x, p.y, s.start.theta});
