@@ -1,8 +1,9 @@
 #pragma once
-/// The CSO planner (`--method cso`): the robot translates at a fixed orientation; every
-/// obstacle becomes its configuration-space obstacle O ⊕ −R(θ) (plus an optional safety
-/// margin), and exact Euclidean shortest paths are searched on the reduced visibility
-/// graph of the union. Lengths are metres, angles radians, times milliseconds.
+/// The CSO planner (`--method cso`): at a fixed orientation every obstacle becomes its
+/// configuration-space obstacle O ⊕ −R(θ) (plus an optional safety margin), and exact
+/// Euclidean shortest paths are searched on the reduced visibility graph of the union;
+/// with rotation, slices of such spaces are joined by rotations in place (se2.hpp).
+/// Lengths are metres, angles radians, times milliseconds.
 
 #include <cstddef>
 #include <optional>
@@ -71,9 +72,13 @@ class CsoSpace {
 std::optional<double> path_clearance(const Scenario& scenario, const std::vector<Pose>& waypoints);
 
 /// The planner behind the registry's "cso" entry. Options: search (astar, dijkstra,
-/// bfs, best-first), margin (metres), alternatives (count), geometry (boolean).
-/// Reuses the last preprocessing (process-wide) when world, robot, orientation and
-/// margin are unchanged.
+/// bfs, best-first), margin (metres), alternatives (count), geometry (boolean),
+/// rotation (boolean, default true: plan in SE(2) with plan_se2, se2.hpp), theta_slices
+/// (K >= 1), rotation_weight (metres per radian; negative: the robot's radius). With
+/// rotation off the robot translates at the start orientation, and a goal orientation
+/// other than the start's is no_path (invalid_goal when the robot overlaps at the goal's
+/// own orientation). Reuses the last preprocessing (process-wide) when world, robot,
+/// orientation and margin are unchanged.
 class CsoPlanner : public Planner {
  public:
   Plan plan(const Scenario& scenario, const ParamMap& options) override;
