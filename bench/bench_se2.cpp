@@ -7,13 +7,15 @@
 //   ./build/bench/bench_se2 --benchmark_filter=piano     one scenario
 // Every run is one plan from scratch: the cso planner's process-wide preprocessing cache
 // is emptied before each run (by planning another world, untimed); `cso-warm` repeats the
-// same request so the cache is reused. OMPL runs use seeds 1..N (N = iterations).
+// same request so the cache is reused. OMPL runs use seeds 1..N (N = iterations). Times
+// are wall clock (the OMPL budgets are wall clock) and process CPU time.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <filesystem>
 #include <map>
 #include <string>
@@ -42,15 +44,23 @@ struct Method {
 
 struct Outcome {
   int runs = 0, found = 0, sound = 0;
-  double length_sum = 0.0, ms_sum = 0.0;
+  double length_sum = 0.0, ms_sum = 0.0, cpu_ms_sum = 0.0;
   std::string last_status, last_message;
   double mean_length() const { return found ? length_sum / found : NAN; }
   double mean_ms() const { return runs ? ms_sum / runs : NAN; }
+  double mean_cpu_ms() const { return runs ? cpu_ms_sum / runs : NAN; }
 };
 
 std::map<std::string, std::map<std::string, Outcome>>& outcomes() {
   static std::map<std::string, std::map<std::string, Outcome>> o;
   return o;
+}
+
+/// ms of CPU time used by the whole process (PRM* checks for solutions in a second thread).
+double process_cpu_ms() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return 1e3 * static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_nsec);
 }
 
 bool declares(const fp::PlannerInfo& info, const std::string& name) {
@@ -106,11 +116,14 @@ void BM_SE2(benchmark::State& state, std::string scenario, Method method) {
       state.ResumeTiming();
     }
     const auto t0 = std::chrono::steady_clock::now();
+    const double cpu0 = process_cpu_ms();
     const fw::Plan p = info->make()->plan(s, options);
+    const double cpu_ms = process_cpu_ms() - cpu0;
     const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     state.PauseTiming();
     ++out.runs;
     out.ms_sum += ms;
+    out.cpu_ms_sum += cpu_ms;
     out.last_status = std::string(fw::to_string(p.status));
     out.last_message = p.message;
     if (p.found()) {
@@ -124,6 +137,7 @@ void BM_SE2(benchmark::State& state, std::string scenario, Method method) {
   state.counters["success"] = out.runs ? static_cast<double>(out.found) / out.runs : 0.0;
   state.counters["length_m"] = out.found ? out.mean_length() : 0.0;
   state.counters["plan_ms"] = out.mean_ms();
+  state.counters["plan_cpu_ms"] = out.mean_cpu_ms();
   state.counters["sound"] = out.found ? static_cast<double>(out.sound) / out.found : 0.0;
   state.counters["w"] = rotation_weight;
   state.SetLabel(out.last_status + (out.last_message.empty() ? "" : ": " + out.last_message.substr(0, 60)));
@@ -158,10 +172,12 @@ void print_summary() {
     }
     const bool shorter = r.found == 0 || c.mean_length() <= r.mean_length() + 1e-9;
     const bool faster = c.mean_ms() <= r.mean_ms() / 10.0;
-    std::printf("  %-16s length %.4f vs %.4f m (%+.2f %%), time %.2f vs %.1f ms (%.4f of RRT*'s): %s\n",
+    std::printf("  %-16s length %.4f vs %.4f m (%+.2f %%), time %.2f vs %.1f ms (%.4f of RRT*'s; CPU %.2f vs %.1f "
+                "ms, %.4f): %s\n",
                 scenario.c_str(), c.mean_length(), r.mean_length(),
                 100.0 * (c.mean_length() - r.mean_length()) / r.mean_length(), c.mean_ms(), r.mean_ms(),
-                c.mean_ms() / r.mean_ms(), shorter && faster ? "met" : "not met");
+                c.mean_ms() / r.mean_ms(), c.mean_cpu_ms(), r.mean_cpu_ms(), c.mean_cpu_ms() / r.mean_cpu_ms(),
+                shorter && faster ? "met" : "not met");
   }
 }
 
@@ -173,7 +189,8 @@ int main(int argc, char** argv) {
       benchmark::RegisterBenchmark(("BM_SE2/" + scenario + "/" + m.label).c_str(), BM_SE2, scenario, m)
           ->Iterations(kRuns)
           ->Unit(benchmark::kMillisecond)
-          ->UseRealTime();
+          ->UseRealTime()
+          ->MeasureProcessCPUTime();
     }
   }
   benchmark::Initialize(&argc, argv);
