@@ -9,6 +9,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <queue>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -248,6 +249,8 @@ struct World {
   std::map<double, std::shared_ptr<SliceData>> slices;
   /// Rotation points by source and parameters (see plan_se2).
   std::map<std::string, std::shared_ptr<const std::vector<Vec2>>> points;
+  /// Roadmap of the orientation-free lower bound (lower_bound_roadmap), when built.
+  std::shared_ptr<const VisibilityRoadmap> lower_bound;
 };
 
 std::mutex world_mutex;
@@ -545,6 +548,90 @@ class NearestGrid {
 };
 
 // ---------------------------------------------------------------------------------------
+// An orientation-free lower bound of the translation still to go, for the A* heuristic.
+
+/// Radius of the largest disk about the reference point inside the robot (0 when the
+/// reference point is on its boundary; -1 when it is outside it, so that the reference
+/// point may even enter an obstacle).
+double inner_radius(const Robot& robot) {
+  const Polygon& p = robot.polygon;
+  if (p.size() < 3) return -1.0;
+  const PointLocation where = locate(p, {0, 0});
+  if (where == PointLocation::outside) return -1.0;
+  if (where == PointLocation::boundary) return 0.0;
+  return point_boundary_distance({0, 0}, p).distance;
+}
+
+/// Whatever its orientation, a free robot keeps its reference point at least
+/// inner_radius + margin from every obstacle: the obstacles grown by a regular polygon
+/// inscribed in that disk (inside the set the reference point can never enter) bound
+/// the length of every plan's translations from below. Null when the reference point
+/// lies outside the robot.
+std::shared_ptr<const VisibilityRoadmap> lower_bound_roadmap(const Scenario& s, double margin) {
+  const double r_in = inner_radius(s.robot);
+  if (r_in < 0) return nullptr;
+  const double rho = r_in + margin;
+  Polygon disk;
+  constexpr int kSides = 16;
+  for (int j = 0; j < kSides; ++j) disk.vertices.push_back(rotate({rho, 0.0}, kTwoPi * j / kSides));
+  std::vector<Polygon> grown;
+  for (const Obstacle& o : s.obstacles) {
+    for (const Polygon& piece : pieces_of(o.polygon, o.pieces)) grown.push_back(rho > 0 ? minkowski_sum_convex(piece, disk) : piece);
+  }
+  return std::make_shared<const VisibilityRoadmap>(union_region(grown, s.bounds));
+}
+
+/// Shortest distances to the goal on a lower-bound roadmap, and the bound at any point.
+class GoalDistance {
+ public:
+  GoalDistance(std::shared_ptr<const VisibilityRoadmap> roadmap, Vec2 goal) : roadmap_(std::move(roadmap)), goal_(goal) {
+    if (!roadmap_ || !roadmap_->region().is_free(goal)) {
+      roadmap_ = nullptr;
+      return;
+    }
+    const AdjacencyGraph& g = roadmap_->graph();
+    dist_.assign(g.node_count(), kInf);
+    using Entry = std::pair<double, std::size_t>;
+    std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> open;
+    for (const auto& [u, len] : roadmap_->connections(goal)) {
+      if (len < dist_[u]) {
+        dist_[u] = len;
+        open.emplace(len, u);
+      }
+    }
+    while (!open.empty()) {
+      const auto [d, u] = open.top();
+      open.pop();
+      if (d > dist_[u]) continue;
+      g.for_each_neighbor(u, [&](std::size_t v, double w) {
+        if (d + w < dist_[v]) {
+          dist_[v] = d + w;
+          open.emplace(d + w, v);
+        }
+      });
+    }
+  }
+
+  /// A lower bound of the length of any free path from p to the goal: the straight line,
+  /// or the way round the grown obstacles; +infinity when they separate p from the goal.
+  double operator()(Vec2 p) const {
+    const double straight = distance(p, goal_);
+    if (!roadmap_ || !roadmap_->region().is_free(p)) return straight;
+    if (roadmap_->segment_free(p, goal_)) return straight;
+    const auto links = roadmap_->connections(p);
+    if (links.empty()) return straight;  // on the boundary at a pinch, say: no bound
+    double best = kInf;
+    for (const auto& [u, len] : links) best = std::min(best, len + dist_[u]);
+    return std::max(best, straight);
+  }
+
+ private:
+  std::shared_ptr<const VisibilityRoadmap> roadmap_;
+  Vec2 goal_;
+  std::vector<double> dist_;
+};
+
+// ---------------------------------------------------------------------------------------
 // The combined graph: per slice its roadmap nodes, then every rotation point in every
 // slice. Slices are connected on first use.
 
@@ -552,10 +639,10 @@ class Se2Graph {
  public:
   Se2Graph(const Sweeper& sweeper, const Circle& circle, std::vector<std::shared_ptr<SliceData>> slices,
            std::vector<Vec2> points, std::size_t goal_point, double need, double weight, std::size_t neighbours,
-           std::size_t node_neighbours)
+           std::size_t node_neighbours, const GoalDistance& to_go)
       : sweeper_(sweeper), circle_(circle), slices_(std::move(slices)), points_(std::move(points)),
         goal_point_(goal_point), need_(need), w_(weight), neighbours_(neighbours),
-        node_neighbours_(node_neighbours) {
+        node_neighbours_(node_neighbours), to_go_(to_go) {
     // Each slice reserves as many ids as its region has vertices, more than its roadmap
     // can have nodes, so that roadmaps need not exist before the search reaches them.
     const std::size_t S = slices_.size();
@@ -571,7 +658,8 @@ class Se2Graph {
     gap_.assign(points_.size() * std::max<std::size_t>(circle_.gaps(), 1), -1);
     local_.resize(points_.size());
     goal_theta_ = circle_.theta[circle_.slice[circle_.goal_slice]];
-    goal_pos_ = points_[goal_point_];
+    node_h_.assign(cbase_, std::numeric_limits<double>::quiet_NaN());
+    point_h_.assign(points_.size(), std::numeric_limits<double>::quiet_NaN());
     // Candidate neighbours of every rotation point (the start and goal excepted, they
     // are joined to all): its nearest points, of which each slice takes the nearest
     // `neighbours` active there.
@@ -594,20 +682,29 @@ class Se2Graph {
   void for_each_neighbor(std::size_t u, F&& f) const {
     const std::size_t s = slice_of(u);
     ensure(s);
+    // Nodes the lower bound separates from the goal lead nowhere and are left out.
+    auto g = [&](std::size_t v, double w) {
+      if (to_go(v) < kInf) f(v, w);
+    };
     if (u < cbase_) {
       const std::size_t base = rbase_[s];
-      roadmaps_[s]->graph().for_each_neighbor(u - base, [&](std::size_t v, double w) { f(v + base, w); });
+      roadmaps_[s]->graph().for_each_neighbor(u - base, [&](std::size_t v, double w) { g(v + base, w); });
     }
-    for (const auto& [v, w] : extra_[u]) f(v, w);
+    for (const auto& [v, w] : extra_[u]) g(v, w);
     if (u >= cbase_ && circle_.gaps() > 0) {
       const std::size_t i = point_of(u), S = slices_.size();
       const std::size_t back = (s + S - 1) % S;
-      if (gap_free(i, back)) f(node(i, back), w_ * circle_.gap_turn[back]);
-      if (gap_free(i, s)) f(node(i, (s + 1) % S), w_ * circle_.gap_turn[s]);
+      if (gap_free(i, back)) g(node(i, back), w_ * circle_.gap_turn[back]);
+      if (gap_free(i, s)) g(node(i, (s + 1) % S), w_ * circle_.gap_turn[s]);
     }
   }
-  double heuristic(std::size_t u, std::size_t) const {
-    return distance(position(u), goal_pos_) + w_ * std::abs(wrap(theta_of(u) - goal_theta_));
+  double heuristic(std::size_t u, std::size_t) const { return to_go(u) + w_ * std::abs(wrap(theta_of(u) - goal_theta_)); }
+  /// Lower bound of the translation from node u to the goal (GoalDistance), cached per
+  /// rotation point (the same in every slice) and per roadmap node.
+  double to_go(std::size_t u) const {
+    double& h = u >= cbase_ ? point_h_[point_of(u)] : node_h_[u];
+    if (std::isnan(h)) h = to_go_(position(u));
+    return h;
   }
 
   std::size_t node(std::size_t point, std::size_t slice) const { return cbase_ + slice * points_.size() + point; }
@@ -773,8 +870,9 @@ class Se2Graph {
   std::size_t neighbours_, node_neighbours_;
   std::vector<std::size_t> rbase_;
   std::size_t cbase_ = 0, total_ = 0;
+  const GoalDistance& to_go_;
   double goal_theta_ = 0;
-  Vec2 goal_pos_;
+  mutable std::vector<double> node_h_, point_h_;
   std::vector<std::vector<std::size_t>> near_;
   mutable std::vector<char> ready_;
   mutable std::vector<std::vector<std::pair<std::size_t, double>>> extra_;
@@ -1038,9 +1136,23 @@ Plan plan_se2(const Scenario& s, const Se2Options& o) {
     if (!(p == s.start.position()) && !(p == s.goal.position())) points.push_back(p);
   }
 
-  const Se2Graph graph(sweeper, circle, slices, points, goal_point, need, w, o.neighbours, o.node_neighbours);
+  std::shared_ptr<const VisibilityRoadmap> bound;
+  {
+    std::lock_guard<std::mutex> lock(world_mutex);
+    bound = world->lower_bound;
+  }
+  if (!bound && inner_radius(s.robot) >= 0) {
+    const auto tb = Clock::now();
+    bound = lower_bound_roadmap(s, o.margin);
+    built_ms += ms_since(tb);
+    std::lock_guard<std::mutex> lock(world_mutex);
+    world->lower_bound = bound;
+  }
+  const GoalDistance to_go(bound, s.goal.position());
+  const Se2Graph graph(sweeper, circle, slices, points, goal_point, need, w, o.neighbours, o.node_neighbours, to_go);
   const std::size_t start_node = graph.node(0, 0), goal_node = graph.node(goal_point, circle.goal_slice);
-  const SearchResult res = search(graph, start_node, goal_node, o.search);
+  // Separated from the goal whatever the orientation: no search needed.
+  const SearchResult res = graph.to_go(start_node) < kInf ? search(graph, start_node, goal_node, o.search) : SearchResult{};
   roadmap_ms += graph.roadmap_ms();
   plan.stats.nodes = graph.nodes_built();
   plan.stats.edges = graph.edges_built();

@@ -24,8 +24,11 @@
 /// One search of the chosen algorithm runs over the combined graph; cost = translation
 /// length + w·|Δθ| with w the rotation weight (default: the robot's radius about its
 /// reference point, so a radian costs what the farthest point travels). The A*
-/// heuristic is the straight-line distance plus w times the angle still to turn. Slices
-/// are connected lazily, when the search first reaches one of their nodes.
+/// heuristic is a lower bound that holds at every orientation: the shortest way to the
+/// goal round the obstacles grown by the largest disk about the reference point inside
+/// the robot plus the margin (a regular polygon inscribed in it), plus w times the angle
+/// still to turn; nodes that bound separates from the goal are left out of the search.
+/// Slices are connected lazily, when the search first reaches one of their nodes.
 ///
 /// Consecutive elementary turns of the found path are merged into one rotate motion as
 /// far as check_motion (default arc tolerance) accepts it with clearance >= margin.
