@@ -513,8 +513,9 @@ Plan OmplPlanner::plan(const Scenario& s, const ParamMap& options) {
   const double margin = std::max(0.0, param_number(options, "margin", param_number(s.planner, "margin", 0.0)));
   plan.margin = margin;
   const double time_limit = param_number(options, "time_limit", 1.0);
-  const double seed_value = param_number(options, "seed", 1.0);
-  const auto seed = static_cast<std::uint_fast32_t>(std::clamp(seed_value, 1.0, 4294967295.0));
+  // OMPL reserves seed 0: freeway's seed 0 (a sweep's first) is OMPL's 4294967295.
+  const double seed_value = std::clamp(param_number(options, "seed", 1.0), 0.0, 4294967294.0);
+  const auto seed = static_cast<std::uint_fast32_t>(seed_value == 0.0 ? 4294967295.0 : seed_value);
   double w = param_number(options, "rotation_weight", param_number(s.planner, "rotation_weight", -1.0));
   if (w < 0.0) w = s.robot.radius();
   const double range = param_number(options, "range", 0.0);
@@ -683,8 +684,9 @@ PlannerInfo info_for(const std::string& which, const std::string& summary, bool 
                              "when it has none)"
                            : "seconds before the planner gives up with status timeout",
                 {}, 1e-3, 1e6},
-      ParamSpec{"seed", K::integer, ParamValue{1.0}, "seed of OMPL's random generators for this request", {}, 1.0,
-                4294967295.0},
+      ParamSpec{"seed", K::integer, ParamValue{1.0},
+                "seed of OMPL's random generators for this request (sweeps pass their run seed)", {}, 0.0,
+                4294967294.0},
       ParamSpec{"margin", K::number, ParamValue{0.0},
                 "safety margin in metres: every pose and swept motion keeps this distance from obstacles and walls "
                 "(scenario planner.margin when set)",

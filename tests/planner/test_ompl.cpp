@@ -93,7 +93,8 @@ TEST(OmplPlanners, AreRegisteredWithTheirParameters) {
     const fw::ParamMap o = fp::resolve_options(*info, {}, {});
     EXPECT_EQ(std::get<double>(o.at("time_limit")), 1.0) << m;
     EXPECT_EQ(std::get<double>(o.at("seed")), 1.0) << m;
-    EXPECT_THROW(fp::resolve_options(*info, {}, {{"seed", 0.0}}), std::invalid_argument) << m;
+    EXPECT_THROW(fp::resolve_options(*info, {}, {{"seed", -1.0}}), std::invalid_argument) << m;
+    EXPECT_NO_THROW(fp::resolve_options(*info, {}, {{"seed", 0.0}})) << m;  // a sweep's first seed
     EXPECT_THROW(fp::resolve_options(*info, {}, {{"time_limit", 0.0}}), std::invalid_argument) << m;
   }
   EXPECT_FALSE(declares(*fp::find_planner("ompl-rrtconnect"), "first_solution"));
@@ -144,6 +145,8 @@ TEST(OmplPlanners, SameSeedSamePlan) {
   EXPECT_EQ(a.waypoints, b.waypoints);
   EXPECT_EQ(a.length, b.length);
   EXPECT_NE(a.waypoints, c.waypoints);
+  const fw::Plan z = plan_with("ompl-rrtconnect", s, {{"seed", 0.0}, {"time_limit", 10.0}});
+  EXPECT_TRUE(z.found()) << z.message;
   // An iteration-bounded optimizing run is reproducible too.
   const fw::Scenario trap = bundled("bug-trap");
   const fw::ParamMap bounded{{"iterations", 1000.0}, {"time_limit", 60.0}, {"seed", 3.0}};
