@@ -600,7 +600,10 @@ class GoalDistance {
       }
     }
     while (!open.empty()) {
-      const auto [d, u] = open.top();
+      // Not a structured binding: the lambda below uses d, and clang before 16 cannot
+      // capture structured bindings.
+      const double d = open.top().first;
+      const std::size_t u = open.top().second;
       open.pop();
       if (d > dist_[u]) continue;
       g.for_each_neighbor(u, [&](std::size_t v, double w) {
@@ -1047,10 +1050,11 @@ Plan plan_se2(const Scenario& s, const Se2Options& o) {
   const Circle circle = make_circle(s.start.theta, s.goal.theta, o.theta_slices);
   const std::shared_ptr<World> world = world_for(s, o.margin);
   double built_ms = 0;
-  std::vector<std::shared_ptr<SliceData>> slices;
-  for (std::size_t k = 0; k < circle.slices(); ++k) {
-    check_budget();
-    slices.push_back(slice_at(*world, s, circle.theta[circle.slice[k]], o.margin, built_ms));
+  // The start's and the goal's slices first: a pose overlapping at its own orientation
+  // needs no others.
+  std::vector<std::shared_ptr<SliceData>> slices(circle.slices());
+  for (std::size_t k : {std::size_t{0}, circle.goal_slice}) {
+    if (!slices[k]) slices[k] = slice_at(*world, s, circle.theta[circle.slice[k]], o.margin, built_ms);
   }
   const CObstacleRegion& first = slices[0]->region;
   const CObstacleRegion& last = slices[circle.goal_slice]->region;
@@ -1082,6 +1086,11 @@ Plan plan_se2(const Scenario& s, const Se2Options& o) {
     plan.motions = {Motion::translate};
     plan.min_clearance = path_clearance(s, plan.waypoints);
     return finish(std::move(plan));
+  }
+
+  for (std::size_t k = 0; k < circle.slices(); ++k) {
+    check_budget();
+    if (!slices[k]) slices[k] = slice_at(*world, s, circle.theta[circle.slice[k]], o.margin, built_ms);
   }
 
   // Rotation points: start, goal, then per slice and for the workspace (see the header),

@@ -16,6 +16,7 @@
 #include "freeway/planner/cso.hpp"
 #include "freeway/planner/planner.hpp"
 #include "freeway/planner/se2.hpp"
+#include "freeway/scenarios/generators.hpp"
 #include "freeway/scenarios/load.hpp"
 
 namespace fw = freeway;
@@ -289,4 +290,30 @@ TEST(Se2, DeclaredParameters) {
   const fw::ParamMap m = fp::resolve_options(*info, {}, {{"rotation", std::string("false")}, {"theta_slices", std::string("16")}});
   EXPECT_EQ(std::get<bool>(m.at("rotation")), false);
   EXPECT_EQ(std::get<double>(m.at("theta_slices")), 16.0);
+}
+
+TEST(Se2, GeneratedScenesWithRandomGoalOrientationsGiveSoundPlans) {
+  // Fields, rooms, mazes, corridors and bug traps with every robot shape, some with the
+  // reference point moved outside the robot, to random goal orientations.
+  std::mt19937 rng(2);
+  const char* generators[] = {"field", "rooms", "maze", "corridor", "bugtrap"};
+  const char* robots[] = {"octagon", "triangle", "rectangle", "L"};
+  int found = 0;
+  for (int trial = 0; trial < 20; ++trial) {
+    fw::ParamMap params{{"robot", std::string(robots[trial % 4])}};
+    fw::Scenario s = fw::scenarios::generate(generators[trial % 5], params, 1 + rng() % 1000).scenario;
+    if (trial % 3 == 2) {
+      const double r = s.robot.radius();
+      for (fw::Vec2& v : s.robot.polygon.vertices) v = v + fw::Vec2{1.2 * r, 0.3 * r};
+      s.robot.pieces.clear();
+      fw::finalize(s);
+    }
+    s.goal.theta = std::uniform_real_distribution<double>(-M_PI, M_PI)(rng);
+    const double margin = trial % 2 ? 0.05 : 0.0;
+    const fw::Plan p = run(s, {{"margin", margin}, {"theta_slices", 16.0}});
+    if (!p.found()) continue;
+    ++found;
+    expect_sound(s, p, s.name + " trial " + std::to_string(trial));
+  }
+  EXPECT_GE(found, 12);
 }
