@@ -18,7 +18,7 @@ using Tri = std::array<std::uint32_t, 3>;
 /// test has to look at. Vertices that turn convex are dropped lazily (by flag).
 class ReflexGrid {
  public:
-  ReflexGrid(const std::vector<Vec2>& v, const std::vector<char>& nonconvex) : v_(v) {
+  ReflexGrid(const std::vector<Vec2>& v, const std::vector<char>& nonconvex) {
     std::size_t count = 0;
     box_ = {v[0], v[0]};
     for (std::size_t i = 0; i < v.size(); ++i) {
@@ -66,7 +66,6 @@ class ReflexGrid {
     return std::min(k, cells_ - 1);
   }
 
-  const std::vector<Vec2>& v_;
   Box box_;
   std::size_t cells_ = 1;
   double inv_w_ = 0, inv_h_ = 0;

@@ -342,7 +342,10 @@ double widest(const Overlay& o, std::size_t s, std::size_t t, std::size_t& expan
   best[s] = kInf;
   heap.push({kInf, s});
   while (!heap.empty()) {
-    const auto [b, u] = heap.top();
+    // Plain variables, not a structured binding: the lambda below uses b, and clang
+    // before 16 cannot capture structured bindings.
+    const double b = heap.top().first;
+    const std::size_t u = heap.top().second;
     heap.pop();
     if (done[u] || b != best[u]) continue;
     done[u] = 1;
@@ -396,7 +399,9 @@ Connection connect(const EpSpaceData& m, Vec2 p, double tau) {
   Connection c;
   const EpGraph& g = m.graph;
   if (g.edges().empty()) return c;
-  const auto [rp, q] = m.nearest(p);
+  const std::pair<double, Vec2> nearest_point = m.nearest(p);  // not a structured binding: captured below
+  const double rp = nearest_point.first;
+  const Vec2 q = nearest_point.second;
   // The segment start keeps at least `need` > 0 when the point touches an obstacle.
   auto keeps = [&](Vec2 to) {
     Vec2 from = p;

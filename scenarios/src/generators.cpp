@@ -700,7 +700,7 @@ GeneratedScenario generate(const std::string& generator, const ParamMap& params,
     throw std::invalid_argument(msg);
   }
   for (const auto& [name, value] : params) {
-    const auto spec = std::find_if(info->params.begin(), info->params.end(), [&](const auto& p) { return p.name == name; });
+    const auto spec = std::find_if(info->params.begin(), info->params.end(), [&n = name](const auto& p) { return p.name == n; });
     if (spec == info->params.end()) throw std::invalid_argument("unknown parameter " + in_quotes(name) + " of generator " + generator);
     const std::string problem = check_generator_value(*spec, value);
     if (!problem.empty()) throw std::invalid_argument("generator " + generator + " parameter " + name + ": " + problem);

@@ -287,7 +287,7 @@ void read_generators(Issues& issues, const json& list, const std::string& base_d
       }
     }
     for (const auto& [key, value] : params.items()) {
-      const auto sp = std::find_if(info->params.begin(), info->params.end(), [&](const auto& p) { return p.name == key; });
+      const auto sp = std::find_if(info->params.begin(), info->params.end(), [&k = key](const auto& p) { return p.name == k; });
       if (sp == info->params.end()) continue;
       const std::string vp = child(pp, key);
       auto check_one = [&](const json& v, const std::string& p) {
