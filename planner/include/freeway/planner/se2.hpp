@@ -67,8 +67,9 @@ struct Se2Options {
   bool cspace_gvd = true;
   double sample_min = 1.0 / 16.0;
   double sample_max = 1.0;
-  /// Optional further sources (measured to add nothing on the bundled scenarios, see
-  /// docs/performance.md): every slice's roadmap nodes pushed off the C-obstacle boundary
+  /// Optional further sources (measured to add nothing on the bundled scenarios and the
+  /// narrowed piano movers, docs/performance.md, bench/bench_se2_points.cpp): every
+  /// slice's roadmap nodes pushed off the C-obstacle boundary
   /// along the outward bisector by these fractions of the robot radius, and the Voronoi
   /// diagram of the workspace (the obstacles themselves).
   std::vector<double> push_distances{};
