@@ -88,7 +88,6 @@ class Sweeper {
   }
 
   double r_max() const { return r_max_; }
-  std::size_t piece_count() const { return pieces_.size(); }
 
   /// Distance from the point p to the nearest obstacle piece or wall.
   double point_clearance(Vec2 p) const {
@@ -715,7 +714,6 @@ class Se2Graph {
     if (u >= cbase_) return (u - cbase_) / points_.size();
     return static_cast<std::size_t>(std::upper_bound(rbase_.begin(), rbase_.end(), u) - rbase_.begin()) - 1;
   }
-  bool is_point(std::size_t u) const { return u >= cbase_; }
   std::size_t point_of(std::size_t u) const { return (u - cbase_) % points_.size(); }
   Vec2 position(std::size_t u) const {
     if (u >= cbase_) return points_[point_of(u)];
@@ -751,8 +749,6 @@ class Se2Graph {
     return n;
   }
   double roadmap_ms() const { return roadmap_ms_; }
-  std::size_t slices_connected() const { return static_cast<std::size_t>(std::count(ready_.begin(), ready_.end(), 1)); }
-  std::size_t cells_checked() const { return cells_checked_; }
 
  private:
   struct Local {
@@ -775,7 +771,6 @@ class Se2Graph {
     double turn = 0;
     for (std::size_t k = lo; k < hi; ++k) turn += circle_.step(pts[k]);
     if (turn <= M_PI / 2) {
-      ++cells_checked_;
       if (sweeper_.rotation(points_[i], circle_.theta[pts[lo]], turn, turn, &L.near, need_) >= need_) return true;
       if (hi - lo == 1) return false;
     }
@@ -881,7 +876,7 @@ class Se2Graph {
   mutable std::vector<std::vector<std::pair<std::size_t, double>>> extra_;
   mutable std::vector<std::int8_t> gap_;
   mutable std::vector<Local> local_;
-  mutable std::size_t added_edges_ = 0, rotation_edges_ = 0, cells_checked_ = 0;
+  mutable std::size_t added_edges_ = 0, rotation_edges_ = 0;
 
 };
 

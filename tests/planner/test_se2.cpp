@@ -12,6 +12,7 @@
 
 #include "freeway/core/motion_check.hpp"
 #include "freeway/core/plan.hpp"
+#include "freeway/core/predicates.hpp"
 #include "freeway/core/scenario.hpp"
 #include "freeway/planner/cso.hpp"
 #include "freeway/planner/planner.hpp"
@@ -60,6 +61,12 @@ void expect_sound(const fw::Scenario& s, const fw::Plan& p, const std::string& w
       EXPECT_EQ(a.position(), b.position()) << what << " segment " << i;
       EXPECT_LT(std::abs(std::remainder(b.theta - a.theta, 2 * M_PI)), M_PI) << what << " segment " << i;
     }
+  }
+  // Consecutive translations are merged when collinear and in one direction.
+  for (std::size_t i = 1; i < p.motions.size(); ++i) {
+    if (p.motions[i - 1] != fw::Motion::translate || p.motions[i] != fw::Motion::translate) continue;
+    const fw::Vec2 a = p.waypoints[i - 1].position(), b = p.waypoints[i].position(), c = p.waypoints[i + 1].position();
+    EXPECT_FALSE(fw::orient2d(a, b, c) == 0 && fw::dot(b - a, c - b) > 0) << what << " segments " << i - 1 << ", " << i;
   }
   const fw::MotionCheck c = fw::check_motion(s, p.waypoints, p.motions);
   EXPECT_TRUE(c.collision_free || c.penetration <= 1e-9)
