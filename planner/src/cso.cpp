@@ -22,19 +22,15 @@ inline double ms_since(Clock::time_point t0) {
 }
 
 /// The roadmap graph plus a start and a goal node (ids n and n + 1) and their edges,
-/// presented through the search family's graph interface without copying the roadmap.
+/// presented through the search family's graph interface without copying the roadmap
+/// and without per-node arrays: a roadmap node finds its edge to the start or goal by
+/// binary search in their connection lists (sorted by node, as connections() returns).
 class QueryGraph {
  public:
-  QueryGraph(const AdjacencyGraph& base, Vec2 start, Vec2 goal) : base_(base), n_(base.node_count()), start_(start), goal_(goal),
-        to_start_(n_, -1.0), to_goal_(n_, -1.0) {}
-  void connect_start(std::size_t u, double w) {
-    from_start_.emplace_back(u, w);
-    to_start_[u] = w;
-  }
-  void connect_goal(std::size_t u, double w) {
-    from_goal_.emplace_back(u, w);
-    to_goal_[u] = w;
-  }
+  using Connections = std::vector<std::pair<std::size_t, double>>;
+  QueryGraph(const AdjacencyGraph& base, Vec2 start, Vec2 goal, const Connections& from_start,
+             const Connections& from_goal)
+      : base_(base), n_(base.node_count()), start_(start), goal_(goal), from_start_(from_start), from_goal_(from_goal) {}
   void connect_direct(double w) { direct_ = w; }
 
   std::size_t node_count() const { return n_ + 2; }
@@ -43,8 +39,8 @@ class QueryGraph {
   void for_each_neighbor(std::size_t u, F&& f) const {
     if (u < n_) {
       base_.for_each_neighbor(u, f);
-      if (to_start_[u] >= 0) f(n_, to_start_[u]);
-      if (to_goal_[u] >= 0) f(n_ + 1, to_goal_[u]);
+      if (const double w = find(from_start_, u); w >= 0) f(n_, w);
+      if (const double w = find(from_goal_, u); w >= 0) f(n_ + 1, w);
       return;
     }
     const auto& list = u == n_ ? from_start_ : from_goal_;
@@ -65,11 +61,18 @@ class QueryGraph {
   }
 
  private:
+  /// The length of u's entry in a connection list, or -1.
+  static double find(const Connections& list, std::size_t u) {
+    const auto it = std::lower_bound(list.begin(), list.end(), u,
+                                     [](const std::pair<std::size_t, double>& e, std::size_t v) { return e.first < v; });
+    return it != list.end() && it->first == u ? it->second : -1.0;
+  }
+
   const AdjacencyGraph& base_;
   std::size_t n_;
   Vec2 start_, goal_;
-  std::vector<double> to_start_, to_goal_;
-  std::vector<std::pair<std::size_t, double>> from_start_, from_goal_;
+  const Connections& from_start_;
+  const Connections& from_goal_;
   double direct_ = -1.0;
 };
 
@@ -166,13 +169,12 @@ CsoSpace::CsoSpace(const Scenario& scenario, double theta, double margin)
 CsoQueryResult CsoSpace::query(Vec2 start, Vec2 goal, SearchAlgorithm algorithm, std::size_t alternatives) const {
   const auto t0 = detail::Clock::now();
   CsoQueryResult out;
-  const CObstacleRegion& region = roadmap_.region();
-  if (!region.is_free(start)) {
+  if (!roadmap_.is_free(start)) {
     out.status = PlanStatus::invalid_start;
     out.query_ms = detail::ms_since(t0);
     return out;
   }
-  if (!region.is_free(goal)) {
+  if (!roadmap_.is_free(goal)) {
     out.status = PlanStatus::invalid_goal;
     out.query_ms = detail::ms_since(t0);
     return out;
@@ -183,22 +185,34 @@ CsoQueryResult CsoSpace::query(Vec2 start, Vec2 goal, SearchAlgorithm algorithm,
     out.query_ms = detail::ms_since(t0);
     return out;
   }
+  if (alternatives == 0 && (algorithm == SearchAlgorithm::astar || algorithm == SearchAlgorithm::dijkstra)) {
+    // Shortest paths: the roadmap's point-to-point search (bounded sweeps, connections
+    // checked when taken).
+    RoadmapPath p = roadmap_.shortest_path(start, goal, algorithm == SearchAlgorithm::astar);
+    out.expanded = p.expanded;
+    out.connections = std::move(p.connections);
+    if (p.found) {
+      out.status = PlanStatus::found;
+      out.path = std::move(p.points);
+      out.length = detail::polyline_length(out.path);
+    } else {
+      out.status = PlanStatus::no_path;
+    }
+    out.query_ms = detail::ms_since(t0);
+    return out;
+  }
   const AdjacencyGraph& base = roadmap_.graph();
-  detail::QueryGraph g(base, start, goal);
-  for (const auto& [u, w] : roadmap_.connections(start)) {
-    g.connect_start(u, w);
-    out.connections.emplace_back(start, base.position(u));
-  }
-  for (const auto& [u, w] : roadmap_.connections(goal)) {
-    g.connect_goal(u, w);
-    out.connections.emplace_back(goal, base.position(u));
-  }
+  const std::size_t s = base.node_count(), t = s + 1;
+  detail::QueryGraph::Connections from_start = roadmap_.connections(start), from_goal = roadmap_.connections(goal);
+  detail::QueryGraph g(base, start, goal, from_start, from_goal);
+  for (const auto& [u, w] : from_start) out.connections.emplace_back(start, base.position(u));
+  for (const auto& [u, w] : from_goal) out.connections.emplace_back(goal, base.position(u));
   if (roadmap_.segment_free(start, goal)) {
     g.connect_direct(distance(start, goal));
     out.connections.emplace_back(start, goal);
   }
-  const std::size_t s = base.node_count(), t = s + 1;
-  const SearchResult r = search(g, s, t, algorithm);
+  thread_local SearchWorkspace workspace;
+  const SearchResult r = search(g, s, t, algorithm, workspace);
   out.expanded = r.expanded;
   if (!r.found) {
     out.status = PlanStatus::no_path;

@@ -1,16 +1,19 @@
-#include "freeway/planner/budget.hpp"
 #include "freeway/planner/roadmap.hpp"
 
 #include <algorithm>
+#include <array>
+#include <atomic>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <functional>
 #include <limits>
 #include <numbers>
 #include <unordered_map>
 
 #include "freeway/core/predicates.hpp"
 #include "freeway/core/segment.hpp"
+#include "freeway/planner/budget.hpp"
 
 namespace freeway::planner {
 namespace detail {
@@ -19,6 +22,12 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr std::size_t kBins = 1024;  // angular occlusion bins per visibility sweep
+/// The first bound on a point-to-point shortest path, as a multiple of the straight-line
+/// distance (VisibilityRoadmap::shortest_path): on the MovingAI maps about three queries
+/// in four are no longer.
+constexpr double kFirstBound = 1.25;
+constexpr std::size_t kLandmarks = 16;  // landmarks of the A* heuristic (RoadmapIndex::build_landmarks)
+constexpr long kWideBins = 24;       // edges spanning more bins are tested by every candidate
 constexpr std::uint32_t kNoVertex = std::numeric_limits<std::uint32_t>::max();
 
 struct VecKey {
@@ -36,6 +45,95 @@ inline VecKey key_of(Vec2 p) {
   std::memcpy(&k.x, &x, sizeof x);
   std::memcpy(&k.y, &y, sizeof y);
   return k;
+}
+
+// ---- exact predicates with a cheap stage for grid coordinates -----------------------
+
+/// An integer of magnitude at most 2^25: differences of two such numbers and products of
+/// two differences are exact in double precision, and so is the difference of two such
+/// products (below 2^53).
+inline bool small_integer(double v) {
+  // Adding and removing 1.5 * 2^52 rounds a number below 2^51 to an integer.
+  return std::fabs(v) <= 0x1p25 && (v + 0x1.8p52) - 0x1.8p52 == v;
+}
+inline bool small_integer(Vec2 p) { return small_integer(p.x) && small_integer(p.y); }
+
+/// orient2d(a, b, c), the same exact sign, with cheap stages in front of the call: the
+/// floating-point filter (its bound rounded up from orient2d's (3 + 16 eps) eps to
+/// 2^-51); a zero factor in both products (a difference of two doubles is 0 only when
+/// they are equal, so both products are exactly 0: axis-parallel collinear triples); and,
+/// for integer coordinates of magnitude at most 2^25 (MovingAI maps and other grid
+/// worlds, whose many collinear triples defeat the filter), the determinant itself, which
+/// is then computed without rounding.
+inline int orient(Vec2 a, Vec2 b, Vec2 c) {
+  const double ux = a.x - c.x, vy = b.y - c.y, uy = a.y - c.y, vx = b.x - c.x;
+  const double l = ux * vy;
+  const double r = uy * vx;
+  const double det = l - r;
+  const double bound = 0x1p-51 * (std::fabs(l) + std::fabs(r)) + 0x1p-1000;
+  if (det > bound) return 1;
+  if (-det > bound) return -1;
+  if ((ux == 0 || vy == 0) && (uy == 0 || vx == 0)) return 0;
+  if (small_integer(a) && small_integer(b) && small_integer(c)) return (det > 0) - (det < 0);
+  return orient2d(a, b, c);
+}
+
+/// point_on_segment with orient.
+inline bool on_segment(Vec2 p, Vec2 a, Vec2 b) {
+  if (p.x < std::min(a.x, b.x) || p.x > std::max(a.x, b.x)) return false;
+  if (p.y < std::min(a.y, b.y) || p.y > std::max(a.y, b.y)) return false;
+  return orient(a, b, p) == 0;
+}
+
+inline bool lex_less(Vec2 p, Vec2 q) { return p.x < q.x || (p.x == q.x && p.y < q.y); }
+
+/// segment_contact (core/segment.hpp) with orient: the same classification.
+inline SegmentContact contact(Vec2 a, Vec2 b, Vec2 c, Vec2 d) {
+  if (a == b || c == d) return segment_contact(a, b, c, d);
+  if (std::max(a.x, b.x) < std::min(c.x, d.x) || std::max(c.x, d.x) < std::min(a.x, b.x) ||
+      std::max(a.y, b.y) < std::min(c.y, d.y) || std::max(c.y, d.y) < std::min(a.y, b.y)) {
+    return SegmentContact::disjoint;
+  }
+  const int o1 = orient(a, b, c);
+  const int o2 = orient(a, b, d);
+  if (o1 == 0 && o2 == 0) {
+    // Collinear: lexicographic order is the order along the line.
+    const Vec2 lo0 = lex_less(b, a) ? b : a, hi0 = lex_less(a, b) ? b : a;
+    const Vec2 lo1 = lex_less(d, c) ? d : c, hi1 = lex_less(c, d) ? d : c;
+    const Vec2 lo = lex_less(lo0, lo1) ? lo1 : lo0, hi = lex_less(hi1, hi0) ? hi1 : hi0;
+    if (lex_less(lo, hi)) return SegmentContact::overlapping;
+    return lo == hi ? SegmentContact::touching : SegmentContact::disjoint;
+  }
+  if (o1 * o2 > 0) return SegmentContact::disjoint;
+  const int o3 = orient(c, d, a);
+  const int o4 = orient(c, d, b);
+  if (o3 * o4 > 0) return SegmentContact::disjoint;
+  if (o1 != 0 && o2 != 0 && o3 != 0 && o4 != 0) return SegmentContact::crossing;
+  return SegmentContact::touching;
+}
+
+/// The bins k0..k1 (k0 <= k1 + 1, indices modulo kBins) as at most two ranges of
+/// [first, last] indices in 0..kBins-1; returns how many.
+inline int bin_ranges(long k0, long k1, std::size_t (&first)[2], std::size_t (&last)[2]) {
+  constexpr long n = static_cast<long>(kBins);
+  if (k1 < k0) return 0;
+  if (k1 - k0 >= n - 1) {
+    first[0] = 0;
+    last[0] = kBins - 1;
+    return 1;
+  }
+  long a = k0 % n;
+  if (a < 0) a += n;
+  const long b = a + (k1 - k0);
+  first[0] = static_cast<std::size_t>(a);
+  if (b < n) {
+    last[0] = static_cast<std::size_t>(b);
+    return 1;
+  }
+  last[0] = kBins - 1;
+  first[1] = 0;
+  last[1] = static_cast<std::size_t>(b - n);
+  return 2;
 }
 
 /// Sign of dot(w - u, Q - P) for four collinear points, exactly: along a line the
@@ -57,18 +155,28 @@ struct Occurrence {
   std::uint32_t ring;
 };
 
-/// Per-query mutable buffers (edge stamps, occlusion bins).
+/// Per-query mutable buffers (edge stamps, occlusion bins, the edges a sweep has met).
 struct Scratch {
   std::vector<std::uint32_t> stamp;       // per region edge
   std::vector<std::uint32_t> cell_stamp;  // per grid cell (sweeps only)
   std::uint32_t generation = 0;
   std::vector<double> bins;
   std::vector<std::uint32_t> ring_a, ring_b, visible_cells;
-  Scratch(std::size_t edges, std::size_t cells) : stamp(edges, 0), cell_stamp(cells, 0), bins(kBins, kInf) {}
+  /// Sweeps: the region edges met so far whose angular span (from the sweep's centre)
+  /// covers each bin; `wide` those spanning more than kWideBins bins, and those through
+  /// the centre, which every segment from the centre is tested against.
+  std::vector<std::vector<std::uint32_t>> bin_edges;
+  std::vector<std::uint32_t> bin_stamp;  // bin_edges[k] belongs to this sweep when == generation
+  std::vector<std::uint32_t> wide;
+  std::vector<double> edge_near2;  // per edge met: a lower bound of its squared distance from the centre
+  Scratch(std::size_t edges, std::size_t cells)
+      : stamp(edges, 0), cell_stamp(cells, 0), bins(kBins, kInf), bin_edges(cells > 0 ? kBins : 0),
+        bin_stamp(cells > 0 ? kBins : 0, 0), edge_near2(cells > 0 ? edges : 0, 0.0) {}
   void next() {
     if (++generation == 0) {
       std::fill(stamp.begin(), stamp.end(), 0);
       std::fill(cell_stamp.begin(), cell_stamp.end(), 0);
+      std::fill(bin_stamp.begin(), bin_stamp.end(), 0);
       generation = 1;
     }
   }
@@ -79,9 +187,16 @@ class RoadmapIndex {
   explicit RoadmapIndex(CObstacleRegion r) : region(std::move(r)) {
     index_vertices();
     build_grid();
+    build_slabs();
     build_nodes();
     build_edges();
+    build_arcs();
+    build_landmarks();
   }
+
+  /// Tells apart indexes for the per-thread query buffers (addresses may be reused).
+  const std::uint64_t instance = next_instance.fetch_add(1) + 1;
+  static inline std::atomic<std::uint64_t> next_instance{0};
 
   CObstacleRegion region;
   std::vector<Vec2> verts;
@@ -93,12 +208,35 @@ class RoadmapIndex {
   std::vector<Edge> edges;  // only those that can meet the free box
   std::vector<std::uint32_t> node_vertex, node_ring;
   AdjacencyGraph graph;
+  /// The graph's adjacency as one array (CSR), for the point-to-point search. `side`:
+  /// the side (+1 left, -1 right) of the directed line from the arc's node to `to` on
+  /// which every region corner at the node lies, 0 when they are not all on one side.
+  struct Arc {
+    std::uint32_t to;
+    std::int32_t side;
+    double weight;
+  };
+  std::vector<std::uint32_t> arc_begin;
+  std::vector<Arc> arcs;
+  /// Landmarks for the A* heuristic: roadmap distances from up to kLandmarks nodes, one
+  /// row of node_count() per landmark (infinity where unreachable).
+  std::size_t landmark_count = 0;
+  std::vector<double> landmark_dist;
 
   // Uniform grid over the free box.
   Vec2 g0{};
   double cw = 1.0, ch = 1.0, ex = 0.0, ey = 0.0;
   int nx = 1, ny = 1;
   std::vector<std::uint32_t> cell_edge_begin, cell_edges, cell_node_begin, cell_nodes;
+
+  /// Point location: every ring edge (also outside the free box) under each grid row its
+  /// y-range meets, each row's edges by decreasing right end.
+  struct SlabEdge {
+    Vec2 a, b;    // in ring direction
+    double max_x;
+  };
+  std::vector<std::uint32_t> slab_begin;
+  std::vector<SlabEdge> slab_edges;
 
   // ---- vertices and occurrences -------------------------------------------------
   void index_vertices() {
@@ -143,9 +281,9 @@ class RoadmapIndex {
     int side = 0;
     for (std::uint32_t k = occ_begin[v]; k < occ_begin[v + 1]; ++k) {
       const Occurrence& o = occs[k];
-      const int turn = orient2d(o.prev, c, o.next);
+      const int turn = orient(o.prev, c, o.next);
       if (turn < 0) return false;  // reflex region corner: every line through it enters
-      const int s1 = orient2d(P, Q, o.next), s2 = orient2d(P, Q, o.prev);
+      const int s1 = orient(P, Q, o.next), s2 = orient(P, Q, o.prev);
       int sd;
       if (turn > 0) {
         if (s1 >= 0 && s2 >= 0) {
@@ -177,41 +315,44 @@ class RoadmapIndex {
     const Vec2 c = verts[v];
     for (std::uint32_t k = occ_begin[v]; k < occ_begin[v + 1]; ++k) {
       const Occurrence& o = occs[k];
-      const int turn = orient2d(o.prev, c, o.next);
+      const int turn = orient(o.prev, c, o.next);
       if (turn > 0) {
-        if (orient2d(c, o.next, Q) > 0 && orient2d(c, o.prev, Q) < 0) return false;
+        if (orient(c, o.next, Q) > 0 && orient(c, o.prev, Q) < 0) return false;
       } else if (turn < 0) {
-        if (orient2d(c, o.prev, Q) < 0 || orient2d(c, o.next, Q) > 0) return false;
+        if (orient(c, o.prev, Q) < 0 || orient(c, o.next, Q) > 0) return false;
       } else {
-        if (orient2d(o.prev, o.next, Q) > 0) return false;
+        if (orient(o.prev, o.next, Q) > 0) return false;
       }
     }
     return true;
   }
 
   /// The closed segment [p, q] against one region edge: false when they prove it blocked.
-  /// tp / tq: p / q is a node and the segment must be tangent there.
-  bool edge_ok(const Edge& e, Vec2 p, Vec2 q, bool tp, bool tq) const {
+  /// tp / tq: p / q is a node and the segment must be tangent there. checked_p /
+  /// checked_q: the vertex at p / q whose tangency the caller has already established
+  /// (passes), not tested again.
+  bool edge_ok(const Edge& e, Vec2 p, Vec2 q, bool tp, bool tq, std::uint32_t checked_p = kNoVertex,
+               std::uint32_t checked_q = kNoVertex) const {
     const Vec2 a = verts[e.a], b = verts[e.b];
-    const SegmentContact c = segment_contact(p, q, a, b);
+    const SegmentContact c = contact(p, q, a, b);
     if (c == SegmentContact::disjoint) return true;
     if (c == SegmentContact::crossing) return false;
     for (int k = 0; k < 2; ++k) {
       const std::uint32_t vid = k == 0 ? e.a : e.b;
       const Vec2 x = verts[vid];
-      if (!point_on_segment(x, p, q)) continue;
+      if (!on_segment(x, p, q)) continue;
       bool ok;
       if (x == p) {
-        ok = tp ? passes(vid, p, q) : leaves(vid, q);
+        ok = tp ? (vid == checked_p || passes(vid, p, q)) : leaves(vid, q);
       } else if (x == q) {
-        ok = tq ? passes(vid, q, p) : leaves(vid, p);
+        ok = tq ? (vid == checked_q || passes(vid, q, p)) : leaves(vid, p);
       } else {
         ok = passes(vid, p, q);
       }
       if (!ok) return false;
     }
-    if (!(p == a) && !(p == b) && point_on_segment(p, a, b) && orient2d(a, b, q) > 0) return false;
-    if (!(q == a) && !(q == b) && point_on_segment(q, a, b) && orient2d(a, b, p) > 0) return false;
+    if (!(p == a) && !(p == b) && on_segment(p, a, b) && orient(a, b, q) > 0) return false;
+    if (!(q == a) && !(q == b) && on_segment(q, a, b) && orient(a, b, p) > 0) return false;
     return true;
   }
 
@@ -290,6 +431,53 @@ class RoadmapIndex {
 
   std::size_t cell_count() const { return static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny); }
 
+  void build_slabs() {
+    std::vector<std::uint32_t> count(static_cast<std::size_t>(ny) + 1, 0);
+    auto for_each_ring_edge = [&](auto&& f) {
+      for (const Polygon& ring : region.rings) {
+        const auto& v = ring.vertices;
+        for (std::size_t i = 0; i < v.size(); ++i) f(v[i], v[(i + 1) % v.size()]);
+      }
+    };
+    for_each_ring_edge([&](Vec2 a, Vec2 b) {
+      for (int r = row(std::min(a.y, b.y)); r <= row(std::max(a.y, b.y)); ++r) ++count[static_cast<std::size_t>(r) + 1];
+    });
+    for (std::size_t r = 0; r < static_cast<std::size_t>(ny); ++r) count[r + 1] += count[r];
+    slab_begin = count;
+    slab_edges.resize(count.back());
+    for_each_ring_edge([&](Vec2 a, Vec2 b) {
+      for (int r = row(std::min(a.y, b.y)); r <= row(std::max(a.y, b.y)); ++r) {
+        slab_edges[count[static_cast<std::size_t>(r)]++] = {a, b, std::max(a.x, b.x)};
+      }
+    });
+    for (std::size_t r = 0; r < static_cast<std::size_t>(ny); ++r) {
+      std::sort(slab_edges.begin() + slab_begin[r], slab_edges.begin() + slab_begin[r + 1],
+                [](const SlabEdge& e, const SlabEdge& f) { return e.max_x > f.max_x; });
+    }
+  }
+
+  /// CObstacleRegion::locate(p) for p inside the free box, from p's row alone: an edge
+  /// that p lies on, or whose crossing with p's horizontal line counts for the winding
+  /// number (the crossing lies right of p), has p.y in its y-range and reaches p.x.
+  PointLocation locate(Vec2 p) const {
+    const auto r = static_cast<std::size_t>(row(p.y));
+    long winding = 0;
+    for (std::uint32_t i = slab_begin[r]; i < slab_begin[r + 1]; ++i) {
+      const SlabEdge& e = slab_edges[i];
+      if (e.max_x < p.x) break;
+      const Vec2 a = e.a, b = e.b;
+      if (on_segment(p, a, b)) return PointLocation::boundary;
+      if (a.y <= p.y) {
+        if (b.y > p.y && orient(a, b, p) > 0) ++winding;
+      } else if (b.y <= p.y && orient(a, b, p) < 0) {
+        --winding;
+      }
+    }
+    return winding != 0 ? PointLocation::inside : PointLocation::outside;
+  }
+
+  bool is_free(Vec2 p) const { return region.free_box.contains(p) && locate(p) != PointLocation::inside; }
+
   std::size_t cell_of(Vec2 p) const {
     return static_cast<std::size_t>(row(p.y)) * static_cast<std::size_t>(nx) + static_cast<std::size_t>(col(p.x));
   }
@@ -301,7 +489,7 @@ class RoadmapIndex {
       if (!fb.contains(verts[v])) continue;
       bool convex = true;
       for (std::uint32_t k = occ_begin[v]; k < occ_begin[v + 1] && convex; ++k) {
-        convex = orient2d(occs[k].prev, verts[v], occs[k].next) > 0;
+        convex = orient(occs[k].prev, verts[v], occs[k].next) > 0;
       }
       if (!convex) continue;
       node_vertex.push_back(v);
@@ -341,6 +529,13 @@ class RoadmapIndex {
   }
 
   // ---- visibility sweep ---------------------------------------------------------------
+  /// Pseudo-angle of the direction (dx, dy) in [0, 4): monotone in atan2 over the full turn.
+  static double pseudo(double dx, double dy) {
+    const double t = dy / (std::abs(dx) + std::abs(dy));
+    return dx >= 0 ? (dy >= 0 ? t : 4.0 + t) : 2.0 - t;
+  }
+  static constexpr double kPer = static_cast<double>(kBins) / 4.0;  // bins per pseudo-angle unit
+
   /// Calls f(node) for every node that may be visible from s: nodes are skipped only when
   /// a region edge provably separates them from s (the segment would cross that edge
   /// properly). The sweep floods outwards over grid cells in square rings around s and
@@ -350,38 +545,60 @@ class RoadmapIndex {
   /// Occlusion is kept per angular bin (a pseudo-angle, monotone in the true angle): the
   /// squared distance beyond which a region edge spanning the whole bin blocks every ray
   /// of the bin. Margins of 1e-9 (angle) and 1e-12 (relative distance) keep the pruning
-  /// on the safe side of rounding; every candidate is then tested exactly.
+  /// on the safe side of rounding; every candidate is then tested exactly, with
+  /// sweep_free().
   ///
   /// With `tangent_at` set to a node's vertex, only directions along which a segment can
   /// be tangent there are swept (both it and its opposite must avoid every region
   /// corner at the vertex): the other bins start out blocked.
+  ///
+  /// With `max_d2` finite, cells farther than sqrt(max_d2) from s (all of their points)
+  /// are not entered and only nodes within it are offered: every node within that
+  /// distance that the unbounded sweep offers, since the cells along a segment from s lie
+  /// no farther than its end.
   template <class F>
-  void for_each_candidate(Vec2 s, Scratch& sc, F&& f, std::uint32_t tangent_at = kNoVertex) const {
+  void for_each_candidate(Vec2 s, Scratch& sc, F&& f, std::uint32_t tangent_at = kNoVertex, double max_d2 = kInf) const {
     std::fill(sc.bins.begin(), sc.bins.end(), kInf);
+    sc.wide.clear();
     sc.next();
     const std::uint32_t gen = sc.generation;
-    constexpr double per = static_cast<double>(kBins) / 4.0;  // bins per pseudo-angle unit
-    // Pseudo-angle in [0, 4): monotone in atan2 over the full turn.
-    auto pseudo = [](double dx, double dy) {
-      const double t = dy / (std::abs(dx) + std::abs(dy));
-      return dx >= 0 ? (dy >= 0 ? t : 4.0 + t) : 2.0 - t;
-    };
     auto bin_of = [&](double a) {
-      const long k = static_cast<long>(std::floor(a * per));
+      const long k = static_cast<long>(std::floor(a * kPer));
       return static_cast<std::size_t>(((k % static_cast<long>(kBins)) + static_cast<long>(kBins)) % static_cast<long>(kBins));
     };
     auto block = [&](double lo, double hi, double D) {  // bins inside (lo, hi), lo < hi < lo + 4
-      const long k0 = static_cast<long>(std::ceil((lo + 1e-9) * per));
-      const long k1 = static_cast<long>(std::floor((hi - 1e-9) * per)) - 1;
-      for (long k = k0; k <= k1; ++k) {
-        double& bin = sc.bins[static_cast<std::size_t>(k % static_cast<long>(kBins))];
-        bin = std::min(bin, D);
+      const long k0 = static_cast<long>(std::ceil((lo + 1e-9) * kPer));
+      const long k1 = static_cast<long>(std::floor((hi - 1e-9) * kPer)) - 1;
+      std::size_t first[2], last[2];
+      const int n = bin_ranges(k0, k1, first, last);
+      for (int r = 0; r < n; ++r) {
+        for (std::size_t k = first[r]; k <= last[r]; ++k) sc.bins[k] = std::min(sc.bins[k], D);
+      }
+    };
+    // Files edge `id` under every bin its closed span [lo, hi] meets (with the angle margin).
+    auto file = [&](std::uint32_t id, double lo, double hi) {
+      const long k0 = static_cast<long>(std::floor((lo - 1e-9) * kPer));
+      const long k1 = static_cast<long>(std::floor((hi + 1e-9) * kPer));
+      if (k1 - k0 >= kWideBins) {
+        sc.wide.push_back(id);
+        return;
+      }
+      std::size_t first[2], last[2];
+      const int n = bin_ranges(k0, k1, first, last);
+      for (int r = 0; r < n; ++r) {
+        for (std::size_t k = first[r]; k <= last[r]; ++k) {
+          if (sc.bin_stamp[k] != gen) {
+            sc.bin_stamp[k] = gen;
+            sc.bin_edges[k].clear();
+          }
+          sc.bin_edges[k].push_back(id);
+        }
       }
     };
     if (tangent_at != kNoVertex) {
       for (std::uint32_t k = occ_begin[tangent_at]; k < occ_begin[tangent_at + 1]; ++k) {
         const Occurrence& o = occs[k];
-        if (orient2d(o.prev, s, o.next) <= 0) continue;
+        if (orient(o.prev, s, o.next) <= 0) continue;
         // The corner runs counter-clockwise from next to prev (below half a turn).
         for (const double sign : {1.0, -1.0}) {
           const double a0 = pseudo(sign * (o.next.x - s.x), sign * (o.next.y - s.y));
@@ -391,15 +608,37 @@ class RoadmapIndex {
         }
       }
     }
-    auto add_edge = [&](const Edge& e) {
+    auto add_edge = [&](std::uint32_t id) {
+      const Edge& e = edges[id];
       Vec2 a = verts[e.a], b = verts[e.b];
-      const int o = orient2d(s, a, b);
-      if (o == 0) return;
+      {
+        // Squared distance from s to the edge, lowered by far more than its rounding.
+        const Vec2 ab = b - a, as = s - a;
+        const double len2 = norm2(ab);
+        const double t = len2 > 0 ? std::clamp((as.x * ab.x + as.y * ab.y) / len2, 0.0, 1.0) : 0.0;
+        const double d = std::sqrt(norm2(as - ab * t));
+        const double slack = 1e-12 * (std::abs(as.x) + std::abs(as.y) + std::abs(ab.x) + std::abs(ab.y));
+        const double lower = std::max(0.0, d * (1.0 - 1e-12) - slack);
+        sc.edge_near2[id] = lower * lower * (1.0 - 1e-12);
+      }
+      const int o = orient(s, a, b);
+      if (o == 0) {
+        // On a line through s: no angular width, nothing to block. An edge through s
+        // meets every segment from s; one beside s, the segments along its direction.
+        if (on_segment(s, a, b)) {
+          sc.wide.push_back(id);
+        } else {
+          const double t = pseudo(a.x - s.x, a.y - s.y);
+          file(id, t, t);
+        }
+        return;
+      }
       if (o < 0) std::swap(a, b);
       const double aa = pseudo(a.x - s.x, a.y - s.y);
       double ab = pseudo(b.x - s.x, b.y - s.y);
       if (ab < aa) ab += 4.0;
       block(aa, ab, std::max(norm2(a - s), norm2(b - s)) * (1.0 + 1e-12));
+      file(id, aa, ab);
     };
     const int cx = col(s.x), cy = row(s.y);
     auto ring_of = [&](int x, int y) { return std::max(std::abs(x - cx), std::abs(y - cy)); };
@@ -410,21 +649,33 @@ class RoadmapIndex {
       const double dx = s.x < x0 ? x0 - s.x : (s.x > x1 ? s.x - x1 : 0.0);
       const double dy = s.y < y0 ? y0 - s.y : (s.y > y1 ? s.y - y1 : 0.0);
       const double near2 = (dx * dx + dy * dy) * (1.0 - 1e-12);
-      // Angular span of the cell (it does not contain s, so it is below half a turn).
-      const double c = pseudo(0.5 * (x0 + x1) - s.x, 0.5 * (y0 + y1) - s.y);
-      double lo = 8, hi = -8;
-      for (const Vec2 q : {Vec2{x0, y0}, Vec2{x1, y0}, Vec2{x1, y1}, Vec2{x0, y1}}) {
-        double a = pseudo(q.x - s.x, q.y - s.y) - c;
-        if (a > 2.0) a -= 4.0;
-        if (a < -2.0) a += 4.0;
-        lo = std::min(lo, a);
-        hi = std::max(hi, a);
-      }
-      const long k0 = static_cast<long>(std::floor((c + lo - 1e-9) * per));
-      const long k1 = static_cast<long>(std::floor((c + hi + 1e-9) * per));
-      for (long k = k0; k <= k1; ++k) {
-        if (sc.bins[static_cast<std::size_t>(((k % static_cast<long>(kBins)) + static_cast<long>(kBins)) % static_cast<long>(kBins))] > near2) {
-          return true;
+      if (near2 > max_d2) return false;
+      // Angular span of the cell (it does not contain s, so it is below half a turn): it
+      // runs counter-clockwise from corner A to corner B, which depend on where s lies
+      // among the nine regions around the cell (ix, iy = 0 before, 1 within, 2 after the
+      // cell's x / y range; (1, 1) cannot occur).
+      const int ix = s.x < x0 ? 0 : (s.x > x1 ? 2 : 1), iy = s.y < y0 ? 0 : (s.y > y1 ? 2 : 1);
+      // Corners as (x index, y index): 0 = x0 / y0, 1 = x1 / y1; per region iy * 3 + ix.
+      static constexpr int kA[9][2] = {{1, 0}, {1, 0}, {1, 1}, {0, 0}, {0, 0}, {1, 1}, {0, 0}, {0, 1}, {0, 1}};
+      static constexpr int kB[9][2] = {{0, 1}, {0, 0}, {0, 0}, {0, 1}, {0, 0}, {1, 0}, {1, 1}, {1, 1}, {1, 0}};
+      const int region_of_s = iy * 3 + ix;
+      const double ax = kA[region_of_s][0] ? x1 : x0, ay = kA[region_of_s][1] ? y1 : y0;
+      const double bx = kB[region_of_s][0] ? x1 : x0, by = kB[region_of_s][1] ? y1 : y0;
+      const double lo = pseudo(ax - s.x, ay - s.y);
+      double hi = pseudo(bx - s.x, by - s.y);
+      if (hi < lo) hi += 4.0;
+      const long k0 = static_cast<long>(std::floor((lo - 1e-9) * kPer));
+      const long k1 = static_cast<long>(std::floor((hi + 1e-9) * kPer));
+      std::size_t first[2], last[2];
+      const int n = bin_ranges(k0, k1, first, last);
+      const double* bins = sc.bins.data();
+      for (int r = 0; r < n; ++r) {
+        std::size_t k = first[r];
+        for (; k + 4 <= last[r] + 1; k += 4) {
+          if ((bins[k] > near2) | (bins[k + 1] > near2) | (bins[k + 2] > near2) | (bins[k + 3] > near2)) return true;
+        }
+        for (; k <= last[r]; ++k) {
+          if (bins[k] > near2) return true;
         }
       }
       return false;
@@ -448,7 +699,7 @@ class RoadmapIndex {
           const std::uint32_t id = cell_edges[i];
           if (sc.stamp[id] == gen) continue;
           sc.stamp[id] = gen;
-          add_edge(edges[id]);
+          add_edge(id);
         }
         for (int ddy = -1; ddy <= 1; ++ddy) {
           for (int ddx = -1; ddx <= 1; ++ddx) {
@@ -469,6 +720,7 @@ class RoadmapIndex {
           const Vec2 w = verts[node_vertex[u]];
           const double d2 = norm2(w - s);
           if (d2 > 0 && d2 > sc.bins[bin_of(pseudo(w.x - s.x, w.y - s.y))]) continue;
+          if (d2 > max_d2) continue;
           f(u);
         }
       }
@@ -477,9 +729,42 @@ class RoadmapIndex {
     }
   }
 
+  /// Inside a for_each_candidate(s, sc, ...) callback: segment_free(s, q, ts, tq) for the
+  /// offered candidate q, tested against the edges the sweep has met along q's direction
+  /// only. Those are all that can meet [s, q] when q may be visible: an edge meeting the
+  /// segment at x != s lies in a cell the segment passes through, every such cell lies
+  /// in a ring up to q's and is entered and visible (an edge spanning a whole bin nearer
+  /// than the cell would cross the segment properly), so the edge was met, and its
+  /// angular span, filed with the 1e-9 margin, covers q's direction; edges through s
+  /// and the widest ones are tested for every candidate. Edges farther from s than q
+  /// (by a lower bound of their distance) cannot meet the segment and are skipped.
+  bool sweep_free(const Scratch& sc, Vec2 s, Vec2 q, bool ts, bool tq, std::uint32_t checked_s = kNoVertex,
+                  std::uint32_t checked_q = kNoVertex) const {
+    if (s == q) return true;
+    // An edge meeting [s, q] lies no farther from s than q does.
+    const double d2 = norm2(q - s);
+    for (const std::uint32_t id : sc.wide) {
+      if (sc.edge_near2[id] > d2) continue;
+      if (!edge_ok(edges[id], s, q, ts, tq, checked_s, checked_q)) return false;
+    }
+    const double t = pseudo(q.x - s.x, q.y - s.y);
+    std::size_t first[2], last[2];
+    const int n = bin_ranges(static_cast<long>(std::floor((t - 1e-9) * kPer)),
+                             static_cast<long>(std::floor((t + 1e-9) * kPer)), first, last);
+    for (int r = 0; r < n; ++r) {
+      for (std::size_t k = first[r]; k <= last[r]; ++k) {
+        if (sc.bin_stamp[k] != sc.generation) continue;
+        for (const std::uint32_t id : sc.bin_edges[k]) {
+          if (sc.edge_near2[id] > d2) continue;
+          if (!edge_ok(edges[id], s, q, ts, tq, checked_s, checked_q)) return false;
+        }
+      }
+    }
+    return true;
+  }
+
   void build_edges() {
     Scratch sc(edges.size(), cell_count());
-    Scratch seg(edges.size(), 0);
     for (std::uint32_t u = 0; u < node_vertex.size(); ++u) {
       check_budget();
       const std::uint32_t vu = node_vertex[u];
@@ -487,21 +772,310 @@ class RoadmapIndex {
       for_each_candidate(
           p, sc,
           [&](std::uint32_t w) {
-        if (w <= u) return;
-        const std::uint32_t vw = node_vertex[w];
-        const Vec2 q = verts[vw];
-        if (!passes(vu, p, q) || !passes(vw, q, p)) return;
-        if (!segment_free(p, q, true, true, seg)) return;
-        graph.add_edge(u, w, distance(p, q));
+            if (w <= u) return;
+            const std::uint32_t vw = node_vertex[w];
+            const Vec2 q = verts[vw];
+            if (!passes(vu, p, q) || !passes(vw, q, p)) return;
+            if (!sweep_free(sc, p, q, true, true, vu, vw)) return;
+            graph.add_edge(u, w, distance(p, q));
           },
           vu);
     }
   }
 
-  std::vector<std::pair<std::size_t, double>> connections(Vec2 p) const {
-    std::vector<std::pair<std::size_t, double>> out;
-    Scratch sc(edges.size(), cell_count());
-    Scratch seg(edges.size(), 0);
+  void build_arcs() {
+    const std::size_t n = graph.node_count();
+    arc_begin.assign(n + 1, 0);
+    for (std::size_t u = 0; u < n; ++u) arc_begin[u + 1] = arc_begin[u] + static_cast<std::uint32_t>(graph.edges(u).size());
+    arcs.reserve(arc_begin.back());
+    for (std::size_t u = 0; u < n; ++u) {
+      const Vec2 p = verts[node_vertex[u]];
+      for (const AdjacencyGraph::Edge& e : graph.edges(u)) {
+        const int side = corner_side(node_vertex[u], p, verts[node_vertex[e.to]]);
+        arcs.push_back({static_cast<std::uint32_t>(e.to), side, e.weight});
+      }
+    }
+  }
+
+  /// Roadmap distances from landmarks chosen farthest first: the first is node 0, each
+  /// next the node farthest (by roadmap distance) from those chosen, a node none of them
+  /// reaches first (lowest id among equals).
+  void build_landmarks() {
+    const std::size_t n = node_vertex.size();
+    if (n == 0) return;
+    std::vector<double> nearest(n, kInf);
+    std::vector<double> dist;
+    using Item = std::pair<double, std::uint32_t>;
+    std::vector<Item> heap;
+    std::uint32_t next = 0;
+    for (std::size_t k = 0; k < kLandmarks; ++k) {
+      dist.assign(n, kInf);
+      dist[next] = 0.0;
+      heap.assign(1, {0.0, next});
+      std::size_t settled = 0;
+      while (!heap.empty()) {
+        std::pop_heap(heap.begin(), heap.end(), std::greater<>());
+        const auto [d, u] = heap.back();
+        heap.pop_back();
+        if (d > dist[u]) continue;
+        if (++settled % 1024 == 0) check_budget();
+        for (std::uint32_t i = arc_begin[u]; i < arc_begin[u + 1]; ++i) {
+          const double dv = d + arcs[i].weight;
+          if (dv < dist[arcs[i].to]) {
+            dist[arcs[i].to] = dv;
+            heap.push_back({dv, arcs[i].to});
+            std::push_heap(heap.begin(), heap.end(), std::greater<>());
+          }
+        }
+      }
+      landmark_dist.insert(landmark_dist.end(), dist.begin(), dist.end());
+      ++landmark_count;
+      for (std::size_t v = 0; v < n; ++v) nearest[v] = std::min(nearest[v], dist[v]);
+      std::size_t far = 0;
+      for (std::size_t v = 1; v < n; ++v) {
+        if (nearest[v] > nearest[far]) far = v;
+      }
+      if (!(nearest[far] > 0)) break;  // every node is a landmark already
+      next = static_cast<std::uint32_t>(far);
+    }
+  }
+
+  /// The side of the directed line a -> b (a != b, through vertex v: v is at a or b) on
+  /// which every region corner at v lies: +1 left, -1 right, 0 when they are not all on
+  /// one side.
+  int corner_side(std::uint32_t v, Vec2 a, Vec2 b) const {
+    int side = 0;
+    for (std::uint32_t k = occ_begin[v]; k < occ_begin[v + 1]; ++k) {
+      const int s1 = orient(a, b, occs[k].next), s2 = orient(a, b, occs[k].prev);
+      const int sd = s1 != 0 ? s1 : s2;
+      if (sd == 0 || (s1 != 0 && s2 != 0 && s1 != s2) || (side != 0 && side != sd)) return 0;
+      side = sd;
+    }
+    return side;
+  }
+
+  /// Per-thread query buffers for this index, kept by the thread for its next query on
+  /// the same index: sweep scratches for a start and a goal, a segment scratch, the
+  /// search workspace and per-node candidate lengths (valid where stamped).
+  struct QueryBuffers {
+    Scratch sweep, goal_sweep, segment;
+    SearchWorkspace search;
+    std::vector<double> start_len, goal_len;
+    std::vector<std::uint32_t> start_stamp, goal_stamp;
+    std::uint32_t stamp = 0;
+    std::vector<std::uint32_t> start_nodes, goal_nodes;
+    std::vector<double> h;  // per node: the heuristic, valid where h_stamp == stamp
+    std::vector<std::uint32_t> h_stamp;
+  };
+  QueryBuffers& buffers() const {
+    struct Cache {
+      std::uint64_t owner = 0;
+      std::unique_ptr<QueryBuffers> buffers;
+    };
+    thread_local Cache cache;
+    if (cache.owner != instance || !cache.buffers) {
+      const std::size_t n = node_vertex.size();
+      cache.buffers.reset(new QueryBuffers{Scratch(edges.size(), cell_count()), Scratch(edges.size(), cell_count()),
+                                           Scratch(edges.size(), 0), SearchWorkspace(), std::vector<double>(n, 0.0),
+                                           std::vector<double>(n, 0.0), std::vector<std::uint32_t>(n, 0),
+                                           std::vector<std::uint32_t>(n, 0), 0, {}, {}, std::vector<double>(n, 0.0),
+                                           std::vector<std::uint32_t>(n, 0)});
+      cache.owner = instance;
+    }
+    return *cache.buffers;
+  }
+
+  /// One bounded round of a point-to-point shortest path (see
+  /// VisibilityRoadmap::shortest_path): the start's and goal's tangent candidates within
+  /// sqrt(max_d2) from their sweeps, then A* (Dijkstra without the heuristic) in which a
+  /// candidate connection is checked exactly only when the search takes it: a start
+  /// candidate when it comes off the open list, a goal connection when the goal entry
+  /// it made does. Entries are node ids below n + 1 (the goal is n), start candidates
+  /// offset by n + 1, goal entries through node u by 2 (n + 1).
+  void shortest_round(Vec2 s, Vec2 g, bool astar, double max_d2, RoadmapPath& out) const {
+    QueryBuffers& b = buffers();
+    const auto n = static_cast<std::uint32_t>(node_vertex.size());
+    if (++b.stamp == 0) {
+      std::fill(b.start_stamp.begin(), b.start_stamp.end(), 0);
+      std::fill(b.goal_stamp.begin(), b.goal_stamp.end(), 0);
+      std::fill(b.h_stamp.begin(), b.h_stamp.end(), 0);
+      b.stamp = 1;
+    }
+    const std::uint32_t stamp = b.stamp;
+    std::vector<std::uint32_t>& start_nodes = b.start_nodes;
+    std::vector<std::uint32_t>& goal_nodes = b.goal_nodes;
+    start_nodes.clear();
+    goal_nodes.clear();
+    auto collect = [&](Vec2 p, Scratch& sc, std::vector<double>& len, std::vector<std::uint32_t>& stamps,
+                       std::vector<std::uint32_t>* list) {
+      for_each_candidate(p, sc, [&](std::uint32_t w) {
+        const std::uint32_t vw = node_vertex[w];
+        const Vec2 q = verts[vw];
+        if (!(p == q) && !passes(vw, q, p)) return;
+        len[w] = distance(p, q);
+        stamps[w] = stamp;
+        if (list) list->push_back(w);
+      }, kNoVertex, max_d2);
+    };
+    collect(s, b.sweep, b.start_len, b.start_stamp, &start_nodes);
+    collect(g, b.goal_sweep, b.goal_len, b.goal_stamp, &goal_nodes);
+    auto verified = [&](Vec2 p, const Scratch& sc, std::uint32_t w) {
+      const std::uint32_t vw = node_vertex[w];
+      const Vec2 q = verts[vw];
+      return p == q || sweep_free(sc, p, q, false, true, kNoVertex, vw);
+    };
+
+    SearchWorkspace& ws = b.search;
+    ws.begin(n + 1);
+    const std::uint32_t start_base = n + 1, goal_base = 2 * (n + 1);
+    // The heuristic: the larger of the straight-line distance and, per landmark L,
+    // d(L, goal) - d(L, u), where d(L, goal) is the least d(L, w) + |w goal| over the goal
+    // candidates w (a superset of its connections, so no more than the distance) and
+    // d(L, u) the roadmap distance (no less than the distance with the goal's
+    // connections): a lower bound by the triangle inequality, and consistent. Infinite
+    // when u reaches no goal candidate.
+    std::array<double, kLandmarks> to_goal{};
+    if (astar) {
+      for (std::size_t k = 0; k < landmark_count; ++k) {
+        const double* row = landmark_dist.data() + k * n;
+        double best = kInf;
+        for (const std::uint32_t w : goal_nodes) best = std::min(best, row[w] + b.goal_len[w]);
+        to_goal[k] = best;
+      }
+    }
+    auto h = [&](std::uint32_t u) {
+      if (!astar) return 0.0;
+      if (b.h_stamp[u] != stamp) {
+        b.h_stamp[u] = stamp;
+        double best = distance(verts[node_vertex[u]], g);
+        for (std::size_t k = 0; k < landmark_count; ++k) {
+          const double du = landmark_dist[k * n + u];
+          if (du == kInf) continue;  // another component: no bound from this landmark
+          best = std::max(best, to_goal[k] - du);
+        }
+        b.h[u] = best;
+      }
+      return b.h[u];
+    };
+    for (const std::uint32_t w : start_nodes) {
+      const double hw = h(w);
+      if (hw == kInf) continue;
+      ws.push(b.start_len[w] + hw, static_cast<float>(hw), start_base + w);
+    }
+    std::size_t expanded = 1;  // the start
+    // A shortest path turns only around a region corner at its bend, which lies on the
+    // inner side of the turn for both segments (else the bend could be cut short, through
+    // free space): arcs turning the other way are skipped. Straight continuations are
+    // kept, and so is everything at a node whose corners lie on both sides.
+    auto expand = [&](std::uint32_t u) {
+      ++expanded;
+      check_budget();
+      const double gu = ws.state(u).g;
+      const std::uint32_t parent = ws.state(u).parent;
+      const Vec2 up = verts[node_vertex[u]];
+      const Vec2 from = parent == SearchWorkspace::none ? s : verts[node_vertex[parent]];
+      const int inner = from == up ? 0 : corner_side(node_vertex[u], from, up);
+      const Vec2 in = up - from;
+      for (std::uint32_t i = arc_begin[u]; i < arc_begin[u + 1]; ++i) {
+        const Arc& a = arcs[i];
+        if (inner != 0 && a.side != 0) {
+          // The turn's sign where the rounded cross product is clear by far more than
+          // its error; a turn not clear counts as straight (the arc is kept).
+          const Vec2 out_dir = verts[node_vertex[a.to]] - up;
+          const double l = in.x * out_dir.y, r = in.y * out_dir.x;
+          const double margin = 1e-12 * (std::fabs(l) + std::fabs(r));
+          const int turn = l - r > margin ? 1 : (r - l > margin ? -1 : 0);
+          if (turn != 0 && (turn != inner || turn != a.side)) continue;
+        }
+        const double gv = gu + a.weight;
+        SearchWorkspace::NodeState& sv = ws.touch(a.to);
+        if (!(gv < sv.g)) continue;
+        if (ws.closed(a.to)) {
+          if (!(gv < sv.g - search_detail::kReopenTolerance * sv.g)) continue;
+          ws.reopen(a.to);
+        }
+        sv.g = gv;
+        sv.parent = u;
+        const double hv = h(a.to);
+        if (hv == kInf) continue;
+        ws.push(gv + hv, static_cast<float>(hv), a.to);
+      }
+      if (b.goal_stamp[u] == stamp) ws.push(gu + b.goal_len[u], 0.0f, goal_base + u);
+    };
+    while (!ws.heap_empty()) {
+      const auto id = static_cast<std::uint32_t>(ws.pop().node());
+      if (id < start_base) {
+        if (ws.closed(id)) continue;
+        ws.close(id);
+        expand(id);
+      } else if (id < goal_base) {
+        const std::uint32_t w = id - start_base;
+        const double c = b.start_len[w];
+        SearchWorkspace::NodeState& sw = ws.touch(w);
+        if (ws.closed(w) || !(c < sw.g)) continue;
+        if (!verified(s, b.sweep, w)) continue;
+        out.connections.emplace_back(s, verts[node_vertex[w]]);
+        sw.g = c;
+        sw.parent = SearchWorkspace::none;  // the start
+        ws.close(w);
+        expand(w);
+      } else {
+        const std::uint32_t u = id - goal_base;
+        if (!verified(g, b.goal_sweep, u)) continue;
+        out.connections.emplace_back(g, verts[node_vertex[u]]);
+        out.found = true;
+        out.length = ws.state(u).g + b.goal_len[u];
+        std::vector<Vec2>& pts = out.points;
+        pts.assign(1, g);
+        for (std::uint32_t v = u;; v = ws.state(v).parent) {
+          const Vec2 q = verts[node_vertex[v]];
+          if (!(pts.back() == q)) pts.push_back(q);
+          if (ws.state(v).parent == SearchWorkspace::none) break;
+        }
+        if (!(pts.back() == s)) pts.push_back(s);
+        std::reverse(pts.begin(), pts.end());
+        ++expanded;  // the goal
+        break;
+      }
+    }
+    out.expanded += expanded;
+  }
+
+  void shortest_path(Vec2 s, Vec2 g, bool astar, RoadmapPath& out) const {
+    out = RoadmapPath{};
+    const double direct = distance(s, g);
+    if (segment_free(s, g, false, false, buffers().segment)) {
+      out.found = true;
+      out.points = {s, g};
+      out.length = direct;
+      out.connections.emplace_back(s, g);
+      return;
+    }
+    // A bound U on the shortest length: connections up to R = (U + |s g|) / 2 suffice
+    // (a path with a longer one, to node w, costs at least |s w| + |w g| >=
+    // 2 |s w| - |s g| > U, likewise at the goal), so a path found no longer than U is
+    // shortest. Otherwise U becomes the length found (the next round is then shortest),
+    // or unbounded when there was none.
+    double bound = kFirstBound * direct;
+    for (;;) {
+      const double radius = 0.5 * (bound + direct);
+      // Widened against the rounding of squared distances.
+      const double max_d2 = std::isfinite(radius) ? radius * radius * (1.0 + 1e-9) : kInf;
+      out.found = false;
+      out.points.clear();
+      out.connections.clear();
+      shortest_round(s, g, astar, max_d2, out);
+      if (!std::isfinite(bound) || (out.found && out.length <= bound)) return;
+      bound = out.found ? out.length : kInf;
+    }
+  }
+
+  /// The connections of the free point p no longer than max_distance (every one of them).
+  void connections(Vec2 p, double max_distance, std::vector<std::pair<std::size_t, double>>& out) const {
+    out.clear();
+    Scratch& sc = buffers().sweep;
+    // Widened against the rounding of squared distances.
+    const double max_d2 = std::isfinite(max_distance) ? max_distance * max_distance * (1.0 + 1e-9) : kInf;
     for_each_candidate(p, sc, [&](std::uint32_t w) {
       const std::uint32_t vw = node_vertex[w];
       const Vec2 q = verts[vw];
@@ -510,11 +1084,10 @@ class RoadmapIndex {
         return;
       }
       if (!passes(vw, q, p)) return;
-      if (!segment_free(p, q, false, true, seg)) return;
+      if (!sweep_free(sc, p, q, false, true, kNoVertex, vw)) return;
       out.emplace_back(w, distance(p, q));
-    });
+    }, kNoVertex, max_d2);
     std::sort(out.begin(), out.end());
-    return out;
   }
 };
 
@@ -533,12 +1106,25 @@ std::size_t VisibilityRoadmap::edge_count() const { return index_->graph.edge_co
 std::size_t VisibilityRoadmap::node_ring(std::size_t u) const { return index_->node_ring[u]; }
 
 bool VisibilityRoadmap::segment_free(Vec2 p, Vec2 q) const {
-  detail::Scratch sc(index_->edges.size(), 0);
-  return index_->segment_free(p, q, false, false, sc);
+  return index_->segment_free(p, q, false, false, index_->buffers().segment);
 }
 
+bool VisibilityRoadmap::is_free(Vec2 p) const { return index_->is_free(p); }
+
 std::vector<std::pair<std::size_t, double>> VisibilityRoadmap::connections(Vec2 p) const {
-  return index_->connections(p);
+  std::vector<std::pair<std::size_t, double>> out;
+  index_->connections(p, std::numeric_limits<double>::infinity(), out);
+  return out;
+}
+
+void VisibilityRoadmap::connections(Vec2 p, double max_distance, std::vector<std::pair<std::size_t, double>>& out) const {
+  index_->connections(p, max_distance, out);
+}
+
+RoadmapPath VisibilityRoadmap::shortest_path(Vec2 start, Vec2 goal, bool heuristic) const {
+  RoadmapPath out;
+  index_->shortest_path(start, goal, heuristic, out);
+  return out;
 }
 
 std::vector<std::pair<Vec2, Vec2>> VisibilityRoadmap::edge_segments() const {

@@ -28,7 +28,10 @@ struct CsoQueryResult {
   std::vector<std::vector<Vec2>> alternatives;  ///< further distinct routes, best first
   std::size_t expanded = 0;        ///< nodes expanded by the search
   double query_ms = 0.0;           ///< connecting start and goal and searching
-  std::vector<std::pair<Vec2, Vec2>> connections;  ///< start/goal edges added for the query
+  /// Start/goal edges of the query: for shortest paths (A*, Dijkstra, no alternatives)
+  /// those the search took and found free (the direct segment alone when the start sees
+  /// the goal), otherwise every connection of the start and of the goal.
+  std::vector<std::pair<Vec2, Vec2>> connections;
 };
 
 /// Preprocessing for one (world, robot, orientation, margin): the C-obstacle region and
@@ -47,7 +50,10 @@ class CsoSpace {
   /// `alternatives` > 0 asks for up to that many further routes (Yen's k shortest paths
   /// with near-duplicates dropped: a candidate is kept only when its Hausdorff distance
   /// to every kept route is at least 5% of the shortest length, or 1% when it wraps a
-  /// different sequence of region rings).
+  /// different sequence of region rings). Shortest paths without alternatives use
+  /// VisibilityRoadmap::shortest_path (bounded sweeps, connections tested when taken,
+  /// landmark heuristic); the rest searches the roadmap with every connection of the
+  /// start and goal. Thread-safe: per-thread buffers.
   CsoQueryResult query(Vec2 start, Vec2 goal, SearchAlgorithm algorithm, std::size_t alternatives = 0) const;
 
   const CObstacleRegion& region() const { return roadmap_.region(); }

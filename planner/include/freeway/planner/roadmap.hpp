@@ -31,6 +31,17 @@ namespace detail {
 class RoadmapIndex;
 }
 
+/// A shortest path between two free points found by VisibilityRoadmap::shortest_path.
+struct RoadmapPath {
+  bool found = false;
+  std::vector<Vec2> points;  ///< start, bend points (roadmap nodes), goal; repeats dropped
+  double length = 0.0;       ///< the search's sum of segment lengths, metres
+  std::size_t expanded = 0;  ///< nodes expanded, over every round
+  /// The start and goal connections the search took and found free (the direct segment
+  /// when the start sees the goal).
+  std::vector<std::pair<Vec2, Vec2>> connections;
+};
+
 class VisibilityRoadmap {
  public:
   /// Builds the roadmap of `region` (nodes, tangent visibility edges weighted by their
@@ -53,10 +64,28 @@ class VisibilityRoadmap {
   /// pinch (see above). Preconditions: p and q are free (region().is_free).
   bool segment_free(Vec2 p, Vec2 q) const;
 
+  /// region().is_free(p), answered from the grid row of p instead of every ring edge.
+  bool is_free(Vec2 p) const;
+
   /// The nodes a path starting (or ending) at the free point p may go to directly:
   /// the segment is free and tangent at the node. Pairs of node and length (metres); a
   /// node at p itself comes with length 0.
   std::vector<std::pair<std::size_t, double>> connections(Vec2 p) const;
+  /// The connections of p no longer than `max_distance` metres (every one of them, and
+  /// none longer by more than a relative 1e-9; infinity: all), into `out`, sorted by
+  /// node. The sweep stops at that distance, so short queries do not pay for everything
+  /// p can see. Reuses per-thread buffers.
+  void connections(Vec2 p, double max_distance, std::vector<std::pair<std::size_t, double>>& out) const;
+
+  /// A shortest path (A* with the Euclidean heuristic, or Dijkstra when `heuristic` is
+  /// false) between the free points `start` and `goal`: the straight segment when it is
+  /// free; otherwise over the roadmap, in rounds with a bound U, first 1.25 times the
+  /// straight-line distance d: the start's and goal's connections up to (U + d) / 2 only
+  /// (a path through a longer one is longer than U), accepted when the path found is
+  /// no longer than U, else again with U = its length (or unbounded when none). The
+  /// connections come from the visibility sweeps without their exact test, which is
+  /// made only for those the search takes. Per-thread buffers; concurrent calls are fine.
+  RoadmapPath shortest_path(Vec2 start, Vec2 goal, bool heuristic = true) const;
 
   /// Every roadmap edge as its two end points.
   std::vector<std::pair<Vec2, Vec2>> edge_segments() const;
