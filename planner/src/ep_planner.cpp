@@ -4,10 +4,12 @@
 #include <cmath>
 #include <memory>
 #include <mutex>
+#include <sstream>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "freeway/core/motion_check.hpp"
 #include "freeway/planner/ep.hpp"
 
 namespace freeway::planner {
@@ -94,6 +96,22 @@ Plan EpPlanner::plan(const Scenario& s, const ParamMap& options) {
   if (r.status == PlanStatus::found) {
     for (const Vec2& p : r.path) plan.waypoints.push_back({p.x, p.y, theta});
     plan.motions.assign(plan.waypoints.size() - 1, Motion::translate);
+    // The graph is built on an integer grid (space->graph().unit() m): an obstacle thinner
+    // than that vanishes from the Voronoi input, and a route could cross it. The exact
+    // check of the translations has the last word (1e-9 m: a touching route's rounding).
+    const MotionCheck exact = check_motion(s, plan.waypoints, plan.motions);
+    if (!exact.collision_free && exact.penetration > 1e-9) {
+      std::ostringstream os;
+      os << "the route on the equidistant-path graph enters obstacle \"" << exact.collision_obstacle << "\" by "
+         << exact.penetration << " m: obstacles thinner than the graph's grid (" << space->graph().unit()
+         << " m) are not resolved";
+      plan.status = PlanStatus::no_path;
+      plan.message = os.str();
+      plan.waypoints.clear();
+      plan.motions.clear();
+    }
+  }
+  if (plan.found()) {
     double s_along = 0;
     for (std::size_t i = 0; i < r.path.size(); ++i) {
       if (i > 0) s_along += distance(r.path[i - 1], r.path[i]);
