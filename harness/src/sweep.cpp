@@ -40,6 +40,23 @@
 #include "freeway/sim/execute.hpp"
 #include "harness_detail.hpp"
 
+#ifdef __has_feature
+#if __has_feature(address_sanitizer)
+// AddressSanitizer before LLVM 18 takes no locks around fork(): a child forked while another
+// thread holds one of its allocator or stack-depot locks deadlocks on its first allocation.
+// The sanitizer build (scripts/sanitize) holds them across the fork, as LLVM 18 does itself.
+namespace __asan {
+void asan_mz_force_lock();
+void asan_mz_force_unlock();
+}  // namespace __asan
+namespace __sanitizer {
+void StackDepotLockAll();
+void StackDepotUnlockAll();
+}  // namespace __sanitizer
+#define FREEWAY_SANITIZER_FORK_LOCKS 1
+#endif
+#endif
+
 namespace freeway::harness {
 
 using json = nlohmann::json;
@@ -588,6 +605,20 @@ std::string signal_text(int sig) {
   return "signal " + std::to_string(sig) + (name ? std::string(" (") + name + ")" : std::string());
 }
 
+/// fork(), with the sanitizer runtime's locks held across it in the sanitizer build.
+pid_t fork_process() {
+#ifdef FREEWAY_SANITIZER_FORK_LOCKS
+  __asan::asan_mz_force_lock();
+  __sanitizer::StackDepotLockAll();
+  const pid_t pid = ::fork();
+  __sanitizer::StackDepotUnlockAll();
+  __asan::asan_mz_force_unlock();
+  return pid;
+#else
+  return ::fork();
+#endif
+}
+
 /// Runs `run` in a forked child that sends its record back through a pipe. A child that
 /// does not answer within `timeout` seconds is killed; one that dies is recorded as
 /// crashed. Falls back to running in this thread when no process can be made.
@@ -595,7 +626,7 @@ json run_isolated(const SweepSpec& spec, const SweepRun& run, const RunPictures&
   const auto t0 = Clock::now();
   int fds[2];
   if (::pipe2(fds, O_CLOEXEC) != 0) return run_one(spec, run, pics);
-  const pid_t pid = ::fork();
+  const pid_t pid = fork_process();
   if (pid < 0) {
     ::close(fds[0]);
     ::close(fds[1]);
