@@ -21,8 +21,11 @@ namespace freeway {
 /// triangle of its chord and the two end tangents, and the swept piece is contained in
 /// the hull of the piece at both sub-poses plus those tangent apexes (moved along the
 /// sub-segment's translation). The clearance of such a segment is a conservative lower
-/// bound, lower than the true value by at most `arc_tolerance`, and its collision test
-/// may report a collision that a finer bound would not.
+/// bound: the tangent apexes reach at most `arc_tolerance` beyond the arcs, but the hull
+/// also fills the concave parts of the true swept region (the notch between the piece's
+/// two sub-poses), so the bound can be lower than the true clearance by more than
+/// `arc_tolerance` (at the piano-mover corner: 0.039 m reported where 0.071 m is true),
+/// and its collision test may report a collision that a finer bound would not.
 struct MotionCheck {
   /// No swept region enters the interior of an obstacle piece (exact predicate on the
   /// swept regions as computed); touching is allowed.
@@ -55,8 +58,8 @@ struct MotionCheck {
 /// waypoints' headings, position and heading moving in proportion) against every
 /// obstacle piece of the scenario and the outside of its bounds. With no motions the
 /// single waypoint is checked as a static pose. A point robot sweeps segments.
-/// `arc_tolerance` (m, > 0) bounds how far the rotation bounds may reach beyond the
-/// true swept region. Throws std::invalid_argument when there are no waypoints or
+/// `arc_tolerance` (m, > 0) bounds how far the arcs' tangent apexes may reach beyond the
+/// arcs (it sets the sub-turn size). Throws std::invalid_argument when there are no waypoints or
 /// motions.size() + 1 != waypoints.size().
 MotionCheck check_motion(const Scenario& scenario, const std::vector<Pose>& waypoints,
                          const std::vector<Motion>& motions, double arc_tolerance = 1e-3);
