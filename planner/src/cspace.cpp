@@ -177,6 +177,126 @@ ClipperLib::Paths tree_union(ClipperLib::Paths in) {
   return std::move(level[0]);
 }
 
+/// An axis-parallel rectangle [x0, x1] x [y0, y1] of positive area, with the winding
+/// number its interior has: +1 counter-clockwise, -1 clockwise.
+struct Rect {
+  double x0, x1, y0, y1;
+  int winding;
+};
+
+/// The rectangle a 4-vertex polygon is, when it is one with axis-parallel sides (either
+/// orientation); false otherwise or for zero area.
+bool as_rectangle(const Polygon& p, Rect& r) {
+  if (p.size() != 4) return false;
+  const auto& v = p.vertices;
+  r = {v[0].x, v[0].x, v[0].y, v[0].y, 0};
+  for (const Vec2& q : v) {
+    r.x0 = std::min(r.x0, q.x), r.x1 = std::max(r.x1, q.x), r.y0 = std::min(r.y0, q.y), r.y1 = std::max(r.y1, q.y);
+  }
+  if (!(r.x0 < r.x1) || !(r.y0 < r.y1)) return false;
+  for (std::size_t i = 0; i < 4; ++i) {
+    const Vec2 a = v[i], b = v[(i + 1) % 4];
+    if ((a.x != r.x0 && a.x != r.x1) || (a.y != r.y0 && a.y != r.y1)) return false;  // not a corner
+    if ((a.x == b.x) == (a.y == b.y)) return false;  // a side must change exactly one coordinate
+  }
+  r.winding = signed_area(p) > 0 ? 1 : -1;
+  return true;
+}
+
+/// The union of axis-parallel rectangles under the non-zero rule, exactly (comparisons
+/// only): the distinct x and y coordinates cut the plane into a grid of cells, each with
+/// the sum of the windings of the rectangles over it, covered when not 0; the rings follow
+/// the cell sides between covered and uncovered cells with the covered side on the left
+/// (outer boundaries counter-clockwise, holes clockwise), and where two covered cells
+/// meet only at a corner the ring turns left, around each cell's corner (as Clipper
+/// separates them). Rings have only their corner vertices, which are input coordinates.
+/// Returns false, leaving `rings` alone, when the grid would exceed `max_cells`.
+bool rectilinear_union(const std::vector<Rect>& rects, std::vector<Polygon>& rings, std::size_t max_cells) {
+  std::vector<double> xs, ys;
+  xs.reserve(2 * rects.size());
+  ys.reserve(2 * rects.size());
+  for (const Rect& r : rects) {
+    xs.push_back(r.x0), xs.push_back(r.x1), ys.push_back(r.y0), ys.push_back(r.y1);
+  }
+  std::sort(xs.begin(), xs.end());
+  xs.erase(std::unique(xs.begin(), xs.end()), xs.end());
+  std::sort(ys.begin(), ys.end());
+  ys.erase(std::unique(ys.begin(), ys.end()), ys.end());
+  if (xs.size() < 2 || ys.size() < 2) return true;
+  const std::size_t W = xs.size() - 1, H = ys.size() - 1;
+  if (static_cast<double>(W) * static_cast<double>(H) > static_cast<double>(max_cells)) return false;
+  // Coverage counts by a two-dimensional difference array over the cells.
+  std::vector<std::int32_t> cover((W + 1) * (H + 1), 0);
+  auto at = [&](std::size_t i, std::size_t j) -> std::int32_t& { return cover[j * (W + 1) + i]; };
+  auto index = [](const std::vector<double>& v, double c) {
+    return static_cast<std::size_t>(std::lower_bound(v.begin(), v.end(), c) - v.begin());
+  };
+  for (const Rect& r : rects) {
+    const std::size_t i0 = index(xs, r.x0), i1 = index(xs, r.x1), j0 = index(ys, r.y0), j1 = index(ys, r.y1);
+    at(i0, j0) += r.winding, at(i1, j0) -= r.winding, at(i0, j1) -= r.winding, at(i1, j1) += r.winding;
+  }
+  for (std::size_t j = 0; j <= H; ++j)
+    for (std::size_t i = 1; i <= W; ++i) at(i, j) += at(i - 1, j);
+  for (std::size_t j = 1; j <= H; ++j)
+    for (std::size_t i = 0; i <= W; ++i) at(i, j) += at(i, j - 1);
+  auto covered = [&](std::ptrdiff_t i, std::ptrdiff_t j) {
+    return i >= 0 && j >= 0 && static_cast<std::size_t>(i) < W && static_cast<std::size_t>(j) < H &&
+           at(static_cast<std::size_t>(i), static_cast<std::size_t>(j)) != 0;
+  };
+  // Boundary edges out of each lattice point (i, j) (id j (W + 1) + i), by direction:
+  // 0 = +x, 1 = +y, 2 = -x, 3 = -y; bit d of out[v] set when the edge from v along d is
+  // on the boundary and not yet traced.
+  std::vector<std::uint8_t> out((W + 1) * (H + 1), 0);
+  auto vid = [&](std::size_t i, std::size_t j) { return j * (W + 1) + i; };
+  std::size_t remaining = 0;
+  for (std::size_t j = 0; j < H; ++j) {
+    for (std::size_t i = 0; i < W; ++i) {
+      if (!covered(static_cast<std::ptrdiff_t>(i), static_cast<std::ptrdiff_t>(j))) continue;
+      const auto si = static_cast<std::ptrdiff_t>(i), sj = static_cast<std::ptrdiff_t>(j);
+      if (!covered(si, sj - 1)) out[vid(i, j)] |= 1, ++remaining;              // bottom, +x
+      if (!covered(si + 1, sj)) out[vid(i + 1, j)] |= 2, ++remaining;          // right, +y
+      if (!covered(si, sj + 1)) out[vid(i + 1, j + 1)] |= 4, ++remaining;      // top, -x
+      if (!covered(si - 1, sj)) out[vid(i, j + 1)] |= 8, ++remaining;          // left, -y
+    }
+  }
+  static constexpr int kDx[4] = {1, 0, -1, 0}, kDy[4] = {0, 1, 0, -1};
+  // The outgoing edge after arriving along d: the left turn, else straight on, else the
+  // right turn, among the edges in `avail`.
+  auto pick = [](unsigned avail, int d) {
+    const int left = (d + 1) & 3, right = (d + 3) & 3;
+    return (avail & (1u << left)) ? left : ((avail & (1u << d)) ? d : right);
+  };
+  for (std::size_t start = 0; start < out.size() && remaining > 0; ++start) {
+    while (out[start] != 0) {
+      // Trace one ring from an unused edge at `start`.
+      const int d0 = __builtin_ctz(out[start]);
+      std::size_t v = start;
+      int d = d0;
+      std::vector<Vec2> ring;
+      int prev_d = -1;
+      for (;;) {
+        out[v] = static_cast<std::uint8_t>(out[v] & ~(1u << d));
+        --remaining;
+        const std::size_t i = v % (W + 1), j = v / (W + 1);
+        if (d != prev_d) ring.push_back({xs[i], ys[j]});
+        prev_d = d;
+        v = vid(static_cast<std::size_t>(static_cast<std::ptrdiff_t>(i) + kDx[d]),
+                static_cast<std::size_t>(static_cast<std::ptrdiff_t>(j) + kDy[d]));
+        if (v == start) {
+          // Closed when the ring would go on along its first edge (a ring may also pass
+          // through its start point twice).
+          if (pick(out[v] | (1u << d0), d) == d0) break;
+        }
+        d = pick(out[v], d);
+      }
+      // The start point is no corner when the ring closes straight into it.
+      if (prev_d == d0 && ring.size() > 1) ring.erase(ring.begin());
+      rings.push_back(Polygon{std::move(ring)});
+    }
+  }
+  return true;
+}
+
 /// The robot's convex pieces at theta, reflected and grown by the margin polygon; empty
 /// for a point robot without margin (no growth at all).
 std::vector<Polygon> robot_kernels(const Scenario& s, double theta, double margin) {
@@ -277,6 +397,36 @@ namespace detail {
 
 std::vector<Polygon> polygon_union_filtered(const std::vector<Polygon>& polygons,
                                             const std::function<bool(const Polygon&)>& keep_hole) {
+  auto finish = [&](std::vector<Polygon> rings) {
+    if (keep_hole) {
+      // Drop the refused holes, then unite again: whatever was nested inside a dropped
+      // hole now lies in its outer ring twice and merges away under the non-zero rule.
+      // (Clipper's own nesting tree costs a point-in-polygon test per pair of rings.)
+      const std::size_t before = rings.size();
+      std::erase_if(rings, [&](const Polygon& r) { return signed_area(r) < 0 && !keep_hole(r); });
+      if (rings.size() != before) return polygon_union_filtered(rings, nullptr);
+    }
+    split_touching(rings);
+    return rings;
+  };
+  {
+    // Axis-parallel rectangles only (grid maps, a point robot among rectangles): an exact
+    // union on the grid of their coordinates, without Clipper.
+    std::vector<Rect> rects;
+    rects.reserve(polygons.size());
+    bool all = true;
+    for (const Polygon& p : polygons) {
+      if (p.size() < 3) continue;
+      Rect r{};
+      if (!as_rectangle(p, r)) {
+        all = false;
+        break;
+      }
+      rects.push_back(r);
+    }
+    std::vector<Polygon> rings;
+    if (all && !rects.empty() && rectilinear_union(rects, rings, std::size_t{1} << 22)) return finish(std::move(rings));
+  }
   // Clipper: a robust integer sweep (Vatti) whose union of many overlapping convex
   // pieces is fast and returns oriented outer boundaries and holes. Coordinates are
   // scaled by a power of two (exact multiplication) so that the largest magnitude is
@@ -322,16 +472,7 @@ std::vector<Polygon> polygon_union_filtered(const std::vector<Polygon>& polygons
   ClipperLib::Paths out = tree_union(std::move(in));
   rings.reserve(out.size());
   for (const ClipperLib::Path& path : out) emit(path);
-  if (keep_hole) {
-    // Drop the refused holes, then unite again: whatever was nested inside a dropped
-    // hole now lies in its outer ring twice and merges away under the non-zero rule.
-    // (Clipper's own nesting tree costs a point-in-polygon test per pair of rings.)
-    const std::size_t before = rings.size();
-    std::erase_if(rings, [&](const Polygon& r) { return signed_area(r) < 0 && !keep_hole(r); });
-    if (rings.size() != before) return polygon_union_filtered(rings, nullptr);
-  }
-  split_touching(rings);
-  return rings;
+  return finish(std::move(rings));
 }
 
 }  // namespace detail
