@@ -552,12 +552,18 @@ class RoadmapIndex {
   /// be tangent there are swept (both it and its opposite must avoid every region
   /// corner at the vertex): the other bins start out blocked.
   ///
-  /// With `max_d2` finite, cells farther than sqrt(max_d2) from s (all of their points)
-  /// are not entered and only nodes within it are offered: every node within that
-  /// distance that the unbounded sweep offers, since the cells along a segment from s lie
-  /// no farther than its end.
+  /// With `bound` finite, the sweep keeps to the ellipse of the points x with
+  /// |s x| + |x focus| <= bound: cells wholly outside it (by the distances from s and
+  /// from `focus` to the cell) are not entered and only nodes inside it are offered,
+  /// every node inside that the unbounded sweep offers, since the ellipse is convex and so
+  /// holds the segment from s to such a node and the cells it passes through. (focus = s:
+  /// the disc of radius bound / 2.)
   template <class F>
-  void for_each_candidate(Vec2 s, Scratch& sc, F&& f, std::uint32_t tangent_at = kNoVertex, double max_d2 = kInf) const {
+  void for_each_candidate(Vec2 s, Scratch& sc, F&& f, std::uint32_t tangent_at = kNoVertex, Vec2 focus = {},
+                          double bound = kInf) const {
+    // Widened against rounding: cells more than nodes, so that the cells along a segment
+    // to an offered node are entered.
+    const double node_bound = bound * (1.0 + 1e-9), cell_bound = bound * (1.0 + 2e-9);
     std::fill(sc.bins.begin(), sc.bins.end(), kInf);
     sc.wide.clear();
     sc.next();
@@ -649,7 +655,11 @@ class RoadmapIndex {
       const double dx = s.x < x0 ? x0 - s.x : (s.x > x1 ? s.x - x1 : 0.0);
       const double dy = s.y < y0 ? y0 - s.y : (s.y > y1 ? s.y - y1 : 0.0);
       const double near2 = (dx * dx + dy * dy) * (1.0 - 1e-12);
-      if (near2 > max_d2) return false;
+      if (cell_bound < kInf) {
+        const double fx = focus.x < x0 ? x0 - focus.x : (focus.x > x1 ? focus.x - x1 : 0.0);
+        const double fy = focus.y < y0 ? y0 - focus.y : (focus.y > y1 ? focus.y - y1 : 0.0);
+        if (std::sqrt(near2) + std::sqrt(fx * fx + fy * fy) * (1.0 - 1e-12) > cell_bound) return false;
+      }
       // Angular span of the cell (it does not contain s, so it is below half a turn): it
       // runs counter-clockwise from corner A to corner B, which depend on where s lies
       // among the nine regions around the cell (ix, iy = 0 before, 1 within, 2 after the
@@ -720,7 +730,7 @@ class RoadmapIndex {
           const Vec2 w = verts[node_vertex[u]];
           const double d2 = norm2(w - s);
           if (d2 > 0 && d2 > sc.bins[bin_of(pseudo(w.x - s.x, w.y - s.y))]) continue;
-          if (d2 > max_d2) continue;
+          if (node_bound < kInf && std::sqrt(d2) + distance(w, focus) > node_bound) continue;
           f(u);
         }
       }
@@ -886,13 +896,13 @@ class RoadmapIndex {
   }
 
   /// One bounded round of a point-to-point shortest path (see
-  /// VisibilityRoadmap::shortest_path): the start's and goal's tangent candidates within
-  /// sqrt(max_d2) from their sweeps, then A* (Dijkstra without the heuristic) in which a
+  /// VisibilityRoadmap::shortest_path): the start's and goal's tangent candidates w with
+  /// |s w| + |w g| <= bound from their sweeps, then A* (Dijkstra without the heuristic) in which a
   /// candidate connection is checked exactly only when the search takes it: a start
   /// candidate when it comes off the open list, a goal connection when the goal entry
   /// it made does. Entries are node ids below n + 1 (the goal is n), start candidates
   /// offset by n + 1, goal entries through node u by 2 (n + 1).
-  void shortest_round(Vec2 s, Vec2 g, bool astar, double max_d2, RoadmapPath& out) const {
+  void shortest_round(Vec2 s, Vec2 g, bool astar, double bound, RoadmapPath& out) const {
     QueryBuffers& b = buffers();
     const auto n = static_cast<std::uint32_t>(node_vertex.size());
     if (++b.stamp == 0) {
@@ -906,7 +916,7 @@ class RoadmapIndex {
     std::vector<std::uint32_t>& goal_nodes = b.goal_nodes;
     start_nodes.clear();
     goal_nodes.clear();
-    auto collect = [&](Vec2 p, Scratch& sc, std::vector<double>& len, std::vector<std::uint32_t>& stamps,
+    auto collect = [&](Vec2 p, Vec2 other, Scratch& sc, std::vector<double>& len, std::vector<std::uint32_t>& stamps,
                        std::vector<std::uint32_t>* list) {
       for_each_candidate(p, sc, [&](std::uint32_t w) {
         const std::uint32_t vw = node_vertex[w];
@@ -915,10 +925,10 @@ class RoadmapIndex {
         len[w] = distance(p, q);
         stamps[w] = stamp;
         if (list) list->push_back(w);
-      }, kNoVertex, max_d2);
+      }, kNoVertex, other, bound);
     };
-    collect(s, b.sweep, b.start_len, b.start_stamp, &start_nodes);
-    collect(g, b.goal_sweep, b.goal_len, b.goal_stamp, &goal_nodes);
+    collect(s, g, b.sweep, b.start_len, b.start_stamp, &start_nodes);
+    collect(g, s, b.goal_sweep, b.goal_len, b.goal_stamp, &goal_nodes);
     auto verified = [&](Vec2 p, const Scratch& sc, std::uint32_t w) {
       const std::uint32_t vw = node_vertex[w];
       const Vec2 q = verts[vw];
@@ -1051,20 +1061,16 @@ class RoadmapIndex {
       out.connections.emplace_back(s, g);
       return;
     }
-    // A bound U on the shortest length: connections up to R = (U + |s g|) / 2 suffice
-    // (a path with a longer one, to node w, costs at least |s w| + |w g| >=
-    // 2 |s w| - |s g| > U, likewise at the goal), so a path found no longer than U is
-    // shortest. Otherwise U becomes the length found (the next round is then shortest),
-    // or unbounded when there was none.
+    // A bound U on the shortest length: the connections to nodes w with
+    // |s w| + |w g| <= U suffice (a path through another costs more than U), so a path
+    // found no longer than U is shortest. Otherwise U becomes the length found (the next
+    // round is then shortest), or unbounded when there was none.
     double bound = kFirstBound * direct;
     for (;;) {
-      const double radius = 0.5 * (bound + direct);
-      // Widened against the rounding of squared distances.
-      const double max_d2 = std::isfinite(radius) ? radius * radius * (1.0 + 1e-9) : kInf;
       out.found = false;
       out.points.clear();
       out.connections.clear();
-      shortest_round(s, g, astar, max_d2, out);
+      shortest_round(s, g, astar, bound, out);
       if (!std::isfinite(bound) || (out.found && out.length <= bound)) return;
       bound = out.found ? out.length : kInf;
     }
@@ -1074,8 +1080,6 @@ class RoadmapIndex {
   void connections(Vec2 p, double max_distance, std::vector<std::pair<std::size_t, double>>& out) const {
     out.clear();
     Scratch& sc = buffers().sweep;
-    // Widened against the rounding of squared distances.
-    const double max_d2 = std::isfinite(max_distance) ? max_distance * max_distance * (1.0 + 1e-9) : kInf;
     for_each_candidate(p, sc, [&](std::uint32_t w) {
       const std::uint32_t vw = node_vertex[w];
       const Vec2 q = verts[vw];
@@ -1086,7 +1090,7 @@ class RoadmapIndex {
       if (!passes(vw, q, p)) return;
       if (!sweep_free(sc, p, q, false, true, kNoVertex, vw)) return;
       out.emplace_back(w, distance(p, q));
-    }, kNoVertex, max_d2);
+    }, kNoVertex, p, 2.0 * max_distance);
     std::sort(out.begin(), out.end());
   }
 };

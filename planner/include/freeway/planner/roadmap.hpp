@@ -77,14 +77,18 @@ class VisibilityRoadmap {
   /// p can see. Reuses per-thread buffers.
   void connections(Vec2 p, double max_distance, std::vector<std::pair<std::size_t, double>>& out) const;
 
-  /// A shortest path (A* with the Euclidean heuristic, or Dijkstra when `heuristic` is
-  /// false) between the free points `start` and `goal`: the straight segment when it is
-  /// free; otherwise over the roadmap, in rounds with a bound U, first 1.25 times the
-  /// straight-line distance d: the start's and goal's connections up to (U + d) / 2 only
-  /// (a path through a longer one is longer than U), accepted when the path found is
-  /// no longer than U, else again with U = its length (or unbounded when none). The
-  /// connections come from the visibility sweeps without their exact test, which is
-  /// made only for those the search takes. Per-thread buffers; concurrent calls are fine.
+  /// A shortest path (A*, or Dijkstra when `heuristic` is false) between the free
+  /// points `start` and `goal`: the straight segment when it is free; otherwise over the
+  /// roadmap, in rounds with a bound U, first 1.25 times the straight-line distance:
+  /// only the start's and goal's connections to nodes w with |start w| + |w goal| <= U
+  /// (a path through another is longer than U; the visibility sweeps keep to that
+  /// ellipse), the result accepted when it is no longer than U, else searched again with
+  /// U = its length (or unbounded when there was none). The connections come from the
+  /// sweeps without their exact test, made only for those the search takes. The A*
+  /// heuristic is the larger of the straight-line distance and a landmark bound (roadmap
+  /// distances from up to 16 nodes chosen farthest first, computed with the roadmap),
+  /// and turns that do not wrap the corner at their node are not followed (a shortest
+  /// path could cut them). Per-thread buffers; concurrent calls are fine.
   RoadmapPath shortest_path(Vec2 start, Vec2 goal, bool heuristic = true) const;
 
   /// Every roadmap edge as its two end points.
