@@ -403,7 +403,8 @@ class RoadmapIndex {
     const double extent = std::max({W, H, 1e-9});
     g0 = {fb.min.x - 1e-9 * extent, fb.min.y - 1e-9 * extent};
     const double GW = W + 2e-9 * extent, GH = H + 2e-9 * extent;
-    const double target = std::clamp(static_cast<double>(edges.size()) / 1.5, 1.0, 4.0e6);
+    // About three region edges per cell (1.5 measured 7-9 % slower on the MovingAI maps).
+    const double target = std::clamp(static_cast<double>(edges.size()) / 3.0, 1.0, 4.0e6);
     nx = std::clamp(static_cast<int>(std::ceil(std::sqrt(target * GW / GH))), 1, 2048);
     ny = std::clamp(static_cast<int>(std::ceil(target / nx)), 1, 2048);
     cw = GW / nx;
@@ -506,7 +507,9 @@ class RoadmapIndex {
   }
 
   // ---- exact segment test -----------------------------------------------------------
-  bool segment_free(Vec2 p, Vec2 q, bool tp, bool tq, Scratch& sc) const {
+  /// checked_p / checked_q as for edge_ok.
+  bool segment_free(Vec2 p, Vec2 q, bool tp, bool tq, Scratch& sc, std::uint32_t checked_p = kNoVertex,
+                    std::uint32_t checked_q = kNoVertex) const {
     if (p == q) return true;
     sc.next();
     return for_each_cell(p, q, [&](std::size_t k) {
@@ -514,7 +517,7 @@ class RoadmapIndex {
         const std::uint32_t id = cell_edges[i];
         if (sc.stamp[id] == sc.generation) continue;
         sc.stamp[id] = sc.generation;
-        if (!edge_ok(edges[id], p, q, tp, tq)) return false;
+        if (!edge_ok(edges[id], p, q, tp, tq, checked_p, checked_q)) return false;
       }
       return true;
     });
@@ -558,7 +561,10 @@ class RoadmapIndex {
   /// every node inside that the unbounded sweep offers, since the ellipse is convex and so
   /// holds the segment from s to such a node and the cells it passes through. (focus = s:
   /// the disc of radius bound / 2.)
-  template <class F>
+  ///
+  /// kFile: file the edges met for sweep_free(); without it, candidates are tested with
+  /// segment_free() (cheaper when few of them are).
+  template <bool kFile = true, class F>
   void for_each_candidate(Vec2 s, Scratch& sc, F&& f, std::uint32_t tangent_at = kNoVertex, Vec2 focus = {},
                           double bound = kInf) const {
     // Widened against rounding: cells more than nodes, so that the cells along a segment
@@ -617,7 +623,7 @@ class RoadmapIndex {
     auto add_edge = [&](std::uint32_t id) {
       const Edge& e = edges[id];
       Vec2 a = verts[e.a], b = verts[e.b];
-      {
+      if constexpr (kFile) {
         // Squared distance from s to the edge, lowered by far more than its rounding.
         const Vec2 ab = b - a, as = s - a;
         const double len2 = norm2(ab);
@@ -631,11 +637,12 @@ class RoadmapIndex {
       if (o == 0) {
         // On a line through s: no angular width, nothing to block. An edge through s
         // meets every segment from s; one beside s, the segments along its direction.
+        if (!kFile) return;
         if (on_segment(s, a, b)) {
           sc.wide.push_back(id);
         } else {
           const double t = pseudo(a.x - s.x, a.y - s.y);
-          file(id, t, t);
+          if constexpr (kFile) file(id, t, t);
         }
         return;
       }
@@ -644,7 +651,7 @@ class RoadmapIndex {
       double ab = pseudo(b.x - s.x, b.y - s.y);
       if (ab < aa) ab += 4.0;
       block(aa, ab, std::max(norm2(a - s), norm2(b - s)) * (1.0 + 1e-12));
-      file(id, aa, ab);
+      if constexpr (kFile) file(id, aa, ab);
     };
     const int cx = col(s.x), cy = row(s.y);
     auto ring_of = [&](int x, int y) { return std::max(std::abs(x - cx), std::abs(y - cy)); };
@@ -774,19 +781,19 @@ class RoadmapIndex {
   }
 
   void build_edges() {
-    Scratch sc(edges.size(), cell_count());
+    Scratch sc(edges.size(), cell_count()), seg(edges.size(), 0);
     for (std::uint32_t u = 0; u < node_vertex.size(); ++u) {
       check_budget();
       const std::uint32_t vu = node_vertex[u];
       const Vec2 p = verts[vu];
-      for_each_candidate(
+      for_each_candidate<false>(
           p, sc,
           [&](std::uint32_t w) {
             if (w <= u) return;
             const std::uint32_t vw = node_vertex[w];
             const Vec2 q = verts[vw];
             if (!passes(vu, p, q) || !passes(vw, q, p)) return;
-            if (!sweep_free(sc, p, q, true, true, vu, vw)) return;
+            if (!segment_free(p, q, true, true, seg, vu, vw)) return;
             graph.add_edge(u, w, distance(p, q));
           },
           vu);
@@ -918,7 +925,7 @@ class RoadmapIndex {
     goal_nodes.clear();
     auto collect = [&](Vec2 p, Vec2 other, Scratch& sc, std::vector<double>& len, std::vector<std::uint32_t>& stamps,
                        std::vector<std::uint32_t>* list) {
-      for_each_candidate(p, sc, [&](std::uint32_t w) {
+      for_each_candidate<false>(p, sc, [&](std::uint32_t w) {
         const std::uint32_t vw = node_vertex[w];
         const Vec2 q = verts[vw];
         if (!(p == q) && !passes(vw, q, p)) return;
@@ -929,10 +936,10 @@ class RoadmapIndex {
     };
     collect(s, g, b.sweep, b.start_len, b.start_stamp, &start_nodes);
     collect(g, s, b.goal_sweep, b.goal_len, b.goal_stamp, &goal_nodes);
-    auto verified = [&](Vec2 p, const Scratch& sc, std::uint32_t w) {
+    auto verified = [&](Vec2 p, std::uint32_t w) {
       const std::uint32_t vw = node_vertex[w];
       const Vec2 q = verts[vw];
-      return p == q || sweep_free(sc, p, q, false, true, kNoVertex, vw);
+      return p == q || segment_free(p, q, false, true, b.segment, kNoVertex, vw);
     };
 
     SearchWorkspace& ws = b.search;
@@ -1023,7 +1030,7 @@ class RoadmapIndex {
         const double c = b.start_len[w];
         SearchWorkspace::NodeState& sw = ws.touch(w);
         if (ws.closed(w) || !(c < sw.g)) continue;
-        if (!verified(s, b.sweep, w)) continue;
+        if (!verified(s, w)) continue;
         out.connections.emplace_back(s, verts[node_vertex[w]]);
         sw.g = c;
         sw.parent = SearchWorkspace::none;  // the start
@@ -1031,7 +1038,7 @@ class RoadmapIndex {
         expand(w);
       } else {
         const std::uint32_t u = id - goal_base;
-        if (!verified(g, b.goal_sweep, u)) continue;
+        if (!verified(g, u)) continue;
         out.connections.emplace_back(g, verts[node_vertex[u]]);
         out.found = true;
         out.length = ws.state(u).g + b.goal_len[u];
