@@ -1,0 +1,244 @@
+// The CSO planner's fast paths on grid worlds (unit cells as rectangles, a point robot,
+// corner-point queries as in the MovingAI any-angle convention):
+//  - the union of axis-parallel rectangles against Clipper's (forced by one extra
+//    triangle far away): the same region, area and ring corners;
+//  - the roadmap's row-indexed point location against CObstacleRegion::locate;
+//  - shortest queries (bounded sweeps, connections tested when taken, taut turns,
+//    landmark heuristic) against every connection of start and goal searched with the
+//    search family's Dijkstra, on rooms with doors, random cells with pinches and mazes
+//    where detours force second and unbounded rounds; every path segment free.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <random>
+#include <set>
+#include <string>
+#include <tuple>
+#include <vector>
+
+#include "freeway/core/polygon.hpp"
+#include "freeway/core/predicates.hpp"
+#include "freeway/core/scenario.hpp"
+#include "freeway/planner/cso.hpp"
+#include "freeway/planner/cspace.hpp"
+#include "freeway/planner/roadmap.hpp"
+
+namespace fw = freeway;
+namespace fp = freeway::planner;
+
+namespace {
+
+/// A grid world: `blocked[y][x]` cells as unit squares, bounds = the grid.
+fw::Scenario grid_world(const std::vector<std::vector<bool>>& blocked) {
+  fw::Scenario s;
+  s.name = "grid";
+  const int h = static_cast<int>(blocked.size()), w = static_cast<int>(blocked[0].size());
+  s.bounds = {{0, 0}, {double(w), double(h)}};
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      if (blocked[y][x]) s.obstacles.push_back({"cell", fw::rectangle(x, y, 1, 1), {}});
+  fw::finalize(s);
+  return s;
+}
+
+std::vector<std::vector<bool>> random_cells(std::mt19937& rng, int w, int h, double density) {
+  std::uniform_real_distribution<double> u(0, 1);
+  std::vector<std::vector<bool>> b(h, std::vector<bool>(w, false));
+  for (auto& row : b)
+    for (int x = 0; x < w; ++x) row[x] = u(rng) < density;
+  return b;
+}
+
+std::vector<std::vector<bool>> rooms(std::mt19937& rng, int room, int count) {
+  const int n = room * count + 1;
+  std::vector<std::vector<bool>> b(n, std::vector<bool>(n, false));
+  for (int y = 0; y < n; ++y)
+    for (int x = 0; x < n; ++x) b[y][x] = x % room == 0 || y % room == 0;
+  std::uniform_int_distribution<int> door(1, room - 1);
+  std::uniform_real_distribution<double> u(0, 1);
+  for (int by = 0; by + room < n; by += room)
+    for (int bx = 0; bx + room < n; bx += room) {
+      if (bx + room < n - 1 && u(rng) < 0.8) b[by + door(rng)][bx + room] = false;
+      if (by + room < n - 1 && u(rng) < 0.8) b[by + room][bx + door(rng)] = false;
+    }
+  // Open the outer wall in places, knock a few cells out of the walls diagonally.
+  for (int k = 0; k < n / 2; ++k) b[rng() % n][rng() % n] = false;
+  return b;
+}
+
+/// Reference: every connection of start and goal (unbounded sweeps, each tested
+/// exactly) and the direct segment, then Dijkstra of the search family.
+class FullGraph {
+ public:
+  FullGraph(const fp::VisibilityRoadmap& r, fw::Vec2 s, fw::Vec2 g) : base_(r.graph()), n_(base_.node_count()) {
+    pos_s_ = s;
+    pos_g_ = g;
+    for (const auto& [u, w] : r.connections(s)) from_s_.emplace_back(u, w);
+    for (const auto& [u, w] : r.connections(g)) from_g_.emplace_back(u, w);
+    to_s_.assign(n_, -1.0);
+    to_g_.assign(n_, -1.0);
+    for (const auto& [u, w] : from_s_) to_s_[u] = w;
+    for (const auto& [u, w] : from_g_) to_g_[u] = w;
+    if (r.segment_free(s, g)) direct_ = fw::distance(s, g);
+  }
+  std::size_t node_count() const { return n_ + 2; }
+  template <class F>
+  void for_each_neighbor(std::size_t u, F&& f) const {
+    if (u < n_) {
+      base_.for_each_neighbor(u, f);
+      if (to_s_[u] >= 0) f(n_, to_s_[u]);
+      if (to_g_[u] >= 0) f(n_ + 1, to_g_[u]);
+      return;
+    }
+    for (const auto& [v, w] : u == n_ ? from_s_ : from_g_) f(v, w);
+    if (direct_ >= 0) f(u == n_ ? n_ + 1 : n_, direct_);
+  }
+  double heuristic(std::size_t, std::size_t) const { return 0.0; }
+
+ private:
+  const fp::AdjacencyGraph& base_;
+  std::size_t n_;
+  fw::Vec2 pos_s_, pos_g_;
+  std::vector<std::pair<std::size_t, double>> from_s_, from_g_;
+  std::vector<double> to_s_, to_g_;
+  double direct_ = -1.0;
+};
+
+/// Queries between random free corner points; returns how many found a path.
+int compare_queries(const std::vector<std::vector<bool>>& cells, std::mt19937& rng, int queries,
+                    const std::string& what) {
+  const fw::Scenario s = grid_world(cells);
+  const fp::CsoSpace space(s, 0.0, 0.0);
+  const fp::VisibilityRoadmap& roadmap = space.roadmap();
+  const int h = static_cast<int>(cells.size()), w = static_cast<int>(cells[0].size());
+  std::uniform_int_distribution<int> xs(0, w), ys(0, h);
+  int found = 0;
+  for (int q = 0; q < queries; ++q) {
+    const fw::Vec2 a{double(xs(rng)), double(ys(rng))}, b{double(xs(rng)), double(ys(rng))};
+    const bool free_a = space.region().is_free(a), free_b = space.region().is_free(b);
+    EXPECT_EQ(roadmap.is_free(a), free_a) << what;
+    const fp::CsoQueryResult r = space.query(a, b, fp::SearchAlgorithm::astar);
+    const fp::CsoQueryResult d = space.query(a, b, fp::SearchAlgorithm::dijkstra);
+    if (!free_a) {
+      EXPECT_EQ(r.status, fw::PlanStatus::invalid_start) << what;
+      continue;
+    }
+    if (!free_b) {
+      EXPECT_EQ(r.status, fw::PlanStatus::invalid_goal) << what;
+      continue;
+    }
+    double want = std::numeric_limits<double>::infinity();
+    if (a == b) {
+      want = 0;
+    } else {
+      const FullGraph g(roadmap, a, b);
+      const std::size_t n = roadmap.node_count();
+      const fp::SearchResult ref = fp::search(g, n, n + 1, fp::SearchAlgorithm::dijkstra);
+      if (ref.found) want = ref.cost;
+    }
+    const std::string where = what + " query " + std::to_string(q) + " (" + std::to_string(a.x) + ", " +
+                              std::to_string(a.y) + ") -> (" + std::to_string(b.x) + ", " + std::to_string(b.y) + ")";
+    if (!std::isfinite(want)) {
+      EXPECT_EQ(r.status, fw::PlanStatus::no_path) << where;
+      EXPECT_EQ(d.status, fw::PlanStatus::no_path) << where;
+      continue;
+    }
+    ++found;
+    EXPECT_EQ(r.status, fw::PlanStatus::found) << where;
+    EXPECT_EQ(d.status, fw::PlanStatus::found) << where;
+    if (r.status != fw::PlanStatus::found || d.status != fw::PlanStatus::found) continue;
+    EXPECT_NEAR(r.length, want, 1e-9 * (1 + want)) << where;
+    EXPECT_NEAR(d.length, want, 1e-9 * (1 + want)) << where;
+    EXPECT_EQ(r.path.front(), a);
+    EXPECT_EQ(r.path.back(), b);
+    for (std::size_t i = 1; i < r.path.size(); ++i) EXPECT_TRUE(roadmap.segment_free(r.path[i - 1], r.path[i])) << where;
+  }
+  return found;
+}
+
+}  // namespace
+
+TEST(RectilinearUnion, MatchesClipper) {
+  std::mt19937 rng(11);
+  for (int t = 0; t < 200; ++t) {
+    std::uniform_int_distribution<int> c(0, 12), w(1, 4);
+    std::vector<fw::Polygon> in;
+    for (int i = 0; i < 1 + t % 30; ++i) in.push_back(fw::rectangle(c(rng) * 0.5, c(rng) * 0.5, w(rng) * 0.5, w(rng) * 0.5));
+    const std::vector<fw::Polygon> fast = fp::polygon_union(in);
+    std::vector<fw::Polygon> with_triangle = in;
+    with_triangle.push_back(fw::Polygon{{{100, 100}, {101, 100}, {100, 101}}});
+    std::vector<fw::Polygon> clipper = fp::polygon_union(with_triangle);
+    std::erase_if(clipper, [](const fw::Polygon& p) { return p.vertices[0].x >= 100; });
+    double area_fast = 0, area_clipper = 0;
+    std::multiset<std::pair<double, double>> corners_fast, corners_clipper;
+    for (const auto& p : fast) {
+      area_fast += fw::signed_area(p);
+      for (const auto& v : p.vertices) corners_fast.insert({v.x, v.y});
+    }
+    for (const auto& p : clipper) {
+      area_clipper += fw::signed_area(p);
+      for (const auto& v : p.vertices) corners_clipper.insert({v.x, v.y});
+    }
+    EXPECT_EQ(area_fast, area_clipper) << "trial " << t;
+    EXPECT_EQ(corners_fast, corners_clipper) << "trial " << t;
+    const fp::CObstacleRegion rf{fast, fw::Box{{-1, -1}, {20, 20}}}, rc{clipper, fw::Box{{-1, -1}, {20, 20}}};
+    for (double x = -0.25; x < 9; x += 0.25)
+      for (double y = -0.25; y < 9; y += 0.25) ASSERT_EQ(rf.locate({x, y}), rc.locate({x, y})) << "trial " << t;
+    // Every ring corner turns, and where two cells meet only at a corner both passes
+    // through it are convex corners.
+    for (const auto& p : fast) {
+      const std::size_t n = p.size();
+      for (std::size_t i = 0; i < n; ++i) EXPECT_NE(fw::orient2d(p[(i + n - 1) % n], p[i], p[(i + 1) % n]), 0);
+    }
+  }
+  // Two cells touching at a corner: two squares.
+  const std::vector<fw::Polygon> pinch = fp::polygon_union({fw::rectangle(0, 0, 1, 1), fw::rectangle(1, 1, 1, 1)});
+  ASSERT_EQ(pinch.size(), 2u);
+  for (const auto& p : pinch) EXPECT_DOUBLE_EQ(fw::signed_area(p), 1.0);
+  // A frame: an outer ring and a hole.
+  const std::vector<fw::Polygon> frame = fp::polygon_union(
+      {fw::rectangle(0, 0, 3, 1), fw::rectangle(0, 2, 3, 1), fw::rectangle(0, 1, 1, 1), fw::rectangle(2, 1, 1, 1)});
+  ASSERT_EQ(frame.size(), 2u);
+  EXPECT_DOUBLE_EQ(fw::signed_area(frame[0]) + fw::signed_area(frame[1]), 8.0);
+}
+
+TEST(CsoGridQueries, MatchFullSearchOnRandomCells) {
+  std::mt19937 rng(5);
+  int found = 0;
+  for (int trial = 0; trial < 8; ++trial) {
+    const int w = 12 + 4 * trial, h = 10 + 3 * trial;
+    found += compare_queries(random_cells(rng, w, h, 0.15 + 0.03 * trial), rng, 40, "cells " + std::to_string(trial));
+  }
+  EXPECT_GT(found, 150);
+}
+
+TEST(CsoGridQueries, MatchFullSearchInRooms) {
+  std::mt19937 rng(9);
+  int found = 0;
+  for (int trial = 0; trial < 5; ++trial) {
+    found += compare_queries(rooms(rng, 4 + trial, 5), rng, 40, "rooms " + std::to_string(trial));
+  }
+  EXPECT_GT(found, 100);
+}
+
+TEST(CsoGridQueries, DetoursAndWalledInGoals) {
+  // A long wall with one gap at the far end: most queries across it are more than 1.25
+  // times their straight-line distance (a second round); a walled-in cell is unreachable.
+  std::vector<std::vector<bool>> cells(20, std::vector<bool>(30, false));
+  for (int y = 0; y < 19; ++y) cells[y][15] = true;
+  for (int x = 3; x <= 5; ++x) cells[3][x] = cells[5][x] = true;
+  cells[4][3] = cells[4][5] = true;  // the cell (4, 4) walled in
+  std::mt19937 rng(2);
+  const int found = compare_queries(cells, rng, 80, "wall");
+  EXPECT_GT(found, 40);
+  const fw::Scenario s = grid_world(cells);
+  const fp::CsoSpace space(s, 0.0, 0.0);
+  const fp::CsoQueryResult r = space.query({1, 1}, {4.5, 4.5}, fp::SearchAlgorithm::astar);
+  EXPECT_EQ(r.status, fw::PlanStatus::no_path);
+  const fp::CsoQueryResult across = space.query({14, 2}, {16, 2}, fp::SearchAlgorithm::astar);
+  ASSERT_EQ(across.status, fw::PlanStatus::found);
+  EXPECT_GT(across.length, 1.25 * 2.0 * 8);
+  // The connections reported: those taken and found free.
+  for (const auto& [p, q] : across.connections) EXPECT_TRUE(space.roadmap().segment_free(p, q));
+}
