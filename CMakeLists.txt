@@ -19,6 +19,25 @@ option(FREEWAY_BUILD_TESTS "Build the test suite" ON)
 option(FREEWAY_BUILD_BENCH "Build the Google Benchmark programs" ON)
 set(FREEWAY_MOVINGAI_DIR "${CMAKE_SOURCE_DIR}/../shared/data/movingai" CACHE PATH
     "Folder with the MovingAI benchmark maps used by the conformance tests")
+option(FREEWAY_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(FREEWAY_BUILD_FUZZ "Build the libFuzzer targets in fuzz/ (clang only)" OFF)
+
+# scripts/sanitize: one clang configuration with both options for the libraries, the
+# tests and the fuzz targets. Every error aborts (no recovery), so CI fails on the first.
+if(FREEWAY_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(FREEWAY_BUILD_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang" OR NOT FREEWAY_SANITIZE)
+    message(FATAL_ERROR "FREEWAY_BUILD_FUZZ needs clang (libFuzzer) and FREEWAY_SANITIZE=ON: see scripts/sanitize")
+  endif()
+  # Edge coverage in every library, so libFuzzer sees inside the code it feeds; only the
+  # fuzz executables take the full -fsanitize=fuzzer (fuzz/CMakeLists.txt). Measured
+  # (docs/testing.md): -fsanitize=fuzzer-no-link's comparison tracing found no more in
+  # 30 s runs and made the sanitizer test suite about twice as slow.
+  add_compile_options(-fsanitize-coverage=inline-8bit-counters,pc-table)
+endif()
 
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
@@ -73,4 +92,7 @@ endif()
 if(FREEWAY_BUILD_BENCH)
   find_package(benchmark REQUIRED)
   add_subdirectory(bench)
+endif()
+if(FREEWAY_BUILD_FUZZ)
+  add_subdirectory(fuzz)
 endif()
