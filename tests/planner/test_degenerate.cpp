@@ -94,8 +94,12 @@ TEST_P(DegenerateCase, SoundPlanOrExpectedStatus) {
   EXPECT_TRUE(c.collision_free || c.penetration <= kGraze)
       << "enters obstacle " << c.collision_obstacle << " by " << c.penetration << " m on motion "
       << c.collision_segment.value_or(0);
-  if (e.length) EXPECT_NEAR(plan.length, *e.length, e.tol);
-  if (e.min_clearance && plan.min_clearance) EXPECT_GE(*plan.min_clearance, *e.min_clearance - 1e-12);
+  if (e.length) {
+    EXPECT_NEAR(plan.length, *e.length, e.tol);
+  }
+  if (e.min_clearance && plan.min_clearance) {
+    EXPECT_GE(*plan.min_clearance, *e.min_clearance - 1e-12);
+  }
 }
 
 namespace {
