@@ -1,6 +1,7 @@
-// Grid search benchmarks on the MovingAI maps: A* over every query of each map (mean,
-// p50, p99 and max per query), the Dijkstra baseline on the same queries, and
-// preprocessing (map load + grid + graph build).
+// Grid search benchmarks on the MovingAI maps: A* (find_grid_path, over jump points) over
+// every query of each map (mean, p50, p99 and max per query), the Dijkstra baseline on the
+// same queries, and preprocessing (map load + grid + graph build). bench_movingai
+// compares with plain A* over every cell and covers the CSO planner.
 //   ./build/bench/bench_grid                                  all
 //   ./build/bench/bench_grid --benchmark_filter=AStar         A* only
 // The maps are read from $FREEWAY_MOVINGAI_DIR, else the folder configured at build time.

@@ -718,10 +718,10 @@ class RoadmapIndex {
           sc.stamp[id] = gen;
           add_edge(id);
         }
-        for (int ddy = -1; ddy <= 1; ++ddy) {
-          for (int ddx = -1; ddx <= 1; ++ddx) {
-            const int xx = x + ddx, yy = y + ddy;
-            if (xx < 0 || yy < 0 || xx >= nx || yy >= ny) continue;
+        const int xa = std::max(x - 1, 0), xb = std::min(x + 1, nx - 1);
+        const int ya = std::max(y - 1, 0), yb = std::min(y + 1, ny - 1);
+        for (int yy = ya; yy <= yb; ++yy) {
+          for (int xx = xa; xx <= xb; ++xx) {
             const std::uint32_t kk = cell_id(xx, yy);
             if (sc.cell_stamp[kk] == gen) continue;
             const int rr = ring_of(xx, yy);
@@ -885,21 +885,32 @@ class RoadmapIndex {
     std::vector<std::uint32_t> h_stamp;
   };
   QueryBuffers& buffers() const {
-    struct Cache {
-      std::uint64_t owner = 0;
+    // The buffers of the last few indexes this thread queried (planners that alternate
+    // between several roadmaps, such as orientation slices, keep theirs), the least
+    // recently used replaced.
+    struct Entry {
+      std::uint64_t owner = 0, used = 0;
       std::unique_ptr<QueryBuffers> buffers;
     };
-    thread_local Cache cache;
-    if (cache.owner != instance || !cache.buffers) {
-      const std::size_t n = node_vertex.size();
-      cache.buffers.reset(new QueryBuffers{Scratch(edges.size(), cell_count()), Scratch(edges.size(), cell_count()),
-                                           Scratch(edges.size(), 0), SearchWorkspace(), std::vector<double>(n, 0.0),
-                                           std::vector<double>(n, 0.0), std::vector<std::uint32_t>(n, 0),
-                                           std::vector<std::uint32_t>(n, 0), 0, {}, {}, std::vector<double>(n, 0.0),
-                                           std::vector<std::uint32_t>(n, 0)});
-      cache.owner = instance;
+    thread_local std::array<Entry, 8> cache;
+    thread_local std::uint64_t clock = 0;
+    Entry* slot = &cache[0];
+    for (Entry& e : cache) {
+      if (e.owner == instance && e.buffers) {
+        e.used = ++clock;
+        return *e.buffers;
+      }
+      if (e.used < slot->used) slot = &e;
     }
-    return *cache.buffers;
+    const std::size_t n = node_vertex.size();
+    slot->buffers.reset(new QueryBuffers{Scratch(edges.size(), cell_count()), Scratch(edges.size(), cell_count()),
+                                         Scratch(edges.size(), 0), SearchWorkspace(), std::vector<double>(n, 0.0),
+                                         std::vector<double>(n, 0.0), std::vector<std::uint32_t>(n, 0),
+                                         std::vector<std::uint32_t>(n, 0), 0, {}, {}, std::vector<double>(n, 0.0),
+                                         std::vector<std::uint32_t>(n, 0)});
+    slot->owner = instance;
+    slot->used = ++clock;
+    return *slot->buffers;
   }
 
   /// One bounded round of a point-to-point shortest path (see
@@ -964,7 +975,8 @@ class RoadmapIndex {
       if (!astar) return 0.0;
       if (b.h_stamp[u] != stamp) {
         b.h_stamp[u] = stamp;
-        double best = distance(verts[node_vertex[u]], g);
+        // sqrt of the rounded square: within an ulp of the distance, cheaper than hypot.
+        double best = std::sqrt(norm2(verts[node_vertex[u]] - g)) * (1.0 - 0x1p-50);
         for (std::size_t k = 0; k < landmark_count; ++k) {
           const double du = landmark_dist[k * n + u];
           if (du == kInf) continue;  // another component: no bound from this landmark
