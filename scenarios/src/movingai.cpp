@@ -132,7 +132,8 @@ double printed_precision(std::string_view token) {
   if (e != std::string_view::npos) {
     std::string_view ex = token.substr(e + 1);
     if (!ex.empty() && ex.front() == '+') ex.remove_prefix(1);
-    if (auto v = parse_int(ex)) exponent = static_cast<int>(std::clamp<long long>(*v, -400, 400));
+    // At most 308: "0e400" is a valid zero, and 10^400 would make its tolerance infinite.
+    if (auto v = parse_int(ex)) exponent = static_cast<int>(std::clamp<long long>(*v, -400, 308));
   }
   const std::size_t dot = mantissa.find('.');
   int decimals = 0;
