@@ -1084,14 +1084,15 @@ class RoadmapIndex {
     // |s w| + |w g| <= U suffice (a path through another costs more than U), so a path
     // found no longer than U is shortest. Otherwise U becomes the length found (the next
     // round is then shortest), or unbounded when there was none.
+    // (A third bounded round, which only rounding could ask for, is made unbounded.)
     double bound = kFirstBound * direct;
-    for (;;) {
+    for (int round = 1;; ++round) {
       out.found = false;
       out.points.clear();
       out.connections.clear();
       shortest_round(s, g, astar, bound, out);
       if (!std::isfinite(bound) || (out.found && out.length <= bound)) return;
-      bound = out.found ? out.length : kInf;
+      bound = out.found && round < 2 ? out.length : kInf;
     }
   }
 
