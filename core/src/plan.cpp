@@ -1,6 +1,7 @@
 #include "freeway/core/plan.hpp"
 
 #include <array>
+#include <cmath>
 
 namespace freeway {
 namespace {
@@ -52,6 +53,18 @@ double path_length(const std::vector<Pose>& waypoints) {
   double total = 0.0;
   for (std::size_t i = 1; i < waypoints.size(); ++i) {
     total += distance(waypoints[i - 1].position(), waypoints[i].position());
+  }
+  return total;
+}
+
+double motion_cost(const std::vector<Pose>& waypoints, const std::vector<Motion>& motions, double rotation_weight) {
+  double total = 0.0;
+  for (std::size_t i = 1; i < waypoints.size(); ++i) {
+    if (i - 1 < motions.size() && motions[i - 1] == Motion::rotate) {
+      total += rotation_weight * std::abs(std::remainder(waypoints[i].theta - waypoints[i - 1].theta, 2.0 * M_PI));
+    } else {
+      total += distance(waypoints[i - 1].position(), waypoints[i].position());
+    }
   }
   return total;
 }

@@ -11,6 +11,7 @@
 
 #include "freeway/core/motion_check.hpp"
 #include "freeway/planner/ep.hpp"
+#include "freeway/planner/se2.hpp"
 
 namespace freeway::planner {
 namespace detail {
@@ -83,6 +84,8 @@ Plan EpPlanner::plan(const Scenario& s, const ParamMap& options) {
   const bool geometry = param_bool(options, "geometry", false);
   plan.margin = margin;
   const double theta = s.start.theta;
+  const double rotation_weight = effective_rotation_weight(
+      s, param_number(options, "rotation_weight", param_number(s.planner, "rotation_weight", -1.0)));
 
   const std::shared_ptr<const EpSpace> space = detail::ep_space_for(s, mode, margin, arc_tolerance, theta);
   const EpQueryResult r = space->query(s.start.position(), s.goal.position(), q);
@@ -130,7 +133,8 @@ Plan EpPlanner::plan(const Scenario& s, const ParamMap& options) {
         plan.message = "fixed orientation: the goal orientation is not honoured";
       }
     }
-    plan.length = path_length(plan.waypoints);
+    // A turn costs what the cso and sampling planners charge for it, so lengths compare.
+    plan.length = motion_cost(plan.waypoints, plan.motions, rotation_weight);
     if (std::isfinite(clearance)) plan.min_clearance = clearance;
   }
   if (geometry) {
@@ -167,6 +171,10 @@ PlannerInfo ep_planner_info() {
                 "rotate-anywhere: EP of the obstacles, pruned below robot radius + margin, the robot turns at the "
                 "goal; fixed: EP of the C-obstacles at the start orientation, pruned below the margin",
                 {"rotate-anywhere", "fixed"}},
+      ParamSpec{"rotation_weight", K::number, ParamValue{-1.0},
+                "metres of cost per radian of the turn at the goal; -1 (any negative value): the robot's radius about "
+                "its reference point (scenario planner.rotation_weight when set)",
+                {}, -1.0, 1e6},
       ParamSpec{"geometry", K::boolean, ParamValue{false}, "include the EP graph and the start/goal connectors in the plan",
                 {}},
   };

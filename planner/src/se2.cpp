@@ -946,18 +946,6 @@ void merge_rotations(const Scenario& s, double margin, std::vector<Pose>& wps, s
   motions = std::move(om);
 }
 
-double plan_cost(const std::vector<Pose>& wps, const std::vector<Motion>& motions, double w) {
-  double L = 0;
-  for (std::size_t i = 0; i < motions.size(); ++i) {
-    if (motions[i] == Motion::translate) {
-      L += distance(wps[i].position(), wps[i + 1].position());
-    } else {
-      L += w * std::abs(wrap(wps[i + 1].theta - wps[i].theta));
-    }
-  }
-  return L;
-}
-
 /// Clearance lower bound: exact on translations, check_motion's bound on rotations.
 std::optional<double> motion_clearance(const Scenario& s, const std::vector<Pose>& wps, const std::vector<Motion>& motions) {
   std::optional<double> c = path_clearance(s, wps);
@@ -995,7 +983,7 @@ Plan point_robot_plan(const Scenario& s, const Se2Options& o, Plan plan, double 
       plan.motions.push_back(Motion::rotate);
     }
     plan.waypoints.back() = s.goal;
-    plan.length = plan_cost(plan.waypoints, plan.motions, w);
+    plan.length = motion_cost(plan.waypoints, plan.motions, w);
     plan.min_clearance = path_clearance(s, plan.waypoints);
     if (plan.motions.back() == Motion::translate) {
       for (const auto& route : q.alternatives) {
@@ -1201,7 +1189,7 @@ Plan plan_se2(const Scenario& s, const Se2Options& o) {
   plan.status = PlanStatus::found;
   plan.waypoints = std::move(wps);
   plan.motions = std::move(motions);
-  plan.length = plan_cost(plan.waypoints, plan.motions, w);
+  plan.length = motion_cost(plan.waypoints, plan.motions, w);
   plan.min_clearance = motion_clearance(s, plan.waypoints, plan.motions);
   const bool single_slice = std::find(plan.motions.begin(), plan.motions.end(), Motion::rotate) == plan.motions.end();
   if (o.alternatives > 0 && single_slice && circle.goal_slice == 0) {

@@ -15,6 +15,7 @@
 #include "freeway/core/scenario.hpp"
 #include "freeway/core/segment.hpp"
 #include "freeway/planner/ep.hpp"
+#include "freeway/planner/se2.hpp"
 #include "freeway/scenarios/load.hpp"
 
 using namespace freeway;
@@ -120,13 +121,16 @@ void expect_well_formed(const Scenario& s, const Plan& p) {
       EXPECT_EQ(p.waypoints[i].position(), p.waypoints[i + 1].position());
     }
   }
-  EXPECT_DOUBLE_EQ(p.length, path_length(p.waypoints));
+  // Translations plus the final turn at the scenario's rotation weight, by default the
+  // robot's radius per radian.
+  const double w = effective_rotation_weight(s, param_number(s.planner, "rotation_weight", -1.0));
+  EXPECT_DOUBLE_EQ(p.length, motion_cost(p.waypoints, p.motions, w));
   ASSERT_EQ(p.clearance_profile.size(), p.waypoints.size());
   for (std::size_t i = 1; i < p.clearance_profile.size(); ++i) {
     EXPECT_NEAR(p.clearance_profile[i].first - p.clearance_profile[i - 1].first,
                 distance(p.waypoints[i - 1].position(), p.waypoints[i].position()), 1e-9);
   }
-  EXPECT_NEAR(p.clearance_profile.back().first, p.length, 1e-9);
+  EXPECT_NEAR(p.clearance_profile.back().first, path_length(p.waypoints), 1e-9);
   EXPECT_GT(p.stats.nodes, 0u);
   EXPECT_GT(p.stats.edges, 0u);
   EXPECT_GT(p.stats.expanded, 0u);
@@ -255,6 +259,16 @@ TEST(EpPlanner, TurnsInPlaceAtTheGoal) {
   EXPECT_EQ(p.motions.back(), Motion::rotate);
   EXPECT_EQ(p.waypoints.back(), s.goal);
   expect_keeps_reported_clearance(s, p);
+  // The turn costs the robot's radius per radian, as in the cso planner, or the weight asked for.
+  const double translation = path_length(p.waypoints);
+  EXPECT_NEAR(p.length, translation + s.robot.radius() * 1.2, 1e-12);
+  ParamMap o = options("shortest");
+  o["rotation_weight"] = 0.25;
+  const Plan q = planner.plan(s, o);
+  ASSERT_TRUE(q.found());
+  EXPECT_NEAR(q.length, translation + 0.25 * 1.2, 1e-12);
+  o["rotation_weight"] = 0.0;
+  EXPECT_NEAR(planner.plan(s, o).length, translation, 1e-12);
 }
 
 TEST(EpPlanner, FixedModeLetsALongRobotThrough) {
@@ -297,7 +311,7 @@ TEST(EpPlanner, GeometryAndOptions) {
   std::vector<std::string> names;
   for (const ParamSpec& ps : info.params) names.push_back(ps.name);
   EXPECT_EQ(names, (std::vector<std::string>{"objective", "search", "margin", "clearance_weight", "arc_tolerance", "mode",
-                                             "geometry"}));
+                                             "rotation_weight", "geometry"}));
   const ParamMap resolved = resolve_options(info, {}, {{"objective", std::string("max-clearance")}});
   EXPECT_EQ(param_string(resolved, "objective", ""), "max-clearance");
   EXPECT_EQ(param_string(resolved, "mode", ""), "rotate-anywhere");

@@ -72,4 +72,9 @@ struct Plan {
 /// Sum of the Euclidean lengths of the translations of a waypoint list, metres.
 double path_length(const std::vector<Pose>& waypoints);
 
+/// Cost of a motion, metres: the length of its translations plus rotation_weight (metres
+/// per radian) times each rotation's turn, taken the shorter way round as it is executed.
+/// Steps beyond `motions` are translations (a plan without motions translates only).
+double motion_cost(const std::vector<Pose>& waypoints, const std::vector<Motion>& motions, double rotation_weight);
+
 }  // namespace freeway
