@@ -11,6 +11,10 @@
 #include <numbers>
 #include <unordered_map>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include "freeway/core/predicates.hpp"
 #include "freeway/core/segment.hpp"
 #include "freeway/planner/budget.hpp"
@@ -29,6 +33,18 @@ constexpr double kFirstBound = 1.25;
 constexpr std::size_t kLandmarks = 16;  // landmarks of the A* heuristic (RoadmapIndex::build_landmarks)
 constexpr long kWideBins = 24;       // edges spanning more bins are tested by every candidate
 constexpr std::uint32_t kNoVertex = std::numeric_limits<std::uint32_t>::max();
+
+/// std::floor(x) as an integer for |x| below 2^62 (pseudo-angles times bins per unit):
+/// without SSE4.1, std::floor is a library call.
+inline long floor_long(double x) {
+  const auto k = static_cast<long>(x);  // truncates towards zero
+  return k - static_cast<long>(static_cast<double>(k) > x);
+}
+/// std::ceil(x) as an integer, likewise.
+inline long ceil_long(double x) {
+  const auto k = static_cast<long>(x);
+  return k + static_cast<long>(static_cast<double>(k) < x);
+}
 
 struct VecKey {
   std::uint64_t x, y;
@@ -65,7 +81,12 @@ inline bool small_integer(Vec2 p) { return small_integer(p.x) && small_integer(p
 /// for integer coordinates of magnitude at most 2^25 (MovingAI maps and other grid
 /// worlds, whose many collinear triples defeat the filter), the determinant itself, which
 /// is then computed without rounding.
-inline int orient(Vec2 a, Vec2 b, Vec2 c) {
+/// orient's stages after the filter (out of line: rarely reached off grid maps).
+[[gnu::noinline]] int orient_unfiltered(Vec2 a, Vec2 b, Vec2 c, double det) {
+  if (small_integer(a) && small_integer(b) && small_integer(c)) return (det > 0) - (det < 0);
+  return orient2d(a, b, c);
+}
+[[gnu::always_inline]] inline int orient(Vec2 a, Vec2 b, Vec2 c) {
   const double ux = a.x - c.x, vy = b.y - c.y, uy = a.y - c.y, vx = b.x - c.x;
   const double l = ux * vy;
   const double r = uy * vx;
@@ -74,8 +95,7 @@ inline int orient(Vec2 a, Vec2 b, Vec2 c) {
   if (det > bound) return 1;
   if (-det > bound) return -1;
   if ((ux == 0 || vy == 0) && (uy == 0 || vx == 0)) return 0;
-  if (small_integer(a) && small_integer(b) && small_integer(c)) return (det > 0) - (det < 0);
-  return orient2d(a, b, c);
+  return orient_unfiltered(a, b, c, det);
 }
 
 /// point_on_segment with orient.
@@ -83,6 +103,44 @@ inline bool on_segment(Vec2 p, Vec2 a, Vec2 b) {
   if (p.x < std::min(a.x, b.x) || p.x > std::max(a.x, b.x)) return false;
   if (p.y < std::min(a.y, b.y) || p.y > std::max(a.y, b.y)) return false;
   return orient(a, b, p) == 0;
+}
+
+/// bins[k] = std::min(bins[k], D) for k < count.
+inline void lower_bins(double* bins, std::size_t count, double D) {
+  std::size_t k = 0;
+#if defined(__SSE2__)
+  // minpd(a, b) is a < b ? a : b per lane, as std::min(b, a).
+  const __m128d v = _mm_set1_pd(D);
+  for (; k + 4 <= count; k += 4) {
+    _mm_storeu_pd(bins + k, _mm_min_pd(v, _mm_loadu_pd(bins + k)));
+    _mm_storeu_pd(bins + k + 2, _mm_min_pd(v, _mm_loadu_pd(bins + k + 2)));
+  }
+#endif
+  for (; k < count; ++k) bins[k] = std::min(bins[k], D);
+}
+
+/// Some bins[k] > x, k < count.
+inline bool any_above(const double* bins, std::size_t count, double x) {
+  std::size_t k = 0;
+#if defined(__SSE2__)
+  const __m128d v = _mm_set1_pd(x);
+  for (; k + 8 <= count; k += 8) {
+    const __m128d a = _mm_cmpgt_pd(_mm_loadu_pd(bins + k), v), b = _mm_cmpgt_pd(_mm_loadu_pd(bins + k + 2), v);
+    const __m128d c = _mm_cmpgt_pd(_mm_loadu_pd(bins + k + 4), v), d = _mm_cmpgt_pd(_mm_loadu_pd(bins + k + 6), v);
+    if (_mm_movemask_pd(_mm_or_pd(_mm_or_pd(a, b), _mm_or_pd(c, d))) != 0) return true;
+  }
+  for (; k + 2 <= count; k += 2) {
+    if (_mm_movemask_pd(_mm_cmpgt_pd(_mm_loadu_pd(bins + k), v)) != 0) return true;
+  }
+#else
+  for (; k + 4 <= count; k += 4) {
+    if ((bins[k] > x) | (bins[k + 1] > x) | (bins[k + 2] > x) | (bins[k + 3] > x)) return true;
+  }
+#endif
+  for (; k < count; ++k) {
+    if (bins[k] > x) return true;
+  }
+  return false;
 }
 
 inline bool lex_less(Vec2 p, Vec2 q) { return p.x < q.x || (p.x == q.x && p.y < q.y); }
@@ -122,8 +180,8 @@ inline int bin_ranges(long k0, long k1, std::size_t (&first)[2], std::size_t (&l
     last[0] = kBins - 1;
     return 1;
   }
-  long a = k0 % n;
-  if (a < 0) a += n;
+  static_assert((kBins & (kBins - 1)) == 0, "kBins is a power of two");
+  const long a = k0 & (n - 1);  // k0 modulo n, also for negative k0 (two's complement)
   const long b = a + (k1 - k0);
   first[0] = static_cast<std::size_t>(a);
   if (b < n) {
@@ -358,12 +416,14 @@ class RoadmapIndex {
 
   // ---- grid ---------------------------------------------------------------------------
   int col(double x) const {
-    const double t = std::floor((x - g0.x) / cw);
-    return t < 0 ? 0 : (t >= nx ? nx - 1 : static_cast<int>(t));
+    // floor(t) < 0 exactly when t < 0, floor(t) >= nx when t >= nx; truncation is floor
+    // in between (and NaN gives column 0).
+    const double t = (x - g0.x) / cw;
+    return !(t >= 0) ? 0 : (t >= nx ? nx - 1 : static_cast<int>(t));
   }
   int row(double y) const {
-    const double t = std::floor((y - g0.y) / ch);
-    return t < 0 ? 0 : (t >= ny ? ny - 1 : static_cast<int>(t));
+    const double t = (y - g0.y) / ch;
+    return !(t >= 0) ? 0 : (t >= ny ? ny - 1 : static_cast<int>(t));
   }
 
   /// Calls f(cell index) for every cell the closed segment [p, q] may touch
@@ -575,22 +635,20 @@ class RoadmapIndex {
     sc.next();
     const std::uint32_t gen = sc.generation;
     auto bin_of = [&](double a) {
-      const long k = static_cast<long>(std::floor(a * kPer));
-      return static_cast<std::size_t>(((k % static_cast<long>(kBins)) + static_cast<long>(kBins)) % static_cast<long>(kBins));
+      return static_cast<std::size_t>(floor_long(a * kPer) & static_cast<long>(kBins - 1));
     };
     auto block = [&](double lo, double hi, double D) {  // bins inside (lo, hi), lo < hi < lo + 4
-      const long k0 = static_cast<long>(std::ceil((lo + 1e-9) * kPer));
-      const long k1 = static_cast<long>(std::floor((hi - 1e-9) * kPer)) - 1;
+      const long k0 = ceil_long((lo + 1e-9) * kPer);
+      const long k1 = floor_long((hi - 1e-9) * kPer) - 1;
       std::size_t first[2], last[2];
       const int n = bin_ranges(k0, k1, first, last);
-      for (int r = 0; r < n; ++r) {
-        for (std::size_t k = first[r]; k <= last[r]; ++k) sc.bins[k] = std::min(sc.bins[k], D);
-      }
+      double* const bins = sc.bins.data();
+      for (int r = 0; r < n; ++r) lower_bins(bins + first[r], last[r] + 1 - first[r], D);
     };
     // Files edge `id` under every bin its closed span [lo, hi] meets (with the angle margin).
     auto file = [&](std::uint32_t id, double lo, double hi) {
-      const long k0 = static_cast<long>(std::floor((lo - 1e-9) * kPer));
-      const long k1 = static_cast<long>(std::floor((hi + 1e-9) * kPer));
+      const long k0 = floor_long((lo - 1e-9) * kPer);
+      const long k1 = floor_long((hi + 1e-9) * kPer);
       if (k1 - k0 >= kWideBins) {
         sc.wide.push_back(id);
         return;
@@ -681,19 +739,13 @@ class RoadmapIndex {
       const double lo = pseudo(ax - s.x, ay - s.y);
       double hi = pseudo(bx - s.x, by - s.y);
       if (hi < lo) hi += 4.0;
-      const long k0 = static_cast<long>(std::floor((lo - 1e-9) * kPer));
-      const long k1 = static_cast<long>(std::floor((hi + 1e-9) * kPer));
+      const long k0 = floor_long((lo - 1e-9) * kPer);
+      const long k1 = floor_long((hi + 1e-9) * kPer);
       std::size_t first[2], last[2];
       const int n = bin_ranges(k0, k1, first, last);
-      const double* bins = sc.bins.data();
+      const double* const bins = sc.bins.data();
       for (int r = 0; r < n; ++r) {
-        std::size_t k = first[r];
-        for (; k + 4 <= last[r] + 1; k += 4) {
-          if ((bins[k] > near2) | (bins[k + 1] > near2) | (bins[k + 2] > near2) | (bins[k + 3] > near2)) return true;
-        }
-        for (; k <= last[r]; ++k) {
-          if (bins[k] > near2) return true;
-        }
+        if (any_above(bins + first[r], last[r] + 1 - first[r], near2)) return true;
       }
       return false;
     };
@@ -766,8 +818,7 @@ class RoadmapIndex {
     }
     const double t = pseudo(q.x - s.x, q.y - s.y);
     std::size_t first[2], last[2];
-    const int n = bin_ranges(static_cast<long>(std::floor((t - 1e-9) * kPer)),
-                             static_cast<long>(std::floor((t + 1e-9) * kPer)), first, last);
+    const int n = bin_ranges(floor_long((t - 1e-9) * kPer), floor_long((t + 1e-9) * kPer), first, last);
     for (int r = 0; r < n; ++r) {
       for (std::size_t k = first[r]; k <= last[r]; ++k) {
         if (sc.bin_stamp[k] != sc.generation) continue;
