@@ -143,6 +143,42 @@ inline bool any_above(const double* bins, std::size_t count, double x) {
   return false;
 }
 
+/// acc[k] = std::min(acc[k], row[k] + x) for k < kLandmarks.
+inline void min_plus(double* acc, const double* row, double x) {
+#if defined(__SSE2__)
+  const __m128d v = _mm_set1_pd(x);
+  for (std::size_t k = 0; k < kLandmarks; k += 2) {
+    // minpd(a, b) is a < b ? a : b, as std::min(b, a).
+    _mm_storeu_pd(acc + k, _mm_min_pd(_mm_add_pd(_mm_loadu_pd(row + k), v), _mm_loadu_pd(acc + k)));
+  }
+#else
+  for (std::size_t k = 0; k < kLandmarks; ++k) acc[k] = std::min(acc[k], row[k] + x);
+#endif
+}
+
+/// The largest a[k] - b[k], k < kLandmarks, for differences that are never NaN.
+inline double max_difference(const double* a, const double* b) {
+  static_assert(kLandmarks % 8 == 0);
+#if defined(__SSE2__)
+  __m128d m0 = _mm_sub_pd(_mm_loadu_pd(a), _mm_loadu_pd(b));
+  __m128d m1 = _mm_sub_pd(_mm_loadu_pd(a + 2), _mm_loadu_pd(b + 2));
+  __m128d m2 = _mm_sub_pd(_mm_loadu_pd(a + 4), _mm_loadu_pd(b + 4));
+  __m128d m3 = _mm_sub_pd(_mm_loadu_pd(a + 6), _mm_loadu_pd(b + 6));
+  for (std::size_t k = 8; k < kLandmarks; k += 8) {
+    m0 = _mm_max_pd(m0, _mm_sub_pd(_mm_loadu_pd(a + k), _mm_loadu_pd(b + k)));
+    m1 = _mm_max_pd(m1, _mm_sub_pd(_mm_loadu_pd(a + k + 2), _mm_loadu_pd(b + k + 2)));
+    m2 = _mm_max_pd(m2, _mm_sub_pd(_mm_loadu_pd(a + k + 4), _mm_loadu_pd(b + k + 4)));
+    m3 = _mm_max_pd(m3, _mm_sub_pd(_mm_loadu_pd(a + k + 6), _mm_loadu_pd(b + k + 6)));
+  }
+  const __m128d m = _mm_max_pd(_mm_max_pd(m0, m1), _mm_max_pd(m2, m3));
+  return std::max(_mm_cvtsd_f64(m), _mm_cvtsd_f64(_mm_unpackhi_pd(m, m)));
+#else
+  double m = a[0] - b[0];
+  for (std::size_t k = 1; k < kLandmarks; ++k) m = std::max(m, a[k] - b[k]);
+  return m;
+#endif
+}
+
 inline bool lex_less(Vec2 p, Vec2 q) { return p.x < q.x || (p.x == q.x && p.y < q.y); }
 
 /// segment_contact (core/segment.hpp) with orient: the same classification.
@@ -273,11 +309,19 @@ class RoadmapIndex {
     std::uint32_t to;
     std::int32_t side;
     double weight;
+    Vec2 at;  // the position of `to`
   };
   std::vector<std::uint32_t> arc_begin;
   std::vector<Arc> arcs;
+  /// Per node, the arcs that may continue a path whose region corners at the node lie on
+  /// the left (turn_arcs[0]) or right (turn_arcs[1]) of the incoming segment: those with
+  /// side 0 or that side, in the order of `arcs`. (An arc with the other side is never
+  /// on a shortest path through the node: see shortest_round.)
+  std::vector<std::uint32_t> turn_begin[2];
+  std::vector<Arc> turn_arcs[2];
   /// Landmarks for the A* heuristic: roadmap distances from up to kLandmarks nodes, one
-  /// row of node_count() per landmark (infinity where unreachable).
+  /// row of kLandmarks per node (infinity where unreachable, 0 for landmarks beyond
+  /// landmark_count).
   std::size_t landmark_count = 0;
   std::vector<double> landmark_dist;
 
@@ -859,8 +903,20 @@ class RoadmapIndex {
     for (std::size_t u = 0; u < n; ++u) {
       const Vec2 p = verts[node_vertex[u]];
       for (const AdjacencyGraph::Edge& e : graph.edges(u)) {
-        const int side = corner_side(node_vertex[u], p, verts[node_vertex[e.to]]);
-        arcs.push_back({static_cast<std::uint32_t>(e.to), side, e.weight});
+        const Vec2 q = verts[node_vertex[e.to]];
+        const int side = corner_side(node_vertex[u], p, q);
+        arcs.push_back({static_cast<std::uint32_t>(e.to), side, e.weight, q});
+      }
+    }
+    for (int t = 0; t < 2; ++t) {
+      const int side = t == 0 ? 1 : -1;
+      turn_begin[t].assign(n + 1, 0);
+      turn_arcs[t].clear();
+      for (std::size_t u = 0; u < n; ++u) {
+        for (std::uint32_t i = arc_begin[u]; i < arc_begin[u + 1]; ++i) {
+          if (arcs[i].side == 0 || arcs[i].side == side) turn_arcs[t].push_back(arcs[i]);
+        }
+        turn_begin[t][u + 1] = static_cast<std::uint32_t>(turn_arcs[t].size());
       }
     }
   }
@@ -875,6 +931,7 @@ class RoadmapIndex {
     std::vector<double> dist;
     using Item = std::pair<double, std::uint32_t>;
     std::vector<Item> heap;
+    std::vector<double> rows;  // one row of n per landmark
     std::uint32_t next = 0;
     for (std::size_t k = 0; k < kLandmarks; ++k) {
       dist.assign(n, kInf);
@@ -896,7 +953,7 @@ class RoadmapIndex {
           }
         }
       }
-      landmark_dist.insert(landmark_dist.end(), dist.begin(), dist.end());
+      rows.insert(rows.end(), dist.begin(), dist.end());
       ++landmark_count;
       for (std::size_t v = 0; v < n; ++v) nearest[v] = std::min(nearest[v], dist[v]);
       std::size_t far = 0;
@@ -905,6 +962,10 @@ class RoadmapIndex {
       }
       if (!(nearest[far] > 0)) break;  // every node is a landmark already
       next = static_cast<std::uint32_t>(far);
+    }
+    landmark_dist.assign(n * kLandmarks, 0.0);
+    for (std::size_t k = 0; k < landmark_count; ++k) {
+      for (std::size_t v = 0; v < n; ++v) landmark_dist[v * kLandmarks + k] = rows[k * n + v];
     }
   }
 
@@ -1013,13 +1074,22 @@ class RoadmapIndex {
     // d(L, u) the roadmap distance (no less than the distance with the goal's
     // connections): a lower bound by the triangle inequality, and consistent. Infinite
     // when u reaches no goal candidate.
-    std::array<double, kLandmarks> to_goal{};
+    //
+    // Evaluated without branches: an unreachable goal side (d(L, goal) infinite) is held
+    // as the largest double, so that d(L, goal) - d(L, u) is -infinity where u is not
+    // reachable from L either (no bound, as it should) and the largest double where it
+    // is (u reaches no goal candidate: infinite); landmarks beyond landmark_count give
+    // -infinity.
+    alignas(16) std::array<double, kLandmarks> to_goal;
     if (astar) {
-      for (std::size_t k = 0; k < landmark_count; ++k) {
-        const double* row = landmark_dist.data() + k * n;
-        double best = kInf;
-        for (const std::uint32_t w : goal_nodes) best = std::min(best, row[w] + b.goal_len[w]);
-        to_goal[k] = best;
+      to_goal.fill(kInf);
+      for (const std::uint32_t w : goal_nodes) min_plus(to_goal.data(), landmark_dist.data() + std::size_t{w} * kLandmarks, b.goal_len[w]);
+      for (std::size_t k = 0; k < kLandmarks; ++k) {
+        if (k >= landmark_count) {
+          to_goal[k] = -kInf;
+        } else if (to_goal[k] == kInf) {
+          to_goal[k] = std::numeric_limits<double>::max();
+        }
       }
     }
     auto h = [&](std::uint32_t u) {
@@ -1027,13 +1097,9 @@ class RoadmapIndex {
       if (b.h_stamp[u] != stamp) {
         b.h_stamp[u] = stamp;
         // sqrt of the rounded square: within an ulp of the distance, cheaper than hypot.
-        double best = std::sqrt(norm2(verts[node_vertex[u]] - g)) * (1.0 - 0x1p-50);
-        for (std::size_t k = 0; k < landmark_count; ++k) {
-          const double du = landmark_dist[k * n + u];
-          if (du == kInf) continue;  // another component: no bound from this landmark
-          best = std::max(best, to_goal[k] - du);
-        }
-        b.h[u] = best;
+        const double straight = std::sqrt(norm2(verts[node_vertex[u]] - g)) * (1.0 - 0x1p-50);
+        const double best = std::max(straight, max_difference(to_goal.data(), landmark_dist.data() + std::size_t{u} * kLandmarks));
+        b.h[u] = best >= std::numeric_limits<double>::max() ? kInf : best;
       }
       return b.h[u];
     };
@@ -1046,7 +1112,11 @@ class RoadmapIndex {
     // A shortest path turns only around a region corner at its bend, which lies on the
     // inner side of the turn for both segments (else the bend could be cut short, through
     // free space): arcs turning the other way are skipped. Straight continuations are
-    // kept, and so is everything at a node whose corners lie on both sides.
+    // kept, and so is everything at a node whose corners lie on both sides. An arc whose
+    // corners lie on the other side of it than of the incoming segment (side == -inner)
+    // never continues a shortest path: it turns away from the corners, or goes straight
+    // back (a straight continuation has the incoming segment's side), so only the arcs
+    // of turn_arcs are looked at.
     auto expand = [&](std::uint32_t u) {
       ++expanded;
       check_budget();
@@ -1056,16 +1126,23 @@ class RoadmapIndex {
       const Vec2 from = parent == SearchWorkspace::none ? s : verts[node_vertex[parent]];
       const int inner = from == up ? 0 : corner_side(node_vertex[u], from, up);
       const Vec2 in = up - from;
-      for (std::uint32_t i = arc_begin[u]; i < arc_begin[u + 1]; ++i) {
-        const Arc& a = arcs[i];
+      const Arc* first = arcs.data() + arc_begin[u];
+      const Arc* last = arcs.data() + arc_begin[u + 1];
+      if (inner != 0) {
+        const int t = inner > 0 ? 0 : 1;
+        first = turn_arcs[t].data() + turn_begin[t][u];
+        last = turn_arcs[t].data() + turn_begin[t][u + 1];
+      }
+      for (const Arc* ap = first; ap != last; ++ap) {
+        const Arc& a = *ap;
         if (inner != 0 && a.side != 0) {
-          // The turn's sign where the rounded cross product is clear by far more than
-          // its error; a turn not clear counts as straight (the arc is kept).
-          const Vec2 out_dir = verts[node_vertex[a.to]] - up;
+          // a.side == inner. The turn's sign where the rounded cross product is clear by
+          // far more than its error; a turn not clear counts as straight (the arc is kept).
+          const Vec2 out_dir = a.at - up;
           const double l = in.x * out_dir.y, r = in.y * out_dir.x;
           const double margin = 1e-12 * (std::fabs(l) + std::fabs(r));
           const int turn = l - r > margin ? 1 : (r - l > margin ? -1 : 0);
-          if (turn != 0 && (turn != inner || turn != a.side)) continue;
+          if (turn != 0 && turn != inner) continue;
         }
         const double gv = gu + a.weight;
         SearchWorkspace::NodeState& sv = ws.touch(a.to);
