@@ -15,49 +15,6 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-double wrap(double a) {
-  a = std::remainder(a, 2.0 * M_PI);
-  return a == -M_PI ? M_PI : a;
-}
-
-/// Convex hull (Andrew's monotone chain, exact orientation), counter-clockwise, without
-/// collinear points. May return 1 or 2 points for degenerate input.
-std::vector<Vec2> convex_hull(std::vector<Vec2> pts) {
-  std::sort(pts.begin(), pts.end(),
-            [](Vec2 a, Vec2 b) { return a.x < b.x || (a.x == b.x && a.y < b.y); });
-  pts.erase(std::unique(pts.begin(), pts.end()), pts.end());
-  if (pts.size() < 3) return pts;
-  std::vector<Vec2> h(2 * pts.size());
-  std::size_t k = 0;
-  for (const Vec2& p : pts) {
-    while (k >= 2 && orient2d(h[k - 2], h[k - 1], p) <= 0) --k;
-    h[k++] = p;
-  }
-  for (std::size_t i = pts.size() - 1, lower = k + 1; i-- > 0;) {
-    while (k >= lower && orient2d(h[k - 2], h[k - 1], pts[i]) <= 0) --k;
-    h[k++] = pts[i];
-  }
-  h.resize(k - 1);
-  return h;
-}
-
-Box box_of(const std::vector<Vec2>& pts) {
-  Box b{{kInf, kInf}, {-kInf, -kInf}};
-  for (const Vec2& p : pts) {
-    b.min.x = std::min(b.min.x, p.x);
-    b.min.y = std::min(b.min.y, p.y);
-    b.max.x = std::max(b.max.x, p.x);
-    b.max.y = std::max(b.max.y, p.y);
-  }
-  return b;
-}
-
-double box_gap(const Box& a, const Box& b) {
-  const double dx = std::max({0.0, a.min.x - b.max.x, b.min.x - a.max.x});
-  const double dy = std::max({0.0, a.min.y - b.max.y, b.min.y - a.max.y});
-  return std::hypot(dx, dy);
-}
-
 /// True when some edge line of the counter-clockwise convex polygon `a` has every point
 /// of `pts` on its closed outer side (exact).
 bool edge_separates(const std::vector<Vec2>& a, const std::vector<Vec2>& pts) {
@@ -182,7 +139,7 @@ MotionCheck check_motion(const Scenario& s, const std::vector<Pose>& waypoints,
   for (std::size_t i = 0; i < segments; ++i) {
     const Pose from{waypoints[i].x, waypoints[i].y, theta};
     const Pose& w1 = motions.empty() ? waypoints[0] : waypoints[i + 1];
-    const Pose to{w1.x, w1.y, theta + wrap(w1.theta - theta)};
+    const Pose to{w1.x, w1.y, theta + wrap_angle(w1.theta - theta)};
     theta = to.theta;
     const double turn = to.theta - from.theta;
     const bool rotating = turn != 0.0;
@@ -205,8 +162,8 @@ MotionCheck check_motion(const Scenario& s, const std::vector<Pose>& waypoints,
             if (rotating && norm2(v) > 0.0) pts.push_back(p + rotate(v, ta + half) * apex_scale);
           }
         }
-        const std::vector<Vec2> hull = convex_hull(pts);
-        const Box hb = box_of(hull);
+        const std::vector<Vec2> hull = convex_hull_points(pts);
+        const Box hb = bounding_box(hull);
         for (const Target& tg : targets) {
           if (box_gap(hb, tg.box) > seg_best) continue;
           DistanceResult d = set_distance(hull, *tg.polygon);

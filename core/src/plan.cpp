@@ -61,7 +61,7 @@ double motion_cost(const std::vector<Pose>& waypoints, const std::vector<Motion>
   double total = 0.0;
   for (std::size_t i = 1; i < waypoints.size(); ++i) {
     if (i - 1 < motions.size() && motions[i - 1] == Motion::rotate) {
-      total += rotation_weight * std::abs(std::remainder(waypoints[i].theta - waypoints[i - 1].theta, 2.0 * M_PI));
+      total += rotation_weight * std::abs(wrap_angle(waypoints[i].theta - waypoints[i - 1].theta));
     } else {
       total += distance(waypoints[i - 1].position(), waypoints[i].position());
     }

@@ -141,6 +141,36 @@ Box bounding_box(const std::vector<Polygon>& ps) {
   return b;
 }
 
+Box bounding_box(const std::vector<Vec2>& points) {
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  Box b{{inf, inf}, {-inf, -inf}};
+  for (const Vec2& v : points) {
+    b.min.x = std::min(b.min.x, v.x);
+    b.min.y = std::min(b.min.y, v.y);
+    b.max.x = std::max(b.max.x, v.x);
+    b.max.y = std::max(b.max.y, v.y);
+  }
+  return b;
+}
+
+std::vector<Vec2> convex_hull_points(std::vector<Vec2> pts) {
+  std::sort(pts.begin(), pts.end(), [](Vec2 a, Vec2 b) { return a.x < b.x || (a.x == b.x && a.y < b.y); });
+  pts.erase(std::unique(pts.begin(), pts.end()), pts.end());
+  if (pts.size() < 3) return pts;
+  std::vector<Vec2> h(2 * pts.size());
+  std::size_t k = 0;
+  for (const Vec2& p : pts) {
+    while (k >= 2 && orient2d(h[k - 2], h[k - 1], p) <= 0) --k;
+    h[k++] = p;
+  }
+  for (std::size_t i = pts.size() - 1, lower = k + 1; i-- > 0;) {
+    while (k >= lower && orient2d(h[k - 2], h[k - 1], pts[i]) <= 0) --k;
+    h[k++] = pts[i];
+  }
+  h.resize(k - 1);
+  return h;
+}
+
 Polygon normalize(const Polygon& p) {
   // Single pass with a stack: a vertex equal to the top is skipped; while the top two
   // and the new vertex are collinear (straight continuation or a spike doubling back)

@@ -140,24 +140,8 @@ Vec2 interior_point(const Polygon& ring) {
 }  // namespace detail
 
 Polygon convex_hull(std::vector<Vec2> pts) {
-  std::sort(pts.begin(), pts.end(), [](Vec2 a, Vec2 b) { return a.x < b.x || (a.x == b.x && a.y < b.y); });
-  pts.erase(std::unique(pts.begin(), pts.end()), pts.end());
-  if (pts.size() < 3) return Polygon{pts};
-  std::vector<Vec2> h(2 * pts.size());
-  std::size_t k = 0;
-  for (std::size_t i = 0; i < pts.size(); ++i) {
-    while (k >= 2 && orient2d(h[k - 2], h[k - 1], pts[i]) <= 0) --k;
-    h[k++] = pts[i];
-  }
-  for (std::size_t i = pts.size() - 1, t = k + 1; i-- > 0;) {
-    while (k >= t && orient2d(h[k - 2], h[k - 1], pts[i]) <= 0) --k;
-    h[k++] = pts[i];
-  }
-  h.resize(k - 1);
-  if (h.size() < 3) {
-    // All collinear: the two extreme points.
-    return Polygon{{pts.front(), pts.back()}};
-  }
+  std::vector<Vec2> h = convex_hull_points(std::move(pts));
+  if (h.size() < 3) return Polygon{std::move(h)};  // a point, or the two extremes of collinear points
   const std::size_t low = detail::lowest(h);
   std::rotate(h.begin(), h.begin() + static_cast<std::ptrdiff_t>(low), h.end());
   return Polygon{std::move(h)};

@@ -60,50 +60,6 @@ double ms_since(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
 }
 
-/// The shortest signed angle, in (-π, π] (a half turn is counter-clockwise), as
-/// check_motion and the simulator's reference turn.
-double wrap(double a) {
-  a = std::remainder(a, 2.0 * M_PI);
-  return a == -M_PI ? M_PI : a;
-}
-
-/// Convex hull (monotone chain, exact orientation), counter-clockwise, without collinear
-/// points; 1 or 2 points for degenerate input.
-std::vector<Vec2> convex_hull(std::vector<Vec2> pts) {
-  std::sort(pts.begin(), pts.end(), [](Vec2 a, Vec2 b) { return a.x < b.x || (a.x == b.x && a.y < b.y); });
-  pts.erase(std::unique(pts.begin(), pts.end()), pts.end());
-  if (pts.size() < 3) return pts;
-  std::vector<Vec2> h(2 * pts.size());
-  std::size_t k = 0;
-  for (const Vec2& p : pts) {
-    while (k >= 2 && orient2d(h[k - 2], h[k - 1], p) <= 0) --k;
-    h[k++] = p;
-  }
-  for (std::size_t i = pts.size() - 1, lower = k + 1; i-- > 0;) {
-    while (k >= lower && orient2d(h[k - 2], h[k - 1], pts[i]) <= 0) --k;
-    h[k++] = pts[i];
-  }
-  h.resize(k - 1);
-  return h;
-}
-
-Box box_of(const std::vector<Vec2>& pts) {
-  Box b{{kInf, kInf}, {-kInf, -kInf}};
-  for (const Vec2& p : pts) {
-    b.min.x = std::min(b.min.x, p.x);
-    b.min.y = std::min(b.min.y, p.y);
-    b.max.x = std::max(b.max.x, p.x);
-    b.max.y = std::max(b.max.y, p.y);
-  }
-  return b;
-}
-
-double box_gap(const Box& a, const Box& b) {
-  const double dx = std::max({0.0, a.min.x - b.max.x, b.min.x - a.max.x});
-  const double dy = std::max({0.0, a.min.y - b.max.y, b.min.y - a.max.y});
-  return std::hypot(dx, dy);
-}
-
 /// Distance between the convex set hull(`s`) (1, 2 or >= 3 counter-clockwise points) and
 /// the convex polygon `o`; 0 when they touch or overlap.
 double set_distance(const std::vector<Vec2>& s, const Polygon& o) {
@@ -168,7 +124,7 @@ class SweptGeometry {
         pts.push_back(a + r);
         pts.push_back(b + r);
       }
-      if (!set_free(convex_hull(pts))) return false;
+      if (!set_free(convex_hull_points(pts))) return false;
     }
     return true;
   }
@@ -189,7 +145,7 @@ class SweptGeometry {
           pts.push_back(p + rotate(v, tb));
           if (norm2(v) > 0.0) pts.push_back(p + rotate(v, ta + half) * apex_scale);
         }
-        if (!set_free(convex_hull(pts))) return false;
+        if (!set_free(convex_hull_points(pts))) return false;
       }
     }
     return true;
@@ -198,7 +154,7 @@ class SweptGeometry {
   /// The motion a plan carries for the edge a -> b: rotate in place at a by the shortest
   /// signed angle, then translate to b at b's heading.
   bool edge_free(const Pose& a, const Pose& b) const {
-    const double turn = wrap(b.theta - a.theta);
+    const double turn = wrap_angle(b.theta - a.theta);
     if (a.position() != b.position() && !translation_free(a.position(), b.position(), b.theta)) return false;
     return turn == 0.0 || rotation_free(a.position(), a.theta, turn);
   }
@@ -210,7 +166,7 @@ class SweptGeometry {
       if (!translation_free(a.position(), b.position(), b.theta)) return false;
       if (!translation_free(a.position(), b.position(), a.theta)) return false;
     }
-    const double ab = wrap(b.theta - a.theta), ba = wrap(a.theta - b.theta);
+    const double ab = wrap_angle(b.theta - a.theta), ba = wrap_angle(a.theta - b.theta);
     if (ab != 0.0 && !rotation_free(a.position(), a.theta, ab)) return false;
     if (ba != 0.0 && !rotation_free(b.position(), b.theta, ba)) return false;
     return true;
@@ -224,7 +180,7 @@ class SweptGeometry {
 
   /// hull(`s`) keeps at least the margin from every target, without touching.
   bool set_free(const std::vector<Vec2>& s) const {
-    const Box hb = box_of(s);
+    const Box hb = bounding_box(s);
     for (const Target& t : targets_) {
       if (box_gap(hb, t.box) > margin_) continue;
       const double d = set_distance(s, t.polygon);
@@ -265,7 +221,7 @@ class EdgeSE2Space : public ob::SE2StateSpace {
     const auto* a = from->as<StateType>();
     const auto* b = to->as<StateType>();
     auto* s = state->as<StateType>();
-    const double turn = wrap(b->getYaw() - a->getYaw());
+    const double turn = wrap_angle(b->getYaw() - a->getYaw());
     const double dx = b->getX() - a->getX(), dy = b->getY() - a->getY();
     const double d = std::hypot(dx, dy);
     const double r = getSubspaceWeight(1) * std::abs(turn);
@@ -428,7 +384,7 @@ Motions motions_of(const std::vector<Pose>& path, const Scenario& s) {
   for (std::size_t i = 1; i < path.size(); ++i) {
     const Pose& a = path[i - 1];
     const Pose& b = path[i];
-    const double turn = wrap(b.theta - a.theta);
+    const double turn = wrap_angle(b.theta - a.theta);
     const Pose here = m.waypoints.back();
     if (turn != 0.0) {
       m.waypoints.push_back({here.x, here.y, here.theta + turn});
@@ -458,7 +414,7 @@ std::optional<std::size_t> first_blocked(const Motions& m, const SweptGeometry& 
   for (std::size_t i = 0; i < m.motions.size(); ++i) {
     const Pose& a = m.waypoints[i];
     const Pose& b = m.waypoints[i + 1];
-    const bool ok = m.motions[i] == Motion::rotate ? g.rotation_free(a.position(), a.theta, wrap(b.theta - a.theta))
+    const bool ok = m.motions[i] == Motion::rotate ? g.rotation_free(a.position(), a.theta, wrap_angle(b.theta - a.theta))
                                                    : g.translation_free(a.position(), b.position(), a.theta);
     if (!ok) return i;
   }

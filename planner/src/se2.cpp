@@ -37,17 +37,6 @@ constexpr double kTwoPi = 2.0 * M_PI;
 /// Elementary turns: the circle is split into at least this many equal parts.
 constexpr std::size_t kGridParts = 256;
 
-double wrap(double a) {
-  a = std::remainder(a, kTwoPi);
-  return a == -M_PI ? M_PI : a;
-}
-
-double box_gap(const Box& a, const Box& b) {
-  const double dx = std::max({0.0, a.min.x - b.max.x, b.min.x - a.max.x});
-  const double dy = std::max({0.0, a.min.y - b.max.y, b.min.y - a.max.y});
-  return std::hypot(dx, dy);
-}
-
 Box box_around(Vec2 p, double r) { return {{p.x - r, p.y - r}, {p.x + r, p.y + r}}; }
 
 std::vector<Polygon> pieces_of(const Polygon& polygon, const std::vector<Polygon>& pieces) {
@@ -167,7 +156,7 @@ struct Circle {
   std::size_t points() const { return theta.size(); }
   std::size_t gaps() const { return slices() >= 2 ? slices() : 0; }
   /// Turn of the elementary step from breakpoint j to the next (positive, small).
-  double step(std::size_t j) const { return wrap(theta[(j + 1) % points()] - theta[j]); }
+  double step(std::size_t j) const { return wrap_angle(theta[(j + 1) % points()] - theta[j]); }
   /// Breakpoints of gap g, from slice g to the next slice, inclusive.
   std::vector<std::size_t> gap_points(std::size_t g) const {
     const std::size_t a = slice[g], b = g + 1 < slices() ? slice[g + 1] : points();
@@ -183,19 +172,19 @@ Circle make_circle(double theta_start, double theta_goal, std::size_t K) {
   auto offset = [&](std::size_t i) { return (kTwoPi * static_cast<double>(i)) / static_cast<double>(N); };
   Circle c;
   c.theta.resize(N);
-  for (std::size_t i = 0; i < N; ++i) c.theta[i] = i == 0 ? theta_start : wrap(theta_start + offset(i));
+  for (std::size_t i = 0; i < N; ++i) c.theta[i] = i == 0 ? theta_start : wrap_angle(theta_start + offset(i));
   std::vector<bool> is_slice(N, false);
   for (std::size_t k = 0; k < K; ++k) is_slice[k * per] = true;
 
   // The goal heading: a slice already, a grid point made a slice, or a new breakpoint.
-  double d = wrap(theta_goal - theta_start);
+  double d = wrap_angle(theta_goal - theta_start);
   if (d < 0) d += kTwoPi;
   std::size_t i = std::min(N - 1, static_cast<std::size_t>(std::max(0.0, std::floor(d / offset(1)))));
   while (i > 0 && offset(i) > d) --i;
   while (i + 1 < N && offset(i + 1) <= d) ++i;
   std::optional<std::size_t> same;
   for (std::size_t j : {i, (i + 1) % N, (i + N - 1) % N}) {
-    if (!same && wrap(c.theta[j] - theta_goal) == 0.0) same = j;
+    if (!same && wrap_angle(c.theta[j] - theta_goal) == 0.0) same = j;
   }
   std::size_t goal_point = 0;
   if (same) {
@@ -700,7 +689,7 @@ class Se2Graph {
       if (gap_free(i, s)) g(node(i, (s + 1) % S), w_ * circle_.gap_turn[s]);
     }
   }
-  double heuristic(std::size_t u, std::size_t) const { return to_go(u) + w_ * std::abs(wrap(theta_of(u) - goal_theta_)); }
+  double heuristic(std::size_t u, std::size_t) const { return to_go(u) + w_ * std::abs(wrap_angle(theta_of(u) - goal_theta_)); }
   /// Lower bound of the translation from node u to the goal (GoalDistance), cached per
   /// rotation point (the same in every slice) and per roadmap node.
   double to_go(std::size_t u) const {
@@ -890,7 +879,7 @@ const char* kInvalidGoal = "the robot at the goal overlaps an obstacle or leaves
 void append(std::vector<Pose>& wps, std::vector<Motion>& motions, Pose next, Motion m) {
   const Pose& last = wps.back();
   if (m == Motion::translate && last.position() == next.position()) return;
-  if (m == Motion::rotate && wrap(next.theta - last.theta) == 0.0) return;
+  if (m == Motion::rotate && wrap_angle(next.theta - last.theta) == 0.0) return;
   if (m == Motion::translate && !motions.empty() && motions.back() == m) {
     const Pose& prev = wps[wps.size() - 2];
     if (orient2d(prev.position(), last.position(), next.position()) == 0 &&
@@ -928,9 +917,9 @@ void merge_rotations(const Scenario& s, double margin, std::vector<Pose>& wps, s
     while (j < motions.size() && motions[j] == Motion::rotate) ++j;
     for (std::size_t a = i; a < j;) {
       std::size_t best = a + 1;
-      double turn = wrap(wps[a + 1].theta - wps[a].theta);
+      double turn = wrap_angle(wps[a + 1].theta - wps[a].theta);
       for (std::size_t b = a + 2; b <= j; ++b) {
-        const double step = wrap(wps[b].theta - wps[b - 1].theta);
+        const double step = wrap_angle(wps[b].theta - wps[b - 1].theta);
         if ((step > 0) != (turn > 0) || std::abs(turn + step) >= M_PI - 1e-9) break;
         turn += step;
         if (!rotation_accepted(s, wps[a], wps[b], margin)) break;
@@ -978,7 +967,7 @@ Plan point_robot_plan(const Scenario& s, const Se2Options& o, Plan plan, double 
       plan.motions.push_back(Motion::translate);
     }
     // A point turns anywhere: at the goal, by the shortest angle.
-    if (wrap(s.goal.theta - s.start.theta) != 0.0) {
+    if (wrap_angle(s.goal.theta - s.start.theta) != 0.0) {
       plan.waypoints.push_back(s.goal);
       plan.motions.push_back(Motion::rotate);
     }

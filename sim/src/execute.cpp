@@ -38,12 +38,6 @@ DisturbanceKind parse_disturbance(const std::string& s) {
                               s + "\"");
 }
 
-double box_gap(const Box& a, const Box& b) {
-  const double dx = std::max({0.0, a.min.x - b.max.x, b.min.x - a.max.x});
-  const double dy = std::max({0.0, a.min.y - b.max.y, b.min.y - a.max.y});
-  return std::hypot(dx, dy);
-}
-
 /// The nearest obstacle piece to the robot at one pose.
 struct Nearest {
   double distance = kInf;

@@ -6,11 +6,6 @@
 
 namespace freeway::sim {
 
-double wrap_angle(double a) {
-  a = std::remainder(a, 2.0 * M_PI);  // [-pi, pi]
-  return a == -M_PI ? M_PI : a;
-}
-
 Trapezoid Trapezoid::make(double length, double max_rate, double max_accel) {
   Trapezoid p;
   if (!(length > 0.0)) return p;

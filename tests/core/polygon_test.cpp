@@ -30,6 +30,24 @@ TEST(Polygon, SignedAreaAndBox) {
   EXPECT_EQ(rectangle(0, 0, 2, 1).vertices, (std::vector<Vec2>{{0, 0}, {2, 0}, {2, 1}, {0, 1}}));
 }
 
+TEST(Polygon, ConvexHullPointsAndTheirBox) {
+  // Interior, repeated and edge-collinear points drop out; counter-clockwise from the lowest x.
+  const std::vector<Vec2> square{{2, 0}, {1, 1}, {0, 0}, {2, 2}, {0, 2}, {1, 0}, {0, 0}, {1, 2}, {0, 1}};
+  EXPECT_EQ(convex_hull_points(square), (std::vector<Vec2>{{0, 0}, {2, 0}, {2, 2}, {0, 2}}));
+  // Collinear points: the two extremes; a repeated point: itself.
+  EXPECT_EQ(convex_hull_points({{3, 3}, {1, 1}, {2, 2}, {0, 0}}), (std::vector<Vec2>{{0, 0}, {3, 3}}));
+  EXPECT_EQ(convex_hull_points({{1, 2}, {1, 2}}), (std::vector<Vec2>{{1, 2}}));
+  // Exact orientation: (0.1 + 0.2, 0.3) is off the diagonal by one rounding step; the hull keeps it.
+  EXPECT_EQ(convex_hull_points({{0, 0}, {0.1 + 0.2, 0.3}, {0.3, 0.3}}).size(), 3u);
+  EXPECT_EQ(bounding_box(square), (Box{{0, 0}, {2, 2}}));
+  const Box none = bounding_box(std::vector<Vec2>{});
+  EXPECT_GT(none.min.x, none.max.x);
+  EXPECT_EQ(box_gap(Box{{0, 0}, {1, 1}}, Box{{4, 5}, {6, 6}}), 5.0);
+  EXPECT_EQ(box_gap(Box{{0, 0}, {1, 1}}, Box{{1, 0.5}, {2, 2}}), 0.0);
+  EXPECT_EQ(wrap_angle(-M_PI), M_PI);
+  EXPECT_NEAR(wrap_angle(3 * M_PI / 2), -M_PI / 2, 1e-15);
+}
+
 TEST(Polygon, NormalizeRemovesRepeatsCollinearAndSpikes) {
   // Closing repeat, duplicates, collinear vertices on several edges, clockwise.
   const Polygon p = poly({{0, 0}, {0, 0}, {0, 1}, {0, 2}, {1, 2}, {2, 2}, {2, 2}, {2, 1}, {2, 0}, {1, 0}, {0, 0}});

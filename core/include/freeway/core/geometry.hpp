@@ -2,6 +2,7 @@
 /// Basic 2D value types: points/vectors, poses and axis-aligned boxes.
 /// Units are metres and radians throughout the project.
 
+#include <algorithm>
 #include <cmath>
 
 namespace freeway {
@@ -35,6 +36,13 @@ inline Vec2 rotate(Vec2 v, double theta) {
 }
 constexpr Vec2 perp(Vec2 v) { return {-v.y, v.x}; }
 
+/// The turn `a` taken the shorter way round, in (-π, π] (a half turn counts
+/// counter-clockwise): how rotations are planned, checked and executed.
+inline double wrap_angle(double a) {
+  a = std::remainder(a, 2.0 * M_PI);
+  return a == -M_PI ? M_PI : a;
+}
+
 /// Pose of a robot's reference point: position in metres, heading in radians.
 struct Pose {
   double x = 0.0;
@@ -63,5 +71,12 @@ struct Box {
   }
   constexpr bool operator==(const Box&) const = default;
 };
+
+/// Euclidean distance between two boxes; 0 when they touch or overlap.
+inline double box_gap(const Box& a, const Box& b) {
+  const double dx = std::max({0.0, a.min.x - b.max.x, b.min.x - a.max.x});
+  const double dy = std::max({0.0, a.min.y - b.max.y, b.min.y - a.max.y});
+  return std::hypot(dx, dy);
+}
 
 }  // namespace freeway

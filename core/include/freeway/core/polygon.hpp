@@ -26,6 +26,13 @@ double signed_area(const Polygon& p);
 inline double area(const Polygon& p) { double a = signed_area(p); return a < 0 ? -a : a; }
 Box bounding_box(const Polygon& p);
 Box bounding_box(const std::vector<Polygon>& ps);
+/// Bounding box of a point set (an inverted infinite box when it is empty).
+Box bounding_box(const std::vector<Vec2>& points);
+
+/// Convex hull by Andrew's monotone chain with exact orientation: counter-clockwise,
+/// starting at the lowest-x (then lowest-y) point, without repeated or collinear points.
+/// 1 or 2 points for degenerate input (all points equal or collinear: the two extremes).
+std::vector<Vec2> convex_hull_points(std::vector<Vec2> points);
 
 /// Removes repeated vertices and vertices collinear with their neighbours (exact test),
 /// then orders counter-clockwise. The result may have fewer than 3 vertices when the

@@ -79,7 +79,7 @@ class Reference {
   double duration_ = 0.0;
 };
 
-/// The angle wrapped to (-pi, pi], rad.
-double wrap_angle(double a);
+/// The angle wrapped to (-pi, pi], rad (the core's).
+using freeway::wrap_angle;
 
 }  // namespace freeway::sim
