@@ -182,7 +182,7 @@ inline double max_difference(const double* a, const double* b) {
 inline bool lex_less(Vec2 p, Vec2 q) { return p.x < q.x || (p.x == q.x && p.y < q.y); }
 
 /// segment_contact (core/segment.hpp) with orient: the same classification.
-inline SegmentContact contact(Vec2 a, Vec2 b, Vec2 c, Vec2 d) {
+[[gnu::always_inline]] inline SegmentContact contact(Vec2 a, Vec2 b, Vec2 c, Vec2 d) {
   if (a == b || c == d) return segment_contact(a, b, c, d);
   if (std::max(a.x, b.x) < std::min(c.x, d.x) || std::max(c.x, d.x) < std::min(a.x, b.x) ||
       std::max(a.y, b.y) < std::min(c.y, d.y) || std::max(c.y, d.y) < std::min(a.y, b.y)) {
@@ -247,6 +247,7 @@ int collinear_direction(Vec2 u, Vec2 w, Vec2 P, Vec2 Q) {
 struct Occurrence {
   Vec2 prev, next;
   std::uint32_t ring;
+  std::int32_t turn;  // orient(prev, v, next): +1 a convex corner, -1 reflex, 0 straight
 };
 
 /// Per-query mutable buffers (edge stamps, occlusion bins, the edges a sweep has met).
@@ -356,7 +357,8 @@ class RoadmapIndex {
           per.emplace_back();
         }
         ids[i] = it->second;
-        per[it->second].push_back({v[(i + n - 1) % n], v[(i + 1) % n], r});
+        const Vec2 prev = v[(i + n - 1) % n], next = v[(i + 1) % n];
+        per[it->second].push_back({prev, next, r, orient(prev, v[i], next)});
       }
       for (std::size_t i = 0; i < n; ++i) {
         const Vec2 a = v[i], b = v[(i + 1) % n];
@@ -383,7 +385,7 @@ class RoadmapIndex {
     int side = 0;
     for (std::uint32_t k = occ_begin[v]; k < occ_begin[v + 1]; ++k) {
       const Occurrence& o = occs[k];
-      const int turn = orient(o.prev, c, o.next);
+      const int turn = o.turn;
       if (turn < 0) return false;  // reflex region corner: every line through it enters
       const int s1 = orient(P, Q, o.next), s2 = orient(P, Q, o.prev);
       int sd;
@@ -417,7 +419,7 @@ class RoadmapIndex {
     const Vec2 c = verts[v];
     for (std::uint32_t k = occ_begin[v]; k < occ_begin[v + 1]; ++k) {
       const Occurrence& o = occs[k];
-      const int turn = orient(o.prev, c, o.next);
+      const int turn = o.turn;
       if (turn > 0) {
         if (orient(c, o.next, Q) > 0 && orient(c, o.prev, Q) < 0) return false;
       } else if (turn < 0) {
@@ -435,6 +437,12 @@ class RoadmapIndex {
   /// (passes), not tested again.
   bool edge_ok(const Edge& e, Vec2 p, Vec2 q, bool tp, bool tq, std::uint32_t checked_p = kNoVertex,
                std::uint32_t checked_q = kNoVertex) const {
+    if (e.a == checked_p || e.b == checked_p || e.a == checked_q || e.b == checked_q) {
+      // The edge ends at p or q, where the segment is known to be tangent: unless it is
+      // collinear with the segment, it meets the segment only there.
+      const bool at_a = e.a == checked_p || e.a == checked_q;
+      if (orient(p, q, verts[at_a ? e.b : e.a]) != 0) return true;
+    }
     const Vec2 a = verts[e.a], b = verts[e.b];
     const SegmentContact c = contact(p, q, a, b);
     if (c == SegmentContact::disjoint) return true;
@@ -594,7 +602,7 @@ class RoadmapIndex {
       if (!fb.contains(verts[v])) continue;
       bool convex = true;
       for (std::uint32_t k = occ_begin[v]; k < occ_begin[v + 1] && convex; ++k) {
-        convex = orient(occs[k].prev, verts[v], occs[k].next) > 0;
+        convex = occs[k].turn > 0;
       }
       if (!convex) continue;
       node_vertex.push_back(v);
