@@ -26,6 +26,11 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr std::size_t kBins = 1024;  // angular occlusion bins per visibility sweep
+/// Bins of the roadmap build's sweeps (unbounded, from nodes), fewer: on 16room_000 512
+/// took 6 % fewer instructions than 1024 and 256 3 % fewer; the point-to-point queries'
+/// bounded sweeps keep 1024 (AR0011SR: 512 took 20 % more, 2048 4 % fewer but 10 % more
+/// on 16room_000).
+constexpr std::size_t kBuildBins = 512;
 /// The first bound on a point-to-point shortest path, as a multiple of the straight-line
 /// distance (VisibilityRoadmap::shortest_path): on the MovingAI maps about three queries
 /// in four are no longer.
@@ -206,17 +211,18 @@ inline bool lex_less(Vec2 p, Vec2 q) { return p.x < q.x || (p.x == q.x && p.y < 
   return SegmentContact::touching;
 }
 
-/// The bins k0..k1 (k0 <= k1 + 1, indices modulo kBins) as at most two ranges of
-/// [first, last] indices in 0..kBins-1; returns how many.
+/// The bins k0..k1 (k0 <= k1 + 1, indices modulo kB) as at most two ranges of
+/// [first, last] indices in 0..kB-1; returns how many.
+template <std::size_t kB = kBins>
 inline int bin_ranges(long k0, long k1, std::size_t (&first)[2], std::size_t (&last)[2]) {
-  constexpr long n = static_cast<long>(kBins);
+  constexpr long n = static_cast<long>(kB);
   if (k1 < k0) return 0;
   if (k1 - k0 >= n - 1) {
     first[0] = 0;
-    last[0] = kBins - 1;
+    last[0] = kB - 1;
     return 1;
   }
-  static_assert((kBins & (kBins - 1)) == 0, "kBins is a power of two");
+  static_assert((kB & (kB - 1)) == 0, "kB is a power of two");
   const long a = k0 & (n - 1);  // k0 modulo n, also for negative k0 (two's complement)
   const long b = a + (k1 - k0);
   first[0] = static_cast<std::size_t>(a);
@@ -224,7 +230,7 @@ inline int bin_ranges(long k0, long k1, std::size_t (&first)[2], std::size_t (&l
     last[0] = static_cast<std::size_t>(b);
     return 1;
   }
-  last[0] = kBins - 1;
+  last[0] = kB - 1;
   first[1] = 0;
   last[1] = static_cast<std::size_t>(b - n);
   return 2;
@@ -676,37 +682,39 @@ class RoadmapIndex {
   ///
   /// kFile: file the edges met for sweep_free(); without it, candidates are tested with
   /// segment_free() (cheaper when few of them are).
-  template <bool kFile = true, class F>
+  template <bool kFile = true, std::size_t kN = kBins, class F>
   void for_each_candidate(Vec2 s, Scratch& sc, F&& f, std::uint32_t tangent_at = kNoVertex, Vec2 focus = {},
                           double bound = kInf) const {
     // Widened against rounding: cells more than nodes, so that the cells along a segment
     // to an offered node are entered.
     const double node_bound = bound * (1.0 + 1e-9), cell_bound = bound * (1.0 + 2e-9);
-    std::fill(sc.bins.begin(), sc.bins.end(), kInf);
+    static_assert(kN <= kBins && (!kFile || kN == kBins), "sweep_free reads kBins bins");
+    constexpr double per = static_cast<double>(kN) / 4.0;  // bins per pseudo-angle unit
+    std::fill(sc.bins.begin(), sc.bins.begin() + kN, kInf);
     sc.wide.clear();
     sc.next();
     const std::uint32_t gen = sc.generation;
     auto bin_of = [&](double a) {
-      return static_cast<std::size_t>(floor_long(a * kPer) & static_cast<long>(kBins - 1));
+      return static_cast<std::size_t>(floor_long(a * per) & static_cast<long>(kN - 1));
     };
     auto block = [&](double lo, double hi, double D) {  // bins inside (lo, hi), lo < hi < lo + 4
-      const long k0 = ceil_long((lo + 1e-9) * kPer);
-      const long k1 = floor_long((hi - 1e-9) * kPer) - 1;
+      const long k0 = ceil_long((lo + 1e-9) * per);
+      const long k1 = floor_long((hi - 1e-9) * per) - 1;
       std::size_t first[2], last[2];
-      const int n = bin_ranges(k0, k1, first, last);
+      const int n = bin_ranges<kN>(k0, k1, first, last);
       double* const bins = sc.bins.data();
       for (int r = 0; r < n; ++r) lower_bins(bins + first[r], last[r] + 1 - first[r], D);
     };
     // Files edge `id` under every bin its closed span [lo, hi] meets (with the angle margin).
     auto file = [&](std::uint32_t id, double lo, double hi) {
-      const long k0 = floor_long((lo - 1e-9) * kPer);
-      const long k1 = floor_long((hi + 1e-9) * kPer);
+      const long k0 = floor_long((lo - 1e-9) * per);
+      const long k1 = floor_long((hi + 1e-9) * per);
       if (k1 - k0 >= kWideBins) {
         sc.wide.push_back(id);
         return;
       }
       std::size_t first[2], last[2];
-      const int n = bin_ranges(k0, k1, first, last);
+      const int n = bin_ranges<kN>(k0, k1, first, last);
       for (int r = 0; r < n; ++r) {
         for (std::size_t k = first[r]; k <= last[r]; ++k) {
           if (sc.bin_stamp[k] != gen) {
@@ -791,10 +799,10 @@ class RoadmapIndex {
       const double lo = pseudo(ax - s.x, ay - s.y);
       double hi = pseudo(bx - s.x, by - s.y);
       if (hi < lo) hi += 4.0;
-      const long k0 = floor_long((lo - 1e-9) * kPer);
-      const long k1 = floor_long((hi + 1e-9) * kPer);
+      const long k0 = floor_long((lo - 1e-9) * per);
+      const long k1 = floor_long((hi + 1e-9) * per);
       std::size_t first[2], last[2];
-      const int n = bin_ranges(k0, k1, first, last);
+      const int n = bin_ranges<kN>(k0, k1, first, last);
       const double* const bins = sc.bins.data();
       for (int r = 0; r < n; ++r) {
         if (any_above(bins + first[r], last[r] + 1 - first[r], near2)) return true;
@@ -889,7 +897,7 @@ class RoadmapIndex {
       check_budget();
       const std::uint32_t vu = node_vertex[u];
       const Vec2 p = verts[vu];
-      for_each_candidate<false>(
+      for_each_candidate<false, kBuildBins>(
           p, sc,
           [&](std::uint32_t w) {
             if (w <= u) return;
