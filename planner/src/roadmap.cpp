@@ -945,27 +945,70 @@ class RoadmapIndex {
     if (n == 0) return;
     std::vector<double> nearest(n, kInf);
     std::vector<double> dist;
-    using Item = std::pair<double, std::uint32_t>;
-    std::vector<Item> heap;
     std::vector<double> rows;  // one row of n per landmark
+    // Dijkstra with a binary heap of nodes that moves a node up when its distance drops
+    // (pos: its heap index, or none). The distances do not depend on the order nodes of
+    // equal distance are settled in.
+    constexpr std::uint32_t none = std::numeric_limits<std::uint32_t>::max();
+    std::vector<std::uint32_t> heap, pos(n, none);
+    heap.reserve(n);
+    auto before = [&](std::uint32_t a, std::uint32_t b) { return dist[a] < dist[b] || (dist[a] == dist[b] && a < b); };
+    auto sift_up = [&](std::size_t i) {
+      const std::uint32_t v = heap[i];
+      while (i > 0) {
+        const std::size_t parent = (i - 1) / 2;
+        if (!before(v, heap[parent])) break;
+        heap[i] = heap[parent];
+        pos[heap[i]] = static_cast<std::uint32_t>(i);
+        i = parent;
+      }
+      heap[i] = v;
+      pos[v] = static_cast<std::uint32_t>(i);
+    };
+    auto pop = [&] {
+      const std::uint32_t top = heap.front();
+      pos[top] = none;
+      const std::uint32_t v = heap.back();
+      heap.pop_back();
+      if (!heap.empty()) {
+        std::size_t i = 0;
+        const std::size_t m = heap.size();
+        for (;;) {
+          std::size_t c = 2 * i + 1;
+          if (c >= m) break;
+          if (c + 1 < m && before(heap[c + 1], heap[c])) ++c;
+          if (!before(heap[c], v)) break;
+          heap[i] = heap[c];
+          pos[heap[i]] = static_cast<std::uint32_t>(i);
+          i = c;
+        }
+        heap[i] = v;
+        pos[v] = static_cast<std::uint32_t>(i);
+      }
+      return top;
+    };
     std::uint32_t next = 0;
     for (std::size_t k = 0; k < kLandmarks; ++k) {
       dist.assign(n, kInf);
       dist[next] = 0.0;
-      heap.assign(1, {0.0, next});
+      heap.assign(1, next);
+      pos[next] = 0;
       std::size_t settled = 0;
       while (!heap.empty()) {
-        std::pop_heap(heap.begin(), heap.end(), std::greater<>());
-        const auto [d, u] = heap.back();
-        heap.pop_back();
-        if (d > dist[u]) continue;
+        const std::uint32_t u = pop();
+        const double d = dist[u];
         if (++settled % 1024 == 0) check_budget();
         for (std::uint32_t i = arc_begin[u]; i < arc_begin[u + 1]; ++i) {
+          const std::uint32_t v = arcs[i].to;
           const double dv = d + arcs[i].weight;
-          if (dv < dist[arcs[i].to]) {
-            dist[arcs[i].to] = dv;
-            heap.push_back({dv, arcs[i].to});
-            std::push_heap(heap.begin(), heap.end(), std::greater<>());
+          if (dv < dist[v]) {
+            dist[v] = dv;
+            if (pos[v] == none) {
+              heap.push_back(v);
+              sift_up(heap.size() - 1);
+            } else {
+              sift_up(pos[v]);
+            }
           }
         }
       }
