@@ -521,8 +521,9 @@ class RoadmapIndex {
     const double extent = std::max({W, H, 1e-9});
     g0 = {fb.min.x - 1e-9 * extent, fb.min.y - 1e-9 * extent};
     const double GW = W + 2e-9 * extent, GH = H + 2e-9 * extent;
-    // About three region edges per cell (1.5 measured 7-9 % slower on the MovingAI maps).
-    const double target = std::clamp(static_cast<double>(edges.size()) / 3.0, 1.0, 4.0e6);
+    // About 4.5 region edges per cell: on the MovingAI maps 3 took 2-3 % more instructions
+    // (queries and builds), 6 about the same, 2 and 9 4-9 % more.
+    const double target = std::clamp(static_cast<double>(edges.size()) / 4.5, 1.0, 4.0e6);
     nx = std::clamp(static_cast<int>(std::ceil(std::sqrt(target * GW / GH))), 1, 2048);
     ny = std::clamp(static_cast<int>(std::ceil(target / nx)), 1, 2048);
     cw = GW / nx;
@@ -630,12 +631,23 @@ class RoadmapIndex {
                     std::uint32_t checked_q = kNoVertex) const {
     if (p == q) return true;
     sc.next();
+    // The side of the line p -> q a point is on where orient's filter tells it (0 where
+    // it does not): an edge with both ends clearly on one side is passed over.
+    const double dx = q.x - p.x, dy = q.y - p.y;
+    auto side = [&](Vec2 x) {
+      const double l = dx * (x.y - p.y), r = dy * (x.x - p.x);
+      const double det = l - r, bound = 0x1p-51 * (std::fabs(l) + std::fabs(r)) + 0x1p-1000;
+      return det > bound ? 1 : (-det > bound ? -1 : 0);
+    };
     return for_each_cell(p, q, [&](std::size_t k) {
       for (std::uint32_t i = cell_edge_begin[k]; i < cell_edge_begin[k + 1]; ++i) {
         const std::uint32_t id = cell_edges[i];
         if (sc.stamp[id] == sc.generation) continue;
         sc.stamp[id] = sc.generation;
-        if (!edge_ok(edges[id], p, q, tp, tq, checked_p, checked_q)) return false;
+        const Edge& e = edges[id];
+        const int sa = side(verts[e.a]);
+        if (sa != 0 && sa == side(verts[e.b])) continue;
+        if (!edge_ok(e, p, q, tp, tq, checked_p, checked_q)) return false;
       }
       return true;
     });
