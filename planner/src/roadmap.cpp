@@ -632,8 +632,10 @@ class RoadmapIndex {
     if (p == q) return true;
     sc.next();
     // The side of the line p -> q a point is on where orient's filter tells it (0 where
-    // it does not): an edge with both ends clearly on one side is passed over.
+    // it does not): an edge with both ends clearly on one side is passed over, and so is
+    // one whose bounding box misses the segment's.
     const double dx = q.x - p.x, dy = q.y - p.y;
+    const double x0 = std::min(p.x, q.x), x1 = std::max(p.x, q.x), y0 = std::min(p.y, q.y), y1 = std::max(p.y, q.y);
     auto side = [&](Vec2 x) {
       const double l = dx * (x.y - p.y), r = dy * (x.x - p.x);
       const double det = l - r, bound = 0x1p-51 * (std::fabs(l) + std::fabs(r)) + 0x1p-1000;
@@ -645,8 +647,10 @@ class RoadmapIndex {
         if (sc.stamp[id] == sc.generation) continue;
         sc.stamp[id] = sc.generation;
         const Edge& e = edges[id];
-        const int sa = side(verts[e.a]);
-        if (sa != 0 && sa == side(verts[e.b])) continue;
+        const Vec2 a = verts[e.a], b = verts[e.b];
+        if (std::max(a.x, b.x) < x0 || std::min(a.x, b.x) > x1 || std::max(a.y, b.y) < y0 || std::min(a.y, b.y) > y1) continue;
+        const int sa = side(a);
+        if (sa != 0 && sa == side(b)) continue;
         if (!edge_ok(e, p, q, tp, tq, checked_p, checked_q)) return false;
       }
       return true;
@@ -696,7 +700,7 @@ class RoadmapIndex {
   /// segment_free() (cheaper when few of them are).
   template <bool kFile = true, std::size_t kN = kBins, class F>
   void for_each_candidate(Vec2 s, Scratch& sc, F&& f, std::uint32_t tangent_at = kNoVertex, Vec2 focus = {},
-                          double bound = kInf) const {
+                          double bound = kInf, bool right_half = false) const {
     // Widened against rounding: cells more than nodes, so that the cells along a segment
     // to an offered node are entered.
     const double node_bound = bound * (1.0 + 1e-9), cell_bound = bound * (1.0 + 2e-9);
@@ -784,6 +788,9 @@ class RoadmapIndex {
       if constexpr (kFile) file(id, aa, ab);
     };
     const int cx = col(s.x), cy = row(s.y);
+    // With right_half, only the cells that can meet the half-plane x >= s.x (the cells
+    // left of the column of s.x - 2 ex are not entered).
+    const int min_col = right_half ? col(s.x - 2 * ex) : 0;
     auto ring_of = [&](int x, int y) { return std::max(std::abs(x - cx), std::abs(y - cy)); };
     /// Some ray into the cell is not blocked before the cell.
     auto cell_visible = [&](int x, int y) {
@@ -842,7 +849,7 @@ class RoadmapIndex {
           sc.stamp[id] = gen;
           add_edge(id);
         }
-        const int xa = std::max(x - 1, 0), xb = std::min(x + 1, nx - 1);
+        const int xa = std::max(x - 1, min_col), xb = std::min(x + 1, nx - 1);
         const int ya = std::max(y - 1, 0), yb = std::min(y + 1, ny - 1);
         for (int yy = ya; yy <= yb; ++yy) {
           for (int xx = xa; xx <= xb; ++xx) {
@@ -903,8 +910,16 @@ class RoadmapIndex {
     return true;
   }
 
+  /// Each pair of nodes is tested from its lexicographically smaller end (x, then y),
+  /// whose sweep keeps to the half-plane right of it; the edges are added to the graph
+  /// by node pair, lower id first.
   void build_edges() {
     Scratch sc(edges.size(), cell_count()), seg(edges.size(), 0);
+    struct Found {
+      std::uint32_t lo, hi;
+      double length;
+    };
+    std::vector<Found> found;
     for (std::uint32_t u = 0; u < node_vertex.size(); ++u) {
       check_budget();
       const std::uint32_t vu = node_vertex[u];
@@ -912,15 +927,17 @@ class RoadmapIndex {
       for_each_candidate<false, kBuildBins>(
           p, sc,
           [&](std::uint32_t w) {
-            if (w <= u) return;
             const std::uint32_t vw = node_vertex[w];
             const Vec2 q = verts[vw];
+            if (!lex_less(p, q)) return;
             if (!passes(vu, p, q) || !passes(vw, q, p)) return;
             if (!segment_free(p, q, true, true, seg, vu, vw)) return;
-            graph.add_edge(u, w, distance(p, q));
+            found.push_back({std::min(u, w), std::max(u, w), distance(p, q)});
           },
-          vu);
+          vu, {}, kInf, true);
     }
+    std::sort(found.begin(), found.end(), [](const Found& a, const Found& b) { return a.lo != b.lo ? a.lo < b.lo : a.hi < b.hi; });
+    for (const Found& e : found) graph.add_edge(e.lo, e.hi, e.length);
   }
 
   void build_arcs() {
