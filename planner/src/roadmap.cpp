@@ -868,7 +868,8 @@ class RoadmapIndex {
           const Vec2 w = verts[node_vertex[u]];
           const double d2 = norm2(w - s);
           if (d2 > 0 && d2 > sc.bins[bin_of(pseudo(w.x - s.x, w.y - s.y))]) continue;
-          if (node_bound < kInf && std::sqrt(d2) + distance(w, focus) > node_bound) continue;
+          // sqrt of rounded squares: within ulps of the distances, far inside node_bound's margin.
+          if (node_bound < kInf && std::sqrt(d2) + std::sqrt(norm2(w - focus)) > node_bound) continue;
           f(u);
         }
       }
