@@ -6,7 +6,8 @@
 //  - shortest queries (bounded sweeps, connections tested when taken, taut turns,
 //    landmark heuristic) against every connection of start and goal searched with the
 //    search family's Dijkstra, on rooms with doors, random cells with pinches and mazes
-//    where detours force second and unbounded rounds; every path segment free.
+//    where detours force second and unbounded rounds; every path segment free;
+//  - the roadmap's edges against the naive build's, with their lengths and order.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -241,4 +242,35 @@ TEST(CsoGridQueries, DetoursAndWalledInGoals) {
   EXPECT_GT(across.length, 1.25 * 2.0 * 8);
   // The connections reported: those taken and found free.
   for (const auto& [p, q] : across.connections) EXPECT_TRUE(space.roadmap().segment_free(p, q));
+}
+
+TEST(CsoGridQueries, RoadmapEdgesMatchTheNaiveBuild) {
+  // The indexed build (each pair from its lexicographically smaller end, half-plane
+  // sweeps) against every node pair tested against every region edge: the same edges
+  // with the same lengths, each node's edges in increasing order of the other end.
+  std::mt19937 rng(11);
+  std::vector<std::vector<std::vector<bool>>> worlds;
+  for (int trial = 0; trial < 4; ++trial) worlds.push_back(random_cells(rng, 10 + 3 * trial, 8 + 2 * trial, 0.2 + 0.04 * trial));
+  worlds.push_back(rooms(rng, 4, 3));
+  for (std::size_t i = 0; i < worlds.size(); ++i) {
+    const fp::CsoSpace space(grid_world(worlds[i]), 0.0, 0.0);
+    const fp::AdjacencyGraph& graph = space.roadmap().graph();
+    const fp::AdjacencyGraph naive = space.roadmap().naive_graph();
+    ASSERT_EQ(graph.node_count(), naive.node_count());
+    EXPECT_GT(graph.edge_count(), 0u) << "world " << i;
+    EXPECT_EQ(graph.edge_count(), naive.edge_count()) << "world " << i;
+    for (std::size_t u = 0; u < graph.node_count(); ++u) {
+      std::set<std::pair<std::size_t, double>> got, want;
+      std::size_t previous = 0;
+      bool first = true;
+      for (const auto& e : graph.edges(u)) {
+        got.emplace(e.to, e.weight);
+        EXPECT_TRUE(first || e.to > previous) << "world " << i << " node " << u;
+        previous = e.to;
+        first = false;
+      }
+      for (const auto& e : naive.edges(u)) want.emplace(e.to, e.weight);
+      EXPECT_EQ(got, want) << "world " << i << " node " << u;
+    }
+  }
 }
