@@ -307,6 +307,10 @@ class RoadmapIndex {
     std::uint32_t a, b;  // vertex ids, in ring direction
   };
   std::vector<Edge> edges;  // only those that can meet the free box
+  struct EdgeEnds {
+    Vec2 a, b;  // verts[edges[id].a], verts[edges[id].b]
+  };
+  std::vector<EdgeEnds> edge_ends;  // per edge, for the sweeps and segment tests
   std::vector<std::uint32_t> node_vertex, node_ring;
   AdjacencyGraph graph;
   /// The graph's adjacency as one array (CSR), for the point-to-point search. `side`:
@@ -374,6 +378,7 @@ class RoadmapIndex {
           continue;
         }
         edges.push_back({ids[i], ids[(i + 1) % n]});
+        edge_ends.push_back({verts[ids[i]], verts[ids[(i + 1) % n]]});
       }
     }
     occ_begin.assign(verts.size() + 1, 0);
@@ -646,12 +651,11 @@ class RoadmapIndex {
         const std::uint32_t id = cell_edges[i];
         if (sc.stamp[id] == sc.generation) continue;
         sc.stamp[id] = sc.generation;
-        const Edge& e = edges[id];
-        const Vec2 a = verts[e.a], b = verts[e.b];
+        const Vec2 a = edge_ends[id].a, b = edge_ends[id].b;
         if (std::max(a.x, b.x) < x0 || std::min(a.x, b.x) > x1 || std::max(a.y, b.y) < y0 || std::min(a.y, b.y) > y1) continue;
         const int sa = side(a);
         if (sa != 0 && sa == side(b)) continue;
-        if (!edge_ok(e, p, q, tp, tq, checked_p, checked_q)) return false;
+        if (!edge_ok(edges[id], p, q, tp, tq, checked_p, checked_q)) return false;
       }
       return true;
     });
@@ -755,8 +759,7 @@ class RoadmapIndex {
       }
     }
     auto add_edge = [&](std::uint32_t id) {
-      const Edge& e = edges[id];
-      Vec2 a = verts[e.a], b = verts[e.b];
+      Vec2 a = edge_ends[id].a, b = edge_ends[id].b;
       if constexpr (kFile) {
         // Squared distance from s to the edge, lowered by far more than its rounding.
         const Vec2 ab = b - a, as = s - a;
