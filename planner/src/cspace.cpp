@@ -65,6 +65,36 @@ std::vector<Vec2> clean_ring(const std::vector<Vec2>& in) {
 
 inline bool lex_less(Vec2 p, Vec2 q) { return p.x < q.x || (p.x == q.x && p.y < q.y); }
 
+/// The simple loops of a ring that passes through a vertex more than once, each closed
+/// at a repeated vertex (the ring itself when it repeats none).
+std::vector<Polygon> split_pinched(const Polygon& ring) {
+  struct Hash {
+    std::size_t operator()(Vec2 p) const {
+      return std::hash<double>{}(p.x) * 0x9e3779b97f4a7c15ULL ^ std::hash<double>{}(p.y);
+    }
+  };
+  std::unordered_map<Vec2, std::size_t, Hash> at;  // vertex -> its place in the stack
+  std::vector<Vec2> stack;
+  std::vector<Polygon> loops;
+  stack.reserve(ring.size());
+  for (const Vec2& v : ring.vertices) {
+    const auto it = at.find(v);
+    if (it == at.end()) {
+      at.emplace(v, stack.size());
+      stack.push_back(v);
+      continue;
+    }
+    const std::size_t i = it->second;
+    for (std::size_t k = i + 1; k < stack.size(); ++k) at.erase(stack[k]);
+    std::vector<Vec2> loop(stack.begin() + static_cast<std::ptrdiff_t>(i), stack.end());
+    if (loop.size() >= 3) loops.push_back(Polygon{std::move(loop)});
+    stack.resize(i + 1);
+  }
+  if (loops.empty()) return {ring};
+  if (stack.size() >= 3) loops.push_back(Polygon{std::move(stack)});
+  return loops;
+}
+
 /// Splits every ring edge at the ring vertices (of any ring) that lie in its relative
 /// interior, so that rings touch each other only at common vertices.
 void split_touching(std::vector<Polygon>& rings) {
@@ -402,9 +432,29 @@ std::vector<Polygon> polygon_union_filtered(const std::vector<Polygon>& polygons
       // Drop the refused holes, then unite again: whatever was nested inside a dropped
       // hole now lies in its outer ring twice and merges away under the non-zero rule.
       // (Clipper's own nesting tree costs a point-in-polygon test per pair of rings.)
-      const std::size_t before = rings.size();
-      std::erase_if(rings, [&](const Polygon& r) { return signed_area(r) < 0 && !keep_hole(r); });
-      if (rings.size() != before) return polygon_union_filtered(rings, nullptr);
+      // A hole touching its outer boundary at one vertex comes back as a clockwise loop
+      // of that outer ring, pinched at the vertex: it is offered like any other hole.
+      bool dropped = false;
+      std::vector<Polygon> kept;
+      kept.reserve(rings.size());
+      for (Polygon& r : rings) {
+        if (signed_area(r) < 0) {
+          if (keep_hole(r)) kept.push_back(std::move(r));
+          else dropped = true;
+          continue;
+        }
+        std::vector<Polygon> loops = split_pinched(r);
+        const std::size_t before = loops.size();
+        if (before > 1) std::erase_if(loops, [&](const Polygon& l) { return signed_area(l) < 0 && !keep_hole(l); });
+        if (loops.size() == before) {
+          kept.push_back(std::move(r));
+        } else {
+          dropped = true;
+          for (Polygon& l : loops) kept.push_back(std::move(l));
+        }
+      }
+      if (dropped) return polygon_union_filtered(kept, nullptr);
+      rings = std::move(kept);
     }
     split_touching(rings);
     return rings;

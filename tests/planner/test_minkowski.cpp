@@ -191,6 +191,19 @@ TEST(CSpace, CircumscribedDiskContainsTheCircle) {
   EXPECT_EQ(fp::margin_polygon_vertices(0.0), 0u);
 }
 
+TEST(MinkowskiNonConvex, ReducedConvolutionFillsAHolePinchedToTheOuterBoundary) {
+  // The union of the parallelograms has a hole touching its outer boundary at one vertex;
+  // it comes back as a pinched loop of the outer ring and must be offered to the hole test
+  // like any other (fuzz/regressions/fuzz_minkowski/reduced-convolution-pinched-hole).
+  const fw::Polygon a{{{-7, -7}, {10, -12}, {10, -7}, {8, 8}}};
+  const fw::Polygon b{{{8, 8}, {-7, 8}, {-12, 7}, {-7, -12}, {-7, -7}, {10, -12}, {10, -7}}};
+  double area_r = 0, area_p = 0;
+  for (const auto& r : fp::minkowski_sum_reduced(a, b)) area_r += fw::signed_area(r);
+  for (const auto& r : fp::minkowski_sum(a, b)) area_p += fw::signed_area(r);
+  EXPECT_NEAR(area_p, 1212.5, 1e-9);
+  EXPECT_NEAR(area_r, area_p, 1e-9);
+}
+
 TEST(MinkowskiNonConvex, ReducedConvolutionAgreesWithSampledOverlap) {
   std::mt19937 rng(23);
   for (int trial = 0; trial < 10; ++trial) {
