@@ -150,18 +150,25 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (area_sum > signed_area(hull_sum) + tol)
     fuzz::fail("sum area " + fuzz::num(area_sum) + " above that of the hulls' sum " + fuzz::num(signed_area(hull_sum)) + operands);
   // Clipper's own Minkowski sum (the benchmarks' baseline) must cover the same area. The
-  // reduced convolution is not compared: it can leave a hole open (docs/testing.md).
+  // reduced convolution is not compared: near-parallel edges can leave a notch open
+  // (docs/testing.md).
   const double area_clipper = total_area(planner::minkowski_sum_clipper(a, b));
   if (std::abs(area_clipper - area_sum) > tol)
     fuzz::fail("Clipper's sum area " + fuzz::num(area_clipper) + " differs from " + fuzz::num(area_sum) + operands);
-  // Every vertex sum lies in the sum - unless an operand is thinner than about 1e-9 of the
-  // extent (three vertices collinear in decimal are rarely collinear in binary): the
-  // unions work on an integer grid of about 2^-52 of the extent, where such slivers vanish.
+  // Every vertex sum lies in the sum - unless an operand, or a convex piece of one (a
+  // spike), is thinner than about 1e-9 of the extent (three vertices collinear in decimal
+  // are rarely collinear in binary): the unions work on an integer grid of about 2^-52 of
+  // the extent, where such slivers vanish.
   auto thin = [&](const Polygon& p) {
     const Box bb = bounding_box(p);
     return 2 * area(p) / std::max(1e-300, norm(bb.max - bb.min)) < 1e-9 * r;
   };
-  if (thin(a) || thin(b)) return 0;
+  auto has_thin_piece = [&](const Polygon& p) {
+    if (thin(p)) return true;
+    const std::vector<Polygon> pieces = convex_decomposition(normalize(p));
+    return std::any_of(pieces.begin(), pieces.end(), thin);
+  };
+  if (has_thin_piece(a) || has_thin_piece(b)) return 0;
   for (const Vec2& u : a.vertices) {
     for (const Vec2& v : b.vertices) {
       double d = 0;
