@@ -466,7 +466,11 @@ struct KeyRule {
   Lower lower = Lower::none;
   double bound = 0.0;
   std::vector<std::string_view> choices = {};  // allowed strings; empty = any string
+  /// Largest value allowed; integers are also at most 2^31 - 1 (they become ints).
+  double upper = std::numeric_limits<double>::infinity();
 };
+
+constexpr double kLargestInteger = 2147483647.0;
 
 const std::vector<KeyRule>& key_rules() {
   static const std::vector<KeyRule> rules = {
@@ -506,8 +510,8 @@ const std::vector<KeyRule>& key_rules() {
       {"sim", "disturbance_noise", Kind::number, Lower::at_least, 0},
       {"sim", "disturbance_seed", Kind::integer, Lower::at_least, 0},
       // render
-      {"render", "width", Kind::integer, Lower::at_least, 16},
-      {"render", "height", Kind::integer, Lower::at_least, 16},
+      {"render", "width", Kind::integer, Lower::at_least, 16, {}, 16384},
+      {"render", "height", Kind::integer, Lower::at_least, 16, {}, 16384},
       {"render", "fps", Kind::number, Lower::above, 0},
       {"render", "every", Kind::integer, Lower::at_least, 1},
       {"render", "names", Kind::boolean},
@@ -592,6 +596,11 @@ std::optional<ParamValue> read_value(Issues& issues, const KeyRule& rule, const 
       }
       if (rule.lower == Lower::above && !(*x > rule.bound)) {
         issues.add(pointer, "must be > " + format_number(rule.bound) + ", got " + format_number(*x));
+        return std::nullopt;
+      }
+      const double upper = rule.kind == Kind::integer ? std::min(rule.upper, kLargestInteger) : rule.upper;
+      if (!(*x <= upper)) {
+        issues.add(pointer, "must be <= " + format_number(upper) + ", got " + format_number(*x));
         return std::nullopt;
       }
       return ParamValue(*x);

@@ -109,6 +109,14 @@ TEST(SweepFile, TopLevelKeysTypesAndOptionBlocks) {
   EXPECT_THAT(issues, Contains("/video_sample: must be between 0 and 1, got 2"));
 }
 
+TEST(SweepFile, ImageSizesHaveAnUpperBound) {
+  // Found by fuzz_sweep: a width beyond int was converted before it was checked.
+  const auto issues = issues_of(R"({"format": "freeway/sweep@1", "scenarios": ["@DATA@/open-space.json"],
+      "planners": [{"method": "cso"}], "output": {"width": 99999999999320, "height": 16385}})");
+  EXPECT_THAT(issues, Contains(HasSubstr("/output/width: must be <= 16384, got ")));
+  EXPECT_THAT(issues, Contains("/output/height: must be <= 16384, got 16385"));
+}
+
 TEST(SweepFile, ScenarioListProblems) {
   const auto issues = issues_of(R"({"format": "freeway/sweep@1", "planners": [{"method": "cso"}],
       "scenarios": ["@DATA@/no-such-*.json", "@DATA@/missing.json", {"file": "x"}, 3,

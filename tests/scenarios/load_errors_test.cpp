@@ -118,6 +118,18 @@ TEST(LoadErrors, OptionInTheWrongBlockNamesItsBlock) {
   EXPECT_EQ(issues.size(), 3u) << testing::dump(issues);
 }
 
+TEST(LoadErrors, IntegersAndImageSizesHaveUpperBounds) {
+  const auto issues = issues_of([] {
+    parse_scenario(R"({"format": "freeway/scenario@1", "name": "n", "bounds": [0, 0, 1, 1],
+                       "start": [0, 0], "goal": [1, 1], "planner": {"theta_slices": 1e12},
+                       "render": {"width": 16384, "height": 20000}})",
+                   "inline.json", "");
+  });
+  expect_issue(issues, "/planner/theta_slices", "must be <= 2.147483647e9, got 1e12");
+  expect_issue(issues, "/render/height", "must be <= 16384, got 20000");
+  EXPECT_EQ(issues.size(), 2u) << testing::dump(issues);
+}
+
 TEST(LoadErrors, SyntaxHints) {
   auto message = [](const std::string& text) {
     const auto issues = issues_of([&] { parse_json(text, "t.json"); });
