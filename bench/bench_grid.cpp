@@ -19,24 +19,16 @@
 
 #include "freeway/planner/grid.hpp"
 #include "freeway/scenarios/movingai.hpp"
+#include "bench_support.hpp"
 
 namespace fp = freeway::planner;
 namespace fs = freeway::scenarios;
 
 namespace {
 
-std::filesystem::path movingai_dir() {
-  if (const char* env = std::getenv("FREEWAY_MOVINGAI_DIR"); env != nullptr && *env != '\0') return env;
-  return FREEWAY_MOVINGAI_DIR;
-}
-
-fp::OccupancyGrid to_grid(const fs::GridMap& m) {
-  fp::OccupancyGrid g(m.width, m.height, 1.0);
-  for (int y = 0; y < m.height; ++y)
-    for (int x = 0; x < m.width; ++x)
-      if (!m.is_passable(x, y)) g.set_blocked(x, y);
-  return g;
-}
+using freeway::bench::movingai_dir;
+using freeway::bench::percentile;
+using freeway::bench::to_grid;
 
 struct MapData {
   std::vector<fs::MovingAIQuery> queries;
@@ -61,16 +53,7 @@ const MapData* load(const std::string& name) {
 
 const char* const kMaps[] = {"arena", "AR0011SR", "16room_000"};
 
-double thread_cpu_ms() {
-  timespec t{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-  return static_cast<double>(t.tv_sec) * 1e3 + static_cast<double>(t.tv_nsec) * 1e-6;
-}
-
-double percentile(std::vector<double> v, double p) {
-  std::sort(v.begin(), v.end());
-  return v[std::min(v.size() - 1, static_cast<std::size_t>(p * static_cast<double>(v.size())))];
-}
+double thread_cpu_ms() { return freeway::bench::thread_cpu_us() / 1000.0; }
 
 /// Every query of the map once per iteration, each timed on its own. Counters, in ms
 /// per query: mean_ms / p50_ms / p99_ms / max_ms from this thread's CPU time (robust to

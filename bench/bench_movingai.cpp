@@ -16,8 +16,8 @@
 //   BM_CsoQueryFullSweep_Baseline  the earlier CSO query: every connection of the start
 //                                and of the goal found and tested exactly by unbounded
 //                                visibility sweeps, then A* of the search family over the
-//                                roadmap with the Euclidean heuristic, a fresh workspace per
-//                                query; same roadmap
+//                                roadmap with the Euclidean heuristic
+//                                (CsoSpace::query_all_connections); same roadmap
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -36,6 +36,7 @@
 #include "freeway/planner/grid.hpp"
 #include "freeway/planner/roadmap.hpp"
 #include "freeway/scenarios/movingai.hpp"
+#include "bench_support.hpp"
 
 namespace fw = freeway;
 namespace fp = freeway::planner;
@@ -43,49 +44,16 @@ namespace fs = freeway::scenarios;
 
 namespace {
 
-std::filesystem::path movingai_dir() {
-  if (const char* env = std::getenv("FREEWAY_MOVINGAI_DIR"); env != nullptr && *env != '\0') return env;
-  return FREEWAY_MOVINGAI_DIR;
-}
+using freeway::bench::movingai_dir;
+using freeway::bench::percentile;
+using freeway::bench::thread_cpu_us;
+using freeway::bench::to_grid;
 
 const char* const kMaps[] = {"arena", "AR0011SR", "16room_000"};
 // The targets for the mean query time, microseconds (0: none).
 constexpr double kGridTargetUs[] = {0, 2000, 2000};
 constexpr double kCsoTargetUs[] = {0, 100, 200};
 constexpr double kCsoPreprocessTargetMs[] = {0, 200, 200};
-
-double thread_cpu_us() {
-  timespec t{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-  return static_cast<double>(t.tv_sec) * 1e6 + static_cast<double>(t.tv_nsec) * 1e-3;
-}
-
-double percentile(std::vector<double> v, double p) {
-  std::sort(v.begin(), v.end());
-  return v[std::min(v.size() - 1, static_cast<std::size_t>(p * static_cast<double>(v.size())))];
-}
-
-fp::OccupancyGrid to_grid(const fs::GridMap& m) {
-  fp::OccupancyGrid g(m.width, m.height, 1.0);
-  for (int y = 0; y < m.height; ++y)
-    for (int x = 0; x < m.width; ++x)
-      if (!m.is_passable(x, y)) g.set_blocked(x, y);
-  return g;
-}
-
-/// The map as the CSO planner sees it (as `freeway movingai --method cso`): a point
-/// robot, the blocked cells as merged rectangles, world bounds = the map.
-fw::Scenario map_scenario(const fs::GridMap& map) {
-  fw::Scenario s;
-  s.name = "movingai";
-  s.bounds = {{0, 0}, {double(map.width), double(map.height)}};
-  std::size_t i = 0;
-  for (fw::Polygon& p : fs::blocked_cells_as_polygons(map, 1.0)) {
-    s.obstacles.push_back({"cells-" + std::to_string(i++), std::move(p), {}});
-  }
-  fw::finalize(s);
-  return s;
-}
 
 struct MapData {
   fs::GridMap map;
@@ -113,7 +81,7 @@ MapData* load(int index) {
 }
 
 const fp::CsoSpace& space_of(MapData& d) {
-  if (!d.space) d.space = std::make_unique<fp::CsoSpace>(map_scenario(d.map), 0.0, 0.0);
+  if (!d.space) d.space = std::make_unique<fp::CsoSpace>(fs::movingai_scenario(d.map, "movingai"), 0.0, 0.0);
   return *d.space;
 }
 
@@ -215,58 +183,14 @@ void BM_CsoQuery(benchmark::State& state) {
   });
 }
 
-/// The roadmap plus a start and a goal node with all their connections, for the search
-/// family (the earlier CsoSpace::query's graph).
-class FullQueryGraph {
- public:
-  FullQueryGraph(const fp::VisibilityRoadmap& roadmap, fw::Vec2 start, fw::Vec2 goal)
-      : base_(roadmap.graph()), n_(base_.node_count()), start_(start), goal_(goal), to_start_(n_, -1.0),
-        to_goal_(n_, -1.0) {
-    for (const auto& [u, w] : roadmap.connections(start)) {
-      from_start_.emplace_back(u, w);
-      to_start_[u] = w;
-    }
-    for (const auto& [u, w] : roadmap.connections(goal)) {
-      from_goal_.emplace_back(u, w);
-      to_goal_[u] = w;
-    }
-    if (roadmap.segment_free(start, goal)) direct_ = fw::distance(start, goal);
-  }
-  std::size_t node_count() const { return n_ + 2; }
-  fw::Vec2 position(std::size_t u) const { return u < n_ ? base_.position(u) : (u == n_ ? start_ : goal_); }
-  template <class F>
-  void for_each_neighbor(std::size_t u, F&& f) const {
-    if (u < n_) {
-      base_.for_each_neighbor(u, f);
-      if (to_start_[u] >= 0) f(n_, to_start_[u]);
-      if (to_goal_[u] >= 0) f(n_ + 1, to_goal_[u]);
-      return;
-    }
-    for (const auto& [v, w] : u == n_ ? from_start_ : from_goal_) f(v, w);
-    if (direct_ >= 0) f(u == n_ ? n_ + 1 : n_, direct_);
-  }
-  double heuristic(std::size_t u, std::size_t goal) const { return fw::distance(position(u), position(goal)); }
-
- private:
-  const fp::AdjacencyGraph& base_;
-  std::size_t n_;
-  fw::Vec2 start_, goal_;
-  std::vector<double> to_start_, to_goal_;
-  std::vector<std::pair<std::size_t, double>> from_start_, from_goal_;
-  double direct_ = -1.0;
-};
-
 void BM_CsoQueryFullSweep_Baseline(benchmark::State& state) {
   MapData* d = require(state);
   if (d == nullptr) return;
   const fp::CsoSpace& space = space_of(*d);
   time_queries(state, *d, kCsoTargetUs[state.range(0)], [&](const fs::MovingAIQuery& q) {
-    const fw::Vec2 s = corner(q.sx, q.sy), g = corner(q.gx, q.gy);
-    if (!space.region().is_free(s) || !space.region().is_free(g)) return std::size_t{0};
-    const FullQueryGraph graph(space.roadmap(), s, g);
-    const std::size_t n = space.roadmap().node_count();
-    const fp::SearchResult r = fp::search(graph, n, n + 1, fp::SearchAlgorithm::astar);
-    benchmark::DoNotOptimize(r.cost);
+    const fp::CsoQueryResult r =
+        space.query_all_connections(corner(q.sx, q.sy), corner(q.gx, q.gy), fp::SearchAlgorithm::astar);
+    benchmark::DoNotOptimize(r.length);
     return r.expanded;
   });
 }
@@ -280,7 +204,7 @@ void BM_CsoPreprocess(benchmark::State& state) {
   for (auto _ : state) {
     const auto t0 = std::chrono::steady_clock::now();
     const double c0 = thread_cpu_us();
-    const fp::CsoSpace space(map_scenario(d->map), 0.0, 0.0);
+    const fp::CsoSpace space(fs::movingai_scenario(d->map, "movingai"), 0.0, 0.0);
     cpu += (thread_cpu_us() - c0) / 1000.0;
     wall += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     nodes = static_cast<double>(space.roadmap().node_count());

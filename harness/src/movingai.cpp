@@ -27,20 +27,6 @@ double us_since(Clock::time_point t0) {
   return std::chrono::duration<double, std::micro>(Clock::now() - t0).count();
 }
 
-/// The map as a scenario: a point robot, the blocked cells merged into rectangles, world
-/// bounds = the map (cell size 1).
-Scenario map_scenario(const scenarios::GridMap& map, const std::string& name) {
-  Scenario s;
-  s.name = name;
-  s.bounds = {{0, 0}, {double(map.width), double(map.height)}};
-  std::size_t i = 0;
-  for (Polygon& p : scenarios::blocked_cells_as_polygons(map, 1.0)) {
-    s.obstacles.push_back({"cells-" + std::to_string(i++), std::move(p), {}});
-  }
-  finalize(s);
-  return s;
-}
-
 }  // namespace
 
 MovingAISummary run_movingai(const MovingAICommand& cmd) {
@@ -65,7 +51,7 @@ MovingAISummary run_movingai(const MovingAICommand& cmd) {
     }
     graph.emplace(*grid);
   } else {
-    space.emplace(map_scenario(map, cmd.map_path), 0.0, 0.0);
+    space.emplace(scenarios::movingai_scenario(map, cmd.map_path), 0.0, 0.0);
   }
   summary.preprocess_ms = us_since(t0) / 1000.0;
 

@@ -167,6 +167,15 @@ CsoSpace::CsoSpace(const Scenario& scenario, double theta, double margin)
     : theta_(theta), margin_(margin), roadmap_(detail::timed_roadmap(scenario, theta, margin, preprocess_ms_)) {}
 
 CsoQueryResult CsoSpace::query(Vec2 start, Vec2 goal, SearchAlgorithm algorithm, std::size_t alternatives) const {
+  return run_query(start, goal, algorithm, alternatives, true);
+}
+
+CsoQueryResult CsoSpace::query_all_connections(Vec2 start, Vec2 goal, SearchAlgorithm algorithm) const {
+  return run_query(start, goal, algorithm, 0, false);
+}
+
+CsoQueryResult CsoSpace::run_query(Vec2 start, Vec2 goal, SearchAlgorithm algorithm, std::size_t alternatives,
+                                   bool point_to_point) const {
   const auto t0 = detail::Clock::now();
   CsoQueryResult out;
   if (!roadmap_.is_free(start)) {
@@ -185,7 +194,8 @@ CsoQueryResult CsoSpace::query(Vec2 start, Vec2 goal, SearchAlgorithm algorithm,
     out.query_ms = detail::ms_since(t0);
     return out;
   }
-  if (alternatives == 0 && (algorithm == SearchAlgorithm::astar || algorithm == SearchAlgorithm::dijkstra)) {
+  if (point_to_point && alternatives == 0 &&
+      (algorithm == SearchAlgorithm::astar || algorithm == SearchAlgorithm::dijkstra)) {
     // Shortest paths: the roadmap's point-to-point search (bounded sweeps, connections
     // checked when taken).
     RoadmapPath p = roadmap_.shortest_path(start, goal, algorithm == SearchAlgorithm::astar);

@@ -352,4 +352,16 @@ std::vector<Polygon> blocked_cells_as_polygons(const GridMap& map, double cell) 
   return out;
 }
 
+Scenario movingai_scenario(const GridMap& map, const std::string& name) {
+  Scenario s;
+  s.name = name;
+  s.bounds = {{0, 0}, {double(map.width), double(map.height)}};
+  std::size_t i = 0;
+  for (Polygon& p : blocked_cells_as_polygons(map, 1.0)) {
+    s.obstacles.push_back({"cells-" + std::to_string(i++), std::move(p), {}});
+  }
+  finalize(s);
+  return s;
+}
+
 }  // namespace freeway::scenarios

@@ -68,44 +68,6 @@ std::vector<std::vector<bool>> rooms(std::mt19937& rng, int room, int count) {
   return b;
 }
 
-/// Reference: every connection of start and goal (unbounded sweeps, each tested
-/// exactly) and the direct segment, then Dijkstra of the search family.
-class FullGraph {
- public:
-  FullGraph(const fp::VisibilityRoadmap& r, fw::Vec2 s, fw::Vec2 g) : base_(r.graph()), n_(base_.node_count()) {
-    pos_s_ = s;
-    pos_g_ = g;
-    for (const auto& [u, w] : r.connections(s)) from_s_.emplace_back(u, w);
-    for (const auto& [u, w] : r.connections(g)) from_g_.emplace_back(u, w);
-    to_s_.assign(n_, -1.0);
-    to_g_.assign(n_, -1.0);
-    for (const auto& [u, w] : from_s_) to_s_[u] = w;
-    for (const auto& [u, w] : from_g_) to_g_[u] = w;
-    if (r.segment_free(s, g)) direct_ = fw::distance(s, g);
-  }
-  std::size_t node_count() const { return n_ + 2; }
-  template <class F>
-  void for_each_neighbor(std::size_t u, F&& f) const {
-    if (u < n_) {
-      base_.for_each_neighbor(u, f);
-      if (to_s_[u] >= 0) f(n_, to_s_[u]);
-      if (to_g_[u] >= 0) f(n_ + 1, to_g_[u]);
-      return;
-    }
-    for (const auto& [v, w] : u == n_ ? from_s_ : from_g_) f(v, w);
-    if (direct_ >= 0) f(u == n_ ? n_ + 1 : n_, direct_);
-  }
-  double heuristic(std::size_t, std::size_t) const { return 0.0; }
-
- private:
-  const fp::AdjacencyGraph& base_;
-  std::size_t n_;
-  fw::Vec2 pos_s_, pos_g_;
-  std::vector<std::pair<std::size_t, double>> from_s_, from_g_;
-  std::vector<double> to_s_, to_g_;
-  double direct_ = -1.0;
-};
-
 /// Queries between random free corner points; returns how many found a path.
 int compare_queries(const std::vector<std::vector<bool>>& cells, std::mt19937& rng, int queries,
                     const std::string& what) {
@@ -133,10 +95,10 @@ int compare_queries(const std::vector<std::vector<bool>>& cells, std::mt19937& r
     if (a == b) {
       want = 0;
     } else {
-      const FullGraph g(roadmap, a, b);
-      const std::size_t n = roadmap.node_count();
-      const fp::SearchResult ref = fp::search(g, n, n + 1, fp::SearchAlgorithm::dijkstra);
-      if (ref.found) want = ref.cost;
+      // Reference: every connection of start and goal (unbounded sweeps, each tested
+      // exactly) and the direct segment, then Dijkstra of the search family.
+      const fp::CsoQueryResult ref = space.query_all_connections(a, b, fp::SearchAlgorithm::dijkstra);
+      if (ref.status == fw::PlanStatus::found) want = ref.length;
     }
     const std::string where = what + " query " + std::to_string(q) + " (" + std::to_string(a.x) + ", " +
                               std::to_string(a.y) + ") -> (" + std::to_string(b.x) + ", " + std::to_string(b.y) + ")";

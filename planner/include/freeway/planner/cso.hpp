@@ -56,6 +56,11 @@ class CsoSpace {
   /// start and goal. Thread-safe: per-thread buffers.
   CsoQueryResult query(Vec2 start, Vec2 goal, SearchAlgorithm algorithm, std::size_t alternatives = 0) const;
 
+  /// query() without the point-to-point search, for every algorithm: the roadmap with
+  /// every connection of the start and goal (unbounded sweeps, each tested exactly) and
+  /// the direct segment. The reference and baseline of the shortest-path queries.
+  CsoQueryResult query_all_connections(Vec2 start, Vec2 goal, SearchAlgorithm algorithm) const;
+
   const CObstacleRegion& region() const { return roadmap_.region(); }
   const VisibilityRoadmap& roadmap() const { return roadmap_; }
   double theta() const { return theta_; }
@@ -63,6 +68,9 @@ class CsoSpace {
   double preprocess_ms() const { return preprocess_ms_; }
 
  private:
+  CsoQueryResult run_query(Vec2 start, Vec2 goal, SearchAlgorithm algorithm, std::size_t alternatives,
+                           bool point_to_point) const;
+
   double theta_, margin_;
   double preprocess_ms_ = 0.0;
   VisibilityRoadmap roadmap_;

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "freeway/core/polygon.hpp"
+#include "freeway/core/scenario.hpp"
 
 namespace freeway::scenarios {
 
@@ -69,5 +70,10 @@ double printed_precision(std::string_view token);
 /// exactly the blocked cells and have disjoint interiors. Order: by bottom row, then by
 /// left column.
 std::vector<Polygon> blocked_cells_as_polygons(const GridMap& map, double cell);
+
+/// The map as the any-angle planners see it (`freeway movingai --method cso`): a point
+/// robot, the blocked cells of unit size as those rectangles (obstacles "cells-0", ...),
+/// world bounds = the map; finalised.
+Scenario movingai_scenario(const GridMap& map, const std::string& name);
 
 }  // namespace freeway::scenarios
