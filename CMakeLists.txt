@@ -12,6 +12,11 @@ endif()
 # -ffp-contract=off: no fused multiply-add contraction, so results do not depend on
 # the compiler's choice and the exact predicates' error bounds hold.
 add_compile_options(-Wall -Wextra -ffp-contract=off)
+# CI turns warnings into errors (scripts/build sets it when CI=true).
+option(FREEWAY_WERROR "Treat compiler warnings as errors" OFF)
+if(FREEWAY_WERROR)
+  add_compile_options(-Werror)
+endif()
 # Boost 1.74's own headers include its deprecated ones; keep the build output clean.
 add_compile_definitions(BOOST_ALLOW_DEPRECATED_HEADERS)
 

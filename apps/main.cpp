@@ -1,14 +1,13 @@
 // freeway: the command line over the harness, planners and scenario files.
 #include <CLI/CLI.hpp>
-
 #include <iostream>
 #include <string>
 #include <vector>
 
 #include "freeway/harness/commands.hpp"
 #include "freeway/harness/movingai.hpp"
-#include "freeway/harness/run.hpp"
 #include "freeway/harness/report.hpp"
+#include "freeway/harness/run.hpp"
 #include "freeway/harness/sweep.hpp"
 
 namespace {
@@ -23,9 +22,8 @@ struct PlannerFlags {
   int alternatives = 0, theta_slices = 0;
   long long node_budget = 0, seed = 0;
   bool geometry = false;
-  CLI::Option *method_opt, *search_opt, *objective_opt, *margin_opt, *cw_opt, *arc_opt,
-      *res_opt, *alt_opt, *geom_opt, *mode_opt, *time_opt, *budget_opt, *seed_opt, *rotation_opt, *slices_opt,
-      *rw_opt;
+  CLI::Option *method_opt, *search_opt, *objective_opt, *margin_opt, *cw_opt, *arc_opt, *res_opt, *alt_opt, *geom_opt,
+      *mode_opt, *time_opt, *budget_opt, *seed_opt, *rotation_opt, *slices_opt, *rw_opt;
 
   void add(CLI::App* app) {
     method_opt = app->add_option("--method", method, "Planner (see `freeway methods`; default cso)");
@@ -42,8 +40,9 @@ struct PlannerFlags {
     budget_opt = app->add_option("--node-budget", node_budget,
                                  "Graph nodes built plus expanded before the planner gives up with status timeout");
     seed_opt = app->add_option("--seed", seed, "Random seed of a sampling planner");
-    rotation_opt = app->add_option("--rotation", rotation, "CSO: plan with rotations in place (on) or translate only (off)")
-                       ->check(CLI::IsMember({"on", "off"}));
+    rotation_opt =
+        app->add_option("--rotation", rotation, "CSO: plan with rotations in place (on) or translate only (off)")
+            ->check(CLI::IsMember({"on", "off"}));
     slices_opt = app->add_option("--theta-slices", theta_slices, "CSO with rotation: orientations K (default 32)");
     rw_opt = app->add_option("--rotation-weight", rotation_weight,
                              "Metres of cost per radian turned (default: the robot's radius)");
@@ -110,7 +109,8 @@ int main(int argc, char** argv) {
   run->add_option("--frames", run_cmd.visuals.frames_dir, "Write PNG frames into this folder");
   run->add_option("--every", run_cmd.visuals.every, "Keep every N-th frame as PNG")->check(CLI::PositiveNumber);
   run->add_option("--video", run_cmd.visuals.video, "Write an mp4 video (needs ffmpeg)");
-  run->add_option("--fps", run_cmd.visuals.fps, "Video frames per simulated second (default 30)")->check(CLI::PositiveNumber);
+  run->add_option("--fps", run_cmd.visuals.fps, "Video frames per simulated second (default 30)")
+      ->check(CLI::PositiveNumber);
   run->add_option("--still", run_cmd.visuals.still, "Write a PNG of the whole run");
   add_size_flags(run, run_cmd.visuals);
 
@@ -134,14 +134,17 @@ int main(int argc, char** argv) {
   std::string sweep_shard;
   double sweep_timeout = 0;
   bool sweep_in_process = false;
-  auto* sweep = app.add_subcommand("sweep", "Run a sweep file: many runs on a worker pool, results and reports in --out");
+  auto* sweep =
+      app.add_subcommand("sweep", "Run a sweep file: many runs on a worker pool, results and reports in --out");
   sweep->add_option("sweep", sweep_cmd.sweep_path, "Sweep JSON file (freeway/sweep@1)")->required();
   sweep->add_option("--out", sweep_cmd.out_dir, "Folder for results.jsonl and the reports")->required();
   sweep->add_option("--jobs", sweep_cmd.jobs, "Workers (default: the number of cores)")->check(CLI::PositiveNumber);
   sweep->add_flag("--resume", sweep_cmd.resume, "Continue an interrupted sweep: skip the runs already in --out");
   auto* shard_opt = sweep->add_option("--shard", sweep_shard, "Run only the K-th of N shards (K/N, 1-based)");
-  auto* timeout_opt = sweep->add_option("--timeout", sweep_timeout, "Seconds per run before it is stopped")->check(CLI::PositiveNumber);
-  sweep->add_flag("--in-process", sweep_in_process, "Run in worker threads instead of child processes (no crash isolation)");
+  auto* timeout_opt =
+      sweep->add_option("--timeout", sweep_timeout, "Seconds per run before it is stopped")->check(CLI::PositiveNumber);
+  sweep->add_flag("--in-process", sweep_in_process,
+                  "Run in worker threads instead of child processes (no crash isolation)");
 
   std::vector<std::string> merge_dirs;
   std::string merge_out;

@@ -5,12 +5,11 @@
 //   ./build/bench/bench_ep --benchmark_filter=/10000         the larger input
 #include <benchmark/benchmark.h>
 
+#include <boost/polygon/voronoi.hpp>
 #include <cmath>
 #include <numbers>
 #include <random>
 #include <vector>
-
-#include <boost/polygon/voronoi.hpp>
 
 #include "freeway/core/polygon.hpp"
 #include "freeway/core/scenario.hpp"

@@ -17,9 +17,9 @@
 #include <string>
 #include <vector>
 
+#include "bench_support.hpp"
 #include "freeway/planner/grid.hpp"
 #include "freeway/scenarios/movingai.hpp"
-#include "bench_support.hpp"
 
 namespace fp = freeway::planner;
 namespace fs = freeway::scenarios;
@@ -53,7 +53,9 @@ const MapData* load(const std::string& name) {
 
 const char* const kMaps[] = {"arena", "AR0011SR", "16room_000"};
 
-double thread_cpu_ms() { return freeway::bench::thread_cpu_us() / 1000.0; }
+double thread_cpu_ms() {
+  return freeway::bench::thread_cpu_us() / 1000.0;
+}
 
 /// Every query of the map once per iteration, each timed on its own. Counters, in ms
 /// per query: mean_ms / p50_ms / p99_ms / max_ms from this thread's CPU time (robust to
@@ -69,8 +71,8 @@ void all_queries(benchmark::State& state, fp::SearchAlgorithm algorithm) {
   state.SetLabel(name + ", " + std::to_string(d->queries.size()) + " queries");
   fp::SearchWorkspace ws;
   // Warm-up: the workspace's first use allocates and faults in O(cells) memory.
-  fp::find_grid_path(*d->graph, {d->queries[0].sx, d->queries[0].sy}, {d->queries[0].gx, d->queries[0].gy},
-                     algorithm, ws);
+  fp::find_grid_path(*d->graph, {d->queries[0].sx, d->queries[0].sy}, {d->queries[0].gx, d->queries[0].gy}, algorithm,
+                     ws);
   std::vector<double> cpu, wall;
   double expanded = 0;
   for (auto _ : state) {
@@ -97,8 +99,12 @@ void all_queries(benchmark::State& state, fp::SearchAlgorithm algorithm) {
   state.counters["expanded"] = expanded / n;
 }
 
-void BM_GridAStar(benchmark::State& state) { all_queries(state, fp::SearchAlgorithm::astar); }
-void BM_GridDijkstra_Baseline(benchmark::State& state) { all_queries(state, fp::SearchAlgorithm::dijkstra); }
+void BM_GridAStar(benchmark::State& state) {
+  all_queries(state, fp::SearchAlgorithm::astar);
+}
+void BM_GridDijkstra_Baseline(benchmark::State& state) {
+  all_queries(state, fp::SearchAlgorithm::dijkstra);
+}
 BENCHMARK(BM_GridAStar)->DenseRange(0, 2)->Iterations(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_GridDijkstra_Baseline)->DenseRange(0, 2)->Iterations(1)->Unit(benchmark::kMillisecond);
 

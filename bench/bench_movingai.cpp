@@ -31,12 +31,12 @@
 #include <string>
 #include <vector>
 
+#include "bench_support.hpp"
 #include "freeway/core/scenario.hpp"
 #include "freeway/planner/cso.hpp"
 #include "freeway/planner/grid.hpp"
 #include "freeway/planner/roadmap.hpp"
 #include "freeway/scenarios/movingai.hpp"
-#include "bench_support.hpp"
 
 namespace fw = freeway;
 namespace fp = freeway::planner;
@@ -144,9 +144,9 @@ void BM_GridAStarPlain_Baseline(benchmark::State& state) {
   fp::SearchWorkspace ws;
   const auto w = static_cast<std::size_t>(d->map.width);
   time_queries(state, *d, kGridTargetUs[state.range(0)], [&](const fs::MovingAIQuery& q) {
-    const fp::SearchResult r = fp::search(*d->graph, static_cast<std::size_t>(q.sy) * w + static_cast<std::size_t>(q.sx),
-                                          static_cast<std::size_t>(q.gy) * w + static_cast<std::size_t>(q.gx),
-                                          fp::SearchAlgorithm::astar, ws);
+    const fp::SearchResult r =
+        fp::search(*d->graph, static_cast<std::size_t>(q.sy) * w + static_cast<std::size_t>(q.sx),
+                   static_cast<std::size_t>(q.gy) * w + static_cast<std::size_t>(q.gx), fp::SearchAlgorithm::astar, ws);
     benchmark::DoNotOptimize(r.cost);
     return r.expanded;
   });
@@ -170,7 +170,9 @@ BENCHMARK(BM_GridPreprocess)->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
 // ---- CSO ------------------------------------------------------------------------------
 
 /// Corner point (x, y) of the any-angle convention: the grid point, not the cell centre.
-fw::Vec2 corner(int x, int y) { return {static_cast<double>(x), static_cast<double>(y)}; }
+fw::Vec2 corner(int x, int y) {
+  return {static_cast<double>(x), static_cast<double>(y)};
+}
 
 void BM_CsoQuery(benchmark::State& state) {
   MapData* d = require(state);

@@ -3,14 +3,14 @@
 // ones (20 obstacles, C-obstacles, a roadmap, alternatives, a path, a moving robot).
 
 #include <benchmark/benchmark.h>
+#include <sys/resource.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <numbers>
 #include <string>
-#include <sys/resource.h>
-#include <unistd.h>
 
 #include "freeway/core/scenario.hpp"
 #include "freeway/render/renderer.hpp"
@@ -58,12 +58,14 @@ struct BenchScene {
       Obstacle ob;
       ob.name = "ob" + std::to_string(i);
       if (i % 5 == 2) {  // L shape: two rectangles
-        ob.polygon = Polygon{{{c.x - 2, c.y - 1.5}, {c.x + 2, c.y - 1.5}, {c.x + 2, c.y - 0.5},
-                              {c.x - 1, c.y - 0.5}, {c.x - 1, c.y + 1.5}, {c.x - 2, c.y + 1.5}}};
-        ob.pieces = {Polygon{{{c.x - 2, c.y - 1.5}, {c.x + 2, c.y - 1.5}, {c.x + 2, c.y - 0.5},
-                              {c.x - 2, c.y - 0.5}}},
-                     Polygon{{{c.x - 2, c.y - 0.5}, {c.x - 1, c.y - 0.5}, {c.x - 1, c.y + 1.5},
-                              {c.x - 2, c.y + 1.5}}}};
+        ob.polygon = Polygon{{{c.x - 2, c.y - 1.5},
+                              {c.x + 2, c.y - 1.5},
+                              {c.x + 2, c.y - 0.5},
+                              {c.x - 1, c.y - 0.5},
+                              {c.x - 1, c.y + 1.5},
+                              {c.x - 2, c.y + 1.5}}};
+        ob.pieces = {Polygon{{{c.x - 2, c.y - 1.5}, {c.x + 2, c.y - 1.5}, {c.x + 2, c.y - 0.5}, {c.x - 2, c.y - 0.5}}},
+                     Polygon{{{c.x - 2, c.y - 0.5}, {c.x - 1, c.y - 0.5}, {c.x - 1, c.y + 1.5}, {c.x - 2, c.y + 1.5}}}};
       } else {
         ob.polygon = regular(c, 1.4 + 0.2 * (i % 3), 3 + i % 6, 0.3 * i);
         ob.pieces = {ob.polygon};
@@ -113,13 +115,11 @@ const BenchScene& scene() {
 double children_cpu_ms() {
   rusage u{};
   getrusage(RUSAGE_CHILDREN, &u);
-  return (u.ru_utime.tv_sec + u.ru_stime.tv_sec) * 1e3 +
-         (u.ru_utime.tv_usec + u.ru_stime.tv_usec) / 1e3;
+  return (u.ru_utime.tv_sec + u.ru_stime.tv_sec) * 1e3 + (u.ru_utime.tv_usec + u.ru_stime.tv_usec) / 1e3;
 }
 
 std::string clip_path() {
-  return (std::filesystem::temp_directory_path() /
-          ("freeway-bench-render-" + std::to_string(::getpid()) + ".mp4"))
+  return (std::filesystem::temp_directory_path() / ("freeway-bench-render-" + std::to_string(::getpid()) + ".mp4"))
       .string();
 }
 
@@ -141,8 +141,12 @@ void BM_Render(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations());
   state.SetLabel(r.info());
 }
-BENCHMARK(BM_Render)->ArgNames({"samples", "cache"})->ArgsProduct({{1, 4}, {0, 1}})
-    ->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
+BENCHMARK(BM_Render)
+    ->ArgNames({"samples", "cache"})
+    ->ArgsProduct({{1, 4}, {0, 1}})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MeasureProcessCPUTime();
 
 // One iteration: a 150-frame clip piped to ffmpeg, including waiting for the file.
 void BM_EncodeOnly(benchmark::State& state) {
@@ -157,11 +161,9 @@ void BM_EncodeOnly(benchmark::State& state) {
   }
   std::filesystem::remove(out);
   state.SetItemsProcessed(state.iterations() * kClipFrames);
-  state.counters["ffmpeg_cpu_ms/frame"] =
-      (children_cpu_ms() - c0) / double(state.iterations() * kClipFrames);
+  state.counters["ffmpeg_cpu_ms/frame"] = (children_cpu_ms() - c0) / double(state.iterations() * kClipFrames);
 }
-BENCHMARK(BM_EncodeOnly)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(2)
-    ->MeasureProcessCPUTime();
+BENCHMARK(BM_EncodeOnly)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(2)->MeasureProcessCPUTime();
 
 // One iteration: 150 frames rendered with 4x MSAA and piped to ffmpeg, to a finished file.
 void BM_RenderEncode(benchmark::State& state) {
@@ -179,12 +181,10 @@ void BM_RenderEncode(benchmark::State& state) {
   }
   std::filesystem::remove(out);
   state.SetItemsProcessed(state.iterations() * kClipFrames);
-  state.counters["ffmpeg_cpu_ms/frame"] =
-      (children_cpu_ms() - c0) / double(state.iterations() * kClipFrames);
+  state.counters["ffmpeg_cpu_ms/frame"] = (children_cpu_ms() - c0) / double(state.iterations() * kClipFrames);
   state.SetLabel(r.info());
 }
-BENCHMARK(BM_RenderEncode)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3)
-    ->MeasureProcessCPUTime();
+BENCHMARK(BM_RenderEncode)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3)->MeasureProcessCPUTime();
 
 }  // namespace
 

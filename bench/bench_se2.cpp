@@ -36,8 +36,8 @@ namespace {
 constexpr int kRuns = 5;
 
 struct Method {
-  std::string label;   ///< benchmark name part
-  std::string planner; ///< registry name
+  std::string label;    ///< benchmark name part
+  std::string planner;  ///< registry name
   fw::ParamMap overrides;
   bool evict = false;  ///< empty the planner's cache before each run
 };
@@ -172,12 +172,13 @@ void print_summary() {
     }
     const bool shorter = r.found == 0 || c.mean_length() <= r.mean_length() + 1e-9;
     const bool faster = c.mean_ms() <= r.mean_ms() / 10.0;
-    std::printf("  %-16s length %.4f vs %.4f m (%+.2f %%), time %.2f vs %.1f ms (%.4f of RRT*'s; CPU %.2f vs %.1f "
-                "ms, %.4f): %s\n",
-                scenario.c_str(), c.mean_length(), r.mean_length(),
-                100.0 * (c.mean_length() - r.mean_length()) / r.mean_length(), c.mean_ms(), r.mean_ms(),
-                c.mean_ms() / r.mean_ms(), c.mean_cpu_ms(), r.mean_cpu_ms(), c.mean_cpu_ms() / r.mean_cpu_ms(),
-                shorter && faster ? "met" : "not met");
+    std::printf(
+        "  %-16s length %.4f vs %.4f m (%+.2f %%), time %.2f vs %.1f ms (%.4f of RRT*'s; CPU %.2f vs %.1f "
+        "ms, %.4f): %s\n",
+        scenario.c_str(), c.mean_length(), r.mean_length(),
+        100.0 * (c.mean_length() - r.mean_length()) / r.mean_length(), c.mean_ms(), r.mean_ms(),
+        c.mean_ms() / r.mean_ms(), c.mean_cpu_ms(), r.mean_cpu_ms(), c.mean_cpu_ms() / r.mean_cpu_ms(),
+        shorter && faster ? "met" : "not met");
   }
 }
 

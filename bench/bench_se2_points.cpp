@@ -32,7 +32,9 @@ std::vector<Source> sources() {
   fp::Se2Options without = pushed;  // roadmap nodes pushed off and the workspace diagram only
   without.cspace_gvd = false;
   without.workspace_gvd = true;
-  return {{"cspace-gvd", cspace}, {"cspace-gvd+pushed", pushed}, {"cspace-gvd+workspace-gvd", workspace},
+  return {{"cspace-gvd", cspace},
+          {"cspace-gvd+pushed", pushed},
+          {"cspace-gvd+workspace-gvd", workspace},
           {"pushed+workspace-gvd", without}};
 }
 

@@ -93,8 +93,12 @@ void run(benchmark::State& state, bool validate) {
   }
 }
 
-void BM_ExecuteRaw(benchmark::State& state) { run(state, false); }
-void BM_ExecuteValidated(benchmark::State& state) { run(state, true); }
+void BM_ExecuteRaw(benchmark::State& state) {
+  run(state, false);
+}
+void BM_ExecuteValidated(benchmark::State& state) {
+  run(state, true);
+}
 
 void BM_BuildWorld(benchmark::State& state) {
   const Scenario& s = scenario();
@@ -150,10 +154,11 @@ int main(int argc, char** argv) {
   benchmark::Shutdown();
   const auto raw = rec.rate.find("BM_ExecuteRaw"), val = rec.rate.find("BM_ExecuteValidated");
   if (raw != rec.rate.end() && val != rec.rate.end() && raw->second > 0) {
-    std::printf("\n%zu obstacles: raw %.0f steps/s, validated %.0f steps/s: validated = %.0f%% of raw (target >= 50%%)\n",
-                scenario().obstacles.size(), raw->second, val->second, 100.0 * val->second / raw->second);
-    std::printf("validated %.1f s run at 120 Hz: %.2f ms CPU (target <= 50 ms)\n",
-                rec.sim_s["BM_ExecuteValidated"], rec.cpu_ms["BM_ExecuteValidated"]);
+    std::printf(
+        "\n%zu obstacles: raw %.0f steps/s, validated %.0f steps/s: validated = %.0f%% of raw (target >= 50%%)\n",
+        scenario().obstacles.size(), raw->second, val->second, 100.0 * val->second / raw->second);
+    std::printf("validated %.1f s run at 120 Hz: %.2f ms CPU (target <= 50 ms)\n", rec.sim_s["BM_ExecuteValidated"],
+                rec.cpu_ms["BM_ExecuteValidated"]);
   }
   return 0;
 }

@@ -2,7 +2,6 @@
 // then the reports) of demo-size scenarios without pictures, on 2 workers; each run in
 // its own child process (the default) and in the worker threads (--in-process).
 #include <benchmark/benchmark.h>
-
 #include <unistd.h>
 
 #include <filesystem>

@@ -4,6 +4,8 @@
 // vertex sum a + b, satisfy Brunn-Minkowski, lie within the sum of the convex hulls, and
 // cover the same area as Clipper's Minkowski sum.
 
+#include <fuzzer/FuzzedDataProvider.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
@@ -11,8 +13,6 @@
 #include <limits>
 #include <string>
 #include <vector>
-
-#include <fuzzer/FuzzedDataProvider.h>
 
 #include "freeway/core/decomposition.hpp"
 #include "freeway/core/polygon.hpp"
@@ -108,7 +108,8 @@ void check_decomposition(const Polygon& simple, const std::string& what) {
                std::to_string(p.size()) + " vertices");
   double sum = 0;
   for (const Polygon& t : triangles) {
-    if (t.size() != 3 || orient2d(t[0], t[1], t[2]) <= 0) fuzz::fail(what + ": a triangle that is not counter-clockwise");
+    if (t.size() != 3 || orient2d(t[0], t[1], t[2]) <= 0)
+      fuzz::fail(what + ": a triangle that is not counter-clockwise");
     sum += signed_area(t);
   }
   if (std::abs(sum - signed_area(p)) > fuzz::area_tolerance(p, 3 * triangles.size()))
@@ -140,7 +141,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
 
   const std::vector<Polygon> sum = planner::minkowski_sum(a, b);
   const double area_a = area(a), area_b = area(b), area_sum = total_area(sum);
-  const Polygon hull_sum = planner::minkowski_sum_convex(planner::convex_hull(a.vertices), planner::convex_hull(b.vertices));
+  const Polygon hull_sum =
+      planner::minkowski_sum_convex(planner::convex_hull(a.vertices), planner::convex_hull(b.vertices));
   const double r = extent(hull_sum);
   const double tol = 1e-9 * (r * r);
   // Brunn-Minkowski: sqrt|A + B| >= sqrt|A| + sqrt|B|.
@@ -148,7 +150,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (area_sum < bm * bm - tol)
     fuzz::fail("sum area " + fuzz::num(area_sum) + " below Brunn-Minkowski bound " + fuzz::num(bm * bm) + operands);
   if (area_sum > signed_area(hull_sum) + tol)
-    fuzz::fail("sum area " + fuzz::num(area_sum) + " above that of the hulls' sum " + fuzz::num(signed_area(hull_sum)) + operands);
+    fuzz::fail("sum area " + fuzz::num(area_sum) + " above that of the hulls' sum " + fuzz::num(signed_area(hull_sum)) +
+               operands);
   // Clipper's own Minkowski sum (the benchmarks' baseline) must cover the same area. The
   // reduced convolution is not compared: near-parallel edges can leave a notch open
   // (docs/testing.md).
@@ -173,7 +176,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     for (const Vec2& v : b.vertices) {
       double d = 0;
       if (winding(sum, u + v, d) <= 0 && d > 1e-9 * r)
-        fuzz::fail("vertex sum (" + fuzz::num((u + v).x) + ", " + fuzz::num((u + v).y) + ") outside the sum" + operands);
+        fuzz::fail("vertex sum (" + fuzz::num((u + v).x) + ", " + fuzz::num((u + v).y) + ") outside the sum" +
+                   operands);
     }
   }
   return 0;

@@ -27,8 +27,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       for (int y = static_cast<int>(b.min.y); y < static_cast<int>(b.max.y); ++y) {
         for (int x = static_cast<int>(b.min.x); x < static_cast<int>(b.max.x); ++x) {
           if (x < 0 || y < 0 || x >= map.width || y >= map.height) fuzz::fail("a rectangle outside the map");
-          std::uint8_t& c = covered[static_cast<std::size_t>(y) * static_cast<std::size_t>(map.width) +
-                                    static_cast<std::size_t>(x)];
+          std::uint8_t& c =
+              covered[static_cast<std::size_t>(y) * static_cast<std::size_t>(map.width) + static_cast<std::size_t>(x)];
           if (c != 0) fuzz::fail("two blocked-cell rectangles overlap");
           if (map.is_passable(x, y)) fuzz::fail("a rectangle covers a passable cell");
           c = 1;

@@ -5,6 +5,8 @@
 // `found` plan must run from start to goal without entering an obstacle: the exact
 // checker says collision-free, or the overlap is a rounding graze of at most 1e-9 m.
 
+#include <fuzzer/FuzzedDataProvider.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
@@ -12,8 +14,6 @@
 #include <sstream>
 #include <string>
 #include <vector>
-
-#include <fuzzer/FuzzedDataProvider.h>
 
 #include "freeway/core/motion_check.hpp"
 #include "freeway/core/polygon.hpp"
@@ -78,13 +78,16 @@ std::string describe(const Scenario& s, const std::string& method, const ParamMa
   os.precision(17);
   os << method << " on bounds [" << s.bounds.min.x << ", " << s.bounds.min.y << ", " << s.bounds.max.x << ", "
      << s.bounds.max.y << "], start (" << s.start.x << ", " << s.start.y << ", " << s.start.theta << "), goal ("
-     << s.goal.x << ", " << s.goal.y << ", " << s.goal.theta << "), robot " << s.robot.polygon.size()
-     << " vertices, " << s.obstacles.size() << " obstacles; options";
+     << s.goal.x << ", " << s.goal.y << ", " << s.goal.theta << "), robot " << s.robot.polygon.size() << " vertices, "
+     << s.obstacles.size() << " obstacles; options";
   for (const auto& [k, v] : options) {
     os << " " << k << "=";
-    if (const double* d = std::get_if<double>(&v)) os << *d;
-    else if (const bool* b = std::get_if<bool>(&v)) os << (*b ? "true" : "false");
-    else os << std::get<std::string>(v);
+    if (const double* d = std::get_if<double>(&v))
+      os << *d;
+    else if (const bool* b = std::get_if<bool>(&v))
+      os << (*b ? "true" : "false");
+    else
+      os << std::get<std::string>(v);
   }
   return os.str();
 }

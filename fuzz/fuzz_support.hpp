@@ -7,11 +7,10 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 #include <string_view>
-
-#include <nlohmann/json.hpp>
 
 namespace freeway::fuzz {
 
@@ -47,9 +46,8 @@ inline const std::string& scratch_dir() {
     write_file(d / "tiny.map", map);
     std::filesystem::create_directories(d / "maps");
     write_file(d / "maps" / "tiny.map", map);
-    write_file(d / "s.json",
-               R"({"format": "freeway/scenario@1", "name": "s", "bounds": [0, 0, 10, 5],)"
-               R"( "obstacles": [{"rect": [4, 1, 2, 3]}], "start": [1, 1], "goal": [9, 4]})");
+    write_file(d / "s.json", R"({"format": "freeway/scenario@1", "name": "s", "bounds": [0, 0, 10, 5],)"
+                             R"( "obstacles": [{"rect": [4, 1, 2, 3]}], "start": [1, 1], "goal": [9, 4]})");
     static const std::string keep = d.string();
     std::atexit([] {
       std::error_code ec;

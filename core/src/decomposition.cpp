@@ -35,7 +35,9 @@ class ReflexGrid {
     inv_h_ = h > 0 ? static_cast<double>(cells_) / h : 0.0;
     buckets_.resize(cells_ * cells_);
     for (std::size_t i = 0; i < v.size(); ++i) {
-      if (nonconvex[i]) buckets_[cell(v[i].y, box_.min.y, inv_h_) * cells_ + cell(v[i].x, box_.min.x, inv_w_)].push_back(static_cast<std::uint32_t>(i));
+      if (nonconvex[i])
+        buckets_[cell(v[i].y, box_.min.y, inv_h_) * cells_ + cell(v[i].x, box_.min.x, inv_w_)].push_back(
+            static_cast<std::uint32_t>(i));
     }
   }
 

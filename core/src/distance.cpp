@@ -11,9 +11,13 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 /// Result for witnesses a (first shape) and b (second shape); the distance is the
 /// distance between the witnesses, so the two always agree.
-inline DistanceResult make(Vec2 a, Vec2 b) { return {distance(a, b), a, b}; }
+inline DistanceResult make(Vec2 a, Vec2 b) {
+  return {distance(a, b), a, b};
+}
 
-inline DistanceResult swapped(DistanceResult r) { return {r.distance, r.b, r.a}; }
+inline DistanceResult swapped(DistanceResult r) {
+  return {r.distance, r.b, r.a};
+}
 
 inline void keep_min(DistanceResult& best, const DistanceResult& r) {
   if (r.distance < best.distance) best = r;
@@ -90,7 +94,8 @@ DistanceResult point_polygon_distance(Vec2 p, const Polygon& poly) {
 DistanceResult point_boundary_distance(Vec2 p, const Polygon& poly) {
   if (poly.size() == 0) return {kInf, p, {}};
   DistanceResult best{kInf, p, poly[0]};
-  for (std::size_t i = 0; i < poly.size(); ++i) keep_min(best, point_segment_distance(p, poly[i], poly.at_cyclic(i + 1)));
+  for (std::size_t i = 0; i < poly.size(); ++i)
+    keep_min(best, point_segment_distance(p, poly[i], poly.at_cyclic(i + 1)));
   return best;
 }
 

@@ -91,13 +91,13 @@ struct Target {
 
 }  // namespace
 
-MotionCheck check_motion(const Scenario& s, const std::vector<Pose>& waypoints,
-                         const std::vector<Motion>& motions, double arc_tolerance) {
+MotionCheck check_motion(const Scenario& s, const std::vector<Pose>& waypoints, const std::vector<Motion>& motions,
+                         double arc_tolerance) {
   if (waypoints.empty()) throw std::invalid_argument("check_motion: no waypoints");
   if (motions.size() + 1 != waypoints.size()) {
-    throw std::invalid_argument("check_motion: " + std::to_string(waypoints.size()) +
-                                " waypoints need " + std::to_string(waypoints.size() - 1) +
-                                " motions, got " + std::to_string(motions.size()));
+    throw std::invalid_argument("check_motion: " + std::to_string(waypoints.size()) + " waypoints need " +
+                                std::to_string(waypoints.size() - 1) + " motions, got " +
+                                std::to_string(motions.size()));
   }
   if (!(arc_tolerance > 0.0)) throw std::invalid_argument("check_motion: arc_tolerance must be > 0");
 
@@ -105,10 +105,9 @@ MotionCheck check_motion(const Scenario& s, const std::vector<Pose>& waypoints,
   static const std::string bounds_name = "bounds";
   const Box& b = s.bounds;
   const double t = std::max(b.width(), b.height()) + 1.0;
-  std::vector<Polygon> walls = {rectangle(b.min.x - t, b.min.y - t, b.width() + 2 * t, t),
-                                rectangle(b.min.x - t, b.max.y, b.width() + 2 * t, t),
-                                rectangle(b.min.x - t, b.min.y, t, b.height()),
-                                rectangle(b.max.x, b.min.y, t, b.height())};
+  std::vector<Polygon> walls = {
+      rectangle(b.min.x - t, b.min.y - t, b.width() + 2 * t, t), rectangle(b.min.x - t, b.max.y, b.width() + 2 * t, t),
+      rectangle(b.min.x - t, b.min.y, t, b.height()), rectangle(b.max.x, b.min.y, t, b.height())};
   std::vector<Target> targets;
   for (const Obstacle& o : s.obstacles) {
     for (const Polygon& p : o.pieces) targets.push_back({&p, bounding_box(p), &o.name});
@@ -167,8 +166,8 @@ MotionCheck check_motion(const Scenario& s, const std::vector<Pose>& waypoints,
         for (const Target& tg : targets) {
           if (box_gap(hb, tg.box) > seg_best) continue;
           DistanceResult d = set_distance(hull, *tg.polygon);
-          const double scale = std::max({std::abs(hb.min.x), std::abs(hb.max.x), std::abs(hb.min.y),
-                                         std::abs(hb.max.y), 1.0});
+          const double scale =
+              std::max({std::abs(hb.min.x), std::abs(hb.max.x), std::abs(hb.min.y), std::abs(hb.max.y), 1.0});
           if (d.distance <= 1e-9 * scale && enters_interior(hull, tg.polygon->vertices)) {
             d.distance = 0.0;
             out.penetration = std::max(out.penetration, overlap_depth(hull, tg.polygon->vertices));

@@ -12,7 +12,9 @@
 namespace freeway {
 namespace {
 
-inline bool lex_less(Vec2 p, Vec2 q) { return p.x < q.x || (p.x == q.x && p.y < q.y); }
+inline bool lex_less(Vec2 p, Vec2 q) {
+  return p.x < q.x || (p.x == q.x && p.y < q.y);
+}
 
 /// A pair of edges (edge i runs from vertex i to vertex i+1) that makes a polygon
 /// non-simple, and how they meet.
@@ -55,9 +57,8 @@ std::optional<EdgeConflict> find_conflict(const std::vector<Vec2>& v) {
     const double ay = along_x ? a.y : a.x, by = along_x ? b.y : b.x;
     boxes[i] = {std::min(ax, bx), std::max(ax, bx), std::min(ay, by), std::max(ay, by), i};
   }
-  std::sort(boxes.begin(), boxes.end(), [](const EdgeBox& p, const EdgeBox& q) {
-    return p.lo < q.lo || (p.lo == q.lo && p.edge < q.edge);
-  });
+  std::sort(boxes.begin(), boxes.end(),
+            [](const EdgeBox& p, const EdgeBox& q) { return p.lo < q.lo || (p.lo == q.lo && p.edge < q.edge); });
   std::vector<std::size_t> active;  // indices into boxes
   std::optional<EdgeConflict> best;
   for (std::size_t k = 0; k < n; ++k) {
@@ -332,9 +333,15 @@ std::string polygon_problem(const Polygon& p) {
     };
     std::string how;
     switch (c->contact) {
-      case SegmentContact::crossing: how = " crosses "; break;
-      case SegmentContact::overlapping: how = " overlaps "; break;
-      default: how = " touches "; break;
+      case SegmentContact::crossing:
+        how = " crosses ";
+        break;
+      case SegmentContact::overlapping:
+        how = " overlaps ";
+        break;
+      default:
+        how = " touches ";
+        break;
     }
     std::string msg = "polygon is self-intersecting: " + edge(c->i) + how + edge(c->j);
     if (c->contact == SegmentContact::overlapping && (c->j == c->i + 1 || (c->i == 0 && c->j == n - 1))) {

@@ -69,7 +69,9 @@ int grow_expansion(double* e, int n, double b) {
   return h;
 }
 
-inline int sign_of(double x) { return (x > 0.0) - (x < 0.0); }
+inline int sign_of(double x) {
+  return (x > 0.0) - (x < 0.0);
+}
 
 /// Exact sign of a sum of terms whose factors span a huge exponent range: every factor
 /// is an integer times a power of two, so each product is a 106-bit integer times a
@@ -120,8 +122,7 @@ int wide_sign(const Term* terms, int count) {
     const U128 m = static_cast<U128>(mu) * mv;
     const int shift = (eu - 53) + (ev - 53) + kOffset;
     const bool negative = t.negative != ((t.u < 0.0) != (t.v < 0.0));
-    add_shifted(negative ? neg : pos, static_cast<std::uint64_t>(m),
-                static_cast<std::uint64_t>(m >> 64), shift);
+    add_shifted(negative ? neg : pos, static_cast<std::uint64_t>(m), static_cast<std::uint64_t>(m >> 64), shift);
   }
   for (int i = kWords - 1; i >= 0; --i) {
     if (pos[i] != neg[i]) return pos[i] > neg[i] ? 1 : -1;
@@ -211,7 +212,9 @@ int exact_sum_of_products(const Term* terms, int count, double* estimate) {
   return s;
 }
 
-inline bool finite(Vec2 p) { return std::isfinite(p.x) && std::isfinite(p.y); }
+inline bool finite(Vec2 p) {
+  return std::isfinite(p.x) && std::isfinite(p.y);
+}
 
 /// Exact cross(b - a, d - c) expanded into its eight coordinate products.
 int exact_cross(Vec2 a, Vec2 b, Vec2 c, Vec2 d, double* estimate) {
@@ -224,8 +227,8 @@ int exact_cross(Vec2 a, Vec2 b, Vec2 c, Vec2 d, double* estimate) {
 /// Exact sign of u1 * v1 - u2 * v2 where every factor is the difference of two
 /// coordinates, when those differences happen to be exact (common for collinear or
 /// grid-aligned input): then two two-products decide. Returns 2 when not applicable.
-int exact_difference_products(double u1a, double u1b, double v1a, double v1b, double u2a, double u2b,
-                              double v2a, double v2b) {
+int exact_difference_products(double u1a, double u1b, double v1a, double v1b, double u2a, double u2b, double v2a,
+                              double v2b) {
   double u1, v1, u2, v2, t;
   two_diff(u1a, u1b, u1, t);
   if (t != 0.0) return 2;
@@ -260,7 +263,7 @@ int orient2d(Vec2 a, Vec2 b, Vec2 c) {
   if (!finite(a) || !finite(b) || !finite(c)) return 0;
   if (const int s = exact_difference_products(a.x, c.x, b.y, c.y, a.y, c.y, b.x, c.x); s != 2) return s;
   // (bx - ax)(cy - ay) - (by - ay)(cx - ax), expanded; the ax*ay terms cancel.
-  const Term t[6] = {{b.x, c.y, false}, {b.x, a.y, true}, {a.x, c.y, true},
+  const Term t[6] = {{b.x, c.y, false}, {b.x, a.y, true},  {a.x, c.y, true},
                      {b.y, c.x, true},  {b.y, a.x, false}, {a.y, c.x, false}};
   return exact_sum_of_products(t, 6, nullptr);
 }

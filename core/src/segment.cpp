@@ -10,10 +10,16 @@ namespace {
 
 /// Lexicographic (x, then y) order: along any line it is a total order consistent with
 /// the position on the line, which makes collinear overlap tests exact.
-inline bool lex_less(Vec2 p, Vec2 q) { return p.x < q.x || (p.x == q.x && p.y < q.y); }
+inline bool lex_less(Vec2 p, Vec2 q) {
+  return p.x < q.x || (p.x == q.x && p.y < q.y);
+}
 
-inline Vec2 lex_min(Vec2 p, Vec2 q) { return lex_less(q, p) ? q : p; }
-inline Vec2 lex_max(Vec2 p, Vec2 q) { return lex_less(p, q) ? q : p; }
+inline Vec2 lex_min(Vec2 p, Vec2 q) {
+  return lex_less(q, p) ? q : p;
+}
+inline Vec2 lex_max(Vec2 p, Vec2 q) {
+  return lex_less(p, q) ? q : p;
+}
 
 /// Contact of two collinear segments (all four points on one line), a != b or c != d.
 SegmentContact collinear_contact(Vec2 a, Vec2 b, Vec2 c, Vec2 d) {

@@ -54,10 +54,9 @@ bool write_file(const std::string& path, const std::string& text, std::ostream& 
   return true;
 }
 
-std::optional<Plan> make_plan(const Scenario& s, const std::optional<std::string>& method_arg,
-                              ParamMap overrides, bool with_geometry, std::string& error) {
-  const std::string method =
-      method_arg ? *method_arg : param_string(s.planner, "method", std::string("cso"));
+std::optional<Plan> make_plan(const Scenario& s, const std::optional<std::string>& method_arg, ParamMap overrides,
+                              bool with_geometry, std::string& error) {
+  const std::string method = method_arg ? *method_arg : param_string(s.planner, "method", std::string("cso"));
   const planner::PlannerInfo* info = planner::find_planner(method);
   if (!info) {
     std::vector<std::string> names;
@@ -99,17 +98,15 @@ std::string summary_line(const Scenario& s) {
     pieces += o.pieces.size();
   }
   std::ostringstream line;
-  line << s.name << ": " << s.obstacles.size() << " obstacles (" << obstacle_vertices
-       << " vertices, " << pieces << " convex pieces), robot ";
+  line << s.name << ": " << s.obstacles.size() << " obstacles (" << obstacle_vertices << " vertices, " << pieces
+       << " convex pieces), robot ";
   if (s.robot.is_point()) {
     line << "point";
   } else {
-    line << "polygon (" << s.robot.polygon.size() << " vertices, radius " << fmt(s.robot.radius())
-         << " m)";
+    line << "polygon (" << s.robot.polygon.size() << " vertices, radius " << fmt(s.robot.radius()) << " m)";
   }
-  line << ", bounds [" << fmt(s.bounds.min.x) << ", " << fmt(s.bounds.min.y) << ", "
-       << fmt(s.bounds.max.x) << ", " << fmt(s.bounds.max.y) << "], start "
-       << pose_text(s.start) << ", goal " << pose_text(s.goal);
+  line << ", bounds [" << fmt(s.bounds.min.x) << ", " << fmt(s.bounds.min.y) << ", " << fmt(s.bounds.max.x) << ", "
+       << fmt(s.bounds.max.y) << "], start " << pose_text(s.start) << ", goal " << pose_text(s.goal);
   return line.str();
 }
 
@@ -136,8 +133,7 @@ int plan(const PlanCommand& cmd, std::ostream& out, std::ostream& err) {
     return exit_bad_input;
   }
   std::string error;
-  std::optional<Plan> p =
-      detail::make_plan(s, cmd.method, cmd.overrides, !cmd.visuals.still.empty(), error);
+  std::optional<Plan> p = detail::make_plan(s, cmd.method, cmd.overrides, !cmd.visuals.still.empty(), error);
   if (!p) {
     err << cmd.scenario_path << ": " << error << "\n";
     return exit_bad_input;

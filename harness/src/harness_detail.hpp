@@ -2,10 +2,9 @@
 // Pieces shared by the harness's commands (not installed, not for other modules).
 
 #include <iosfwd>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
-
-#include <nlohmann/json.hpp>
 
 #include "freeway/core/plan.hpp"
 #include "freeway/core/scenario.hpp"
@@ -19,8 +18,8 @@ namespace freeway::harness::detail {
 /// Plans with the named method (default: the scenario's planner.method, else "cso").
 /// `with_geometry` asks planners that declare a `geometry` option for their C-obstacles
 /// and roadmap (for pictures). On bad input returns nullopt and sets `error`.
-std::optional<Plan> make_plan(const Scenario& s, const std::optional<std::string>& method,
-                              ParamMap overrides, bool with_geometry, std::string& error);
+std::optional<Plan> make_plan(const Scenario& s, const std::optional<std::string>& method, ParamMap overrides,
+                              bool with_geometry, std::string& error);
 
 /// Writes `text` to `path` through a temporary file renamed into place, so a failed
 /// write never leaves half a file. Reports failure on `err`.

@@ -69,15 +69,14 @@ MovingAISummary run_movingai(const MovingAICommand& cmd) {
     r.tolerance = q.optimal_tolerance;
     const auto tq = Clock::now();
     if (graph) {
-      planner::GridPath p = planner::find_grid_path(*graph, {q.sx, q.sy}, {q.gx, q.gy},
-                                                    planner::SearchAlgorithm::astar, workspace);
+      planner::GridPath p =
+          planner::find_grid_path(*graph, {q.sx, q.sy}, {q.gx, q.gy}, planner::SearchAlgorithm::astar, workspace);
       r.time_us = us_since(tq);
       r.length = p.cells.empty() ? -1.0 : p.length;
       r.expanded = p.expanded;
     } else {
-      planner::CsoQueryResult c = space->query({double(q.sx), double(q.sy)},
-                                               {double(q.gx), double(q.gy)},
-                                               planner::SearchAlgorithm::astar);
+      planner::CsoQueryResult c =
+          space->query({double(q.sx), double(q.sy)}, {double(q.gx), double(q.gy)}, planner::SearchAlgorithm::astar);
       r.time_us = us_since(tq);
       r.length = c.status == PlanStatus::found ? c.length : -1.0;
       r.expanded = c.expanded;
@@ -122,20 +121,19 @@ int movingai(const MovingAICommand& cmd, std::ostream& out, std::ostream& err) {
   std::ostringstream csv;
   csv << "id,sx,sy,gx,gy,expected,length,abs_error,time_us,expanded\n" << std::setprecision(12);
   for (const auto& r : s.results) {
-    csv << r.id << ',' << r.sx << ',' << r.sy << ',' << r.gx << ',' << r.gy << ',' << r.expected
-        << ',' << r.length << ',' << r.abs_error << ',' << std::setprecision(4) << r.time_us
-        << std::setprecision(12) << ',' << r.expanded << '\n';
+    csv << r.id << ',' << r.sx << ',' << r.sy << ',' << r.gx << ',' << r.gy << ',' << r.expected << ',' << r.length
+        << ',' << r.abs_error << ',' << std::setprecision(4) << r.time_us << std::setprecision(12) << ',' << r.expanded
+        << '\n';
   }
   if (cmd.output.empty()) {
     out << csv.str();
   } else if (!detail::write_file(cmd.output, csv.str(), err)) {
     return exit_bad_input;
   }
-  err << std::fixed << std::setprecision(2) << cmd.method << " " << cmd.map_path << ": "
-      << s.results.size() << " queries, " << s.matches << " match"
-      << (cmd.method == "cso" ? " (<= octile optimum)" : " (within printed precision)")
-      << ", query mean " << s.mean_us << " us, p99 " << s.p99_us << " us, preprocessing "
-      << s.preprocess_ms << " ms\n";
+  err << std::fixed << std::setprecision(2) << cmd.method << " " << cmd.map_path << ": " << s.results.size()
+      << " queries, " << s.matches << " match"
+      << (cmd.method == "cso" ? " (<= octile optimum)" : " (within printed precision)") << ", query mean " << s.mean_us
+      << " us, p99 " << s.p99_us << " us, preprocessing " << s.preprocess_ms << " ms\n";
   return s.matches == s.results.size() ? exit_ok : exit_negative;
 }
 

@@ -48,7 +48,9 @@ std::string number_or_empty(const json& j) {
   return real(j.get<double>());
 }
 
-std::string boolean(bool b) { return b ? "1" : "0"; }
+std::string boolean(bool b) {
+  return b ? "1" : "0";
+}
 
 const json& at(const json& j, const char* key) {
   static const json null;
@@ -79,38 +81,50 @@ std::vector<std::string> run_values(const json& rec) {
   std::vector<std::string> v;
   const json& plan_ms = at(timings, "plan_ms");
   const json& total_ms = at(timings, "total_ms");
-  v.push_back(plan_ms.is_number() ? real(plan_ms.get<double>() / 1000.0)
-                                  : total_ms.is_number() ? real(total_ms.get<double>() / 1000.0) : "");  // time
-  v.push_back(boolean(found));                                               // solved
-  v.push_back(boolean(false));                                               // approximate solution
-  v.push_back(found ? number_or_empty(at(plan, "length")) : "");             // solution length
-  v.push_back(found ? number_or_empty(at(plan, "min_clearance")) : "");      // solution clearance
+  v.push_back(plan_ms.is_number()    ? real(plan_ms.get<double>() / 1000.0)
+              : total_ms.is_number() ? real(total_ms.get<double>() / 1000.0)
+                                     : "");                              // time
+  v.push_back(boolean(found));                                           // solved
+  v.push_back(boolean(false));                                           // approximate solution
+  v.push_back(found ? number_or_empty(at(plan, "length")) : "");         // solution length
+  v.push_back(found ? number_or_empty(at(plan, "min_clearance")) : "");  // solution clearance
   v.push_back(found && at(plan, "waypoints").is_array()
                   ? std::to_string(std::max<std::size_t>(1, at(plan, "waypoints").size()) - 1)
-                  : "");                                                     // solution segments
-  v.push_back(std::to_string(status_value(rec)));                            // status
-  v.push_back(rec.value("verdict", "fail") == "pass" ? "0" : "1");           // verdict
-  v.push_back(number_or_empty(at(sim, "min_clearance")));                    // simulated clearance
-  v.push_back(number_or_empty(at(sim, "contacts")));                         // contacts
+                  : "");                                            // solution segments
+  v.push_back(std::to_string(status_value(rec)));                   // status
+  v.push_back(rec.value("verdict", "fail") == "pass" ? "0" : "1");  // verdict
+  v.push_back(number_or_empty(at(sim, "min_clearance")));           // simulated clearance
+  v.push_back(number_or_empty(at(sim, "contacts")));                // contacts
   v.push_back(sim.is_object() && at(sim, "reached_goal").is_boolean() ? boolean(at(sim, "reached_goal").get<bool>())
                                                                       : "");  // reached goal
-  v.push_back(number_or_empty(at(sim, "max_tracking_error")));               // max tracking error
+  v.push_back(number_or_empty(at(sim, "max_tracking_error")));                // max tracking error
   const json& sim_ms = at(timings, "sim_ms");
   v.push_back(sim_ms.is_number() ? real(sim_ms.get<double>() / 1000.0) : "");  // execution time
-  v.push_back(number_or_empty(at(at(plan, "stats"), "nodes")));              // graph states
-  v.push_back(number_or_empty(at(at(plan, "stats"), "edges")));              // graph motions
-  v.push_back(number_or_empty(at(rec, "seed")));                             // seed
+  v.push_back(number_or_empty(at(at(plan, "stats"), "nodes")));                // graph states
+  v.push_back(number_or_empty(at(at(plan, "stats"), "edges")));                // graph motions
+  v.push_back(number_or_empty(at(rec, "seed")));                               // seed
   return v;
 }
 
 }  // namespace
 
 const std::vector<std::string>& ompl_run_properties() {
-  static const std::vector<std::string> p = {
-      "time REAL",           "solved BOOLEAN",         "approximate solution BOOLEAN", "solution length REAL",
-      "solution clearance REAL", "solution segments INTEGER", "status ENUM",          "verdict ENUM",
-      "simulated clearance REAL", "contacts INTEGER",   "reached goal BOOLEAN",        "max tracking error REAL",
-      "execution time REAL", "graph states INTEGER",   "graph motions INTEGER",        "seed INTEGER"};
+  static const std::vector<std::string> p = {"time REAL",
+                                             "solved BOOLEAN",
+                                             "approximate solution BOOLEAN",
+                                             "solution length REAL",
+                                             "solution clearance REAL",
+                                             "solution segments INTEGER",
+                                             "status ENUM",
+                                             "verdict ENUM",
+                                             "simulated clearance REAL",
+                                             "contacts INTEGER",
+                                             "reached goal BOOLEAN",
+                                             "max tracking error REAL",
+                                             "execution time REAL",
+                                             "graph states INTEGER",
+                                             "graph motions INTEGER",
+                                             "seed INTEGER"};
   return p;
 }
 
@@ -138,12 +152,13 @@ std::string ompl_log(const std::string& experiment, const std::vector<const json
   o << "obstacles INTEGER = " << (at(world, "obstacles").is_number() ? at(world, "obstacles").dump() : "0") << "\n";
   o << "obstacle_vertices INTEGER = "
     << (at(world, "obstacle_vertices").is_number() ? at(world, "obstacle_vertices").dump() : "0") << "\n";
-  o << "robot_vertices INTEGER = " << (at(world, "robot_vertices").is_number() ? at(world, "robot_vertices").dump() : "0")
-    << "\n";
+  o << "robot_vertices INTEGER = "
+    << (at(world, "robot_vertices").is_number() ? at(world, "robot_vertices").dump() : "0") << "\n";
   o << "Running on " << one_word(info.hostname, "localhost") << "\n";
   o << "Starting at " << one_line(info.date.empty() ? "1970-01-01T00:00:00Z" : info.date) << "\n";
   o << "<<<|\n";
-  o << "freeway sweep run: scenario " << one_line(experiment) << ", family " << one_line(first.value("family", "")) << "\n";
+  o << "freeway sweep run: scenario " << one_line(experiment) << ", family " << one_line(first.value("family", ""))
+    << "\n";
   o << "origin " << one_line(first.value("origin", "")) << "\n";
   o << "planning in Cartesian space, execution checked in Box2D\n";
   o << "|>>>\n";
@@ -184,7 +199,8 @@ std::string ompl_log(const std::string& experiment, const std::vector<const json
   return o.str();
 }
 
-bool write_ompl_logs(const std::string& dir, const std::vector<json>& records, const OmplLogInfo& info, std::ostream& err) {
+bool write_ompl_logs(const std::string& dir, const std::vector<json>& records, const OmplLogInfo& info,
+                     std::ostream& err) {
   std::vector<std::string> order;
   std::map<std::string, std::vector<const json*>> by_scenario;
   for (const json& r : records) {
@@ -202,7 +218,8 @@ bool write_ompl_logs(const std::string& dir, const std::vector<json>& records, c
   bool ok = true;
   for (const std::string& s : order) {
     std::string file;
-    for (char c : s) file += (std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '_' || c == '-') ? c : '_';
+    for (char c : s)
+      file += (std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '_' || c == '-') ? c : '_';
     ok = detail::write_file((folder / (file + ".log")).string(), ompl_log(s, by_scenario[s], info), err) && ok;
   }
   return ok;

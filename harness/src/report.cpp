@@ -45,19 +45,37 @@ std::optional<double> num(const json& j) {
   return std::nullopt;
 }
 
-bool found(const json& r) { return at(at(r, "plan"), "status") == "found"; }
-bool simulated(const json& r) { return at(r, "sim").is_object(); }
-bool passed(const json& r) { return r.value("status", "") == "ok" && r.value("verdict", "") == "pass"; }
-bool failing(const json& r) { return !passed(r); }
+bool found(const json& r) {
+  return at(at(r, "plan"), "status") == "found";
+}
+bool simulated(const json& r) {
+  return at(r, "sim").is_object();
+}
+bool passed(const json& r) {
+  return r.value("status", "") == "ok" && r.value("verdict", "") == "pass";
+}
+bool failing(const json& r) {
+  return !passed(r);
+}
 
-std::optional<double> length_of(const json& r) { return found(r) ? num(at(at(r, "plan"), "length")) : std::nullopt; }
+std::optional<double> length_of(const json& r) {
+  return found(r) ? num(at(at(r, "plan"), "length")) : std::nullopt;
+}
 std::optional<double> planned_clearance(const json& r) {
   return found(r) ? num(at(at(r, "plan"), "min_clearance")) : std::nullopt;
 }
-std::optional<double> sim_clearance(const json& r) { return num(at(at(r, "sim"), "min_clearance")); }
-std::optional<double> plan_ms(const json& r) { return num(at(at(r, "timings"), "plan_ms")); }
-std::optional<double> sim_ms(const json& r) { return num(at(at(r, "timings"), "sim_ms")); }
-std::optional<double> vertices(const json& r) { return num(at(at(r, "world"), "obstacle_vertices")); }
+std::optional<double> sim_clearance(const json& r) {
+  return num(at(at(r, "sim"), "min_clearance"));
+}
+std::optional<double> plan_ms(const json& r) {
+  return num(at(at(r, "timings"), "plan_ms"));
+}
+std::optional<double> sim_ms(const json& r) {
+  return num(at(at(r, "timings"), "sim_ms"));
+}
+std::optional<double> vertices(const json& r) {
+  return num(at(at(r, "world"), "obstacle_vertices"));
+}
 
 // ---------------------------------------------------------------------------------------
 // CSV
@@ -94,10 +112,14 @@ json aggregate(const std::vector<const json*>& rs) {
   std::vector<double> len, pc, sc, pm, sm;
   for (const json* r : rs) {
     const std::string st = r->value("status", "");
-    if (st == "ok") ++ok;
-    else if (st == "timeout") ++timeout;
-    else if (st == "crashed") ++crashed;
-    else ++error;
+    if (st == "ok")
+      ++ok;
+    else if (st == "timeout")
+      ++timeout;
+    else if (st == "crashed")
+      ++crashed;
+    else
+      ++error;
     if (found(*r)) ++nfound;
     if (passed(*r)) ++npass;
     if (simulated(*r)) {
@@ -151,11 +173,20 @@ std::string esc(const std::string& s) {
   std::string out;
   for (char c : s) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -168,7 +199,9 @@ std::string fmt(std::optional<double> v, int digits = 3) {
   return o.str();
 }
 
-std::string fmt_json(const json& j, int digits = 3) { return fmt(num(j), digits); }
+std::string fmt_json(const json& j, int digits = 3) {
+  return fmt(num(j), digits);
+}
 
 std::string percent(const json& j) {
   if (!j.is_number()) return "&ndash;";
@@ -307,8 +340,8 @@ std::string box_plot(const std::string& title, const std::vector<std::string>& g
         << "' stroke='#555'/><line x1='" << cx - half / 2 << "' x2='" << cx + half / 2 << "' y1='" << hi << "' y2='"
         << hi << "' stroke='#555'/>";
       o << "<rect x='" << cx - half << "' y='" << std::min(q1, q3) << "' width='" << 2 * half << "' height='"
-        << std::max(1.0, std::fabs(q1 - q3)) << "' fill='" << colour(i) << "' fill-opacity='0.35' stroke='"
-        << colour(i) << "'/>";
+        << std::max(1.0, std::fabs(q1 - q3)) << "' fill='" << colour(i) << "' fill-opacity='0.35' stroke='" << colour(i)
+        << "'/>";
       o << "<line x1='" << cx - half << "' x2='" << cx + half << "' y1='" << q2 << "' y2='" << q2
         << "' stroke='#000' stroke-width='2'/>";
       for (std::size_t k = 0; k < v.size(); ++k) {
@@ -325,8 +358,9 @@ std::string box_plot(const std::string& title, const std::vector<std::string>& g
 }
 
 /// Grouped bars: one group per family, one bar per planner, height = pass rate.
-std::string pass_rate_bars(const std::vector<std::string>& families, const std::vector<std::string>& planners,
-                           const std::map<std::pair<std::string, std::string>, std::pair<std::size_t, std::size_t>>& cells) {
+std::string pass_rate_bars(
+    const std::vector<std::string>& families, const std::vector<std::string>& planners,
+    const std::map<std::pair<std::string, std::string>, std::pair<std::size_t, std::size_t>>& cells) {
   const double W = 620, H = 320, left = 60, right = 20, top = 30, bottom = 90;
   Axis y;
   y.lo = 0;
@@ -377,14 +411,16 @@ std::string scatter(const std::vector<json>& records, const std::vector<std::str
   const Axis y = value_axis(ys, true, H - bottom, top);
   std::ostringstream o;
   o << "<figure><svg viewBox='0 0 " << W << " " << H << "' width='" << W << "' height='" << H << "'>";
-  o << "<text x='" << W / 2 << "' y='18' text-anchor='middle' class='title'>Planning time against obstacle vertices</text>";
+  o << "<text x='" << W / 2
+    << "' y='18' text-anchor='middle' class='title'>Planning time against obstacle vertices</text>";
   o << y_grid(y, left, W - right, "planning time, ms");
   for (double t : x.ticks()) {
     o << "<text x='" << x.map(t) << "' y='" << H - bottom + 16 << "' text-anchor='middle' class='tick'>" << fmt(t, 6)
       << "</text>";
   }
-  o << "<text x='" << (left + W - right) / 2 << "' y='" << H - 12 << "' text-anchor='middle' class='axis'>obstacle "
-                                                                       "vertices</text>";
+  o << "<text x='" << (left + W - right) / 2 << "' y='" << H - 12
+    << "' text-anchor='middle' class='axis'>obstacle "
+       "vertices</text>";
   for (const json& r : records) {
     auto v = vertices(r);
     auto t = plan_ms(r);
@@ -414,13 +450,14 @@ std::string aggregate_table(const std::string& key_title, const json& rows, cons
   for (const json& row : rows) {
     const json& st = row["status"];
     const std::size_t errors = st.value("error", 0) + st.value("timeout", 0) + st.value("crashed", 0);
-    o << "<tr><td>" << esc(row.value(key, "")) << "</td><td>" << row["runs"] << "</td><td>" << percent(row["success_rate"])
-      << "</td><td>" << percent(row["pass_rate"]) << "</td><td>" << percent(row["collision_free_rate"]) << "</td><td>"
-      << errors << "</td><td>" << fmt_json(row["length"]["median"], 4) << "</td><td>" << fmt_json(row["length"]["p95"], 4)
-      << "</td><td>" << fmt_json(row["planned_clearance"]["median"]) << "</td><td>"
-      << fmt_json(row["sim_clearance"]["median"]) << "</td><td>" << fmt_json(row["sim_clearance"]["p95"]) << "</td><td>"
-      << fmt_json(row["plan_ms"]["median"]) << "</td><td>" << fmt_json(row["plan_ms"]["p95"]) << "</td><td>"
-      << fmt_json(row["sim_ms"]["median"]) << "</td></tr>\n";
+    o << "<tr><td>" << esc(row.value(key, "")) << "</td><td>" << row["runs"] << "</td><td>"
+      << percent(row["success_rate"]) << "</td><td>" << percent(row["pass_rate"]) << "</td><td>"
+      << percent(row["collision_free_rate"]) << "</td><td>" << errors << "</td><td>"
+      << fmt_json(row["length"]["median"], 4) << "</td><td>" << fmt_json(row["length"]["p95"], 4) << "</td><td>"
+      << fmt_json(row["planned_clearance"]["median"]) << "</td><td>" << fmt_json(row["sim_clearance"]["median"])
+      << "</td><td>" << fmt_json(row["sim_clearance"]["p95"]) << "</td><td>" << fmt_json(row["plan_ms"]["median"])
+      << "</td><td>" << fmt_json(row["plan_ms"]["p95"]) << "</td><td>" << fmt_json(row["sim_ms"]["median"])
+      << "</td></tr>\n";
   }
   o << "</tbody></table>\n";
   return o.str();
@@ -554,7 +591,8 @@ std::string report_html(const std::vector<json>& records, const json& summary, c
   if (manifest.contains("selected") && manifest["selected"].is_number() && manifest["selected"] != records.size()) {
     o << " of " << manifest["selected"] << " selected";
   }
-  if (manifest.contains("runs")) o << " (sweep of " << manifest["runs"] << " runs, shard " << esc(manifest.value("shard", "1/1")) << ")";
+  if (manifest.contains("runs"))
+    o << " (sweep of " << manifest["runs"] << " runs, shard " << esc(manifest.value("shard", "1/1")) << ")";
   o << "; started " << esc(manifest.value("started", "?")) << ". <span class='ok'>" << overall["pass"]
     << " pass</span>, <span class='bad'>" << records.size() - overall["pass"].get<std::size_t>() << " fail</span> (of "
     << "which " << st["error"] << " errors, " << st["timeout"] << " timeouts, " << st["crashed"]
@@ -622,11 +660,13 @@ std::string report_html(const std::vector<json>& records, const json& summary, c
     o << "<div><b>" << esc(r.value("scenario", "")) << "</b> &middot; " << esc(r.value("family", "")) << " &middot; "
       << esc(r.value("planner", "")) << " &middot; seed " << at(r, "seed") << "</div>";
     o << "<div>run " << at(r, "index") << ", id <code>" << esc(r.value("id", "")) << "</code>, status <b>"
-      << esc(r.value("status", "")) << "</b>, plan " << esc(cell(at(at(r, "plan"), "status"))) << ", verdict <span class='bad'>"
-      << esc(r.value("verdict", "")) << "</span></div>";
+      << esc(r.value("status", "")) << "</b>, plan " << esc(cell(at(at(r, "plan"), "status")))
+      << ", verdict <span class='bad'>" << esc(r.value("verdict", "")) << "</span></div>";
     o << "<ul>";
-    for (const json& reason : at(r, "reasons")) o << "<li>" << esc(reason.is_string() ? reason.get<std::string>() : reason.dump()) << "</li>";
-    for (const json& f : at(at(r, "expect"), "failures")) o << "<li>expectation: " << esc(f.get<std::string>()) << "</li>";
+    for (const json& reason : at(r, "reasons"))
+      o << "<li>" << esc(reason.is_string() ? reason.get<std::string>() : reason.dump()) << "</li>";
+    for (const json& f : at(at(r, "expect"), "failures"))
+      o << "<li>expectation: " << esc(f.get<std::string>()) << "</li>";
     o << "</ul>";
     if (r.contains("video")) o << "<div><a href='" << esc(r.value("video", "")) << "'>video</a></div>";
     o << "</div>\n";
@@ -677,7 +717,8 @@ bool write_reports(const std::string& dir, const std::vector<json>& records, con
   OmplLogInfo info = local_ompl_info();
   info.version = manifest.value("version", "");
   info.date = manifest.value("started", "");
-  if (manifest.contains("timeout") && manifest["timeout"].is_number()) info.time_limit = manifest["timeout"].get<double>();
+  if (manifest.contains("timeout") && manifest["timeout"].is_number())
+    info.time_limit = manifest["timeout"].get<double>();
   ok = write_ompl_logs(dir, records, info, err) && ok;
   return ok;
 }

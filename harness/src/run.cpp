@@ -27,13 +27,17 @@ namespace freeway::harness {
 using nlohmann::json;
 
 namespace detail {
-json vec_json(Vec2 v) { return json::array({v.x, v.y}); }
-json pose_json(const Pose& p) { return json::array({p.x, p.y, p.theta}); }
+json vec_json(Vec2 v) {
+  return json::array({v.x, v.y});
+}
+json pose_json(const Pose& p) {
+  return json::array({p.x, p.y, p.theta});
+}
 }  // namespace detail
 
 namespace {
-using detail::vec_json;
 using detail::pose_json;
+using detail::vec_json;
 
 bool write_trajectory_csv(const std::string& path, const sim::Execution& e, std::ostream& err) {
   std::ofstream f(path);
@@ -43,12 +47,11 @@ bool write_trajectory_csv(const std::string& path, const sim::Execution& e, std:
   }
   f << "t,x,y,theta,clearance,contacts\n" << std::setprecision(10);
   for (const auto& s : e.trajectory) {
-    f << s.t << ',' << s.pose.x << ',' << s.pose.y << ',' << s.pose.theta << ','
-      << s.clearance << ',' << s.contacts << '\n';
+    f << s.t << ',' << s.pose.x << ',' << s.pose.y << ',' << s.pose.theta << ',' << s.clearance << ',' << s.contacts
+      << '\n';
   }
   return static_cast<bool>(f);
 }
-
 
 std::string planner_label(const Plan& p) {
   return p.search.empty() ? p.method : p.method + " (" + p.search + ")";
@@ -97,9 +100,8 @@ json execution_json(const sim::Execution& e) {
   j["contacts"] = e.contacts;
   j["contact_steps"] = e.contact_steps;
   if (e.first_contact) {
-    j["first_contact"] = {{"t", e.first_contact->t},
-                          {"point", vec_json(e.first_contact->point)},
-                          {"name", e.first_contact->obstacle}};
+    j["first_contact"] = {
+        {"t", e.first_contact->t}, {"point", vec_json(e.first_contact->point)}, {"name", e.first_contact->obstacle}};
   } else {
     j["first_contact"] = nullptr;
   }
@@ -155,15 +157,13 @@ render::RenderOptions render_options(const Scenario& s, const VisualOutputs& v) 
 
 }  // namespace detail
 
-bool render_plan_still(const Scenario& s, const Plan& plan, const VisualOutputs& v,
-                       std::ostream& err) {
+bool render_plan_still(const Scenario& s, const Plan& plan, const VisualOutputs& v, std::ostream& err) {
   if (v.still.empty()) return true;
   try {
     render::Renderer renderer(detail::render_options(s, v));
     render::FrameLayers layers = detail::plan_layers(s, plan);
     layers.overlay_lines = render::overlay_lines(
-        {s.name, planner_label(plan), std::nullopt, plan.min_clearance,
-         std::string(to_string(plan.status))});
+        {s.name, planner_label(plan), std::nullopt, plan.min_clearance, std::string(to_string(plan.status))});
     render::write_png(v.still, renderer.render(render::still_frame(layers, {})));
     return true;
   } catch (const std::exception& e) {
@@ -175,8 +175,8 @@ bool render_plan_still(const Scenario& s, const Plan& plan, const VisualOutputs&
 namespace {
 
 /// Frames, video and still of an executed run. Problems are reported and skipped.
-void render_run(const Scenario& s, const Plan& plan, const sim::Execution& e,
-                const VisualOutputs& v, std::ostream& err) {
+void render_run(const Scenario& s, const Plan& plan, const sim::Execution& e, const VisualOutputs& v,
+                std::ostream& err) {
   if (v.frames_dir.empty() && v.video.empty() && v.still.empty()) return;
   std::optional<render::Renderer> renderer;
   try {
@@ -191,12 +191,10 @@ void render_run(const Scenario& s, const Plan& plan, const sim::Execution& e,
 
   if (!v.still.empty()) {
     render::FrameLayers layers = base;
-    layers.clearance_witness = std::make_pair(e.min_clearance_at.robot_point,
-                                              e.min_clearance_at.obstacle_point);
+    layers.clearance_witness = std::make_pair(e.min_clearance_at.robot_point, e.min_clearance_at.obstacle_point);
     layers.clearance = e.min_clearance;
     if (e.first_contact) layers.contacts.push_back(e.first_contact->point);
-    layers.overlay_lines = render::overlay_lines(
-        {s.name, planner_label(plan), e.sim_time, e.min_clearance, e.verdict});
+    layers.overlay_lines = render::overlay_lines({s.name, planner_label(plan), e.sim_time, e.min_clearance, e.verdict});
     try {
       render::write_png(v.still, renderer->render(render::still_frame(layers, poses)));
     } catch (const std::exception& ex) {
@@ -233,8 +231,7 @@ void render_run(const Scenario& s, const Plan& plan, const sim::Execution& e,
     }
     const bool last = fs.frame + 1 == schedule.size();
     layers.overlay_lines = render::overlay_lines(
-        {s.name, planner_label(plan), fs.time, sample.clearance,
-         last ? e.verdict : std::string("running")});
+        {s.name, planner_label(plan), fs.time, sample.clearance, last ? e.verdict : std::string("running")});
     renderer->render_into(layers, image);
     if (want_png) {
       try {
@@ -275,8 +272,7 @@ int run(const RunCommand& cmd, std::ostream& out, std::ostream& err) {
   }
   if (cmd.plan_path.empty()) {
     ParamMap overrides = cmd.overrides;
-    const bool visuals = !cmd.visuals.still.empty() || !cmd.visuals.video.empty() ||
-                         !cmd.visuals.frames_dir.empty();
+    const bool visuals = !cmd.visuals.still.empty() || !cmd.visuals.video.empty() || !cmd.visuals.frames_dir.empty();
     std::string error;
     auto planned = detail::make_plan(s, cmd.method, overrides, visuals, error);
     if (!planned) {
@@ -324,8 +320,7 @@ int run(const RunCommand& cmd, std::ostream& out, std::ostream& err) {
   return code;
 }
 
-int check(const std::string& scenario_path, const std::string& plan_path, std::ostream& out,
-          std::ostream& err) {
+int check(const std::string& scenario_path, const std::string& plan_path, std::ostream& out, std::ostream& err) {
   Scenario s;
   Plan plan;
   try {
@@ -336,8 +331,7 @@ int check(const std::string& scenario_path, const std::string& plan_path, std::o
     return exit_bad_input;
   }
   if (plan.waypoints.empty()) {
-    err << plan_path << ": the plan has no waypoints to check (status "
-        << to_string(plan.status) << ")\n";
+    err << plan_path << ": the plan has no waypoints to check (status " << to_string(plan.status) << ")\n";
     return exit_negative;
   }
   MotionCheck c = check_motion(s, plan.waypoints, plan.motions);
@@ -366,8 +360,8 @@ int check(const std::string& scenario_path, const std::string& plan_path, std::o
   }
   out << j.dump(2) << "\n";
   if (!free) {
-    err << s.name << ": collision on segment " << c.collision_segment.value_or(0) << " with \""
-        << c.collision_obstacle << "\" (penetration " << c.penetration << " m)\n";
+    err << s.name << ": collision on segment " << c.collision_segment.value_or(0) << " with \"" << c.collision_obstacle
+        << "\" (penetration " << c.penetration << " m)\n";
   }
   return free ? exit_ok : exit_negative;
 }

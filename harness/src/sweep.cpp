@@ -154,9 +154,10 @@ Sweep load_sweep(const std::string& path) {
   std::map<std::string, std::size_t> ids;
   for (const SweepRun& r : sw.runs) {
     if (auto [it, inserted] = ids.emplace(r.id, r.index); !inserted) {
-      throw scenarios::InputError({scenarios::InputIssue{
-          path, "", "runs " + std::to_string(it->second) + " and " + std::to_string(r.index) + " are the same run (id " +
-                        r.id + ")"}});
+      throw scenarios::InputError(
+          {scenarios::InputIssue{path, "",
+                                 "runs " + std::to_string(it->second) + " and " + std::to_string(r.index) +
+                                     " are the same run (id " + r.id + ")"}});
     }
   }
   return sw;
@@ -262,7 +263,6 @@ bool sampled_for_video(const std::string& id, double fraction) {
   return static_cast<double>(v >> 11) * 0x1.0p-53 < fraction;
 }
 
-
 /// Renderers are used by one thread at a time (runs in worker threads share this lock).
 std::mutex& render_mutex() {
   static std::mutex m;
@@ -313,8 +313,8 @@ void render_execution(const Scenario& s, const Plan& plan, const sim::Execution&
       layers.clearance = sample.clearance;
       if (e.first_contact && e.first_contact->t <= fs.time) layers.contacts.push_back(e.first_contact->point);
       const bool last = fs.frame + 1 == schedule.size();
-      layers.overlay_lines = render::overlay_lines(
-          {s.name, label, fs.time, sample.clearance, last ? e.verdict : std::string("running")});
+      layers.overlay_lines =
+          render::overlay_lines({s.name, label, fs.time, sample.clearance, last ? e.verdict : std::string("running")});
       renderer->render_into(layers, image);
       writer.write(image);
     }
@@ -386,8 +386,8 @@ json run_one(const SweepSpec& spec, const SweepRun& run, const RunPictures& pics
   const bool failed = rec["verdict"] != "pass";
   auto wanted = [&](PictureMode m) { return m == PictureMode::all || (m == PictureMode::failures && failed); };
   const bool want_still = !pics.out_dir.empty() && wanted(pics.stills);
-  const bool want_video = !pics.out_dir.empty() && execution &&
-                          (wanted(pics.video) || sampled_for_video(run.id, pics.video_sample));
+  const bool want_video =
+      !pics.out_dir.empty() && execution && (wanted(pics.video) || sampled_for_video(run.id, pics.video_sample));
   if (want_still || want_video) {
     std::lock_guard<std::mutex> lock(render_mutex());
     std::vector<std::string> problems;
@@ -441,8 +441,12 @@ json run_one(const SweepSpec& spec, const SweepRun& run, const RunPictures& pics
 
 namespace {
 
-std::string results_path(const std::string& dir) { return (fs::path(dir) / "results.jsonl").string(); }
-std::string manifest_path(const std::string& dir) { return (fs::path(dir) / "manifest.json").string(); }
+std::string results_path(const std::string& dir) {
+  return (fs::path(dir) / "results.jsonl").string();
+}
+std::string manifest_path(const std::string& dir) {
+  return (fs::path(dir) / "manifest.json").string();
+}
 
 /// Appends whole lines: one write() each (continued only if the kernel takes less),
 /// then fsync, under a lock so that lines of different workers never interleave.
@@ -695,7 +699,8 @@ json run_isolated(const SweepSpec& spec, const SweepRun& run, const RunPictures&
     return failed_record(spec, run, "timeout", m.str(), total);
   }
   if (WIFSIGNALED(status)) {
-    return failed_record(spec, run, "crashed", "the run's process was killed by " + signal_text(WTERMSIG(status)), total);
+    return failed_record(spec, run, "crashed", "the run's process was killed by " + signal_text(WTERMSIG(status)),
+                         total);
   }
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
     return failed_record(spec, run, "crashed",
@@ -730,10 +735,15 @@ std::string duration_text(double seconds) {
 class Progress {
  public:
   Progress(std::ostream& err, SweepCommand::Progress mode, std::size_t total, std::size_t already)
-      : err_(err), total_(total), already_(already), start_(Clock::now()), last_line_(start_),
+      : err_(err),
+        total_(total),
+        already_(already),
+        start_(Clock::now()),
+        last_line_(start_),
         next_line_at_(already + std::max<std::size_t>(1, (total + 9) / 10)) {
     if (mode == SweepCommand::Progress::automatic) {
-      mode = (&err == &std::cerr && ::isatty(STDERR_FILENO)) ? SweepCommand::Progress::bar : SweepCommand::Progress::lines;
+      mode =
+          (&err == &std::cerr && ::isatty(STDERR_FILENO)) ? SweepCommand::Progress::bar : SweepCommand::Progress::lines;
     }
     mode_ = mode;
   }
@@ -767,9 +777,10 @@ class Progress {
     if (!final && finished == total_) return;  // the final line says it
     last_line_ = Clock::now();
     next_line_at_ = (finished / step + 1) * step;
-    err_ << "sweep: " << finished << "/" << total_ << " runs (" << (total_ ? 100 * finished / total_ : 100) << "%): "
-         << c.pass << " pass, " << c.fail << " fail, " << c.errors << " errors; " << std::fixed << std::setprecision(1)
-         << rate << " runs/s, " << (final ? "done in " + duration_text(elapsed) : "ETA " + duration_text(eta)) << "\n";
+    err_ << "sweep: " << finished << "/" << total_ << " runs (" << (total_ ? 100 * finished / total_ : 100)
+         << "%): " << c.pass << " pass, " << c.fail << " fail, " << c.errors << " errors; " << std::fixed
+         << std::setprecision(1) << rate << " runs/s, "
+         << (final ? "done in " + duration_text(elapsed) : "ETA " + duration_text(eta)) << "\n";
     err_.unsetf(std::ios::floatfield);
   }
 
@@ -811,7 +822,8 @@ json make_manifest(const Sweep& sw, const SweepCommand& cmd, std::size_t selecte
   m["seeds"] = spec.seeds;
   m["repeats"] = spec.repeats;
   json planners = json::array();
-  for (const auto& p : spec.planners) planners.push_back({{"label", p.label}, {"method", p.method}, {"entry", p.entry}});
+  for (const auto& p : spec.planners)
+    planners.push_back({{"label", p.label}, {"method", p.method}, {"entry", p.entry}});
   m["planners"] = planners;
   json scenarios_list = json::array();
   for (const auto& s : spec.scenarios) {
@@ -959,16 +971,20 @@ int sweep(const SweepCommand& cmd, std::ostream& out, std::ostream& err) {
   std::size_t pass = 0, fail = 0, errors = 0;
   for (const json& r : records) {
     if (!selected_ids.count(r["id"].get<std::string>())) continue;
-    if (r.value("status", "") != "ok") ++errors;
-    else if (r.value("verdict", "") == "pass") ++pass;
-    else ++fail;
+    if (r.value("status", "") != "ok")
+      ++errors;
+    else if (r.value("verdict", "") == "pass")
+      ++pass;
+    else
+      ++fail;
   }
   out << "sweep " << sw.spec.name << ": " << selected.size() << " runs";
-  if (cmd.shard_count > 1) out << " (shard " << cmd.shard_index << "/" << cmd.shard_count << " of " << sw.runs.size() << ")";
+  if (cmd.shard_count > 1)
+    out << " (shard " << cmd.shard_index << "/" << cmd.shard_count << " of " << sw.runs.size() << ")";
   out << ", " << counts.done << " run now in " << std::fixed << std::setprecision(1) << seconds << " s";
   out.unsetf(std::ios::floatfield);
-  out << ": " << pass << " pass, " << fail << " fail, " << errors << " errors or timeouts; results in "
-      << results << (cmd.reports ? ", reports in " + cmd.out_dir : std::string()) << "\n";
+  out << ": " << pass << " pass, " << fail << " fail, " << errors << " errors or timeouts; results in " << results
+      << (cmd.reports ? ", reports in " + cmd.out_dir : std::string()) << "\n";
   return errors > 0 ? exit_negative : exit_ok;
 }
 
@@ -992,8 +1008,8 @@ int merge(const std::vector<std::string>& dirs, const std::string& out_dir, std:
     const json m = read_manifest(d);
     if (manifest.empty()) {
       manifest = m;
-    } else if (!m.empty() && (m.value("name", "") != manifest.value("name", "") ||
-                              m.value("runs", 0) != manifest.value("runs", 0))) {
+    } else if (!m.empty() &&
+               (m.value("name", "") != manifest.value("name", "") || m.value("runs", 0) != manifest.value("runs", 0))) {
       err << "freeway merge: " << d << " holds sweep \"" << m.value("name", "") << "\" with " << m.value("runs", 0)
           << " runs, not \"" << manifest.value("name", "") << "\" with " << manifest.value("runs", 0)
           << "; merging anyway\n";

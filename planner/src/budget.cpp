@@ -33,7 +33,9 @@ ScopedBudget::~ScopedBudget() {
   delete state_;
 }
 
-std::uint64_t ScopedBudget::work() const { return state_->work; }
+std::uint64_t ScopedBudget::work() const {
+  return state_->work;
+}
 
 double ScopedBudget::elapsed_s() const {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - state_->start).count();

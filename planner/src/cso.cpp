@@ -30,7 +30,12 @@ class QueryGraph {
   using Connections = std::vector<std::pair<std::size_t, double>>;
   QueryGraph(const AdjacencyGraph& base, Vec2 start, Vec2 goal, const Connections& from_start,
              const Connections& from_goal)
-      : base_(base), n_(base.node_count()), start_(start), goal_(goal), from_start_(from_start), from_goal_(from_goal) {}
+      : base_(base),
+        n_(base.node_count()),
+        start_(start),
+        goal_(goal),
+        from_start_(from_start),
+        from_goal_(from_goal) {}
   void connect_direct(double w) { direct_ = w; }
 
   std::size_t node_count() const { return n_ + 2; }
@@ -63,8 +68,9 @@ class QueryGraph {
  private:
   /// The length of u's entry in a connection list, or -1.
   static double find(const Connections& list, std::size_t u) {
-    const auto it = std::lower_bound(list.begin(), list.end(), u,
-                                     [](const std::pair<std::size_t, double>& e, std::size_t v) { return e.first < v; });
+    const auto it =
+        std::lower_bound(list.begin(), list.end(), u,
+                         [](const std::pair<std::size_t, double>& e, std::size_t v) { return e.first < v; });
     return it != list.end() && it->first == u ? it->second : -1.0;
   }
 
@@ -282,10 +288,10 @@ std::optional<double> path_clearance(const Scenario& s, const std::vector<Pose>&
   // exact motion check: four slabs as thick as the world is large.
   const Box& b = s.bounds;
   const double t = std::max(b.width(), b.height());
-  for (const Polygon& wall : {rectangle(b.min.x - t, b.min.y - t, b.width() + 2 * t, t),
-                              rectangle(b.min.x - t, b.max.y, b.width() + 2 * t, t),
-                              rectangle(b.min.x - t, b.min.y, t, b.height()),
-                              rectangle(b.max.x, b.min.y, t, b.height())}) {
+  for (const Polygon& wall :
+       {rectangle(b.min.x - t, b.min.y - t, b.width() + 2 * t, t),
+        rectangle(b.min.x - t, b.max.y, b.width() + 2 * t, t), rectangle(b.min.x - t, b.min.y, t, b.height()),
+        rectangle(b.max.x, b.min.y, t, b.height())}) {
     obstacles.push_back({wall, bounding_box(wall)});
   }
   const std::vector<Polygon> robot = s.robot.is_point() ? std::vector<Polygon>{Polygon{{Vec2{0, 0}}}}
@@ -335,7 +341,8 @@ Plan CsoPlanner::plan(const Scenario& s, const ParamMap& options) {
   if (param_bool(options, "rotation", param_bool(s.planner, "rotation", true))) {
     Se2Options o;
     o.margin = margin;
-    o.theta_slices = static_cast<std::size_t>(std::max(1.0, param_number(options, "theta_slices", param_number(s.planner, "theta_slices", 32.0))));
+    o.theta_slices = static_cast<std::size_t>(
+        std::max(1.0, param_number(options, "theta_slices", param_number(s.planner, "theta_slices", 32.0))));
     o.rotation_weight = param_number(options, "rotation_weight", param_number(s.planner, "rotation_weight", -1.0));
     o.search = algorithm;
     o.alternatives = alternatives;
@@ -356,8 +363,9 @@ Plan CsoPlanner::plan(const Scenario& s, const ParamMap& options) {
       plan.message = "the robot at the goal overlaps an obstacle or leaves the world bounds";
     } else {
       plan.status = PlanStatus::no_path;
-      plan.message = "the goal orientation differs from the start's and translation alone cannot turn the robot "
-                     "(rotation is off)";
+      plan.message =
+          "the goal orientation differs from the start's and translation alone cannot turn the robot "
+          "(rotation is off)";
     }
     plan.stats.query_ms = detail::ms_since(t0);
     return plan;
@@ -410,27 +418,48 @@ PlannerInfo cso_planner_info() {
   using K = ParamSpec::Kind;
   PlannerInfo info;
   info.name = "cso";
-  info.summary = "C-obstacles (Minkowski sums with the reflected robot) and exact shortest paths on the "
-                 "reduced visibility graph; with rotation, K orientation slices joined by checked rotations in place";
+  info.summary =
+      "C-obstacles (Minkowski sums with the reflected robot) and exact shortest paths on the "
+      "reduced visibility graph; with rotation, K orientation slices joined by checked rotations in place";
   info.params = {
-      ParamSpec{"search", K::choice, ParamValue{std::string("astar")}, "graph search on the roadmap",
+      ParamSpec{"search",
+                K::choice,
+                ParamValue{std::string("astar")},
+                "graph search on the roadmap",
                 {"astar", "dijkstra", "bfs", "best-first"}},
-      ParamSpec{"margin", K::number, ParamValue{0.0},
+      ParamSpec{"margin",
+                K::number,
+                ParamValue{0.0},
                 "safety margin in metres: obstacles and walls grown by this distance (scenario planner.margin "
                 "when set)",
-                {}, 0.0, 1e6},
-      ParamSpec{"alternatives", K::integer, ParamValue{0.0}, "number of further distinct routes to report", {}, 0.0, 1000.0},
-      ParamSpec{"geometry", K::boolean, ParamValue{false}, "include C-obstacle outlines and roadmap edges in the plan", {}},
-      ParamSpec{"rotation", K::boolean, ParamValue{true},
+                {},
+                0.0,
+                1e6},
+      ParamSpec{
+          "alternatives", K::integer, ParamValue{0.0}, "number of further distinct routes to report", {}, 0.0, 1000.0},
+      ParamSpec{
+          "geometry", K::boolean, ParamValue{false}, "include C-obstacle outlines and roadmap edges in the plan", {}},
+      ParamSpec{"rotation",
+                K::boolean,
+                ParamValue{true},
                 "plan in SE(2): translations at K orientations joined by checked rotations in place (false: "
                 "translation at the start orientation only)",
                 {}},
-      ParamSpec{"theta_slices", K::integer, ParamValue{32.0},
-                "K, orientations theta_start + 2 pi k / K the robot translates at (rotation on)", {}, 1.0, 4096.0},
-      ParamSpec{"rotation_weight", K::number, ParamValue{-1.0},
+      ParamSpec{"theta_slices",
+                K::integer,
+                ParamValue{32.0},
+                "K, orientations theta_start + 2 pi k / K the robot translates at (rotation on)",
+                {},
+                1.0,
+                4096.0},
+      ParamSpec{"rotation_weight",
+                K::number,
+                ParamValue{-1.0},
                 "metres of cost per radian turned; -1 (any negative value): the robot's radius about its reference "
                 "point (scenario planner.rotation_weight when set)",
-                {}, -1.0, 1e6},
+                {},
+                -1.0,
+                1e6},
   };
   info.make = [] { return std::make_unique<CsoPlanner>(); };
   return info;

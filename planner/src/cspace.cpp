@@ -1,6 +1,9 @@
 #include "freeway/planner/cspace.hpp"
 
 #include <algorithm>
+#include <boost/geometry.hpp>
+#include <boost/geometry/index/rtree.hpp>
+#include <clipper.hpp>
 #include <cmath>
 #include <cstdint>
 #include <functional>
@@ -8,10 +11,6 @@
 #include <numbers>
 #include <unordered_map>
 #include <utility>
-
-#include <boost/geometry.hpp>
-#include <boost/geometry/index/rtree.hpp>
-#include <clipper.hpp>
 
 #include "freeway/core/decomposition.hpp"
 #include "freeway/core/predicates.hpp"
@@ -63,7 +62,9 @@ std::vector<Vec2> clean_ring(const std::vector<Vec2>& in) {
   return {s.begin() + static_cast<std::ptrdiff_t>(lo), s.end()};
 }
 
-inline bool lex_less(Vec2 p, Vec2 q) { return p.x < q.x || (p.x == q.x && p.y < q.y); }
+inline bool lex_less(Vec2 p, Vec2 q) {
+  return p.x < q.x || (p.x == q.x && p.y < q.y);
+}
 
 /// The simple loops of a ring that passes through a vertex more than once, each closed
 /// at a repeated vertex (the ring itself when it repeats none).
@@ -107,8 +108,9 @@ void split_touching(std::vector<Polygon>& rings) {
     const auto& v = rings[r].vertices;
     for (std::size_t i = 0; i < v.size(); ++i) {
       const Vec2 a = v[i], b = v[(i + 1) % v.size()];
-      boxes.emplace_back(BBox(BPoint(std::min(a.x, b.x), std::min(a.y, b.y)), BPoint(std::max(a.x, b.x), std::max(a.y, b.y))),
-                         refs.size());
+      boxes.emplace_back(
+          BBox(BPoint(std::min(a.x, b.x), std::min(a.y, b.y)), BPoint(std::max(a.x, b.x), std::max(a.y, b.y))),
+          refs.size());
       refs.push_back({r, i});
     }
   }
@@ -166,14 +168,17 @@ ClipperLib::Paths tree_union(ClipperLib::Paths in) {
   };
   if (in.size() <= kBatch) return run(in, nullptr);
   // Morton codes of the path centres on a 2^16 grid over the input's box.
-  ClipperLib::cInt x0 = std::numeric_limits<ClipperLib::cInt>::max(), y0 = x0, x1 = std::numeric_limits<ClipperLib::cInt>::min(), y1 = x1;
+  ClipperLib::cInt x0 = std::numeric_limits<ClipperLib::cInt>::max(), y0 = x0,
+                   x1 = std::numeric_limits<ClipperLib::cInt>::min(), y1 = x1;
   std::vector<std::pair<double, double>> centre(in.size());
   for (std::size_t i = 0; i < in.size(); ++i) {
-    ClipperLib::cInt a = std::numeric_limits<ClipperLib::cInt>::max(), b = a, c = std::numeric_limits<ClipperLib::cInt>::min(), d = c;
+    ClipperLib::cInt a = std::numeric_limits<ClipperLib::cInt>::max(), b = a,
+                     c = std::numeric_limits<ClipperLib::cInt>::min(), d = c;
     for (const auto& p : in[i]) {
       a = std::min(a, p.X), b = std::min(b, p.Y), c = std::max(c, p.X), d = std::max(d, p.Y);
     }
-    centre[i] = {0.5 * (static_cast<double>(a) + static_cast<double>(c)), 0.5 * (static_cast<double>(b) + static_cast<double>(d))};
+    centre[i] = {0.5 * (static_cast<double>(a) + static_cast<double>(c)),
+                 0.5 * (static_cast<double>(b) + static_cast<double>(d))};
     x0 = std::min(x0, a), y0 = std::min(y0, b), x1 = std::max(x1, c), y1 = std::max(y1, d);
   }
   auto spread = [](std::uint64_t v) {
@@ -196,12 +201,14 @@ ClipperLib::Paths tree_union(ClipperLib::Paths in) {
   std::vector<ClipperLib::Paths> level;
   for (std::size_t i = 0; i < order.size(); i += kBatch) {
     ClipperLib::Paths batch;
-    for (std::size_t j = i; j < std::min(order.size(), i + kBatch); ++j) batch.push_back(std::move(in[order[j].second]));
+    for (std::size_t j = i; j < std::min(order.size(), i + kBatch); ++j)
+      batch.push_back(std::move(in[order[j].second]));
     level.push_back(run(batch, nullptr));
   }
   while (level.size() > 1) {
     std::vector<ClipperLib::Paths> up;
-    for (std::size_t i = 0; i < level.size(); i += 2) up.push_back(i + 1 < level.size() ? run(level[i], &level[i + 1]) : std::move(level[i]));
+    for (std::size_t i = 0; i < level.size(); i += 2)
+      up.push_back(i + 1 < level.size() ? run(level[i], &level[i + 1]) : std::move(level[i]));
     level = std::move(up);
   }
   return std::move(level[0]);
@@ -283,10 +290,10 @@ bool rectilinear_union(const std::vector<Rect>& rects, std::vector<Polygon>& rin
     for (std::size_t i = 0; i < W; ++i) {
       if (!covered(static_cast<std::ptrdiff_t>(i), static_cast<std::ptrdiff_t>(j))) continue;
       const auto si = static_cast<std::ptrdiff_t>(i), sj = static_cast<std::ptrdiff_t>(j);
-      if (!covered(si, sj - 1)) out[vid(i, j)] |= 1, ++remaining;              // bottom, +x
-      if (!covered(si + 1, sj)) out[vid(i + 1, j)] |= 2, ++remaining;          // right, +y
-      if (!covered(si, sj + 1)) out[vid(i + 1, j + 1)] |= 4, ++remaining;      // top, -x
-      if (!covered(si - 1, sj)) out[vid(i, j + 1)] |= 8, ++remaining;          // left, -y
+      if (!covered(si, sj - 1)) out[vid(i, j)] |= 1, ++remaining;          // bottom, +x
+      if (!covered(si + 1, sj)) out[vid(i + 1, j)] |= 2, ++remaining;      // right, +y
+      if (!covered(si, sj + 1)) out[vid(i + 1, j + 1)] |= 4, ++remaining;  // top, -x
+      if (!covered(si - 1, sj)) out[vid(i, j + 1)] |= 8, ++remaining;      // left, -y
     }
   }
   static constexpr int kDx[4] = {1, 0, -1, 0}, kDy[4] = {0, 1, 0, -1};
@@ -439,8 +446,10 @@ std::vector<Polygon> polygon_union_filtered(const std::vector<Polygon>& polygons
       kept.reserve(rings.size());
       for (Polygon& r : rings) {
         if (signed_area(r) < 0) {
-          if (keep_hole(r)) kept.push_back(std::move(r));
-          else dropped = true;
+          if (keep_hole(r))
+            kept.push_back(std::move(r));
+          else
+            dropped = true;
           continue;
         }
         std::vector<Polygon> loops = split_pinched(r);

@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <array>
+#include <boost/polygon/voronoi.hpp>
+#include <clipper.hpp>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -11,9 +13,6 @@
 #include <string>
 #include <utility>
 #include <vector>
-
-#include <boost/polygon/voronoi.hpp>
-#include <clipper.hpp>
 
 #include "freeway/core/predicates.hpp"
 #include "freeway/planner/budget.hpp"
@@ -180,23 +179,37 @@ std::vector<Vec2> clip_to_box(const std::vector<Vec2>& poly, const Box& b) {
   for (int side = 0; side < 4 && !cur.empty(); ++side) {
     auto inside = [&](Vec2 p) {
       switch (side) {
-        case 0: return p.x >= b.min.x;
-        case 1: return p.x <= b.max.x;
-        case 2: return p.y >= b.min.y;
-        default: return p.y <= b.max.y;
+        case 0:
+          return p.x >= b.min.x;
+        case 1:
+          return p.x <= b.max.x;
+        case 2:
+          return p.y >= b.min.y;
+        default:
+          return p.y <= b.max.y;
       }
     };
     auto cut = [&](Vec2 p, Vec2 q) {
       double t = 0;
       switch (side) {
-        case 0: t = (b.min.x - p.x) / (q.x - p.x); break;
-        case 1: t = (b.max.x - p.x) / (q.x - p.x); break;
-        case 2: t = (b.min.y - p.y) / (q.y - p.y); break;
-        default: t = (b.max.y - p.y) / (q.y - p.y); break;
+        case 0:
+          t = (b.min.x - p.x) / (q.x - p.x);
+          break;
+        case 1:
+          t = (b.max.x - p.x) / (q.x - p.x);
+          break;
+        case 2:
+          t = (b.min.y - p.y) / (q.y - p.y);
+          break;
+        default:
+          t = (b.max.y - p.y) / (q.y - p.y);
+          break;
       }
       Vec2 r = p + (q - p) * t;
-      if (side < 2) r.x = side == 0 ? b.min.x : b.max.x;
-      else r.y = side == 2 ? b.min.y : b.max.y;
+      if (side < 2)
+        r.x = side == 0 ? b.min.x : b.max.x;
+      else
+        r.y = side == 2 ? b.min.y : b.max.y;
       return r;
     };
     std::vector<Vec2> out;
@@ -231,8 +244,10 @@ EpSites ep_sites(const EpRegion& region) {
   };
 
   // Free space = box minus the union of the obstacles.
-  ClipperLib::Path frame{to_grid(box.min), to_grid({box.max.x, box.min.y}), to_grid(box.max), to_grid({box.min.x, box.max.y})};
-  const Box window{{out.origin.x - 2 * half, out.origin.y - 2 * half}, {out.origin.x + 2 * half, out.origin.y + 2 * half}};
+  ClipperLib::Path frame{to_grid(box.min), to_grid({box.max.x, box.min.y}), to_grid(box.max),
+                         to_grid({box.min.x, box.max.y})};
+  const Box window{{out.origin.x - 2 * half, out.origin.y - 2 * half},
+                   {out.origin.x + 2 * half, out.origin.y + 2 * half}};
   ClipperLib::Paths clip;
   clip.reserve(region.obstacles.size());
   for (const Polygon& p : region.obstacles) {
@@ -251,7 +266,7 @@ EpSites ep_sites(const EpRegion& region) {
   auto add_ring = [&](const ClipperLib::Path& ring, bool hole) {
     if (ring.size() < 3) return;
     const bool ccw = ClipperLib::Orientation(ring);  // true: positive area (counter-clockwise)
-    const bool reverse = (ccw == hole);               // outer rings ccw, holes cw: free on the left
+    const bool reverse = (ccw == hole);              // outer rings ccw, holes cw: free on the left
     const std::size_t n = ring.size();
     for (std::size_t i = 0; i < n; ++i) {
       const ClipperLib::IntPoint& p = ring[reverse ? n - 1 - i : i];
@@ -296,8 +311,8 @@ struct EpGraphBuilder {
   EpGraph& g;
   const detail::EpSites& sites;
   const VD& vd;
-  double tau;   ///< effective threshold, grid units
-  double tol;   ///< arc tolerance, grid units
+  double tau;  ///< effective threshold, grid units
+  double tol;  ///< arc tolerance, grid units
   std::vector<std::size_t> vertex_node;
   // Scratch buffers for one edge piece, reused.
   std::vector<Vec2> pts;
@@ -322,8 +337,9 @@ struct EpGraphBuilder {
     Site r;
     if (c.contains_point()) {
       r.is_point = true;
-      r.p = c.source_category() == boost::polygon::SOURCE_CATEGORY_SEGMENT_START_POINT ? Vec2{double(s[0]), double(s[1])}
-                                                                                        : Vec2{double(s[2]), double(s[3])};
+      r.p = c.source_category() == boost::polygon::SOURCE_CATEGORY_SEGMENT_START_POINT
+                ? Vec2{double(s[0]), double(s[1])}
+                : Vec2{double(s[2]), double(s[3])};
     } else {
       r.a = {double(s[0]), double(s[1])};
       r.b = {double(s[2]), double(s[3])};
@@ -342,9 +358,8 @@ struct EpGraphBuilder {
   /// True when direction d from boundary vertex p points into free space: the
   /// incident segment direction just clockwise of d (or equal) is an outgoing one.
   bool free_sector(Vec2 p, Vec2 d) const {
-    auto lo = std::lower_bound(incidents.begin(), incidents.end(), p, [](const Incident& i, Vec2 q) {
-      return i.at.x != q.x ? i.at.x < q.x : i.at.y < q.y;
-    });
+    auto lo = std::lower_bound(incidents.begin(), incidents.end(), p,
+                               [](const Incident& i, Vec2 q) { return i.at.x != q.x ? i.at.x < q.x : i.at.y < q.y; });
     const Incident* best = nullptr;
     const Incident* last = nullptr;
     for (auto it = lo; it != incidents.end() && it->at == p; ++it) {
@@ -428,8 +443,10 @@ struct EpGraphBuilder {
         keep.push_back({0, 1});
       } else if (ra >= tau || rb >= tau) {
         const double t = (tau - ra) / (rb - ra);
-        if (ra >= tau) keep.push_back({0, t});
-        else keep.push_back({t, 1});
+        if (ra >= tau)
+          keep.push_back({0, t});
+        else
+          keep.push_back({t, 1});
       }
     }
     const double min_len = 1e-6;  // grid units

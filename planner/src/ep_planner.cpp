@@ -76,7 +76,8 @@ Plan EpPlanner::plan(const Scenario& s, const ParamMap& options) {
   const double margin = std::max(0.0, param_number(options, "margin", param_number(s.planner, "margin", 0.0)));
   const double tol = param_number(options, "arc_tolerance", 1e-3);
   const double arc_tolerance = tol > 0 && std::isfinite(tol) ? tol : 1e-3;
-  const EpMode mode = param_string(options, "mode", "rotate-anywhere") == "fixed" ? EpMode::fixed : EpMode::rotate_anywhere;
+  const EpMode mode =
+      param_string(options, "mode", "rotate-anywhere") == "fixed" ? EpMode::fixed : EpMode::rotate_anywhere;
   EpQueryOptions q;
   q.objective = detail::parse_objective(param_string(options, "objective", "shortest"));
   q.search = algorithm;
@@ -155,27 +156,56 @@ PlannerInfo ep_planner_info() {
       "pruned below robot radius + margin so the robot may turn anywhere on it; shortest, max-clearance or "
       "clearance-weighted";
   info.params = {
-      ParamSpec{"objective", K::choice, ParamValue{std::string("shortest")},
+      ParamSpec{"objective",
+                K::choice,
+                ParamValue{std::string("shortest")},
                 "shortest: length along the EP; max-clearance: largest bottleneck clearance, then length; weighted: "
                 "length + clearance_weight * integral of 1/clearance",
                 {"shortest", "max-clearance", "weighted"}},
-      ParamSpec{"search", K::choice, ParamValue{std::string("astar")}, "graph search on the EP graph",
+      ParamSpec{"search",
+                K::choice,
+                ParamValue{std::string("astar")},
+                "graph search on the EP graph",
                 {"astar", "dijkstra", "bfs", "best-first"}},
-      ParamSpec{"margin", K::number, ParamValue{0.0},
-                "safety margin in metres kept beyond the robot radius (scenario planner.margin when set)", {}, 0.0, 1e6},
-      ParamSpec{"clearance_weight", K::number, ParamValue{1.0},
-                "weight (metres) of the integral of 1/clearance in the weighted objective", {}, 0.0, 1e6},
-      ParamSpec{"arc_tolerance", K::number, ParamValue{1e-3},
-                "largest distance in metres between a sampled parabolic arc and the true curve", {}, 1e-6, 1e3},
-      ParamSpec{"mode", K::choice, ParamValue{std::string("rotate-anywhere")},
+      ParamSpec{"margin",
+                K::number,
+                ParamValue{0.0},
+                "safety margin in metres kept beyond the robot radius (scenario planner.margin when set)",
+                {},
+                0.0,
+                1e6},
+      ParamSpec{"clearance_weight",
+                K::number,
+                ParamValue{1.0},
+                "weight (metres) of the integral of 1/clearance in the weighted objective",
+                {},
+                0.0,
+                1e6},
+      ParamSpec{"arc_tolerance",
+                K::number,
+                ParamValue{1e-3},
+                "largest distance in metres between a sampled parabolic arc and the true curve",
+                {},
+                1e-6,
+                1e3},
+      ParamSpec{"mode",
+                K::choice,
+                ParamValue{std::string("rotate-anywhere")},
                 "rotate-anywhere: EP of the obstacles, pruned below robot radius + margin, the robot turns at the "
                 "goal; fixed: EP of the C-obstacles at the start orientation, pruned below the margin",
                 {"rotate-anywhere", "fixed"}},
-      ParamSpec{"rotation_weight", K::number, ParamValue{-1.0},
+      ParamSpec{"rotation_weight",
+                K::number,
+                ParamValue{-1.0},
                 "metres of cost per radian of the turn at the goal; -1 (any negative value): the robot's radius about "
                 "its reference point (scenario planner.rotation_weight when set)",
-                {}, -1.0, 1e6},
-      ParamSpec{"geometry", K::boolean, ParamValue{false}, "include the EP graph and the start/goal connectors in the plan",
+                {},
+                -1.0,
+                1e6},
+      ParamSpec{"geometry",
+                K::boolean,
+                ParamValue{false},
+                "include the EP graph and the start/goal connectors in the plan",
                 {}},
   };
   info.make = [] { return std::make_unique<EpPlanner>(); };

@@ -2,6 +2,9 @@
 // validity of start and goal, retraction onto the graph, and the three objectives.
 
 #include <algorithm>
+#include <boost/geometry.hpp>
+#include <boost/geometry/index/rtree.hpp>
+#include <boost/iterator/function_output_iterator.hpp>
 #include <chrono>
 #include <cmath>
 #include <functional>
@@ -15,19 +18,17 @@
 #include <utility>
 #include <vector>
 
-#include <boost/geometry.hpp>
-#include <boost/geometry/index/rtree.hpp>
-#include <boost/iterator/function_output_iterator.hpp>
-
 #include "freeway/core/distance.hpp"
 #include "freeway/core/segment.hpp"
-#include "freeway/planner/cspace.hpp"
 #include "freeway/planner/budget.hpp"
+#include "freeway/planner/cspace.hpp"
 #include "freeway/planner/ep.hpp"
 
 namespace freeway::planner {
 
-std::string_view to_string(EpMode m) { return m == EpMode::fixed ? "fixed" : "rotate-anywhere"; }
+std::string_view to_string(EpMode m) {
+  return m == EpMode::fixed ? "fixed" : "rotate-anywhere";
+}
 
 std::string_view to_string(EpObjective o) {
   switch (o) {
@@ -59,7 +60,9 @@ double ms_since(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
 }
 
-BPoint bp(Vec2 p) { return BPoint(p.x, p.y); }
+BPoint bp(Vec2 p) {
+  return BPoint(p.x, p.y);
+}
 BBox box_of(Vec2 a, Vec2 b, double grow = 0) {
   return BBox(BPoint(std::min(a.x, b.x) - grow, std::min(a.y, b.y) - grow),
               BPoint(std::max(a.x, b.x) + grow, std::max(a.y, b.y) + grow));
@@ -120,8 +123,8 @@ using detail::BBox;
 using detail::BPoint;
 using detail::BSeg;
 using detail::Item;
-using detail::Tree;
 using detail::kInf;
+using detail::Tree;
 
 namespace detail {
 
@@ -136,14 +139,14 @@ struct EpSpaceData {
   Tree truth_tree;
 
   // Free-space test.
-  std::vector<Obstacle> obstacles;         // rotate-anywhere (copies: the space outlives its scenario)
+  std::vector<Obstacle> obstacles;  // rotate-anywhere (copies: the space outlives its scenario)
   Tree obstacle_tree;
-  std::optional<CObstacleRegion> region;   // fixed
-  bool fits = true;                        // the robot fits in the world (fixed mode)
+  std::optional<CObstacleRegion> region;  // fixed
+  bool fits = true;                       // the robot fits in the world (fixed mode)
 
   // Graph lookup.
-  Tree edge_tree;                         // bounding box of every edge's polyline
-  std::vector<std::size_t> sample_edge;   // edge of every sample
+  Tree edge_tree;                        // bounding box of every edge's polyline
+  std::vector<std::size_t> sample_edge;  // edge of every sample
 
   // Robot clearance over translations (always the real world).
   Box bounds;
@@ -278,7 +281,7 @@ struct Extra {
 struct Arc {
   std::size_t to;
   double length, integral, clearance;
-  std::size_t id;   ///< edge id (base) or extra index
+  std::size_t id;  ///< edge id (base) or extra index
   bool base;
 };
 
@@ -308,8 +311,10 @@ struct Overlay {
     }
     for (std::size_t i = 0; i < extras.size(); ++i) {
       const Extra& x = extras[i];
-      if (x.a == u) f(Arc{x.b, x.length, x.integral, x.clearance, i, false});
-      else if (x.b == u) f(Arc{x.a, x.length, x.integral, x.clearance, i, false});
+      if (x.a == u)
+        f(Arc{x.b, x.length, x.integral, x.clearance, i, false});
+      else if (x.b == u)
+        f(Arc{x.a, x.length, x.integral, x.clearance, i, false});
     }
   }
 };
@@ -622,8 +627,12 @@ EpSpace::EpSpace(const Scenario& s, EpMode mode, double margin, double arc_toler
 
 EpSpace::~EpSpace() = default;
 
-const EpGraph& EpSpace::graph() const { return impl_->graph; }
-double EpSpace::clearance(Vec2 p) const { return impl_->clearance(p); }
+const EpGraph& EpSpace::graph() const {
+  return impl_->graph;
+}
+double EpSpace::clearance(Vec2 p) const {
+  return impl_->clearance(p);
+}
 double EpSpace::translation_clearance(const std::vector<Pose>& waypoints) const {
   return impl_->translation_clearance(waypoints);
 }
@@ -688,8 +697,8 @@ EpQueryResult EpSpace::query(Vec2 start, Vec2 goal, const EpQueryOptions& option
     const double rp = m.clearance(p);
     if (rp < tau - m.eps) {
       std::ostringstream os;
-      os << "the " << what << " is " << rp << " m from the nearest obstacle, closer than the required clearance "
-         << tau << " m (" << (mode_ == EpMode::rotate_anywhere ? "robot radius + margin" : "margin") << ")";
+      os << "the " << what << " is " << rp << " m from the nearest obstacle, closer than the required clearance " << tau
+         << " m (" << (mode_ == EpMode::rotate_anywhere ? "robot radius + margin" : "margin") << ")";
       return done(bad, os.str());
     }
     return std::nullopt;
@@ -723,7 +732,8 @@ EpQueryResult EpSpace::query(Vec2 start, Vec2 goal, const EpQueryOptions& option
   double floor_clearance = -kInf;
   if (options.objective == EpObjective::max_clearance) {
     floor_clearance = detail::widest(o, S, G, r.expanded);
-    if (!(floor_clearance > -kInf)) return done(PlanStatus::no_path, "the equidistant-path graph does not connect start and goal");
+    if (!(floor_clearance > -kInf))
+      return done(PlanStatus::no_path, "the equidistant-path graph does not connect start and goal");
   }
   const View view{o, options.objective, std::max(0.0, options.clearance_weight), floor_clearance};
   const SearchResult sr = search(view, S, G, options.search);

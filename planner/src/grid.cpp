@@ -1,4 +1,3 @@
-#include "freeway/planner/budget.hpp"
 #include "freeway/planner/grid.hpp"
 
 #include <algorithm>
@@ -11,6 +10,7 @@
 
 #include "freeway/core/distance.hpp"
 #include "freeway/core/predicates.hpp"
+#include "freeway/planner/budget.hpp"
 #include "freeway/planner/cso.hpp"
 #include "freeway/planner/cspace.hpp"
 
@@ -369,8 +369,9 @@ std::vector<ParamSpec> grid_param_specs() {
     p.name = "resolution";
     p.kind = ParamSpec::Kind::number;
     p.default_value = 0.0;
-    p.help = "grid cell size in metres; 0 = automatic: L/200 for the larger bounds side L, at most half "
-             "the robot radius, the map cell and a quarter of the narrowest free gap, at least L/2000";
+    p.help =
+        "grid cell size in metres; 0 = automatic: L/200 for the larger bounds side L, at most half "
+        "the robot radius, the map cell and a quarter of the narrowest free gap, at least L/2000";
     p.min = 0.0;
     p.max = 1e6;
     specs.push_back(p);
@@ -408,9 +409,10 @@ std::vector<ParamSpec> grid_param_specs() {
 PlannerInfo grid_planner_info() {
   PlannerInfo info;
   info.name = "grid";
-  info.summary = "8-connected occupancy grid over conservatively rasterised C-obstacles (no corner "
-                 "cutting), searched cell to cell; reports the Freeman chain code; the robot translates "
-                 "at its start orientation";
+  info.summary =
+      "8-connected occupancy grid over conservatively rasterised C-obstacles (no corner "
+      "cutting), searched cell to cell; reports the Freeman chain code; the robot translates "
+      "at its start orientation";
   info.params = grid_param_specs();
   info.make = [] { return std::make_unique<GridPlanner>(); };
   return info;
@@ -427,7 +429,8 @@ GridPlanOptions grid_options(const ParamMap& options) {
   o.geometry = param_bool(options, "geometry", o.geometry);
   if (!(o.resolution >= 0.0) || !std::isfinite(o.resolution))
     throw std::invalid_argument("resolution: must be a finite number >= 0");
-  if (!(o.margin >= 0.0) || !std::isfinite(o.margin)) throw std::invalid_argument("margin: must be a finite number >= 0");
+  if (!(o.margin >= 0.0) || !std::isfinite(o.margin))
+    throw std::invalid_argument("margin: must be a finite number >= 0");
   return o;
 }
 

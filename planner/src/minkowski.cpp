@@ -1,11 +1,10 @@
 #include "freeway/planner/minkowski.hpp"
 
 #include <algorithm>
+#include <clipper.hpp>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
-
-#include <clipper.hpp>
 
 #include "freeway/core/decomposition.hpp"
 #include "freeway/core/predicates.hpp"
@@ -15,7 +14,9 @@
 namespace freeway::planner {
 namespace detail {
 
-inline bool lower(Vec2 p, Vec2 q) { return p.y < q.y || (p.y == q.y && p.x < q.x); }
+inline bool lower(Vec2 p, Vec2 q) {
+  return p.y < q.y || (p.y == q.y && p.x < q.x);
+}
 
 /// Index of the lowest (then leftmost) vertex.
 std::size_t lowest(const std::vector<Vec2>& v) {
@@ -187,8 +188,7 @@ Polygon minkowski_sum_convex(const Polygon& a, const Polygon& b) {
   return detail::strict_convex(out);
 }
 
-std::vector<Polygon> minkowski_sum_pieces(const std::vector<Polygon>& a_pieces,
-                                          const std::vector<Polygon>& b_pieces) {
+std::vector<Polygon> minkowski_sum_pieces(const std::vector<Polygon>& a_pieces, const std::vector<Polygon>& b_pieces) {
   std::vector<Polygon> sums;
   sums.reserve(a_pieces.size() * b_pieces.size());
   for (const Polygon& pa : a_pieces) {
@@ -242,7 +242,8 @@ std::vector<Polygon> minkowski_sum_clipper(const Polygon& a, const Polygon& b) {
   parts.reserve(sum.size() + 2);
   for (const ClipperLib::Path& path : sum) {
     Polygon p;
-    for (const ClipperLib::IntPoint& ip : path) p.vertices.push_back({static_cast<double>(ip.X) / scale, static_cast<double>(ip.Y) / scale});
+    for (const ClipperLib::IntPoint& ip : path)
+      p.vertices.push_back({static_cast<double>(ip.X) / scale, static_cast<double>(ip.Y) / scale});
     parts.push_back(std::move(p));
   }
   Polygon a_at = na, b_at = nb;
@@ -293,9 +294,8 @@ std::vector<Polygon> minkowski_sum_reduced(const Polygon& a, const Polygon& b) {
   // The union lies inside the sum and contains its boundary, so each of its holes lies
   // wholly inside or wholly outside the sum: one overlap test per hole decides.
   const detail::EdgeBuckets edges_a(A);
-  return detail::polygon_union_filtered(parts, [&](const Polygon& hole) {
-    return !detail::in_sum(A, edges_a, B, detail::interior_point(hole));
-  });
+  return detail::polygon_union_filtered(
+      parts, [&](const Polygon& hole) { return !detail::in_sum(A, edges_a, B, detail::interior_point(hole)); });
 }
 
 Polygon reflected_robot(const Polygon& robot, double theta) {

@@ -2,20 +2,6 @@
 // freeway's continuous swept-region tests (see ompl_planners.hpp for the contract).
 #include "freeway/planner/ompl_planners.hpp"
 
-#include <algorithm>
-#include <atomic>
-#include <chrono>
-#include <cmath>
-#include <cstdint>
-#include <limits>
-#include <memory>
-#include <mutex>
-#include <optional>
-#include <sstream>
-#include <string>
-#include <utility>
-#include <vector>
-
 #include <ompl/base/MotionValidator.h>
 #include <ompl/base/PlannerData.h>
 #include <ompl/base/PlannerTerminationCondition.h>
@@ -35,6 +21,20 @@
 #include <ompl/geometric/planners/rrt/RRTstar.h>
 #include <ompl/util/Console.h>
 #include <ompl/util/RandomNumbers.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "freeway/core/distance.hpp"
 #include "freeway/core/motion_check.hpp"
@@ -85,10 +85,10 @@ class SweptGeometry {
     // The outside of the bounds as four slabs, thicker than anything the margin reaches.
     const Box& b = s.bounds;
     const double t = std::max(b.width(), b.height()) + 1.0 + margin;
-    for (const Polygon& w : {rectangle(b.min.x - t, b.min.y - t, b.width() + 2 * t, t),
-                             rectangle(b.min.x - t, b.max.y, b.width() + 2 * t, t),
-                             rectangle(b.min.x - t, b.min.y, t, b.height()),
-                             rectangle(b.max.x, b.min.y, t, b.height())}) {
+    for (const Polygon& w :
+         {rectangle(b.min.x - t, b.min.y - t, b.width() + 2 * t, t),
+          rectangle(b.min.x - t, b.max.y, b.width() + 2 * t, t), rectangle(b.min.x - t, b.min.y, t, b.height()),
+          rectangle(b.max.x, b.min.y, t, b.height())}) {
       targets_.push_back({w, bounding_box(w)});
     }
     for (const Polygon& p : s.robot.pieces) pieces_.push_back(p.vertices);
@@ -414,8 +414,9 @@ std::optional<std::size_t> first_blocked(const Motions& m, const SweptGeometry& 
   for (std::size_t i = 0; i < m.motions.size(); ++i) {
     const Pose& a = m.waypoints[i];
     const Pose& b = m.waypoints[i + 1];
-    const bool ok = m.motions[i] == Motion::rotate ? g.rotation_free(a.position(), a.theta, wrap_angle(b.theta - a.theta))
-                                                   : g.translation_free(a.position(), b.position(), a.theta);
+    const bool ok = m.motions[i] == Motion::rotate
+                        ? g.rotation_free(a.position(), a.theta, wrap_angle(b.theta - a.theta))
+                        : g.translation_free(a.position(), b.position(), a.theta);
     if (!ok) return i;
   }
   return std::nullopt;
@@ -499,15 +500,17 @@ Plan OmplPlanner::plan(const Scenario& s, const ParamMap& options) {
   };
   if (!geom.pose_free(s.start)) {
     plan.status = PlanStatus::invalid_start;
-    plan.message = "the robot at the start touches or overlaps an obstacle or the outside of the world bounds, "
-                   "or is closer to one than the margin";
+    plan.message =
+        "the robot at the start touches or overlaps an obstacle or the outside of the world bounds, "
+        "or is closer to one than the margin";
     plan.stats.query_ms = ms_since(t0);
     return plan;
   }
   if (!geom.pose_free(s.goal)) {
     plan.status = PlanStatus::invalid_goal;
-    plan.message = "the robot at the goal touches or overlaps an obstacle or the outside of the world bounds, "
-                   "or is closer to one than the margin";
+    plan.message =
+        "the robot at the goal touches or overlaps an obstacle or the outside of the world bounds, "
+        "or is closer to one than the margin";
     plan.stats.query_ms = ms_since(t0);
     return plan;
   }
@@ -601,8 +604,8 @@ Plan OmplPlanner::plan(const Scenario& s, const ParamMap& options) {
     } else if (node_budget > 0 && checker->checked() >= node_budget) {
       limit = "a node budget of " + std::to_string(node_budget) + " states checked";
     }
-    plan.message = "no solution within " + limit + " (" + planner->getName() + ", " + seconds_text(solve_s) +
-                   " and " + std::to_string(checker->checked()) + " states checked)";
+    plan.message = "no solution within " + limit + " (" + planner->getName() + ", " + seconds_text(solve_s) + " and " +
+                   std::to_string(checker->checked()) + " states checked)";
     if (pdef->hasApproximateSolution()) {
       std::ostringstream os;
       os << "; the closest state reached is " << pdef->getSolutionDifference() << " from the goal in SE(2) distance";
@@ -635,44 +638,78 @@ PlannerInfo info_for(const std::string& which, const std::string& summary, bool 
   info.name = "ompl-" + which;
   info.summary = summary;
   info.params = {
-      ParamSpec{"time_limit", K::number, ParamValue{1.0},
+      ParamSpec{"time_limit",
+                K::number,
+                ParamValue{1.0},
                 optimizing ? "seconds of planning: the planner refines its solution until then (status timeout "
                              "when it has none)"
                            : "seconds before the planner gives up with status timeout",
-                {}, 1e-3, 1e6},
-      ParamSpec{"seed", K::integer, ParamValue{1.0},
-                "seed of OMPL's random generators for this request (sweeps pass their run seed)", {}, 0.0,
+                {},
+                1e-3,
+                1e6},
+      ParamSpec{"seed",
+                K::integer,
+                ParamValue{1.0},
+                "seed of OMPL's random generators for this request (sweeps pass their run seed)",
+                {},
+                0.0,
                 4294967294.0},
-      ParamSpec{"margin", K::number, ParamValue{0.0},
+      ParamSpec{"margin",
+                K::number,
+                ParamValue{0.0},
                 "safety margin in metres: every pose and swept motion keeps this distance from obstacles and walls "
                 "(scenario planner.margin when set)",
-                {}, 0.0, 1e6},
-      ParamSpec{"rotation_weight", K::number, ParamValue{-1.0},
+                {},
+                0.0,
+                1e6},
+      ParamSpec{"rotation_weight",
+                K::number,
+                ParamValue{-1.0},
                 "metres per radian of rotation in the SE(2) distance and the plan cost (negative: the robot's radius "
                 "about its reference point; scenario planner.rotation_weight when set)",
-                {}, -1.0, 1e6},
-      ParamSpec{"simplify", K::boolean, ParamValue{true},
-                "shorten the solution with OMPL's vertex reduction and shortcuts (no B-spline smoothing)", {}},
-      ParamSpec{"iterations", K::integer, ParamValue{0.0},
+                {},
+                -1.0,
+                1e6},
+      ParamSpec{"simplify",
+                K::boolean,
+                ParamValue{true},
+                "shorten the solution with OMPL's vertex reduction and shortcuts (no B-spline smoothing)",
+                {}},
+      ParamSpec{"iterations",
+                K::integer,
+                ParamValue{0.0},
                 "stop after this many planner iterations (termination-condition checks) if the time limit has not "
                 "come first; 0: no limit",
-                {}, 0.0, 4e9},
-      ParamSpec{"node_budget", K::integer, ParamValue{0.0},
+                {},
+                0.0,
+                4e9},
+      ParamSpec{"node_budget",
+                K::integer,
+                ParamValue{0.0},
                 "stop once this many states have been checked for validity (samples and steered states); 0: no "
                 "limit",
-                {}, 0.0, 1e15},
-      ParamSpec{"geometry", K::boolean, ParamValue{false}, "include the planner's tree or roadmap edges in the plan",
-                {}},
+                {},
+                0.0,
+                1e15},
+      ParamSpec{
+          "geometry", K::boolean, ParamValue{false}, "include the planner's tree or roadmap edges in the plan", {}},
   };
   if (which == "rrtconnect" || which == "rrtstar") {
-    info.params.push_back(ParamSpec{"range", K::number, ParamValue{0.0},
+    info.params.push_back(ParamSpec{"range",
+                                    K::number,
+                                    ParamValue{0.0},
                                     "longest edge the tree grows in one step, in SE(2) distance (0: OMPL's default, "
                                     "a fifth of the space's extent)",
-                                    {}, 0.0, 1e6});
+                                    {},
+                                    0.0,
+                                    1e6});
   }
   if (optimizing) {
-    info.params.push_back(ParamSpec{"first_solution", K::boolean, ParamValue{false},
-                                    "stop at the first solution instead of refining it until the time limit", {}});
+    info.params.push_back(ParamSpec{"first_solution",
+                                    K::boolean,
+                                    ParamValue{false},
+                                    "stop at the first solution instead of refining it until the time limit",
+                                    {}});
   }
   info.make = [which] { return std::make_unique<OmplPlanner>(which); };
   return info;

@@ -1,17 +1,17 @@
 #include <algorithm>
 #include <charconv>
-#include <optional>
 #include <cmath>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "freeway/planner/budget.hpp"
 #include "freeway/planner/cso.hpp"
 #include "freeway/planner/ep.hpp"
 #include "freeway/planner/grid.hpp"
 #include "freeway/planner/ompl_planners.hpp"
-#include "freeway/planner/budget.hpp"
 #include "freeway/planner/planner.hpp"
 
 namespace freeway::planner {
@@ -107,12 +107,15 @@ ParamValue checked(const ParamSpec& spec, const ParamValue& v, const std::string
     case K::integer: {
       const std::optional<double> x = as_number(v);
       const char* what = spec.kind == K::integer ? "an integer" : "a number";
-      if (!x || !std::isfinite(*x)) throw std::invalid_argument(name + ": expected " + std::string(what) + range_text(spec) + ", got " + describe(v));
+      if (!x || !std::isfinite(*x))
+        throw std::invalid_argument(name + ": expected " + std::string(what) + range_text(spec) + ", got " +
+                                    describe(v));
       if (spec.kind == K::integer && std::floor(*x) != *x) {
         throw std::invalid_argument(name + ": expected an integer" + range_text(spec) + ", got " + describe(v));
       }
       if (*x < spec.min || *x > spec.max) {
-        throw std::invalid_argument(name + ": expected " + std::string(what) + range_text(spec) + ", got " + describe(v));
+        throw std::invalid_argument(name + ": expected " + std::string(what) + range_text(spec) + ", got " +
+                                    describe(v));
       }
       return *x;
     }
@@ -140,16 +143,24 @@ std::vector<PlannerInfo> with_resource_limits(std::vector<PlannerInfo> r) {
       return std::any_of(info.params.begin(), info.params.end(), [&](const ParamSpec& s) { return s.name == n; });
     };
     if (!declared("time_limit")) {
-      info.params.push_back(ParamSpec{"time_limit", K::number, ParamValue{0.0},
+      info.params.push_back(ParamSpec{"time_limit",
+                                      K::number,
+                                      ParamValue{0.0},
                                       "seconds of wall-clock time before the planner gives up with status "
                                       "timeout (0: no limit)",
-                                      {}, 0.0, 1e9});
+                                      {},
+                                      0.0,
+                                      1e9});
     }
     if (!declared("node_budget")) {
-      info.params.push_back(ParamSpec{"node_budget", K::integer, ParamValue{0.0},
+      info.params.push_back(ParamSpec{"node_budget",
+                                      K::integer,
+                                      ParamValue{0.0},
                                       "graph nodes built plus search expansions before the planner gives up "
                                       "with status timeout (0: no limit)",
-                                      {}, 0.0, 1e15});
+                                      {},
+                                      0.0,
+                                      1e15});
     }
   }
   return r;

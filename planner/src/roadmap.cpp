@@ -36,7 +36,7 @@ constexpr std::size_t kBuildBins = 512;
 /// in four are no longer.
 constexpr double kFirstBound = 1.25;
 constexpr std::size_t kLandmarks = 16;  // landmarks of the A* heuristic (RoadmapIndex::build_landmarks)
-constexpr long kWideBins = 24;       // edges spanning more bins are tested by every candidate
+constexpr long kWideBins = 24;          // edges spanning more bins are tested by every candidate
 constexpr std::uint32_t kNoVertex = std::numeric_limits<std::uint32_t>::max();
 
 /// std::floor(x) as an integer for |x| below 2^62 (pseudo-angles times bins per unit):
@@ -57,7 +57,8 @@ struct VecKey {
 };
 struct VecKeyHash {
   std::size_t operator()(const VecKey& k) const {
-    return static_cast<std::size_t>(k.x * 0x9E3779B97F4A7C15ULL ^ (k.y + 0x632BE59BD9B4E019ULL + (k.x << 6) + (k.x >> 2)));
+    return static_cast<std::size_t>(k.x * 0x9E3779B97F4A7C15ULL ^
+                                    (k.y + 0x632BE59BD9B4E019ULL + (k.x << 6) + (k.x >> 2)));
   }
 };
 inline VecKey key_of(Vec2 p) {
@@ -77,7 +78,9 @@ inline bool small_integer(double v) {
   // Adding and removing 1.5 * 2^52 rounds a number below 2^51 to an integer.
   return std::fabs(v) <= 0x1p25 && (v + 0x1.8p52) - 0x1.8p52 == v;
 }
-inline bool small_integer(Vec2 p) { return small_integer(p.x) && small_integer(p.y); }
+inline bool small_integer(Vec2 p) {
+  return small_integer(p.x) && small_integer(p.y);
+}
 
 /// orient2d(a, b, c), the same exact sign, with cheap stages in front of the call: the
 /// floating-point filter (its bound rounded up from orient2d's (3 + 16 eps) eps to
@@ -184,7 +187,9 @@ inline double max_difference(const double* a, const double* b) {
 #endif
 }
 
-inline bool lex_less(Vec2 p, Vec2 q) { return p.x < q.x || (p.x == q.x && p.y < q.y); }
+inline bool lex_less(Vec2 p, Vec2 q) {
+  return p.x < q.x || (p.x == q.x && p.y < q.y);
+}
 
 /// segment_contact (core/segment.hpp) with orient: the same classification.
 [[gnu::always_inline]] inline SegmentContact contact(Vec2 a, Vec2 b, Vec2 c, Vec2 d) {
@@ -271,8 +276,12 @@ struct Scratch {
   std::vector<std::uint32_t> wide;
   std::vector<double> edge_near2;  // per edge met: a lower bound of its squared distance from the centre
   Scratch(std::size_t edges, std::size_t cells)
-      : stamp(edges, 0), cell_stamp(cells, 0), bins(kBins, kInf), bin_edges(cells > 0 ? kBins : 0),
-        bin_stamp(cells > 0 ? kBins : 0, 0), edge_near2(cells > 0 ? edges : 0, 0.0) {}
+      : stamp(edges, 0),
+        cell_stamp(cells, 0),
+        bins(kBins, kInf),
+        bin_edges(cells > 0 ? kBins : 0),
+        bin_stamp(cells > 0 ? kBins : 0, 0),
+        edge_near2(cells > 0 ? edges : 0, 0.0) {}
   void next() {
     if (++generation == 0) {
       std::fill(stamp.begin(), stamp.end(), 0);
@@ -345,7 +354,7 @@ class RoadmapIndex {
   /// Point location: every ring edge (also outside the free box) under each grid row its
   /// y-range meets, each row's edges by decreasing right end.
   struct SlabEdge {
-    Vec2 a, b;    // in ring direction
+    Vec2 a, b;  // in ring direction
     double max_x;
   };
   std::vector<std::uint32_t> slab_begin;
@@ -382,7 +391,8 @@ class RoadmapIndex {
       }
     }
     occ_begin.assign(verts.size() + 1, 0);
-    for (std::size_t i = 0; i < per.size(); ++i) occ_begin[i + 1] = occ_begin[i] + static_cast<std::uint32_t>(per[i].size());
+    for (std::size_t i = 0; i < per.size(); ++i)
+      occ_begin[i + 1] = occ_begin[i] + static_cast<std::uint32_t>(per[i].size());
     occs.reserve(occ_begin.back());
     for (auto& p : per) occs.insert(occs.end(), p.begin(), p.end());
   }
@@ -652,7 +662,8 @@ class RoadmapIndex {
         if (sc.stamp[id] == sc.generation) continue;
         sc.stamp[id] = sc.generation;
         const Vec2 a = edge_ends[id].a, b = edge_ends[id].b;
-        if (std::max(a.x, b.x) < x0 || std::min(a.x, b.x) > x1 || std::max(a.y, b.y) < y0 || std::min(a.y, b.y) > y1) continue;
+        if (std::max(a.x, b.x) < x0 || std::min(a.x, b.x) > x1 || std::max(a.y, b.y) < y0 || std::min(a.y, b.y) > y1)
+          continue;
         const int sa = side(a);
         if (sa != 0 && sa == side(b)) continue;
         if (!edge_ok(edges[id], p, q, tp, tq, checked_p, checked_q)) return false;
@@ -714,9 +725,7 @@ class RoadmapIndex {
     sc.wide.clear();
     sc.next();
     const std::uint32_t gen = sc.generation;
-    auto bin_of = [&](double a) {
-      return static_cast<std::size_t>(floor_long(a * per) & static_cast<long>(kN - 1));
-    };
+    auto bin_of = [&](double a) { return static_cast<std::size_t>(floor_long(a * per) & static_cast<long>(kN - 1)); };
     auto block = [&](double lo, double hi, double D) {  // bins inside (lo, hi), lo < hi < lo + 4
       const long k0 = ceil_long((lo + 1e-9) * per);
       const long k1 = floor_long((hi - 1e-9) * per) - 1;
@@ -843,7 +852,8 @@ class RoadmapIndex {
       seen.clear();
       for (std::size_t qi = 0; qi < current.size(); ++qi) {
         const std::uint32_t k = current[qi];
-        const int x = static_cast<int>(k % static_cast<std::uint32_t>(nx)), y = static_cast<int>(k / static_cast<std::uint32_t>(nx));
+        const int x = static_cast<int>(k % static_cast<std::uint32_t>(nx)),
+                  y = static_cast<int>(k / static_cast<std::uint32_t>(nx));
         if (!cell_visible(x, y)) continue;
         seen.push_back(k);
         for (std::uint32_t i = cell_edge_begin[k]; i < cell_edge_begin[k + 1]; ++i) {
@@ -940,14 +950,16 @@ class RoadmapIndex {
           },
           vu, {}, kInf, true);
     }
-    std::sort(found.begin(), found.end(), [](const Found& a, const Found& b) { return a.lo != b.lo ? a.lo < b.lo : a.hi < b.hi; });
+    std::sort(found.begin(), found.end(),
+              [](const Found& a, const Found& b) { return a.lo != b.lo ? a.lo < b.lo : a.hi < b.hi; });
     for (const Found& e : found) graph.add_edge(e.lo, e.hi, e.length);
   }
 
   void build_arcs() {
     const std::size_t n = graph.node_count();
     arc_begin.assign(n + 1, 0);
-    for (std::size_t u = 0; u < n; ++u) arc_begin[u + 1] = arc_begin[u] + static_cast<std::uint32_t>(graph.edges(u).size());
+    for (std::size_t u = 0; u < n; ++u)
+      arc_begin[u + 1] = arc_begin[u] + static_cast<std::uint32_t>(graph.edges(u).size());
     arcs.reserve(arc_begin.back());
     for (std::size_t u = 0; u < n; ++u) {
       const Vec2 p = verts[node_vertex[u]];
@@ -1107,10 +1119,18 @@ class RoadmapIndex {
       if (e.used < slot->used) slot = &e;
     }
     const std::size_t n = node_vertex.size();
-    slot->buffers.reset(new QueryBuffers{Scratch(edges.size(), cell_count()), Scratch(edges.size(), cell_count()),
-                                         Scratch(edges.size(), 0), SearchWorkspace(), std::vector<double>(n, 0.0),
-                                         std::vector<double>(n, 0.0), std::vector<std::uint32_t>(n, 0),
-                                         std::vector<std::uint32_t>(n, 0), 0, {}, {}, std::vector<double>(n, 0.0),
+    slot->buffers.reset(new QueryBuffers{Scratch(edges.size(), cell_count()),
+                                         Scratch(edges.size(), cell_count()),
+                                         Scratch(edges.size(), 0),
+                                         SearchWorkspace(),
+                                         std::vector<double>(n, 0.0),
+                                         std::vector<double>(n, 0.0),
+                                         std::vector<std::uint32_t>(n, 0),
+                                         std::vector<std::uint32_t>(n, 0),
+                                         0,
+                                         {},
+                                         {},
+                                         std::vector<double>(n, 0.0),
                                          std::vector<std::uint32_t>(n, 0)});
     slot->owner = instance;
     slot->used = ++clock;
@@ -1140,14 +1160,17 @@ class RoadmapIndex {
     goal_nodes.clear();
     auto collect = [&](Vec2 p, Vec2 other, Scratch& sc, std::vector<double>& len, std::vector<std::uint32_t>& stamps,
                        std::vector<std::uint32_t>* list) {
-      for_each_candidate<false>(p, sc, [&](std::uint32_t w) {
-        const std::uint32_t vw = node_vertex[w];
-        const Vec2 q = verts[vw];
-        if (!(p == q) && !passes(vw, q, p)) return;
-        len[w] = distance(p, q);
-        stamps[w] = stamp;
-        if (list) list->push_back(w);
-      }, kNoVertex, other, bound);
+      for_each_candidate<false>(
+          p, sc,
+          [&](std::uint32_t w) {
+            const std::uint32_t vw = node_vertex[w];
+            const Vec2 q = verts[vw];
+            if (!(p == q) && !passes(vw, q, p)) return;
+            len[w] = distance(p, q);
+            stamps[w] = stamp;
+            if (list) list->push_back(w);
+          },
+          kNoVertex, other, bound);
     };
     collect(s, g, b.sweep, b.start_len, b.start_stamp, &start_nodes);
     collect(g, s, b.goal_sweep, b.goal_len, b.goal_stamp, &goal_nodes);
@@ -1175,7 +1198,8 @@ class RoadmapIndex {
     alignas(16) std::array<double, kLandmarks> to_goal;
     if (astar) {
       to_goal.fill(kInf);
-      for (const std::uint32_t w : goal_nodes) min_plus(to_goal.data(), landmark_dist.data() + std::size_t{w} * kLandmarks, b.goal_len[w]);
+      for (const std::uint32_t w : goal_nodes)
+        min_plus(to_goal.data(), landmark_dist.data() + std::size_t{w} * kLandmarks, b.goal_len[w]);
       for (std::size_t k = 0; k < kLandmarks; ++k) {
         if (k >= landmark_count) {
           to_goal[k] = -kInf;
@@ -1190,7 +1214,8 @@ class RoadmapIndex {
         b.h_stamp[u] = stamp;
         // sqrt of the rounded square: within an ulp of the distance, cheaper than hypot.
         const double straight = std::sqrt(norm2(verts[node_vertex[u]] - g)) * (1.0 - 0x1p-50);
-        const double best = std::max(straight, max_difference(to_goal.data(), landmark_dist.data() + std::size_t{u} * kLandmarks));
+        const double best =
+            std::max(straight, max_difference(to_goal.data(), landmark_dist.data() + std::size_t{u} * kLandmarks));
         b.h[u] = best >= std::numeric_limits<double>::max() ? kInf : best;
       }
       return b.h[u];
@@ -1320,17 +1345,20 @@ class RoadmapIndex {
   void connections(Vec2 p, double max_distance, std::vector<std::pair<std::size_t, double>>& out) const {
     out.clear();
     Scratch& sc = buffers().sweep;
-    for_each_candidate(p, sc, [&](std::uint32_t w) {
-      const std::uint32_t vw = node_vertex[w];
-      const Vec2 q = verts[vw];
-      if (p == q) {
-        out.emplace_back(w, 0.0);
-        return;
-      }
-      if (!passes(vw, q, p)) return;
-      if (!sweep_free(sc, p, q, false, true, kNoVertex, vw)) return;
-      out.emplace_back(w, distance(p, q));
-    }, kNoVertex, p, 2.0 * max_distance);
+    for_each_candidate(
+        p, sc,
+        [&](std::uint32_t w) {
+          const std::uint32_t vw = node_vertex[w];
+          const Vec2 q = verts[vw];
+          if (p == q) {
+            out.emplace_back(w, 0.0);
+            return;
+          }
+          if (!passes(vw, q, p)) return;
+          if (!sweep_free(sc, p, q, false, true, kNoVertex, vw)) return;
+          out.emplace_back(w, distance(p, q));
+        },
+        kNoVertex, p, 2.0 * max_distance);
     std::sort(out.begin(), out.end());
   }
 };
@@ -1343,17 +1371,29 @@ VisibilityRoadmap::~VisibilityRoadmap() = default;
 VisibilityRoadmap::VisibilityRoadmap(VisibilityRoadmap&&) noexcept = default;
 VisibilityRoadmap& VisibilityRoadmap::operator=(VisibilityRoadmap&&) noexcept = default;
 
-const CObstacleRegion& VisibilityRoadmap::region() const { return index_->region; }
-const AdjacencyGraph& VisibilityRoadmap::graph() const { return index_->graph; }
-std::size_t VisibilityRoadmap::node_count() const { return index_->graph.node_count(); }
-std::size_t VisibilityRoadmap::edge_count() const { return index_->graph.edge_count(); }
-std::size_t VisibilityRoadmap::node_ring(std::size_t u) const { return index_->node_ring[u]; }
+const CObstacleRegion& VisibilityRoadmap::region() const {
+  return index_->region;
+}
+const AdjacencyGraph& VisibilityRoadmap::graph() const {
+  return index_->graph;
+}
+std::size_t VisibilityRoadmap::node_count() const {
+  return index_->graph.node_count();
+}
+std::size_t VisibilityRoadmap::edge_count() const {
+  return index_->graph.edge_count();
+}
+std::size_t VisibilityRoadmap::node_ring(std::size_t u) const {
+  return index_->node_ring[u];
+}
 
 bool VisibilityRoadmap::segment_free(Vec2 p, Vec2 q) const {
   return index_->segment_free(p, q, false, false, index_->buffers().segment);
 }
 
-bool VisibilityRoadmap::is_free(Vec2 p) const { return index_->is_free(p); }
+bool VisibilityRoadmap::is_free(Vec2 p) const {
+  return index_->is_free(p);
+}
 
 std::vector<std::pair<std::size_t, double>> VisibilityRoadmap::connections(Vec2 p) const {
   std::vector<std::pair<std::size_t, double>> out;
@@ -1361,7 +1401,8 @@ std::vector<std::pair<std::size_t, double>> VisibilityRoadmap::connections(Vec2 
   return out;
 }
 
-void VisibilityRoadmap::connections(Vec2 p, double max_distance, std::vector<std::pair<std::size_t, double>>& out) const {
+void VisibilityRoadmap::connections(Vec2 p, double max_distance,
+                                    std::vector<std::pair<std::size_t, double>>& out) const {
   index_->connections(p, max_distance, out);
 }
 

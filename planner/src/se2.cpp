@@ -30,14 +30,18 @@ namespace freeway::planner {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-double ms_since(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
+double ms_since(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kTwoPi = 2.0 * M_PI;
 /// Elementary turns: the circle is split into at least this many equal parts.
 constexpr std::size_t kGridParts = 256;
 
-Box box_around(Vec2 p, double r) { return {{p.x - r, p.y - r}, {p.x + r, p.y + r}}; }
+Box box_around(Vec2 p, double r) {
+  return {{p.x - r, p.y - r}, {p.x + r, p.y + r}};
+}
 
 std::vector<Polygon> pieces_of(const Polygon& polygon, const std::vector<Polygon>& pieces) {
   if (!pieces.empty()) return pieces;
@@ -65,7 +69,8 @@ class Sweeper {
     // The outside of the world bounds, as in check_motion.
     const Box& b = s.bounds;
     const double t = std::max(b.width(), b.height()) + 1.0;
-    for (Polygon w : {rectangle(b.min.x - t, b.min.y - t, b.width() + 2 * t, t), rectangle(b.min.x - t, b.max.y, b.width() + 2 * t, t),
+    for (Polygon w : {rectangle(b.min.x - t, b.min.y - t, b.width() + 2 * t, t),
+                      rectangle(b.min.x - t, b.max.y, b.width() + 2 * t, t),
                       rectangle(b.min.x - t, b.min.y, t, b.height()), rectangle(b.max.x, b.min.y, t, b.height())}) {
       const Box wb = bounding_box(w);
       pieces_.push_back({std::move(w), wb});
@@ -150,7 +155,7 @@ struct Circle {
   std::vector<double> theta;       ///< breakpoint headings
   std::vector<std::size_t> slice;  ///< breakpoint index of each slice, increasing
   std::size_t goal_slice = 0;
-  std::vector<double> gap_turn;    ///< rad, turn from slice g to slice g + 1 (mod count)
+  std::vector<double> gap_turn;  ///< rad, turn from slice g to slice g + 1 (mod count)
 
   std::size_t slices() const { return slice.size(); }
   std::size_t points() const { return theta.size(); }
@@ -392,7 +397,8 @@ std::vector<Vec2> gvd_points(const EpRegion& region, double margin, double lo, d
 /// C-obstacles without the margin, whose diagram is the same and has far fewer sites
 /// than the margin's rounded corners give) and, optionally, its roadmap corners pushed
 /// off the C-obstacle boundary along the outward bisector.
-std::vector<Vec2> slice_points(const Scenario& s, const SliceData& slice, double margin, const Se2Options& o, double r) {
+std::vector<Vec2> slice_points(const Scenario& s, const SliceData& slice, double margin, const Se2Options& o,
+                               double r) {
   std::vector<Vec2> out;
   const CObstacleRegion& region = slice.region;
   for (const Polygon& ring : region.rings) {
@@ -564,7 +570,8 @@ std::shared_ptr<const VisibilityRoadmap> lower_bound_roadmap(const Scenario& s, 
   for (int j = 0; j < kSides; ++j) disk.vertices.push_back(rotate({rho, 0.0}, kTwoPi * j / kSides));
   std::vector<Polygon> grown;
   for (const Obstacle& o : s.obstacles) {
-    for (const Polygon& piece : pieces_of(o.polygon, o.pieces)) grown.push_back(rho > 0 ? minkowski_sum_convex(piece, disk) : piece);
+    for (const Polygon& piece : pieces_of(o.polygon, o.pieces))
+      grown.push_back(rho > 0 ? minkowski_sum_convex(piece, disk) : piece);
   }
   return std::make_shared<const VisibilityRoadmap>(union_region(grown, s.bounds));
 }
@@ -572,7 +579,8 @@ std::shared_ptr<const VisibilityRoadmap> lower_bound_roadmap(const Scenario& s, 
 /// Shortest distances to the goal on a lower-bound roadmap, and the bound at any point.
 class GoalDistance {
  public:
-  GoalDistance(std::shared_ptr<const VisibilityRoadmap> roadmap, Vec2 goal) : roadmap_(std::move(roadmap)), goal_(goal) {
+  GoalDistance(std::shared_ptr<const VisibilityRoadmap> roadmap, Vec2 goal)
+      : roadmap_(std::move(roadmap)), goal_(goal) {
     if (!roadmap_ || !roadmap_->region().is_free(goal)) {
       roadmap_ = nullptr;
       return;
@@ -631,9 +639,16 @@ class Se2Graph {
   Se2Graph(const Sweeper& sweeper, const Circle& circle, std::vector<std::shared_ptr<SliceData>> slices,
            std::vector<Vec2> points, std::size_t goal_point, double need, double weight, std::size_t neighbours,
            std::size_t node_neighbours, const GoalDistance& to_go)
-      : sweeper_(sweeper), circle_(circle), slices_(std::move(slices)), points_(std::move(points)),
-        goal_point_(goal_point), need_(need), w_(weight), neighbours_(neighbours),
-        node_neighbours_(node_neighbours), to_go_(to_go) {
+      : sweeper_(sweeper),
+        circle_(circle),
+        slices_(std::move(slices)),
+        points_(std::move(points)),
+        goal_point_(goal_point),
+        need_(need),
+        w_(weight),
+        neighbours_(neighbours),
+        node_neighbours_(node_neighbours),
+        to_go_(to_go) {
     // Each slice reserves as many ids as its region has vertices, more than its roadmap
     // can have nodes, so that roadmaps need not exist before the search reaches them.
     const std::size_t S = slices_.size();
@@ -689,7 +704,9 @@ class Se2Graph {
       if (gap_free(i, s)) g(node(i, (s + 1) % S), w_ * circle_.gap_turn[s]);
     }
   }
-  double heuristic(std::size_t u, std::size_t) const { return to_go(u) + w_ * std::abs(wrap_angle(theta_of(u) - goal_theta_)); }
+  double heuristic(std::size_t u, std::size_t) const {
+    return to_go(u) + w_ * std::abs(wrap_angle(theta_of(u) - goal_theta_));
+  }
   /// Lower bound of the translation from node u to the goal (GoalDistance), cached per
   /// rotation point (the same in every slice) and per roadmap node.
   double to_go(std::size_t u) const {
@@ -806,13 +823,14 @@ class Se2Graph {
     }
     // Straight segments, where free: the start and goal to every active point; every
     // other point to its nearest active points and its nearest roadmap nodes.
-    std::vector<std::pair<std::size_t, std::size_t>> pairs;       // node ids
+    std::vector<std::pair<std::size_t, std::size_t>> pairs;  // node ids
     std::vector<std::size_t> plain;
     for (std::size_t a = 0; a < active.size(); ++a) {
       const std::size_t i = active[a];
       if (special(i)) {
         for (std::size_t b = 0; b < active.size(); ++b) {
-          if (b != a) pairs.emplace_back(std::min(node(i, s), node(active[b], s)), std::max(node(i, s), node(active[b], s)));
+          if (b != a)
+            pairs.emplace_back(std::min(node(i, s), node(active[b], s)), std::max(node(i, s), node(active[b], s)));
         }
       } else {
         plain.push_back(i);
@@ -843,7 +861,6 @@ class Se2Graph {
       const Vec2 p = position(a), q = position(b);
       if (roadmap.segment_free(p, q)) add_edge(a, b, distance(p, q));
     }
-
   }
 
   const Sweeper& sweeper_;
@@ -866,7 +883,6 @@ class Se2Graph {
   mutable std::vector<std::int8_t> gap_;
   mutable std::vector<Local> local_;
   mutable std::size_t added_edges_ = 0, rotation_edges_ = 0;
-
 };
 
 // ---------------------------------------------------------------------------------------
@@ -936,7 +952,8 @@ void merge_rotations(const Scenario& s, double margin, std::vector<Pose>& wps, s
 }
 
 /// Clearance lower bound: exact on translations, check_motion's bound on rotations.
-std::optional<double> motion_clearance(const Scenario& s, const std::vector<Pose>& wps, const std::vector<Motion>& motions) {
+std::optional<double> motion_clearance(const Scenario& s, const std::vector<Pose>& wps,
+                                       const std::vector<Motion>& motions) {
   std::optional<double> c = path_clearance(s, wps);
   if (std::find(motions.begin(), motions.end(), Motion::rotate) == motions.end()) return c;
   const MotionCheck mc = check_motion(s, wps, motions);
@@ -961,7 +978,8 @@ Plan point_robot_plan(const Scenario& s, const Se2Options& o, Plan plan, double 
   if (q.status == PlanStatus::no_path) plan.message = "the goal cannot be reached from the start";
   if (q.status == PlanStatus::found) {
     plan.waypoints.push_back(s.start);
-    for (std::size_t i = 1; i < q.path.size(); ++i) append(plan.waypoints, plan.motions, {q.path[i].x, q.path[i].y, s.start.theta}, Motion::translate);
+    for (std::size_t i = 1; i < q.path.size(); ++i)
+      append(plan.waypoints, plan.motions, {q.path[i].x, q.path[i].y, s.start.theta}, Motion::translate);
     if (plan.motions.empty()) {  // start and goal at one position
       plan.waypoints.push_back(plan.waypoints.back());
       plan.motions.push_back(Motion::translate);
@@ -1087,8 +1105,8 @@ Plan plan_se2(const Scenario& s, const Se2Options& o) {
   auto params = [&] {
     std::string k;
     for (double f : o.push_distances) k += std::to_string(f) + ",";
-    return k + "|" + std::to_string(o.sample_min) + "," + std::to_string(o.sample_max) + "," + std::to_string(o.cspace_gvd) +
-           "|" + std::to_string(o.snap) + "," + std::to_string(o.snap_max);
+    return k + "|" + std::to_string(o.sample_min) + "," + std::to_string(o.sample_max) + "," +
+           std::to_string(o.cspace_gvd) + "|" + std::to_string(o.snap) + "," + std::to_string(o.snap_max);
   }();
   for (std::size_t k = 0; k < slices.size(); ++k) {
     char key[64];
@@ -1133,7 +1151,8 @@ Plan plan_se2(const Scenario& s, const Se2Options& o) {
   const Se2Graph graph(sweeper, circle, slices, points, goal_point, need, w, o.neighbours, o.node_neighbours, to_go);
   const std::size_t start_node = graph.node(0, 0), goal_node = graph.node(goal_point, circle.goal_slice);
   // Separated from the goal whatever the orientation: no search needed.
-  const SearchResult res = graph.to_go(start_node) < kInf ? search(graph, start_node, goal_node, o.search) : SearchResult{};
+  const SearchResult res =
+      graph.to_go(start_node) < kInf ? search(graph, start_node, goal_node, o.search) : SearchResult{};
   roadmap_ms += graph.roadmap_ms();
   plan.stats.nodes = graph.nodes_built();
   plan.stats.edges = graph.edges_built();

@@ -10,10 +10,14 @@ namespace freeway::planner {
 
 std::string_view to_string(SearchAlgorithm a) {
   switch (a) {
-    case SearchAlgorithm::dijkstra: return "dijkstra";
-    case SearchAlgorithm::astar: return "astar";
-    case SearchAlgorithm::bfs: return "bfs";
-    case SearchAlgorithm::best_first: return "best-first";
+    case SearchAlgorithm::dijkstra:
+      return "dijkstra";
+    case SearchAlgorithm::astar:
+      return "astar";
+    case SearchAlgorithm::bfs:
+      return "bfs";
+    case SearchAlgorithm::best_first:
+      return "best-first";
   }
   return "?";
 }
@@ -51,7 +55,8 @@ class RestrictedGraph {
                   const std::set<std::size_t>& removed_targets, std::size_t spur)
       : g_(g), removed_node_(removed_node), removed_targets_(removed_targets), spur_(spur) {}
   std::size_t node_count() const { return g_.node_count(); }
-  template <class F> void for_each_neighbor(std::size_t u, F&& f) const {
+  template <class F>
+  void for_each_neighbor(std::size_t u, F&& f) const {
     for (const AdjacencyGraph::Edge& e : g_.edges(u)) {
       if (removed_node_[e.to]) continue;
       if (u == spur_ && removed_targets_.count(e.to)) continue;
@@ -77,8 +82,8 @@ double edge_weight(const AdjacencyGraph& g, std::size_t u, std::size_t v) {
 
 }  // namespace
 
-std::vector<SearchResult> k_shortest_paths(const AdjacencyGraph& graph, std::size_t start,
-                                           std::size_t goal, std::size_t k) {
+std::vector<SearchResult> k_shortest_paths(const AdjacencyGraph& graph, std::size_t start, std::size_t goal,
+                                           std::size_t k) {
   std::vector<SearchResult> found;
   if (k == 0) return found;
   SearchWorkspace ws;

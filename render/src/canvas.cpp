@@ -49,8 +49,8 @@ void Canvas::end_static() {
 
 void Canvas::begin(Pass p, bool blend, bool lines) {
   // A command never spans the static/dynamic boundary.
-  if (commands_.empty() || (static_set_ && commands_.size() == static_commands_) || commands_.back().pass != p || commands_.back().blend != blend ||
-      commands_.back().lines != lines) {
+  if (commands_.empty() || (static_set_ && commands_.size() == static_commands_) || commands_.back().pass != p ||
+      commands_.back().blend != blend || commands_.back().lines != lines) {
     commands_.push_back({p, blend, lines, vertices_.size(), 0});
   }
 }
@@ -84,9 +84,7 @@ namespace {
 
 struct Bounds {
   double x0, y0, x1, y1;
-  bool overlaps(const Bounds& o) const {
-    return x0 <= o.x1 && o.x0 <= x1 && y0 <= o.y1 && o.y0 <= y1;
-  }
+  bool overlaps(const Bounds& o) const { return x0 <= o.x1 && o.x0 <= x1 && y0 <= o.y1 && o.y0 <= y1; }
 };
 
 Bounds bounds_of(const std::vector<Vec2>& ring) {
@@ -137,8 +135,7 @@ void Canvas::even_odd(const std::vector<std::vector<Vec2>>& rings, Rgba col) {
   std::vector<char> alone(idx.size(), 1);
   std::vector<std::size_t> order(idx.size());
   for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
-  std::sort(order.begin(), order.end(),
-            [&](std::size_t a, std::size_t b) { return boxes[a].x0 < boxes[b].x0; });
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return boxes[a].x0 < boxes[b].x0; });
   for (std::size_t a = 0; a < order.size(); ++a) {
     for (std::size_t b = a + 1; b < order.size() && boxes[order[b]].x0 <= boxes[order[a]].x1; ++b) {
       if (boxes[order[a]].overlaps(boxes[order[b]])) alone[order[a]] = alone[order[b]] = 0;
@@ -194,8 +191,7 @@ void Canvas::hairline(Vec2 a, Vec2 b, Rgba col) {
   push(b, col);
 }
 
-void Canvas::polyline(const std::vector<Vec2>& pts, double width, Rgba col, bool closed,
-                      bool round_joins) {
+void Canvas::polyline(const std::vector<Vec2>& pts, double width, Rgba col, bool closed, bool round_joins) {
   if (pts.size() < 2) {
     if (pts.size() == 1 && round_joins) disc(pts[0], 0.5 * width, col);
     return;
@@ -235,8 +231,7 @@ void Canvas::text(double x, double y, std::string_view s, double scale, Rgba col
   std::string str = printable(s);
   // stb_easy_font writes 4 vertices of 16 bytes per quad, ~270 bytes per character.
   std::vector<char> buf(str.size() * 400 + 64);
-  const int quads = stb_easy_font_print(0.0f, 0.0f, str.data(), nullptr, buf.data(),
-                                        static_cast<int>(buf.size()));
+  const int quads = stb_easy_font_print(0.0f, 0.0f, str.data(), nullptr, buf.data(), static_cast<int>(buf.size()));
   auto corner = [&](int q, int j) {
     const char* v = buf.data() + (std::size_t(q) * 4 + j) * 16;
     float vx, vy;

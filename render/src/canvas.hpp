@@ -54,8 +54,7 @@ class Canvas {
   void hairline(Vec2 a, Vec2 b, Rgba col);
   /// Segments between consecutive points (and last to first when closed); with
   /// round_joins a disc covers every vertex (use for opaque colours only).
-  void polyline(const std::vector<Vec2>& pts, double width, Rgba col, bool closed,
-                bool round_joins);
+  void polyline(const std::vector<Vec2>& pts, double width, Rgba col, bool closed, bool round_joins);
   void disc(Vec2 c, double radius, Rgba col);
   /// A circle outline of the given stroke width.
   void circle(Vec2 c, double radius, double width, Rgba col);

@@ -47,8 +47,7 @@ struct Ctx {
     out.reserve(poses.size());
     for (std::size_t i = 0; i < poses.size(); ++i) {
       const Vec2 p = px(poses[i].position());
-      if (!out.empty() && i + 1 < poses.size() && norm2(p - out.back()) < spacing * spacing)
-        continue;
+      if (!out.empty() && i + 1 < poses.size() && norm2(p - out.back()) < spacing * spacing) continue;
       out.push_back(p);
     }
     return out;
@@ -88,8 +87,7 @@ void draw_letterbox(Ctx& x, const Box& view) {
 
 void draw_bounds(Ctx& x, const Box& view) {
   const Vec2 a = x.px(view.min), b = x.px(view.max);
-  x.c.polyline({{a.x, a.y}, {b.x, a.y}, {b.x, b.y}, {a.x, b.y}}, 2.0 * x.u, x.pal.bounds, true,
-               true);
+  x.c.polyline({{a.x, a.y}, {b.x, a.y}, {b.x, b.y}, {a.x, b.y}}, 2.0 * x.u, x.pal.bounds, true, true);
 }
 
 void draw_obstacles(Ctx& x) {
@@ -182,8 +180,7 @@ void draw_names(Ctx& x) {
     const double w = Canvas::text_width(ob.name, scale);
     if (w + 4.0 * x.u > x1 - x0) continue;  // does not fit: leave it out
     const Vec2 at = x.px(label_point(*host));
-    x.c.text(at.x - 0.5 * w, at.y - 0.5 * Canvas::kCapHeight * scale, ob.name, scale,
-             x.pal.obstacle_label);
+    x.c.text(at.x - 0.5 * w, at.y - 0.5 * Canvas::kCapHeight * scale, ob.name, scale, x.pal.obstacle_label);
   }
 }
 

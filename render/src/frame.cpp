@@ -83,8 +83,7 @@ Box frame_view(const FrameLayers& f) {
   return {{e.x0 - pad, e.y0 - pad}, {e.x1 + pad, e.y1 + pad}};
 }
 
-FrameLayers still_frame(FrameLayers layers, const std::vector<Pose>& trajectory,
-                        std::size_t ghosts) {
+FrameLayers still_frame(FrameLayers layers, const std::vector<Pose>& trajectory, std::size_t ghosts) {
   layers.trail = trajectory;
   const std::vector<Pose>& route = trajectory.size() >= 2 ? trajectory : layers.path;
 
@@ -116,8 +115,7 @@ FrameLayers still_frame(FrameLayers layers, const std::vector<Pose>& trajectory,
         const double t = (s - along[i - 1]) / (along[i] - along[i - 1]);
         const Pose& a = route[i - 1];
         const Pose& b = route[i];
-        layers.ghost_poses.push_back({a.x + t * (b.x - a.x), a.y + t * (b.y - a.y),
-                                      a.theta + t * (b.theta - a.theta)});
+        layers.ghost_poses.push_back({a.x + t * (b.x - a.x), a.y + t * (b.y - a.y), a.theta + t * (b.theta - a.theta)});
       } else {
         layers.ghost_poses.push_back(route[i]);
       }

@@ -1,12 +1,12 @@
 // Implementations come from Debian's libstb (-lstb): no STB_*_IMPLEMENTATION here.
+#include "freeway/render/image.hpp"
+
 #include <stb/stb_image.h>
 #include <stb/stb_image_write.h>
 
 #include <algorithm>
 #include <cstring>
 #include <stdexcept>
-
-#include "freeway/render/image.hpp"
 
 namespace freeway::render {
 
@@ -33,15 +33,13 @@ void Image::set(int x, int y, Rgb c) {
 void Image::flip_rows() {
   const std::size_t row = std::size_t(width) * 3;
   for (int y = 0; y < height / 2; ++y) {
-    std::swap_ranges(pixels.begin() + y * row, pixels.begin() + (y + 1) * row,
-                     pixels.begin() + (height - 1 - y) * row);
+    std::swap_ranges(pixels.begin() + y * row, pixels.begin() + (y + 1) * row, pixels.begin() + (height - 1 - y) * row);
   }
 }
 
 void write_png(const std::string& path, const Image& image) {
   if (image.width <= 0 || image.height <= 0) throw std::runtime_error(path + ": empty image");
-  if (!stbi_write_png(path.c_str(), image.width, image.height, 3, image.pixels.data(),
-                      image.width * 3)) {
+  if (!stbi_write_png(path.c_str(), image.width, image.height, 3, image.pixels.data(), image.width * 3)) {
     throw std::runtime_error("cannot write PNG " + path + ": " + std::strerror(errno));
   }
 }

@@ -35,9 +35,7 @@ class OsMesaBackend final : public GlBackend {
     return true;
   }
 
-  GlProc proc_address(const char* name) const override {
-    return reinterpret_cast<GlProc>(OSMesaGetProcAddress(name));
-  }
+  GlProc proc_address(const char* name) const override { return reinterpret_cast<GlProc>(OSMesaGetProcAddress(name)); }
 
   std::string name() const override { return "OSMesa " + profile_; }
   std::string error() const override { return error_; }
@@ -45,12 +43,36 @@ class OsMesaBackend final : public GlBackend {
  private:
   bool create() {
     // No depth or stencil in the default framebuffer: the renderer brings its own.
-    const int core[] = {OSMESA_FORMAT, OSMESA_RGBA, OSMESA_DEPTH_BITS, 0, OSMESA_STENCIL_BITS, 0,
-                        OSMESA_ACCUM_BITS, 0, OSMESA_PROFILE, OSMESA_CORE_PROFILE,
-                        OSMESA_CONTEXT_MAJOR_VERSION, 3, OSMESA_CONTEXT_MINOR_VERSION, 3, 0};
-    const int compat[] = {OSMESA_FORMAT, OSMESA_RGBA, OSMESA_DEPTH_BITS, 0, OSMESA_STENCIL_BITS, 0,
-                          OSMESA_ACCUM_BITS, 0, OSMESA_PROFILE, OSMESA_COMPAT_PROFILE,
-                          OSMESA_CONTEXT_MAJOR_VERSION, 3, OSMESA_CONTEXT_MINOR_VERSION, 0, 0};
+    const int core[] = {OSMESA_FORMAT,
+                        OSMESA_RGBA,
+                        OSMESA_DEPTH_BITS,
+                        0,
+                        OSMESA_STENCIL_BITS,
+                        0,
+                        OSMESA_ACCUM_BITS,
+                        0,
+                        OSMESA_PROFILE,
+                        OSMESA_CORE_PROFILE,
+                        OSMESA_CONTEXT_MAJOR_VERSION,
+                        3,
+                        OSMESA_CONTEXT_MINOR_VERSION,
+                        3,
+                        0};
+    const int compat[] = {OSMESA_FORMAT,
+                          OSMESA_RGBA,
+                          OSMESA_DEPTH_BITS,
+                          0,
+                          OSMESA_STENCIL_BITS,
+                          0,
+                          OSMESA_ACCUM_BITS,
+                          0,
+                          OSMESA_PROFILE,
+                          OSMESA_COMPAT_PROFILE,
+                          OSMESA_CONTEXT_MAJOR_VERSION,
+                          3,
+                          OSMESA_CONTEXT_MINOR_VERSION,
+                          0,
+                          0};
     if ((ctx_ = OSMesaCreateContextAttribs(core, nullptr))) {
       profile_ = "core 3.3";
     } else if ((ctx_ = OSMesaCreateContextAttribs(compat, nullptr))) {
@@ -73,6 +95,8 @@ class OsMesaBackend final : public GlBackend {
 
 }  // namespace
 
-std::unique_ptr<GlBackend> make_osmesa_backend() { return std::make_unique<OsMesaBackend>(); }
+std::unique_ptr<GlBackend> make_osmesa_backend() {
+  return std::make_unique<OsMesaBackend>();
+}
 
 }  // namespace freeway::render::detail

@@ -5,8 +5,8 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
-#include <vector>
 #include <string>
+#include <vector>
 
 #include "canvas.hpp"
 #include "compose.hpp"
@@ -76,13 +76,11 @@ struct Renderer::Impl {
 
   explicit Impl(const RenderOptions& o) : opt(o) {
     if (opt.width < 1 || opt.height < 1) {
-      throw RenderError("invalid image size " + std::to_string(opt.width) + "x" +
-                        std::to_string(opt.height));
+      throw RenderError("invalid image size " + std::to_string(opt.width) + "x" + std::to_string(opt.height));
     }
     backend = detail::make_osmesa_backend();
     if (!backend->make_current(opt.width, opt.height)) {
-      throw RenderError("cannot create an OpenGL context (" + backend->name() +
-                        "): " + backend->error());
+      throw RenderError("cannot create an OpenGL context (" + backend->name() + "): " + backend->error());
     }
     if (const std::string missing = gl.load(*backend); !missing.empty()) {
       throw RenderError("OpenGL entry points missing: " + missing);
@@ -90,14 +88,13 @@ struct Renderer::Impl {
     int major = 0, minor = 0;
     const char* version = reinterpret_cast<const char*>(gl.glGetString(GL_VERSION));
     if (!parse_version(version, major, minor) || major < 3) {
-      throw RenderError(std::string("OpenGL 3.0 or later needed, got ") +
-                        (version ? version : "none"));
+      throw RenderError(std::string("OpenGL 3.0 or later needed, got ") + (version ? version : "none"));
     }
     const char* renderer = reinterpret_cast<const char*>(gl.glGetString(GL_RENDERER));
     build_program();
     build_targets();
-    description = backend->name() + ", OpenGL " + version + ", " + (renderer ? renderer : "?") +
-                  ", " + (samples > 1 ? std::to_string(samples) + "x MSAA" : "no MSAA");
+    description = backend->name() + ", OpenGL " + version + ", " + (renderer ? renderer : "?") + ", " +
+                  (samples > 1 ? std::to_string(samples) + "x MSAA" : "no MSAA");
   }
 
   ~Impl() {
@@ -131,8 +128,7 @@ struct Renderer::Impl {
     int major = 0, minor = 0;
     const char* glsl = reinterpret_cast<const char*>(gl.glGetString(GL_SHADING_LANGUAGE_VERSION));
     parse_version(glsl, major, minor);
-    const std::string header =
-        major * 100 + minor >= 330 ? "#version 330 core\n" : "#version 130\n";
+    const std::string header = major * 100 + minor >= 330 ? "#version 330 core\n" : "#version 130\n";
     const GLuint vs = compile(GL_VERTEX_SHADER, header + kVertexShader);
     const GLuint fs = compile(GL_FRAGMENT_SHADER, header + kFragmentShader);
     program = gl.glCreateProgram();
@@ -206,8 +202,7 @@ struct Renderer::Impl {
           y0 = std::min(y0, p[j].y);
           y1 = std::max(y1, p[j].y);
         }
-        if (x1 + pad < 0 || y1 + pad < 0 || x0 - pad > opt.width || y0 - pad > opt.height)
-          continue;
+        if (x1 + pad < 0 || y1 + pad < 0 || x0 - pad > opt.width || y0 - pad > opt.height) continue;
         const int tx0 = std::clamp(int(std::floor((x0 - pad) / kTile)), 0, tiles_x - 1);
         const int tx1 = std::clamp(int(std::floor((x1 + pad) / kTile)), 0, tiles_x - 1);
         const int ty0 = std::clamp(int(std::floor((y0 - pad) / kTile)), 0, tiles_y - 1);
@@ -217,8 +212,8 @@ struct Renderer::Impl {
           for (int tx = tx0; tx <= tx1; ++tx) {
             char& d = dirty_cur[std::size_t(ty) * tiles_x + tx];
             if (d) continue;
-            if (small || touches(p, n, tx * kTile - pad, ty * kTile - pad,
-                                 (tx + 1) * kTile + pad, (ty + 1) * kTile + pad)) {
+            if (small ||
+                touches(p, n, tx * kTile - pad, ty * kTile - pad, (tx + 1) * kTile + pad, (ty + 1) * kTile + pad)) {
               d = 1;
             }
           }
@@ -289,9 +284,8 @@ struct Renderer::Impl {
     gl.glGetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &max_size);
     gl.glGetIntegerv(GL_MAX_SAMPLES, &max_samples);
     if (opt.width > max_size || opt.height > max_size) {
-      throw RenderError("image size " + std::to_string(opt.width) + "x" +
-                        std::to_string(opt.height) + " exceeds the OpenGL limit " +
-                        std::to_string(max_size));
+      throw RenderError("image size " + std::to_string(opt.width) + "x" + std::to_string(opt.height) +
+                        " exceeds the OpenGL limit " + std::to_string(max_size));
     }
     const int want = std::clamp(opt.samples, 1, std::max(1, int(max_samples)));
 
@@ -302,8 +296,7 @@ struct Renderer::Impl {
     gl.glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, color);
     if (want == 1) {
       depth_stencil = renderbuffer(1, GL_DEPTH24_STENCIL8);
-      gl.glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_STENCIL_ATTACHMENT, GL_RENDERBUFFER,
-                                   depth_stencil);
+      gl.glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_STENCIL_ATTACHMENT, GL_RENDERBUFFER, depth_stencil);
     }
     check_complete("single-sample");
 
@@ -315,8 +308,7 @@ struct Renderer::Impl {
       gl.glGetRenderbufferParameteriv(GL_RENDERBUFFER, GL_RENDERBUFFER_SAMPLES, &got);
       gl.glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, ms_color);
       ms_depth_stencil = renderbuffer(want, GL_DEPTH24_STENCIL8);
-      gl.glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_STENCIL_ATTACHMENT, GL_RENDERBUFFER,
-                                   ms_depth_stencil);
+      gl.glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_STENCIL_ATTACHMENT, GL_RENDERBUFFER, ms_depth_stencil);
       check_complete("multisampled");
       samples = std::max(1, int(got));
     }
@@ -328,8 +320,7 @@ struct Renderer::Impl {
       gl.glGenFramebuffers(1, &cache_fbo);
       gl.glBindFramebuffer(GL_FRAMEBUFFER, cache_fbo);
       cache_color = renderbuffer(want, GL_RGBA8);
-      gl.glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER,
-                                   cache_color);
+      gl.glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, cache_color);
       check_complete("cache");
     }
     if (GLenum err = gl.glGetError(); err != GL_NO_ERROR) {
@@ -384,8 +375,7 @@ struct Renderer::Impl {
   void copy(GLuint from, GLuint to) {
     gl.glBindFramebuffer(GL_READ_FRAMEBUFFER, from);
     gl.glBindFramebuffer(GL_DRAW_FRAMEBUFFER, to);
-    gl.glBlitFramebuffer(0, 0, opt.width, opt.height, 0, 0, opt.width, opt.height,
-                         GL_COLOR_BUFFER_BIT, GL_NEAREST);
+    gl.glBlitFramebuffer(0, 0, opt.width, opt.height, 0, 0, opt.width, opt.height, GL_COLOR_BUFFER_BIT, GL_NEAREST);
   }
 
   /// True when the static part of `c` is exactly what the cache holds.
@@ -393,13 +383,11 @@ struct Renderer::Impl {
     const std::size_t nv = c.static_vertices(), nc = c.static_commands();
     if (nv != cached_vertices.size() || nc != cached_commands.size()) return false;
     if (!(c.background() == cached_background)) return false;
-    if (nv && std::memcmp(c.vertices().data(), cached_vertices.data(), nv * sizeof(Vertex)) != 0)
-      return false;
+    if (nv && std::memcmp(c.vertices().data(), cached_vertices.data(), nv * sizeof(Vertex)) != 0) return false;
     for (std::size_t i = 0; i < nc; ++i) {
       const DrawCmd& a = c.commands()[i];
       const DrawCmd& b = cached_commands[i];
-      if (a.pass != b.pass || a.blend != b.blend || a.lines != b.lines || a.first != b.first ||
-          a.count != b.count)
+      if (a.pass != b.pass || a.blend != b.blend || a.lines != b.lines || a.first != b.first || a.count != b.count)
         return false;
     }
     return true;
@@ -421,8 +409,7 @@ struct Renderer::Impl {
     gl.glBindVertexArray(vao);
     gl.glBindBuffer(GL_ARRAY_BUFFER, vbo);
     const auto& v = c.vertices();
-    gl.glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(v.size() * sizeof(Vertex)), v.data(),
-                    GL_STREAM_DRAW);
+    gl.glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(v.size() * sizeof(Vertex)), v.data(), GL_STREAM_DRAW);
     blending = true;
 
     const std::size_t split = c.static_commands();
@@ -526,16 +513,25 @@ void Renderer::render_into(const FrameLayers& layers, Image& out) {
   impl_->draw(c, out);
 }
 
-int Renderer::width() const { return impl_->opt.width; }
-int Renderer::height() const { return impl_->opt.height; }
-int Renderer::samples() const { return impl_->samples; }
-const RenderOptions& Renderer::options() const { return impl_->opt; }
-
-Camera Renderer::camera(const FrameLayers& layers) const {
-  return fit_camera(frame_view(layers), impl_->opt.width, impl_->opt.height,
-                    impl_->opt.margin_px);
+int Renderer::width() const {
+  return impl_->opt.width;
+}
+int Renderer::height() const {
+  return impl_->opt.height;
+}
+int Renderer::samples() const {
+  return impl_->samples;
+}
+const RenderOptions& Renderer::options() const {
+  return impl_->opt;
 }
 
-std::string Renderer::info() const { return impl_->description; }
+Camera Renderer::camera(const FrameLayers& layers) const {
+  return fit_camera(frame_view(layers), impl_->opt.width, impl_->opt.height, impl_->opt.margin_px);
+}
+
+std::string Renderer::info() const {
+  return impl_->description;
+}
 
 }  // namespace freeway::render

@@ -108,16 +108,18 @@ struct VideoWriter::Impl {
                        "(apt-get install ffmpeg)");
     }
 
-    std::vector<std::string> args = {
-        *exe,     "-y",   "-loglevel", "error", "-f", "rawvideo", "-pix_fmt", "rgb24",
-        "-s",     std::to_string(width) + "x" + std::to_string(height),
-        "-r",     number(opt.fps), "-i", "-"};
+    std::vector<std::string> args = {*exe,        "-y",
+                                     "-loglevel", "error",
+                                     "-f",        "rawvideo",
+                                     "-pix_fmt",  "rgb24",
+                                     "-s",        std::to_string(width) + "x" + std::to_string(height),
+                                     "-r",        number(opt.fps),
+                                     "-i",        "-"};
     if (width % 2 || height % 2) {
       // yuv420p needs even sizes: pad by one pixel on the right/bottom.
       args.insert(args.end(), {"-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2"});
     }
-    args.insert(args.end(), {"-c:v", "libx264", "-pix_fmt", "yuv420p", "-preset", opt.preset,
-                             "file:" + path});
+    args.insert(args.end(), {"-c:v", "libx264", "-pix_fmt", "yuv420p", "-preset", opt.preset, "file:" + path});
 
     int fds[2];
     if (::pipe2(fds, O_CLOEXEC) != 0) {
@@ -126,8 +128,7 @@ struct VideoWriter::Impl {
 #ifdef F_SETPIPE_SZ
     ::fcntl(fds[1], F_SETPIPE_SZ, 1 << 20);  // fewer wake-ups per frame; best effort
 #endif
-    std::string log_name =
-        (std::filesystem::temp_directory_path() / "freeway-ffmpeg-XXXXXX").string();
+    std::string log_name = (std::filesystem::temp_directory_path() / "freeway-ffmpeg-XXXXXX").string();
     log_fd = ::mkostemp(log_name.data(), O_CLOEXEC);
     if (log_fd >= 0) ::unlink(log_name.c_str());
 
@@ -226,16 +227,14 @@ struct VideoWriter::Impl {
   }
 };
 
-VideoWriter::VideoWriter(const std::string& path, int width, int height,
-                         const VideoOptions& options)
+VideoWriter::VideoWriter(const std::string& path, int width, int height, const VideoOptions& options)
     : impl_(std::make_unique<Impl>()) {
   impl_->path = path;
   impl_->width = width;
   impl_->height = height;
   impl_->opt = options;
   if (width < 1 || height < 1) {
-    throw VideoError(impl_->prefix() + "invalid frame size " + std::to_string(width) + "x" +
-                     std::to_string(height));
+    throw VideoError(impl_->prefix() + "invalid frame size " + std::to_string(width) + "x" + std::to_string(height));
   }
   if (!(options.fps > 0.0) || !std::isfinite(options.fps)) {
     throw VideoError(impl_->prefix() + "invalid fps " + number(options.fps));
@@ -253,9 +252,8 @@ void VideoWriter::write(const Image& frame) {
   if (d.closed) throw VideoError(d.prefix() + "writer already closed");
   if (frame.width != d.width || frame.height != d.height ||
       frame.pixels.size() != std::size_t(d.width) * d.height * 3) {
-    throw VideoError(d.prefix() + "frame is " + std::to_string(frame.width) + "x" +
-                     std::to_string(frame.height) + ", video is " + std::to_string(d.width) +
-                     "x" + std::to_string(d.height));
+    throw VideoError(d.prefix() + "frame is " + std::to_string(frame.width) + "x" + std::to_string(frame.height) +
+                     ", video is " + std::to_string(d.width) + "x" + std::to_string(d.height));
   }
   std::vector<std::uint8_t> buf;
   {
@@ -285,7 +283,9 @@ void VideoWriter::close() {
   if (!what.empty()) throw VideoError(what);
 }
 
-std::size_t VideoWriter::frames() const { return impl_ ? impl_->frames : 0; }
+std::size_t VideoWriter::frames() const {
+  return impl_ ? impl_->frames : 0;
+}
 const std::string& VideoWriter::path() const {
   static const std::string none;
   return impl_ ? impl_->path : none;

@@ -87,12 +87,15 @@ GeneratorParam number(std::string name, double def, double min, double max, std:
   return GeneratorParam{std::move(name), K::number, ParamValue{def}, std::move(help), {}, min, max, false};
 }
 GeneratorParam integer(std::string name, int def, int min, int max, std::string help) {
-  return GeneratorParam{std::move(name), K::integer, ParamValue{static_cast<double>(def)}, std::move(help), {}, static_cast<double>(min),
+  return GeneratorParam{std::move(name),          K::integer, ParamValue{static_cast<double>(def)},
+                        std::move(help),          {},         static_cast<double>(min),
                         static_cast<double>(max), false};
 }
 
 std::vector<GeneratorParam> with_robot(std::vector<GeneratorParam> params) {
-  params.push_back(GeneratorParam{"robot", K::choice, ParamValue{std::string("octagon")},
+  params.push_back(GeneratorParam{"robot",
+                                  K::choice,
+                                  ParamValue{std::string("octagon")},
                                   "robot shape: octagon (disk-like), triangle, rectangle (of aspect `aspect`) or L",
                                   {"octagon", "triangle", "rectangle", "L"}});
   params.push_back(number("robot_size", 0.3, 0.01, 100, "robot circumradius (half-diagonal), metres"));
@@ -102,19 +105,20 @@ std::vector<GeneratorParam> with_robot(std::vector<GeneratorParam> params) {
 
 std::vector<GeneratorInfo> make_generators() {
   std::vector<GeneratorInfo> g;
-  g.push_back({"field",
-               "random convex and star-shaped polygons, not overlapping, with start (left) and goal (right) kept clear",
-               with_robot({
-                   number("width", 20, 2, 1e4, "world width, metres"),
-                   number("height", 10, 2, 1e4, "world height, metres"),
-                   integer("obstacles", 20, 0, 10000, "largest number of obstacles"),
-                   number("size_min", 0.4, 0.01, 1e3, "smallest obstacle circumradius, metres"),
-                   number("size_max", 1.2, 0.01, 1e3, "largest obstacle circumradius, metres"),
-                   number("nonconvex", 0.3, 0, 1, "fraction of star-shaped (non-convex) obstacles"),
-                   number("density", 0.2, 0, 0.7, "stop once obstacles cover this fraction of the world (0: no target)"),
-                   number("gap", 0.1, 0, 1e3, "smallest distance between the obstacles' circumcircles, metres"),
-                   integer("vertices", 6, 3, 8, "most vertices of a convex obstacle"),
-               })});
+  g.push_back(
+      {"field",
+       "random convex and star-shaped polygons, not overlapping, with start (left) and goal (right) kept clear",
+       with_robot({
+           number("width", 20, 2, 1e4, "world width, metres"),
+           number("height", 10, 2, 1e4, "world height, metres"),
+           integer("obstacles", 20, 0, 10000, "largest number of obstacles"),
+           number("size_min", 0.4, 0.01, 1e3, "smallest obstacle circumradius, metres"),
+           number("size_max", 1.2, 0.01, 1e3, "largest obstacle circumradius, metres"),
+           number("nonconvex", 0.3, 0, 1, "fraction of star-shaped (non-convex) obstacles"),
+           number("density", 0.2, 0, 0.7, "stop once obstacles cover this fraction of the world (0: no target)"),
+           number("gap", 0.1, 0, 1e3, "smallest distance between the obstacles' circumcircles, metres"),
+           integer("vertices", 6, 3, 8, "most vertices of a convex obstacle"),
+       })});
   g.push_back({"rooms", "a grid of rooms; walls with doors along a random spanning tree of the rooms, plus extra doors",
                with_robot({
                    integer("rooms_x", 3, 1, 20, "rooms along x"),
@@ -147,7 +151,8 @@ std::vector<GeneratorInfo> make_generators() {
                    number("height", 10, 2, 1e4, "world height, metres"),
                    number("rotation", 0.35, 0, 3.2, "largest random turn of the cup, radians"),
                })});
-  GeneratorParam map{"map", K::path, ParamValue{std::string()}, "MovingAI .map file, relative to the sweep file", {}, 0, 0, true};
+  GeneratorParam map{"map", K::path, ParamValue{std::string()}, "MovingAI .map file, relative to the sweep file", {}, 0,
+                     0,     true};
   g.push_back({"movingai", "a MovingAI grid map (blocked cells as rectangles) with a random start/goal pair",
                with_robot({
                    map,
@@ -163,7 +168,9 @@ std::string format_value(double v) {
   return std::string(buf, r.ptr);
 }
 
-std::string in_quotes(const std::string& s) { return json(s).dump(); }
+std::string in_quotes(const std::string& s) {
+  return json(s).dump();
+}
 
 double num(const ParamMap& p, const GeneratorInfo& info, const std::string& name) {
   if (auto it = p.find(name); it != p.end()) {
@@ -189,7 +196,9 @@ std::string str(const ParamMap& p, const GeneratorInfo& info, const std::string&
 // Geometry helpers
 
 /// Rounds to a micrometre, so that files stay readable; the loader normalises after.
-double tidy(double v) { return std::round(v * 1e6) / 1e6; }
+double tidy(double v) {
+  return std::round(v * 1e6) / 1e6;
+}
 
 Polygon tidy(const Polygon& p) {
   Polygon out;
@@ -197,7 +206,9 @@ Polygon tidy(const Polygon& p) {
   return out;
 }
 
-Pose tidy(const Pose& p) { return Pose{tidy(p.x), tidy(p.y), tidy(p.theta)}; }
+Pose tidy(const Pose& p) {
+  return Pose{tidy(p.x), tidy(p.y), tidy(p.theta)};
+}
 
 /// A rectangle clipped to [0, W] x [0, H]; none when nothing is left.
 std::optional<Polygon> clipped_rect(double x0, double y0, double x1, double y1, double W, double H) {
@@ -234,7 +245,10 @@ void make_field(Builder& b, const GeneratorInfo& info, const ParamMap& p, Rng& r
   b.s.goal = Pose{W - clear, rng.uniform(clear, H - clear), 0};
   const double keep_out = robot_r + std::max(gap, 0.1);
 
-  struct Disk { Vec2 c; double r; };
+  struct Disk {
+    Vec2 c;
+    double r;
+  };
   std::vector<Disk> placed;
   double covered = 0;
   const long attempts = 200L * count + 1000;
@@ -423,8 +437,9 @@ void make_bugtrap(Builder& b, const GeneratorInfo& info, const ParamMap& p, Rng&
   const double turn = rng.uniform(-max_turn, max_turn);
   // A square ring with a gap of width o in its left (-x) wall, as one simple polygon.
   const double x0 = -half, x1 = half, y0 = -half, y1 = half, g0 = -o / 2, g1 = o / 2;
-  const std::vector<Vec2> local = {{x0, y0},     {x1, y0},     {x1, y1},     {x0, y1},     {x0, g1},     {x0 + w, g1},
-                                   {x0 + w, y1 - w}, {x1 - w, y1 - w}, {x1 - w, y0 + w}, {x0 + w, y0 + w}, {x0 + w, g0}, {x0, g0}};
+  const std::vector<Vec2> local = {{x0, y0},         {x1, y0},         {x1, y1},         {x0, y1},
+                                   {x0, g1},         {x0 + w, g1},     {x0 + w, y1 - w}, {x1 - w, y1 - w},
+                                   {x1 - w, y0 + w}, {x0 + w, y0 + w}, {x0 + w, g0},     {x0, g0}};
   Polygon cup;
   const Pose place{cx, cy, turn};
   for (const Vec2& v : local) cup.vertices.push_back(place.apply(v));
@@ -552,8 +567,7 @@ std::string check_generator_value(const GeneratorParam& param, const ParamValue&
   return "";
 }
 
-std::vector<std::pair<std::string, std::string>> check_generator_params(const GeneratorInfo& info,
-                                                                        const ParamMap& p) {
+std::vector<std::pair<std::string, std::string>> check_generator_params(const GeneratorInfo& info, const ParamMap& p) {
   std::vector<std::pair<std::string, std::string>> out;
   auto v = [&](const char* name) { return num(p, info, name); };
   auto fmt = [](double x) { return format_value(x); };
@@ -584,8 +598,8 @@ std::vector<std::pair<std::string, std::string>> check_generator_params(const Ge
       out.emplace_back("jaw", "jaw " + fmt(v("jaw")) + " must be at most a third of length " + fmt(v("length")));
     }
     if (robot + 0.2 > 0.2 * v("length")) {
-      out.emplace_back("robot_size", "robot_size " + fmt(robot) + " is too large for a corridor of length " +
-                                         fmt(v("length")));
+      out.emplace_back("robot_size",
+                       "robot_size " + fmt(robot) + " is too large for a corridor of length " + fmt(v("length")));
     }
   } else if (info.name == "bugtrap") {
     const double s = v("size");
@@ -700,8 +714,10 @@ GeneratedScenario generate(const std::string& generator, const ParamMap& params,
     throw std::invalid_argument(msg);
   }
   for (const auto& [name, value] : params) {
-    const auto spec = std::find_if(info->params.begin(), info->params.end(), [&n = name](const auto& p) { return p.name == n; });
-    if (spec == info->params.end()) throw std::invalid_argument("unknown parameter " + in_quotes(name) + " of generator " + generator);
+    const auto spec =
+        std::find_if(info->params.begin(), info->params.end(), [&n = name](const auto& p) { return p.name == n; });
+    if (spec == info->params.end())
+      throw std::invalid_argument("unknown parameter " + in_quotes(name) + " of generator " + generator);
     const std::string problem = check_generator_value(*spec, value);
     if (!problem.empty()) throw std::invalid_argument("generator " + generator + " parameter " + name + ": " + problem);
   }
@@ -732,19 +748,26 @@ GeneratedScenario generate(const std::string& generator, const ParamMap& params,
 
   Builder b;
   b.s.name = name;
-  b.s.robot.polygon = robot_shape(str(params, *info, "robot"), num(params, *info, "robot_size"), num(params, *info, "aspect"));
-  if (info->name == "field") make_field(b, *info, params, rng);
-  else if (info->name == "rooms") make_rooms(b, *info, params, rng);
-  else if (info->name == "maze") make_maze(b, *info, params, rng);
-  else if (info->name == "corridor") make_corridor(b, *info, params, rng);
-  else if (info->name == "bugtrap") make_bugtrap(b, *info, params, rng);
-  else make_movingai(b, *info, params, rng, base_dir);
+  b.s.robot.polygon =
+      robot_shape(str(params, *info, "robot"), num(params, *info, "robot_size"), num(params, *info, "aspect"));
+  if (info->name == "field")
+    make_field(b, *info, params, rng);
+  else if (info->name == "rooms")
+    make_rooms(b, *info, params, rng);
+  else if (info->name == "maze")
+    make_maze(b, *info, params, rng);
+  else if (info->name == "corridor")
+    make_corridor(b, *info, params, rng);
+  else if (info->name == "bugtrap")
+    make_bugtrap(b, *info, params, rng);
+  else
+    make_movingai(b, *info, params, rng, base_dir);
   b.s.start = tidy(b.s.start);
   b.s.goal = tidy(b.s.goal);
 
   json doc = scenario_to_json(b.s);
-  std::string description = "Generated by " + info->name + " with " + params_json(params).dump() + ", seed " +
-                            std::to_string(seed) + ".";
+  std::string description =
+      "Generated by " + info->name + " with " + params_json(params).dump() + ", seed " + std::to_string(seed) + ".";
   doc["description"] = description;
   GeneratedScenario out;
   try {

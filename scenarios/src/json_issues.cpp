@@ -6,7 +6,9 @@
 
 namespace freeway::scenarios::detail {
 
-std::string in_quotes(std::string_view s) { return json(std::string(s)).dump(); }
+std::string in_quotes(std::string_view s) {
+  return json(std::string(s)).dump();
+}
 
 std::string child(const std::string& pointer, std::string_view key) {
   std::string out = pointer + "/";
@@ -22,20 +24,30 @@ std::string child(const std::string& pointer, std::string_view key) {
   return out;
 }
 
-std::string child(const std::string& pointer, std::size_t index) { return pointer + "/" + std::to_string(index); }
+std::string child(const std::string& pointer, std::size_t index) {
+  return pointer + "/" + std::to_string(index);
+}
 
 std::string describe(const json& j) {
   switch (j.type()) {
-    case json::value_t::null: return "null";
-    case json::value_t::boolean: return "boolean";
+    case json::value_t::null:
+      return "null";
+    case json::value_t::boolean:
+      return "boolean";
     case json::value_t::number_integer:
     case json::value_t::number_unsigned:
-    case json::value_t::number_float: return "number";
-    case json::value_t::string: return "string";
-    case json::value_t::object: return "object";
-    case json::value_t::binary: return "binary";
-    case json::value_t::discarded: return "nothing";
-    case json::value_t::array: break;
+    case json::value_t::number_float:
+      return "number";
+    case json::value_t::string:
+      return "string";
+    case json::value_t::object:
+      return "object";
+    case json::value_t::binary:
+      return "binary";
+    case json::value_t::discarded:
+      return "nothing";
+    case json::value_t::array:
+      break;
   }
   if (j.empty()) return "an empty array";
   if (j.size() == 1) return "an array of 1 element";

@@ -4,8 +4,6 @@
 // value and a reason; all problems found in one pass are reported together.
 
 #include "freeway/scenarios/load.hpp"
-#include "freeway/scenarios/movingai.hpp"
-#include "json_issues.hpp"
 
 #include <algorithm>
 #include <cctype>
@@ -17,11 +15,13 @@
 #include <filesystem>
 #include <limits>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <set>
 #include <utility>
 
-#include <nlohmann/json.hpp>
+#include "freeway/scenarios/movingai.hpp"
+#include "json_issues.hpp"
 
 namespace freeway::scenarios {
 
@@ -279,8 +279,8 @@ std::string syntax_hint(const std::string& reason, const std::string& token) {
     std::size_t start = compact.size();
     while (start > 0 && std::isalpha(static_cast<unsigned char>(compact[start - 1]))) --start;
     const std::string word = lower(std::string_view(compact).substr(start));
-    if (!word.empty() && (std::string_view("nan").starts_with(word) ||
-                          std::string_view("infinity").starts_with(word))) {
+    if (!word.empty() &&
+        (std::string_view("nan").starts_with(word) || std::string_view("infinity").starts_with(word))) {
       return " (NaN and Infinity are not JSON numbers)";
     }
   }
@@ -329,8 +329,7 @@ json parse_json(std::string_view text_in, const std::string& file) {
     }
     InputIssue issue;
     issue.file = file;
-    const auto [line, column] =
-        line_column(text, sax.error_position() > 0 ? sax.error_position() - 1 : 0);
+    const auto [line, column] = line_column(text, sax.error_position() > 0 ? sax.error_position() - 1 : 0);
     issue.line = line;
     issue.column = column;
     const std::string reason = syntax_reason(sax.error_what());
@@ -387,8 +386,8 @@ class Issues : public detail::JsonIssues {
   }
 
   /// An array of exactly `n` coordinates (n = 2 for a point).
-  std::optional<std::vector<double>> coordinates(const json& j, const std::string& pointer,
-                                                 std::size_t n, const std::string& expected) {
+  std::optional<std::vector<double>> coordinates(const json& j, const std::string& pointer, std::size_t n,
+                                                 const std::string& expected) {
     if (!j.is_array() || j.size() != n) {
       add(pointer, "expected " + expected + ", got " + describe(j));
       return std::nullopt;
@@ -519,7 +518,11 @@ const std::vector<KeyRule>& key_rules() {
       {"map", "movingai", Kind::string},
       {"map", "cell", Kind::number, Lower::above, 0},
       // expect (and each entry of expect.methods)
-      {"expect", "status", Kind::string, Lower::none, 0,
+      {"expect",
+       "status",
+       Kind::string,
+       Lower::none,
+       0,
        {"found", "no_path", "invalid_start", "invalid_goal", "timeout"}},
       {"expect", "length", Kind::number, Lower::at_least, 0},
       {"expect", "tol", Kind::number, Lower::above, 0},
@@ -552,8 +555,7 @@ std::vector<std::string> option_blocks_with(std::string_view key, std::string_vi
   return out;
 }
 
-std::optional<ParamValue> read_value(Issues& issues, const KeyRule& rule, const json& v,
-                                     const std::string& pointer) {
+std::optional<ParamValue> read_value(Issues& issues, const KeyRule& rule, const json& v, const std::string& pointer) {
   switch (rule.kind) {
     case Kind::boolean:
       if (!v.is_boolean()) {
@@ -564,8 +566,7 @@ std::optional<ParamValue> read_value(Issues& issues, const KeyRule& rule, const 
     case Kind::string: {
       auto s = issues.string(v, pointer);
       if (!s) return std::nullopt;
-      if (!rule.choices.empty() &&
-          std::find(rule.choices.begin(), rule.choices.end(), *s) == rule.choices.end()) {
+      if (!rule.choices.empty() && std::find(rule.choices.begin(), rule.choices.end(), *s) == rule.choices.end()) {
         std::vector<std::string> names(rule.choices.begin(), rule.choices.end());
         std::vector<std::string> q;
         for (const auto& n : names) q.push_back(in_quotes(n));
@@ -759,8 +760,8 @@ std::vector<Obstacle> read_obstacles(Issues& issues, const json& j, const std::s
     if (ok) {
       auto [it, inserted] = seen.emplace(ob.name, name_pointer);
       if (!inserted) {
-        issues.add(name_pointer, "duplicate obstacle name " + in_quotes(ob.name) + " (first used at " +
-                                     it->second + ")");
+        issues.add(name_pointer,
+                   "duplicate obstacle name " + in_quotes(ob.name) + " (first used at " + it->second + ")");
       }
     }
 
@@ -802,14 +803,14 @@ std::optional<Box> read_bounds(Issues& issues, const json& j, const std::string&
 }
 
 std::string describe_box(const Box& b) {
-  return "[" + format_number(b.min.x) + ", " + format_number(b.min.y) + ", " + format_number(b.max.x) +
-         ", " + format_number(b.max.y) + "]";
+  return "[" + format_number(b.min.x) + ", " + format_number(b.min.y) + ", " + format_number(b.max.x) + ", " +
+         format_number(b.max.y) + "]";
 }
 
 const std::vector<std::string>& top_level_keys() {
-  static const std::vector<std::string> keys = {
-      "format", "name",   "description", "bounds", "robot",  "obstacles", "start",
-      "goal",   "map",    "planner",     "sim",    "render", "expect"};
+  static const std::vector<std::string> keys = {"format",    "name",   "description", "bounds", "robot",
+                                                "obstacles", "start",  "goal",        "map",    "planner",
+                                                "sim",       "render", "expect"};
   return keys;
 }
 
@@ -823,8 +824,8 @@ Scenario read_scenario(Issues& issues, const json& doc, const std::string& base_
 
   if (const json* f = issues.required(doc, root, "format")) {
     if (auto v = issues.string(*f, "/format"); v && *v != kScenarioFormat) {
-      issues.add("/format", "unsupported format " + in_quotes(*v) + "; expected " +
-                                in_quotes(std::string(kScenarioFormat)));
+      issues.add("/format",
+                 "unsupported format " + in_quotes(*v) + "; expected " + in_quotes(std::string(kScenarioFormat)));
     }
   }
   if (const json* n = issues.required(doc, root, "name")) {

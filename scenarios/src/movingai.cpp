@@ -181,7 +181,8 @@ GridMap parse_movingai_map(std::string_view text, const std::string& file) {
   }
   {
     const auto f = split_fields(line_at(3));
-    if (f.size() != 1 || f[0].text != "map") issues.add(4, 1, "expected the header line \"map\", got " + quoted(line_at(3)));
+    if (f.size() != 1 || f[0].text != "map")
+      issues.add(4, 1, "expected the header line \"map\", got " + quoted(line_at(3)));
   }
   if (dims[0] < 1 || dims[1] < 1) {
     if (issues.empty()) issues.add(3, 1, "the header must give both height and width");
@@ -201,9 +202,9 @@ GridMap parse_movingai_map(std::string_view text, const std::string& file) {
     const std::size_t li = first_row + static_cast<std::size_t>(y);
     const int ln = static_cast<int>(li) + 1;
     if (li >= lines.size()) {
-      issues.add(ln, 1,
-                 "expected " + std::to_string(map.height) + " map rows, found " + std::to_string(y) +
-                     " (file ends here)");
+      issues.add(
+          ln, 1,
+          "expected " + std::to_string(map.height) + " map rows, found " + std::to_string(y) + " (file ends here)");
       break;
     }
     const std::string_view row = lines[li];
@@ -230,7 +231,9 @@ GridMap parse_movingai_map(std::string_view text, const std::string& file) {
   return map;
 }
 
-GridMap read_movingai_map(const std::string& path) { return parse_movingai_map(read_file(path), path); }
+GridMap read_movingai_map(const std::string& path) {
+  return parse_movingai_map(read_file(path), path);
+}
 
 std::vector<MovingAIQuery> parse_movingai_scen(std::string_view text, const std::string& file) {
   Issues issues(file);
@@ -242,16 +245,16 @@ std::vector<MovingAIQuery> parse_movingai_scen(std::string_view text, const std:
       issues.add(1, 1, "expected \"version 1\" or \"version 1.0\", got " + quoted(first));
   }
   std::vector<MovingAIQuery> out;
-  static const char* const kNames[] = {"bucket", "map", "width", "height", "start x",
+  static const char* const kNames[] = {"bucket",  "map",    "width",  "height",        "start x",
                                        "start y", "goal x", "goal y", "optimal length"};
   for (std::size_t li = 1; li < lines.size(); ++li) {
     const int ln = static_cast<int>(li) + 1;
     if (blank(lines[li])) continue;
     const auto f = split_fields(lines[li]);
     if (f.size() != 9) {
-      issues.add(ln, 1,
-                 "expected 9 fields (bucket map width height sx sy gx gy optimal_length), got " +
-                     std::to_string(f.size()));
+      issues.add(
+          ln, 1,
+          "expected 9 fields (bucket map width height sx sy gx gy optimal_length), got " + std::to_string(f.size()));
       continue;
     }
     bool ok = true;
@@ -259,9 +262,9 @@ std::vector<MovingAIQuery> parse_movingai_scen(std::string_view text, const std:
     for (int k : {0, 2, 3, 4, 5, 6, 7}) {
       const auto n = parse_int(f[k].text);
       if (!n || *n < 0 || *n > (k == 0 ? (1LL << 31) - 1 : kMaxSide)) {
-        issues.add(ln, f[k].column, std::string("bad ") + kNames[k] + " " + quoted(f[k].text) +
-                                        ": expected a non-negative integer" +
-                                        (k == 0 ? std::string() : " up to " + std::to_string(kMaxSide)));
+        issues.add(ln, f[k].column,
+                   std::string("bad ") + kNames[k] + " " + quoted(f[k].text) + ": expected a non-negative integer" +
+                       (k == 0 ? std::string() : " up to " + std::to_string(kMaxSide)));
         ok = false;
         continue;
       }
@@ -340,9 +343,8 @@ std::vector<Polygon> blocked_cells_as_polygons(const GridMap& map, double cell) 
     open = std::move(next);
   }
   for (const auto& [key, r] : open) done.push_back(r);
-  std::sort(done.begin(), done.end(), [](const Rect& a, const Rect& b) {
-    return a.y0 != b.y0 ? a.y0 < b.y0 : a.x0 < b.x0;
-  });
+  std::sort(done.begin(), done.end(),
+            [](const Rect& a, const Rect& b) { return a.y0 != b.y0 ? a.y0 < b.y0 : a.x0 < b.x0; });
   std::vector<Polygon> out;
   out.reserve(done.size());
   for (const Rect& r : done) {

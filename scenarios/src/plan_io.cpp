@@ -20,7 +20,9 @@ namespace {
 
 constexpr std::string_view kPlanFormat = "freeway/plan@1";
 
-json pose_json(const Pose& p) { return json::array({p.x, p.y, p.theta}); }
+json pose_json(const Pose& p) {
+  return json::array({p.x, p.y, p.theta});
+}
 
 json poses_json(const std::vector<Pose>& poses) {
   json out = json::array();
@@ -28,7 +30,9 @@ json poses_json(const std::vector<Pose>& poses) {
   return out;
 }
 
-json point_json(const Vec2& v) { return json::array({v.x, v.y}); }
+json point_json(const Vec2& v) {
+  return json::array({v.x, v.y});
+}
 
 }  // namespace
 
@@ -191,9 +195,8 @@ class PlanReader : public detail::JsonIssues {
     const std::string root;
     if (!object(j, root)) return plan;
     keys(j, root,
-         {"format", "scenario", "method", "search", "status", "message", "length", "waypoints", "motions",
-          "margin", "min_clearance", "stats", "alternatives", "geometry", "clearance_profile", "chain_code",
-          "cells"});
+         {"format", "scenario", "method", "search", "status", "message", "length", "waypoints", "motions", "margin",
+          "min_clearance", "stats", "alternatives", "geometry", "clearance_profile", "chain_code", "cells"});
 
     if (const json* f = required(j, root, "format")) {
       if (auto v = string(*f, "/format"); v && *v != kPlanFormat) {
@@ -256,8 +259,7 @@ class PlanReader : public detail::JsonIssues {
         }
         if (waypoints_ok && v->size() != segments) {
           add("/motions", "expected " + std::to_string(segments) + " motions (one per step between the " +
-                              std::to_string(plan.waypoints.size()) + " waypoints), got " +
-                              std::to_string(v->size()));
+                              std::to_string(plan.waypoints.size()) + " waypoints), got " + std::to_string(v->size()));
         }
       }
     } else {
@@ -363,7 +365,6 @@ class PlanReader : public detail::JsonIssues {
     if (const json* v = optional(j, "cells")) plan.cells = count(*v, "/cells");
     return plan;
   }
-
 };
 
 }  // namespace

@@ -1,7 +1,6 @@
 // Reading sweep files (format "freeway/sweep@1") with strict validation.
 
 #include "freeway/scenarios/sweep.hpp"
-#include "json_issues.hpp"
 
 #include <glob.h>
 
@@ -14,6 +13,7 @@
 #include <stdexcept>
 
 #include "freeway/scenarios/generators.hpp"
+#include "json_issues.hpp"
 
 namespace freeway::scenarios {
 
@@ -27,9 +27,12 @@ namespace fs = std::filesystem;
 
 std::string to_string(PictureMode m) {
   switch (m) {
-    case PictureMode::none: return "none";
-    case PictureMode::failures: return "failures";
-    case PictureMode::all: return "all";
+    case PictureMode::none:
+      return "none";
+    case PictureMode::failures:
+      return "failures";
+    case PictureMode::all:
+      return "all";
   }
   return "none";
 }
@@ -82,9 +85,9 @@ class Issues : public detail::JsonIssues {
 };
 
 const std::vector<std::string>& top_level_keys() {
-  static const std::vector<std::string> keys = {"format", "name",  "description",  "scenarios", "generators",
-                                                "planners", "seeds", "repeats",     "sim",       "video",
-                                                "video_sample", "stills", "output", "timeout"};
+  static const std::vector<std::string> keys = {"format",       "name",   "description", "scenarios", "generators",
+                                                "planners",     "seeds",  "repeats",     "sim",       "video",
+                                                "video_sample", "stills", "output",      "timeout"};
   return keys;
 }
 
@@ -93,8 +96,12 @@ const std::vector<std::string>& top_level_keys() {
 /// sweep's pointer of the block.
 ParamMap check_option_block(Issues& issues, const json& block, const std::string& scenario_block,
                             const std::string& pointer) {
-  json doc = {{"format", "freeway/scenario@1"}, {"name", "sweep"}, {"bounds", {0, 0, 1, 1}},
-              {"start", {0, 0}},               {"goal", {0, 0}},  {scenario_block, block}};
+  json doc = {{"format", "freeway/scenario@1"},
+              {"name", "sweep"},
+              {"bounds", {0, 0, 1, 1}},
+              {"start", {0, 0}},
+              {"goal", {0, 0}},
+              {scenario_block, block}};
   try {
     const Scenario s = parse_scenario(doc.dump(), issues.file(), "");
     return scenario_block == "sim" ? s.sim : s.render;
@@ -128,7 +135,9 @@ std::size_t vertex_total(const Scenario& s) {
   return n;
 }
 
-bool has_wildcard(const std::string& s) { return s.find_first_of("*?[") != std::string::npos; }
+bool has_wildcard(const std::string& s) {
+  return s.find_first_of("*?[") != std::string::npos;
+}
 
 /// The files a pattern names, sorted; a pattern without wildcards names itself.
 std::vector<std::string> expand_pattern(const std::string& pattern) {
@@ -170,7 +179,8 @@ void read_scenario_files(Issues& issues, const json& list, const std::string& ba
         if (auto f = issues.string(*it, child(ep, "family"), true)) family = *f;
       }
     } else {
-      issues.add(ep, "expected a file path or glob, or an object {\"files\": ..., \"family\": ...}, got " + describe(e));
+      issues.add(ep,
+                 "expected a file path or glob, or an object {\"files\": ..., \"family\": ...}, got " + describe(e));
     }
     if (!pattern) continue;
     fs::path full(*pattern);
@@ -256,7 +266,8 @@ void read_generators(Issues& issues, const json& list, const std::string& base_d
       if (!info) {
         std::string msg = "unknown generator " + in_quotes(*name);
         const std::string near = nearest_name(*name, generator_names);
-        msg += near.empty() ? "; known generators: " + join_quoted(generator_names) : "; did you mean " + in_quotes(near) + "?";
+        msg += near.empty() ? "; known generators: " + join_quoted(generator_names)
+                            : "; did you mean " + in_quotes(near) + "?";
         issues.add(child(ep, "generator"), msg);
       }
     }
@@ -283,11 +294,13 @@ void read_generators(Issues& issues, const json& list, const std::string& base_d
     issues.keys(params, pp, param_names, "parameter");
     for (const auto& spec_param : info->params) {
       if (spec_param.required && !params.contains(spec_param.name)) {
-        issues.add(pp, "missing required parameter " + in_quotes(spec_param.name) + " of generator " + in_quotes(info->name));
+        issues.add(
+            pp, "missing required parameter " + in_quotes(spec_param.name) + " of generator " + in_quotes(info->name));
       }
     }
     for (const auto& [key, value] : params.items()) {
-      const auto sp = std::find_if(info->params.begin(), info->params.end(), [&k = key](const auto& p) { return p.name == k; });
+      const auto sp =
+          std::find_if(info->params.begin(), info->params.end(), [&k = key](const auto& p) { return p.name == k; });
       if (sp == info->params.end()) continue;
       const std::string vp = child(pp, key);
       auto check_one = [&](const json& v, const std::string& p) {
@@ -327,16 +340,20 @@ void read_generators(Issues& issues, const json& list, const std::string& base_d
           sc.family = family;
           json pj = json::object();
           for (const auto& [pk, pv] : combo) {
-            if (const double* d = std::get_if<double>(&pv)) pj[pk] = *d;
-            else if (const bool* b = std::get_if<bool>(&pv)) pj[pk] = *b;
-            else pj[pk] = std::get<std::string>(pv);
+            if (const double* d = std::get_if<double>(&pv))
+              pj[pk] = *d;
+            else if (const bool* b = std::get_if<bool>(&pv))
+              pj[pk] = *b;
+            else
+              pj[pk] = std::get<std::string>(pv);
           }
           sc.origin = "generator " + info->name + " " + pj.dump() + " seed " + std::to_string(instance_seed);
           sc.pointer = ep;
           sc.obstacle_vertices = vertex_total(sc.scenario);
           spec.scenarios.push_back(std::move(sc));
         } catch (const InputError& err) {
-          for (const InputIssue& issue : err.issues()) issues.add(child(pp, "map"), "cannot read the map: " + issue.to_string());
+          for (const InputIssue& issue : err.issues())
+            issues.add(child(pp, "map"), "cannot read the map: " + issue.to_string());
           break;
         } catch (const std::exception& err) {
           issues.add(ep, err.what());
@@ -415,7 +432,8 @@ void read_seeds(Issues& issues, const json& j, SweepSpec& spec) {
       auto v = issues.integer(j[i], child(sp, i), 0, kMaxSeed);
       if (!v) continue;
       if (auto [it, inserted] = seen.emplace(*v, i); !inserted) {
-        issues.add(child(sp, i), "seed " + std::to_string(*v) + " is listed twice (first at " + child(sp, it->second) + ")");
+        issues.add(child(sp, i),
+                   "seed " + std::to_string(*v) + " is listed twice (first at " + child(sp, it->second) + ")");
         continue;
       }
       spec.seeds.push_back(*v);
@@ -469,8 +487,8 @@ SweepSpec read_sweep(Issues& issues, const json& doc, const std::string& file, c
   for (const SweepScenario& s : spec.scenarios) {
     auto [it, inserted] = names.emplace(s.scenario.name, &s);
     if (!inserted) {
-      issues.add(s.pointer, "scenario name " + in_quotes(s.scenario.name) + " is used twice (" + it->second->origin + " and " +
-                                s.origin + "); names identify scenarios in the reports");
+      issues.add(s.pointer, "scenario name " + in_quotes(s.scenario.name) + " is used twice (" + it->second->origin +
+                                " and " + s.origin + "); names identify scenarios in the reports");
     }
   }
 

@@ -9,15 +9,20 @@ namespace detail {
 std::string piece_problem_impl(const Polygon& piece);
 }
 
-double polygon_skin() { return static_cast<double>(b2_polygonRadius); }
-std::size_t max_polygon_vertices() { return b2_maxPolygonVertices; }
+double polygon_skin() {
+  return static_cast<double>(b2_polygonRadius);
+}
+std::size_t max_polygon_vertices() {
+  return b2_maxPolygonVertices;
+}
 
-std::string piece_problem(const Polygon& piece) { return detail::piece_problem_impl(piece); }
+std::string piece_problem(const Polygon& piece) {
+  return detail::piece_problem_impl(piece);
+}
 
 struct World::Impl {
   explicit Impl(const Scenario& s)
-      : scene(s, {param_number(s.sim, "density", 1.0), param_number(s.sim, "friction", 0.3),
-                  1e-3}) {}
+      : scene(s, {param_number(s.sim, "density", 1.0), param_number(s.sim, "friction", 0.3), 1e-3}) {}
   detail::Scene scene;
 };
 
@@ -25,9 +30,15 @@ World::World(const Scenario& s) : impl_(std::make_unique<Impl>(s)) {}
 
 World::~World() = default;
 
-std::size_t World::static_body_count() const { return impl_->scene.static_bodies; }
-std::size_t World::static_fixture_count() const { return impl_->scene.pieces.size(); }
-std::size_t World::robot_fixture_count() const { return impl_->scene.robot_fixtures; }
+std::size_t World::static_body_count() const {
+  return impl_->scene.static_bodies;
+}
+std::size_t World::static_fixture_count() const {
+  return impl_->scene.pieces.size();
+}
+std::size_t World::robot_fixture_count() const {
+  return impl_->scene.robot_fixtures;
+}
 
 std::vector<std::string> World::overlapping_obstacles(const Pose& pose) const {
   std::vector<std::string> names;

@@ -21,8 +21,12 @@ std::string format_g(double v, int digits) {
   std::snprintf(buf, sizeof buf, "%.*g", digits, v);
   return buf;
 }
-std::string seconds(double t) { return format_g(t, 6) + " s"; }
-std::string metres(double d) { return format_g(d, 4) + " m"; }
+std::string seconds(double t) {
+  return format_g(t, 6) + " s";
+}
+std::string metres(double d) {
+  return format_g(d, 4) + " m";
+}
 
 ControlMode parse_control(const std::string& s) {
   if (s == "velocity") return ControlMode::velocity;
@@ -34,8 +38,7 @@ DisturbanceKind parse_disturbance(const std::string& s) {
   if (s == "none") return DisturbanceKind::none;
   if (s == "constant") return DisturbanceKind::constant;
   if (s == "noise") return DisturbanceKind::noise;
-  throw std::invalid_argument("sim.disturbance must be \"none\", \"constant\" or \"noise\", not \"" +
-                              s + "\"");
+  throw std::invalid_argument("sim.disturbance must be \"none\", \"constant\" or \"noise\", not \"" + s + "\"");
 }
 
 /// The nearest obstacle piece to the robot at one pose.
@@ -128,8 +131,8 @@ class ClearanceProbe : public b2QueryCallback {
     for (std::size_t i = 0; i < scene.pieces.size(); ++i) {
       const detail::StaticPiece& p = scene.pieces[i];
       axes_[i].assign(p.polygon);
-      diagonal_ = std::max({diagonal_, std::abs(p.box.min.x), std::abs(p.box.max.x),
-                            std::abs(p.box.min.y), std::abs(p.box.max.y)});
+      diagonal_ = std::max(
+          {diagonal_, std::abs(p.box.min.x), std::abs(p.box.max.x), std::abs(p.box.min.y), std::abs(p.box.max.y)});
     }
     diagonal_ = 4.0 * diagonal_ + 1.0;
   }
@@ -194,8 +197,8 @@ class ClearanceProbe : public b2QueryCallback {
           if (lb_k > best.distance) continue;
           // Separated by a positive gap along some axis: disjoint for sure. Otherwise
           // they may touch or overlap, which convex_distance decides exactly.
-          DistanceResult d = lb_k > 0.0 ? separated_distance(world_[k], piece.polygon)
-                                        : convex_distance(world_[k], piece.polygon);
+          DistanceResult d =
+              lb_k > 0.0 ? separated_distance(world_[k], piece.polygon) : convex_distance(world_[k], piece.polygon);
           if (d.distance < best.distance) best = {d.distance, d.a, d.b, piece.name};
         }
       }
@@ -225,8 +228,8 @@ class ClearanceProbe : public b2QueryCallback {
     candidates_.clear();
     covered_ = {{rb.min.x - radius, rb.min.y - radius}, {rb.max.x + radius, rb.max.y + radius}};
     // Slack for the single-precision query box.
-    const double extent = std::max({std::abs(covered_.min.x), std::abs(covered_.min.y),
-                                    std::abs(covered_.max.x), std::abs(covered_.max.y)});
+    const double extent = std::max(
+        {std::abs(covered_.min.x), std::abs(covered_.min.y), std::abs(covered_.max.x), std::abs(covered_.max.y)});
     const double slack = 1e-3 + 1e-6 * extent;
     b2AABB q;
     q.lowerBound = detail::to_b2({covered_.min.x - slack, covered_.min.y - slack});
@@ -322,17 +325,24 @@ class ContactLog : public b2ContactListener {
   const detail::Scene& scene_;
 };
 
-Vec2 centre_of(const Pose& p, Vec2 local_centre) { return p.apply(local_centre); }
+Vec2 centre_of(const Pose& p, Vec2 local_centre) {
+  return p.apply(local_centre);
+}
 
 }  // namespace
 
-std::string to_string(ControlMode m) { return m == ControlMode::velocity ? "velocity" : "force"; }
+std::string to_string(ControlMode m) {
+  return m == ControlMode::velocity ? "velocity" : "force";
+}
 
 std::string to_string(DisturbanceKind d) {
   switch (d) {
-    case DisturbanceKind::none: return "none";
-    case DisturbanceKind::constant: return "constant";
-    case DisturbanceKind::noise: return "noise";
+    case DisturbanceKind::none:
+      return "none";
+    case DisturbanceKind::constant:
+      return "constant";
+    case DisturbanceKind::noise:
+      return "noise";
   }
   return "none";
 }
@@ -355,8 +365,7 @@ SimOptions SimOptions::from_params(const ParamMap& m, const Scenario& s) {
   o.allowed_tracking_error = o.position_tolerance;
   if (m.count("required_clearance")) o.required_clearance = param_number(m, "required_clearance", 0.0);
   o.disturbance = parse_disturbance(param_string(m, "disturbance", "none"));
-  o.disturbance_force = {param_number(m, "disturbance_force_x", 0.0),
-                         param_number(m, "disturbance_force_y", 0.0)};
+  o.disturbance_force = {param_number(m, "disturbance_force_x", 0.0), param_number(m, "disturbance_force_y", 0.0)};
   o.disturbance_noise = param_number(m, "disturbance_noise", 0.0);
   o.disturbance_seed = static_cast<std::uint32_t>(param_number(m, "disturbance_seed", 0.0));
   return o;
@@ -380,8 +389,7 @@ Execution execute(const Scenario& s, const Plan& plan, const SimOptions& opt) {
   ex.time_limit = opt.time_limit.value_or(ref.duration() + 5.0);
   ex.skin = static_cast<double>(b2_polygonRadius);
   ex.allowed_tracking_error = opt.allowed_tracking_error;
-  ex.required_clearance =
-      opt.required_clearance.value_or(std::max(0.0, plan.margin - opt.allowed_tracking_error));
+  ex.required_clearance = opt.required_clearance.value_or(std::max(0.0, plan.margin - opt.allowed_tracking_error));
   if (point) {
     ex.point_robot_radius = opt.point_robot_radius;
     ex.notes.push_back("point robot simulated as a disk of radius " + metres(opt.point_robot_radius) +
@@ -406,8 +414,8 @@ Execution execute(const Scenario& s, const Plan& plan, const SimOptions& opt) {
 
   const Vec2 local_centre = detail::to_vec(body->GetLocalCenter());
   const double mass = static_cast<double>(body->GetMass());
-  const double inertia_c = std::max(
-      0.0, static_cast<double>(body->GetInertia()) - mass * norm2(local_centre));  // about the centre
+  const double inertia_c =
+      std::max(0.0, static_cast<double>(body->GetInertia()) - mass * norm2(local_centre));  // about the centre
   const double wn = opt.force_bandwidth;
   const double kp_f = wn * wn, kd_f = 2.0 * wn;
 
@@ -416,8 +424,7 @@ Execution execute(const Scenario& s, const Plan& plan, const SimOptions& opt) {
 
   auto body_pose = [&] {
     const b2Vec2 p = body->GetPosition();
-    return Pose{static_cast<double>(p.x), static_cast<double>(p.y),
-                static_cast<double>(body->GetAngle())};
+    return Pose{static_cast<double>(p.x), static_cast<double>(p.y), static_cast<double>(body->GetAngle())};
   };
   auto ref_centre = [&](double t) { return centre_of(ref.pose_at(t), local_centre); };
 
@@ -458,7 +465,7 @@ Execution execute(const Scenario& s, const Plan& plan, const SimOptions& opt) {
     const Pose r0 = ref.pose_at(t), r1 = ref.pose_at(t1);
     const Vec2 c = detail::to_vec(body->GetWorldCenter());
     const Vec2 cr0 = centre_of(r0, local_centre), cr1 = centre_of(r1, local_centre);
-    const Vec2 v_next = (cr1 - cr0) / opt.dt;         // reference velocity over the step
+    const Vec2 v_next = (cr1 - cr0) / opt.dt;  // reference velocity over the step
     const double w_next = (r1.theta - r0.theta) / opt.dt;
     Vec2 v_cmd;
     double w_cmd = 0.0;
@@ -476,15 +483,15 @@ Execution execute(const Scenario& s, const Plan& plan, const SimOptions& opt) {
       const Vec2 v = detail::to_vec(body->GetLinearVelocity());
       const double w = static_cast<double>(body->GetAngularVelocity());
       const Vec2 accel = (v_next - v_prev) / opt.dt + kp_f * (cr0 - c) + kd_f * (v_prev - v);
-      const double alpha = (w_next - w_prev) / opt.dt + kp_f * (r0.theta - pose.theta) +
-                           kd_f * (w_prev - w);
+      const double alpha = (w_next - w_prev) / opt.dt + kp_f * (r0.theta - pose.theta) + kd_f * (w_prev - w);
       body->ApplyForceToCenter(detail::to_b2(mass * accel), true);
       body->ApplyTorque(static_cast<float>(inertia_c * alpha), true);
       v_cmd = v + opt.dt * accel;
       w_cmd = w + opt.dt * alpha;
     }
     switch (opt.disturbance) {
-      case DisturbanceKind::none: break;
+      case DisturbanceKind::none:
+        break;
       case DisturbanceKind::constant:
         body->ApplyForceToCenter(detail::to_b2(opt.disturbance_force), true);
         break;
@@ -510,8 +517,7 @@ Execution execute(const Scenario& s, const Plan& plan, const SimOptions& opt) {
 
     if (opt.validate) {
       // Continuity: the largest displacement of any robot point over the step.
-      const double disp = distance(pose.position(), prev.position()) +
-                          radius * std::abs(pose.theta - prev.theta);
+      const double disp = distance(pose.position(), prev.position()) + radius * std::abs(pose.theta - prev.theta);
       ex.max_step_displacement = std::max(ex.max_step_displacement, disp);
       // Clearance at the new pose; sub-sampled at interpolated poses when the step is
       // long enough to pass through something between samples.
@@ -559,8 +565,7 @@ Execution execute(const Scenario& s, const Plan& plan, const SimOptions& opt) {
   ex.sim_time = static_cast<double>(k) * opt.dt;
   ex.final_pose = pose;
   std::tie(ex.goal_position_error, ex.goal_angle_error) = goal_errors(pose);
-  ex.reached_goal =
-      ex.goal_position_error <= opt.position_tolerance && ex.goal_angle_error <= opt.angle_tolerance;
+  ex.reached_goal = ex.goal_position_error <= opt.position_tolerance && ex.goal_angle_error <= opt.angle_tolerance;
 
   if (!opt.validate) {
     ex.min_clearance = 0.0;
@@ -574,19 +579,18 @@ Execution execute(const Scenario& s, const Plan& plan, const SimOptions& opt) {
   ex.first_contact = log.first;
 
   for (const ObstacleContacts& o : ex.contacts_by_obstacle) {
-    ex.reasons.push_back(std::to_string(o.count) + (o.count == 1 ? " contact" : " contacts") +
-                         " with \"" + o.obstacle + "\", first at t=" + seconds(o.first_t));
+    ex.reasons.push_back(std::to_string(o.count) + (o.count == 1 ? " contact" : " contacts") + " with \"" + o.obstacle +
+                         "\", first at t=" + seconds(o.first_t));
   }
   if (ex.min_clearance < ex.required_clearance) {
-    ex.reasons.push_back("min clearance " + metres(ex.min_clearance) + " (at t=" +
-                         seconds(ex.min_clearance_at.t) + ", \"" + ex.min_clearance_at.obstacle +
-                         "\") is below the required " + metres(ex.required_clearance));
+    ex.reasons.push_back("min clearance " + metres(ex.min_clearance) + " (at t=" + seconds(ex.min_clearance_at.t) +
+                         ", \"" + ex.min_clearance_at.obstacle + "\") is below the required " +
+                         metres(ex.required_clearance));
   }
   if (!ex.reached_goal) {
     std::string r = "did not reach the goal within " + seconds(ex.time_limit) + ":";
     if (ex.goal_position_error > opt.position_tolerance) {
-      r += " ended " + metres(ex.goal_position_error) + " from it (tolerance " +
-           metres(opt.position_tolerance) + ")";
+      r += " ended " + metres(ex.goal_position_error) + " from it (tolerance " + metres(opt.position_tolerance) + ")";
     }
     if (ex.goal_angle_error > opt.angle_tolerance) {
       if (ex.goal_position_error > opt.position_tolerance) r += " and";

@@ -50,16 +50,14 @@ double Trapezoid::time_at(double d) const {
   return duration() - std::sqrt(2.0 * (length - d) / accel);
 }
 
-Reference::Reference(const std::vector<Pose>& waypoints, const std::vector<Motion>& motions,
-                     const MotionLimits& limits, double start_theta) {
+Reference::Reference(const std::vector<Pose>& waypoints, const std::vector<Motion>& motions, const MotionLimits& limits,
+                     double start_theta) {
   if (waypoints.empty()) throw std::invalid_argument("the plan has no waypoints");
   if (motions.size() + 1 != waypoints.size()) {
-    throw std::invalid_argument("the plan has " + std::to_string(waypoints.size()) +
-                                " waypoints but " + std::to_string(motions.size()) +
-                                " motions (expected one fewer motion than waypoints)");
+    throw std::invalid_argument("the plan has " + std::to_string(waypoints.size()) + " waypoints but " +
+                                std::to_string(motions.size()) + " motions (expected one fewer motion than waypoints)");
   }
-  if (!(limits.max_speed > 0 && limits.max_accel > 0 && limits.max_turn_rate > 0 &&
-        limits.max_turn_accel > 0)) {
+  if (!(limits.max_speed > 0 && limits.max_accel > 0 && limits.max_turn_rate > 0 && limits.max_turn_accel > 0)) {
     throw std::invalid_argument("motion limits must be positive");
   }
   Pose cur = waypoints[0];

@@ -65,15 +65,13 @@ std::vector<b2Vec2> local_vertices(const Polygon& piece, Vec2 origin) {
 std::string box2d_problem(const std::vector<b2Vec2>& raw) {
   if (raw.size() < 3) return "fewer than 3 vertices";
   if (raw.size() > b2_maxPolygonVertices) {
-    return std::to_string(raw.size()) + " vertices, more than Box2D's " +
-           std::to_string(b2_maxPolygonVertices);
+    return std::to_string(raw.size()) + " vertices, more than Box2D's " + std::to_string(b2_maxPolygonVertices);
   }
   const float weld = 0.5f * b2_linearSlop;
   std::vector<b2Vec2> ps;
   for (const b2Vec2& v : raw) {
-    bool unique = std::none_of(ps.begin(), ps.end(), [&](const b2Vec2& q) {
-      return b2DistanceSquared(v, q) < weld * weld;
-    });
+    bool unique =
+        std::none_of(ps.begin(), ps.end(), [&](const b2Vec2& q) { return b2DistanceSquared(v, q) < weld * weld; });
     if (unique) ps.push_back(v);
   }
   if (ps.size() < 3) return "vertices closer than Box2D's weld distance (0.0025 m)";
@@ -179,8 +177,7 @@ Scene::Scene(const Scenario& s, const SceneOptions& options) {
     std::vector<b2Vec2> local = local_vertices(s.robot.pieces[k], Vec2{});
     std::string problem = box2d_problem(local);
     if (!problem.empty()) {
-      throw std::invalid_argument("robot piece " + std::to_string(k) +
-                                  " cannot be simulated: " + problem);
+      throw std::invalid_argument("robot piece " + std::to_string(k) + " cannot be simulated: " + problem);
     }
     b2PolygonShape shape;
     shape.Set(local.data(), static_cast<int32>(local.size()));

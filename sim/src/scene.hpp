@@ -16,15 +16,19 @@
 
 namespace freeway::sim::detail {
 
-inline b2Vec2 to_b2(Vec2 v) { return b2Vec2(static_cast<float>(v.x), static_cast<float>(v.y)); }
-inline Vec2 to_vec(b2Vec2 v) { return {static_cast<double>(v.x), static_cast<double>(v.y)}; }
+inline b2Vec2 to_b2(Vec2 v) {
+  return b2Vec2(static_cast<float>(v.x), static_cast<float>(v.y));
+}
+inline Vec2 to_vec(b2Vec2 v) {
+  return {static_cast<double>(v.x), static_cast<double>(v.y)};
+}
 
 /// One static convex piece as the validator sees it: world coordinates in double
 /// precision, and the index of its obstacle's name.
 struct StaticPiece {
   Polygon polygon;
-  Box box;              // bounding box of `polygon`
-  double width = 0.0;   // m, smallest extent over the piece's edge normals
+  Box box;             // bounding box of `polygon`
+  double width = 0.0;  // m, smallest extent over the piece's edge normals
   std::size_t name = 0;
 };
 
@@ -33,9 +37,9 @@ struct StaticPiece {
 double convex_width(const Polygon& p);
 
 struct SceneOptions {
-  double density = 1.0;            // kg/m^2
-  double friction = 0.3;           // Coulomb coefficient
-  double point_radius = 1e-3;      // m, the disk that stands in for a point robot
+  double density = 1.0;        // kg/m^2
+  double friction = 0.3;       // Coulomb coefficient
+  double point_radius = 1e-3;  // m, the disk that stands in for a point robot
 };
 
 /// A zero-gravity b2World: one static body per convex obstacle piece (positioned at the
@@ -63,12 +67,8 @@ struct Scene {
     const auto p = const_cast<b2Fixture*>(f)->GetUserData().pointer;
     return p == 0 ? nullptr : &pieces[p - 1];
   }
-  const std::string& name_of(const b2Fixture* f) const {
-    return name_of(f->GetBody());
-  }
-  const std::string& name_of(const b2Body* b) const {
-    return names[const_cast<b2Body*>(b)->GetUserData().pointer - 1];
-  }
+  const std::string& name_of(const b2Fixture* f) const { return name_of(f->GetBody()); }
+  const std::string& name_of(const b2Body* b) const { return names[const_cast<b2Body*>(b)->GetUserData().pointer - 1]; }
 
  private:
   void add_static(const std::vector<Polygon>& parts, const std::string& name);

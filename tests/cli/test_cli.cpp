@@ -6,9 +6,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <string>
-
 #include <nlohmann/json.hpp>
+#include <string>
 
 namespace {
 
@@ -126,7 +125,9 @@ TEST(Cli, MethodsListsTheCsoPlanner) {
 
 namespace {
 
-nlohmann::json read_json(const std::string& path) { return nlohmann::json::parse(std::ifstream(path)); }
+nlohmann::json read_json(const std::string& path) {
+  return nlohmann::json::parse(std::ifstream(path));
+}
 
 /// The run record without wall-clock timings.
 nlohmann::json without_timings(nlohmann::json run) {

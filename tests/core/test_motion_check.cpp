@@ -18,9 +18,13 @@ Scenario world_with(const Polygon& robot, std::vector<Obstacle> obstacles) {
   return s;
 }
 
-Polygon square(double half) { return rectangle(-half, -half, 2 * half, 2 * half); }
+Polygon square(double half) {
+  return rectangle(-half, -half, 2 * half, 2 * half);
+}
 
-double deg(double d) { return d * M_PI / 180.0; }
+double deg(double d) {
+  return d * M_PI / 180.0;
+}
 
 }  // namespace
 
@@ -80,8 +84,7 @@ TEST(MotionCheck, GrazingACornerExactlyIsTouchingNotColliding) {
 TEST(MotionCheck, MultiSegmentPathReportsTheWorstSegment) {
   Scenario s = world_with(square(0.25), {{"a", rectangle(3, 6, 1, 1), {}}, {"b", rectangle(7, 2, 1, 1), {}}});
   // Right along y = 5 (0.75 below "a"), then down along x = 6 (0.75 left of "b"'s face x=7).
-  MotionCheck m = check_motion(s, {{1, 5, 0}, {6, 5, 0}, {6, 2.5, 0}},
-                               {Motion::translate, Motion::translate});
+  MotionCheck m = check_motion(s, {{1, 5, 0}, {6, 5, 0}, {6, 2.5, 0}}, {Motion::translate, Motion::translate});
   EXPECT_TRUE(m.collision_free);
   ASSERT_EQ(m.segment_clearance.size(), 2u);
   EXPECT_NEAR(m.segment_clearance[0], 0.75, 1e-12);

@@ -6,11 +6,10 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "freeway/harness/run.hpp"
 #include "freeway/scenarios/load.hpp"
@@ -29,8 +28,7 @@ std::vector<std::string> solvable_bundled_scenarios() {
   return files;
 }
 
-nlohmann::json run_json(const std::string& file, const std::string& method,
-                        freeway::ParamMap overrides, int& code) {
+nlohmann::json run_json(const std::string& file, const std::string& method, freeway::ParamMap overrides, int& code) {
   freeway::harness::RunCommand cmd;
   cmd.scenario_path = file;
   cmd.method = method;
@@ -74,8 +72,7 @@ TEST(BundledRuns, CsoWithMargin005AndEpBothPassInBox2D) {
       // tracking error the verdict allows.
       const double planned = rec["plan"]["min_clearance"].get<double>();
       const double allowed = rec["sim"]["allowed_tracking_error"].get<double>();
-      EXPECT_GE(rec["sim"]["min_clearance"].get<double>(), planned - allowed - 1e-9)
-          << method << " on " << f;
+      EXPECT_GE(rec["sim"]["min_clearance"].get<double>(), planned - allowed - 1e-9) << method << " on " << f;
     }
   }
 }

@@ -191,9 +191,11 @@ TEST(Generators, BadParametersAreRejected) {
   EXPECT_THROW(scenarios::generate("movingai", {}, 1), std::invalid_argument);
   const auto* field = scenarios::find_generator("field");
   ASSERT_NE(field, nullptr);
-  const auto& robot = *std::find_if(field->params.begin(), field->params.end(), [](const auto& p) { return p.name == "robot"; });
+  const auto& robot =
+      *std::find_if(field->params.begin(), field->params.end(), [](const auto& p) { return p.name == "robot"; });
   EXPECT_THAT(scenarios::check_generator_value(robot, std::string("octogon")), HasSubstr("did you mean \"octagon\"?"));
-  const auto& obstacles = *std::find_if(field->params.begin(), field->params.end(), [](const auto& p) { return p.name == "obstacles"; });
+  const auto& obstacles =
+      *std::find_if(field->params.begin(), field->params.end(), [](const auto& p) { return p.name == "obstacles"; });
   EXPECT_EQ(scenarios::check_generator_value(obstacles, 2.5), "expected an integer, got 2.5");
   EXPECT_EQ(scenarios::check_generator_value(obstacles, 3.0), "");
 }
@@ -219,11 +221,12 @@ TEST(Generators, MovingAiMapWithStartAndGoalInOneComponent) {
 
 TEST(Generators, ScenarioToJsonRoundTripsTheBundledScenarios) {
   for (const auto& entry : std::filesystem::directory_iterator(FREEWAY_SCENARIO_DIR)) {
-    if (entry.path().extension() != ".json" || entry.path().filename().string().find("schema") != std::string::npos) continue;
+    if (entry.path().extension() != ".json" || entry.path().filename().string().find("schema") != std::string::npos)
+      continue;
     SCOPED_TRACE(entry.path().string());
     const Scenario s = scenarios::load_scenario(entry.path().string());
-    const Scenario t = scenarios::parse_scenario(scenarios::scenario_to_json(s).dump(), "copy",
-                                                 entry.path().parent_path().string());
+    const Scenario t =
+        scenarios::parse_scenario(scenarios::scenario_to_json(s).dump(), "copy", entry.path().parent_path().string());
     EXPECT_EQ(t.name, s.name);
     EXPECT_EQ(t.bounds, s.bounds);
     EXPECT_EQ(t.start, s.start);

@@ -20,7 +20,9 @@ std::string data_dir() {
   return FREEWAY_MOVINGAI_DIR;
 }
 
-bool have(const std::string& file) { return std::filesystem::exists(data_dir() + "/" + file); }
+bool have(const std::string& file) {
+  return std::filesystem::exists(data_dir() + "/" + file);
+}
 
 freeway::harness::MovingAISummary run(const std::string& map, const std::string& method) {
   freeway::harness::MovingAICommand cmd;
@@ -75,8 +77,8 @@ TEST(CsoConformance, ArenaMatchesTheAnyAngleOptimaTo1e6) {
     ASSERT_EQ(r.sx, expected[i].sx);
     ASSERT_EQ(r.gy, expected[i].gy);
     EXPECT_NEAR(r.length, expected[i].anyangle, 1e-6)
-        << "query " << i << " (" << r.sx << "," << r.sy << ")->(" << r.gx << "," << r.gy
-        << "), double corner endpoint " << expected[i].double_corner;
+        << "query " << i << " (" << r.sx << "," << r.sy << ")->(" << r.gx << "," << r.gy << "), double corner endpoint "
+        << expected[i].double_corner;
     within += std::abs(r.length - expected[i].anyangle) <= 1e-6;
   }
   EXPECT_EQ(within, expected.size());

@@ -2,10 +2,9 @@
 // planner: planned, executed in Box2D and judged, with the exact check's clearance.
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
-
-#include <nlohmann/json.hpp>
 
 #include "freeway/harness/run.hpp"
 

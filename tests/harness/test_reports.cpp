@@ -9,7 +9,7 @@
 #include "freeway/harness/ompl_log.hpp"
 #include "freeway/harness/report.hpp"
 #include "freeway/harness/sweep.hpp"
-#include "sweep_test_support.hpp"
+#include "support_sweep.hpp"
 
 namespace {
 
@@ -59,7 +59,8 @@ TEST(Reports, SummaryCsvHasOneRowPerRunInRunOrder) {
     ++rows;
   }
   EXPECT_EQ(rows, 20);
-  EXPECT_THAT(csv, HasSubstr(",corridor-passage,bundled,cso(margin=0.05),cso,7,0,ok,found,pass,met,18.0,0.10000000000000009,"));
+  EXPECT_THAT(
+      csv, HasSubstr(",corridor-passage,bundled,cso(margin=0.05),cso,7,0,ok,found,pass,met,18.0,0.10000000000000009,"));
   EXPECT_THAT(csv, HasSubstr(",corridor,cso-dijkstra,cso,7,0,ok,no_path,fail,,"));
 }
 
@@ -101,7 +102,7 @@ TEST(Reports, HtmlIsOneSelfContainedPageWithTablesAndCharts) {
   EXPECT_THAT(html, HasSubstr("Simulated minimum clearance per planner"));
   EXPECT_THAT(html, HasSubstr("Pass rate per family"));
   EXPECT_THAT(html, HasSubstr("Planning time against obstacle vertices"));
-  EXPECT_GE(std::count(html.begin(), html.end(), '<') , 100);
+  EXPECT_GE(std::count(html.begin(), html.end(), '<'), 100);
   EXPECT_THAT(html, HasSubstr("Failing runs (4)"));
   EXPECT_THAT(html, HasSubstr("no plan: no_path"));
   EXPECT_THAT(html, Not(HasSubstr("http://")));  // no external resources
@@ -170,21 +171,23 @@ TEST(Reports, OmplLogsLoadWithOmplBenchmarkStatistics) {
   ASSERT_EQ(std::system(cmd.c_str()), 0) << read_file(dir + "/stats.log");
   // Count the runs per planner configuration with Python's sqlite3 module.
   const std::string query = dir + "/query.py";
-  write_file(query, "import sqlite3, sys\n"
-                    "c = sqlite3.connect(sys.argv[1])\n"
-                    "for name, n in c.execute('SELECT p.name, COUNT(*) FROM runs r JOIN plannerConfigs p ON "
-                    "p.id = r.plannerid GROUP BY p.name ORDER BY p.name'):\n"
-                    "    print(f'{name}={n}')\n"
-                    "print('experiments=%d' % c.execute('SELECT COUNT(*) FROM experiments').fetchone()[0])\n"
-                    "print('solved=%d' % c.execute('SELECT SUM(solved) FROM runs').fetchone()[0])\n"
-                    "print('passes=%d' % c.execute(\"SELECT COUNT(*) FROM runs r JOIN enums e ON e.name = 'verdict' "
-                    "AND e.value = r.verdict WHERE e.description = 'pass'\").fetchone()[0])\n"
-                    "print('exact=%d' % c.execute(\"SELECT COUNT(*) FROM runs r JOIN enums e ON e.name = 'status' "
-                    "AND e.value = r.status WHERE e.description = 'Exact solution'\").fetchone()[0])\n"
-                    "print('lengths=%d' % c.execute('SELECT COUNT(solution_length) FROM runs').fetchone()[0])\n");
+  write_file(query,
+             "import sqlite3, sys\n"
+             "c = sqlite3.connect(sys.argv[1])\n"
+             "for name, n in c.execute('SELECT p.name, COUNT(*) FROM runs r JOIN plannerConfigs p ON "
+             "p.id = r.plannerid GROUP BY p.name ORDER BY p.name'):\n"
+             "    print(f'{name}={n}')\n"
+             "print('experiments=%d' % c.execute('SELECT COUNT(*) FROM experiments').fetchone()[0])\n"
+             "print('solved=%d' % c.execute('SELECT SUM(solved) FROM runs').fetchone()[0])\n"
+             "print('passes=%d' % c.execute(\"SELECT COUNT(*) FROM runs r JOIN enums e ON e.name = 'verdict' "
+             "AND e.value = r.verdict WHERE e.description = 'pass'\").fetchone()[0])\n"
+             "print('exact=%d' % c.execute(\"SELECT COUNT(*) FROM runs r JOIN enums e ON e.name = 'status' "
+             "AND e.value = r.status WHERE e.description = 'Exact solution'\").fetchone()[0])\n"
+             "print('lengths=%d' % c.execute('SELECT COUNT(solution_length) FROM runs').fetchone()[0])\n");
   const std::string python = fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
   const auto out = dir + "/query.out";
   ASSERT_EQ(std::system((python + " " + query + " " + db + " > " + out + " 2>&1").c_str()), 0) << read_file(out);
-  EXPECT_EQ(read_file(out), "cso(margin=0.05)=10\ncso-dijkstra=10\nexperiments=5\nsolved=16\npasses=16\nexact=16\n"
-                            "lengths=16\n");
+  EXPECT_EQ(read_file(out),
+            "cso(margin=0.05)=10\ncso-dijkstra=10\nexperiments=5\nsolved=16\npasses=16\nexact=16\n"
+            "lengths=16\n");
 }

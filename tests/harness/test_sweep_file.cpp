@@ -7,7 +7,7 @@
 #include "freeway/harness/sweep.hpp"
 #include "freeway/scenarios/generators.hpp"
 #include "freeway/scenarios/sweep.hpp"
-#include "sweep_test_support.hpp"
+#include "support_sweep.hpp"
 
 namespace {
 
@@ -54,8 +54,11 @@ TEST(SweepFile, UnknownPlannerMethodSuggestsTheNearestRegisteredOne) {
 }
 
 TEST(SweepFile, UnknownAndBadPlannerOptionsNameTheirPointer) {
-  const auto issues = issues_of(sweep_with(R"([{"method": "cso", "margn": 0.05, "search": "astr"}, {"method": "cso", "margin": -1}])"));
-  EXPECT_THAT(issues, Contains(HasSubstr("/planners/0/margn: unknown option \"margn\" for method \"cso\"; did you mean \"margin\"?")));
+  const auto issues =
+      issues_of(sweep_with(R"([{"method": "cso", "margn": 0.05, "search": "astr"}, {"method": "cso", "margin": -1}])"));
+  EXPECT_THAT(
+      issues,
+      Contains(HasSubstr("/planners/0/margn: unknown option \"margn\" for method \"cso\"; did you mean \"margin\"?")));
   EXPECT_THAT(issues, Contains(HasSubstr("/planners/0/search: ")));
   EXPECT_THAT(issues, Contains(AllOf(HasSubstr("/planners/0/search: "), HasSubstr("did you mean \"astar\"?"))));
   EXPECT_THAT(issues, Contains(HasSubstr("/planners/1/margin: ")));
@@ -66,7 +69,9 @@ TEST(SweepFile, PlannerEntriesNeedAMethodAndUniqueLabels) {
   EXPECT_THAT(issues, Contains("/planners/0: missing required key \"method\""));
   EXPECT_THAT(issues, Contains("/planners/1/search: expected a number, string or boolean, got an array of 1 element"));
   issues = issues_of(sweep_with(R"([{"method": "cso", "margin": 0.05}, {"method": "cso", "margin": 0.05}])"));
-  EXPECT_THAT(issues, Contains(HasSubstr("/planners/1: planner label \"cso(margin=0.05)\" is used twice (first at /planners/0)")));
+  EXPECT_THAT(
+      issues,
+      Contains(HasSubstr("/planners/1: planner label \"cso(margin=0.05)\" is used twice (first at /planners/0)")));
   EXPECT_THAT(issues_of(sweep_with("[]")), Contains("/planners: a sweep needs at least one planner"));
 }
 
@@ -79,11 +84,13 @@ TEST(SweepFile, BadGeneratorEntries) {
       {"generator": "corridor", "params": {"width": []}, "seed": -2}
   ]})");
   EXPECT_THAT(issues, Contains("/generators/0/generator: unknown generator \"feild\"; did you mean \"field\"?"));
-  EXPECT_THAT(issues, Contains("/generators/1/params/sizemax: unknown parameter \"sizemax\"; did you mean \"size_max\"?"));
+  EXPECT_THAT(issues,
+              Contains("/generators/1/params/sizemax: unknown parameter \"sizemax\"; did you mean \"size_max\"?"));
   EXPECT_THAT(issues, Contains("/generators/1/params/obstacles/1: must be >= 0, got -1"));
   EXPECT_THAT(issues, Contains("/generators/1/params/obstacles/2: expected an integer, got 2.5"));
   EXPECT_THAT(issues, Contains(HasSubstr("/generators/1/params/robot: invalid value \"octogon\"; expected one of")));
-  EXPECT_THAT(issues, Contains(HasSubstr("/generators/2/params/size_min: size_min 2 must be <= size_max 1 (combination")));
+  EXPECT_THAT(issues,
+              Contains(HasSubstr("/generators/2/params/size_min: size_min 2 must be <= size_max 1 (combination")));
   EXPECT_THAT(issues, Contains("/generators/3/count: must be >= 1, got 0"));
   EXPECT_THAT(issues, Contains("/generators/3/params: missing required parameter \"map\" of generator \"movingai\""));
   EXPECT_THAT(issues, Contains(HasSubstr("/generators/4/params/width: an empty array gives no combination")));
@@ -102,7 +109,8 @@ TEST(SweepFile, TopLevelKeysTypesAndOptionBlocks) {
   EXPECT_THAT(issues, Contains("/repeats: must be >= 1, got 0"));
   EXPECT_THAT(issues, Contains("/sim/dt: must be > 0, got 0"));
   EXPECT_THAT(issues, Contains("/sim/max_sped: unknown key \"max_sped\"; did you mean \"max_speed\"?"));
-  EXPECT_THAT(issues, Contains(HasSubstr("/video: invalid value \"failure\"; expected one of \"none\", \"failures\", \"all\"; did you mean \"failures\"?")));
+  EXPECT_THAT(issues, Contains(HasSubstr("/video: invalid value \"failure\"; expected one of \"none\", \"failures\", "
+                                         "\"all\"; did you mean \"failures\"?")));
   EXPECT_THAT(issues, Contains("/output/width: must be >= 16, got 8"));
   EXPECT_THAT(issues, Contains(HasSubstr("/output/colour: unknown key \"colour\"")));
   EXPECT_THAT(issues, Contains("/timeout: must be > 0, got 0"));
@@ -135,7 +143,8 @@ TEST(SweepFile, ProblemsInsideAScenarioFileNameThatFile) {
   const std::string dir = fresh_dir("inner");
   write_file(dir + "/broken.json", R"({"format": "freeway/scenario@1", "name": "b", "bounds": [0, 0, 1, 1],
       "start": [0, 0], "goal": [2, 2]})");
-  write_file(dir + "/sweep.json", R"({"format": "freeway/sweep@1", "scenarios": ["broken.json"], "planners": [{"method": "cso"}]})");
+  write_file(dir + "/sweep.json",
+             R"({"format": "freeway/sweep@1", "scenarios": ["broken.json"], "planners": [{"method": "cso"}]})");
   try {
     harness::load_sweep(dir + "/sweep.json");
     FAIL() << "no error";
@@ -152,7 +161,8 @@ TEST(SweepFile, DuplicateScenarioNamesAreRejected) {
   const std::string open = read_file(scenario_file("open-space"));
   write_file(dir + "/a.json", open);
   write_file(dir + "/b.json", open);
-  write_file(dir + "/sweep.json", R"({"format": "freeway/sweep@1", "scenarios": ["*.json"], "planners": [{"method": "cso"}]})");
+  write_file(dir + "/sweep.json",
+             R"({"format": "freeway/sweep@1", "scenarios": ["*.json"], "planners": [{"method": "cso"}]})");
   // sweep.json matches its own glob and is no scenario: the loader says so, and the two
   // copies of open-space clash by name.
   try {
@@ -195,7 +205,8 @@ TEST(SweepFile, RunListOrderIdsAndLabels) {
 }
 
 TEST(SweepFile, GridParametersExpandAsACartesianProduct) {
-  const auto combos = scenarios::expand_grid(nlohmann::json::parse(R"({"a": [1, 2], "b": "x", "c": [true, false, true]})"));
+  const auto combos =
+      scenarios::expand_grid(nlohmann::json::parse(R"({"a": [1, 2], "b": "x", "c": [true, false, true]})"));
   ASSERT_EQ(combos.size(), 6u);
   EXPECT_EQ(std::get<double>(combos[0].at("a")), 1.0);
   EXPECT_EQ(std::get<bool>(combos[1].at("c")), false);
@@ -221,7 +232,8 @@ TEST(SweepFile, BundledSweepsLoad) {
 }
 
 TEST(SweepFile, DemoSweepCoversSixFamiliesAndThreePlanners) {
-  const harness::Sweep sw = harness::load_sweep((fs::path(FREEWAY_SCENARIO_DIR).parent_path() / "sweeps" / "demo.json").string());
+  const harness::Sweep sw =
+      harness::load_sweep((fs::path(FREEWAY_SCENARIO_DIR).parent_path() / "sweeps" / "demo.json").string());
   std::set<std::string> families, methods;
   for (const auto& s : sw.spec.scenarios) families.insert(s.family);
   for (const auto& p : sw.spec.planners) methods.insert(p.method);
@@ -234,8 +246,9 @@ TEST(SweepFile, SchemaKnowsEveryTopLevelKey) {
   const auto j = nlohmann::json::parse(read_file(schema.string()));
   std::set<std::string> keys;
   for (const auto& [k, v] : j.at("properties").items()) keys.insert(k);
-  EXPECT_EQ(keys, (std::set<std::string>{"format", "name", "description", "scenarios", "generators", "planners", "seeds",
-                                         "repeats", "sim", "video", "video_sample", "stills", "output", "timeout"}));
+  EXPECT_EQ(keys,
+            (std::set<std::string>{"format", "name", "description", "scenarios", "generators", "planners", "seeds",
+                                   "repeats", "sim", "video", "video_sample", "stills", "output", "timeout"}));
   EXPECT_EQ(j.value("additionalProperties", true), false);
 }
 

@@ -1,9 +1,8 @@
 // Running sweeps: one run's record, determinism across --jobs and shards, resume after
 // kill -9, recorded errors and timeouts.
+#include <fcntl.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-
-#include <fcntl.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -15,7 +14,7 @@
 #include "freeway/harness/commands.hpp"
 #include "freeway/harness/run.hpp"
 #include "freeway/harness/sweep.hpp"
-#include "sweep_test_support.hpp"
+#include "support_sweep.hpp"
 
 namespace {
 
@@ -213,9 +212,9 @@ TEST(SweepRun, AFolderWithResultsNeedsResume) {
 
 TEST(SweepRun, RunsOverTheTimeoutAreStoppedAndRecorded) {
   const std::string dir = fresh_dir("timeout");
-  write_file(dir + "/sweep.json", std::string(R"({"format": "freeway/sweep@1", "scenarios": [")") +
-                                      scenario_file("triangle-field") +
-                                      R"("], "planners": [{"method": "cso", "margin": 0.05}], "seeds": [1, 2], "stills": "none"})");
+  write_file(dir + "/sweep.json",
+             std::string(R"({"format": "freeway/sweep@1", "scenarios": [")") + scenario_file("triangle-field") +
+                 R"("], "planners": [{"method": "cso", "margin": 0.05}], "seeds": [1, 2], "stills": "none"})");
   const auto r = run_cli("sweep " + dir + "/sweep.json --out " + dir + "/out --timeout 0.001 --jobs 2");
   EXPECT_EQ(r.code, 1) << r.out;
   const auto records = by_id(dir + "/out");

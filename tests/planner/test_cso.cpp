@@ -17,7 +17,8 @@ namespace fp = freeway::planner;
 
 namespace {
 
-fw::Scenario scene(fw::Box bounds, fw::Polygon robot, std::vector<fw::Polygon> obstacles, fw::Pose start, fw::Pose goal) {
+fw::Scenario scene(fw::Box bounds, fw::Polygon robot, std::vector<fw::Polygon> obstacles, fw::Pose start,
+                   fw::Pose goal) {
   fw::Scenario s;
   s.name = "test";
   s.bounds = bounds;
@@ -69,7 +70,8 @@ TEST(CsoPlanner, PointRobotBetweenTwoSquares) {
   // (4,4)->(9,7) would cut the upper one (y = 5 at x = 5.67), so it bends at (6,5):
   // sqrt(3^2+2^2) + sqrt(2^2+1^2) + sqrt(3^2+2^2) = 2*sqrt(13) + sqrt(5) = 9.4472...
   // (below the lower square costs sqrt(10) + 2 + sqrt(45) = 11.87).
-  const auto s = scene({{0, 0}, {10, 9}}, {}, {fw::rectangle(4, 1, 2, 3), fw::rectangle(4, 5, 2, 3)}, {1, 2, 0}, {9, 7, 0});
+  const auto s =
+      scene({{0, 0}, {10, 9}}, {}, {fw::rectangle(4, 1, 2, 3), fw::rectangle(4, 5, 2, 3)}, {1, 2, 0}, {9, 7, 0});
   for (const char* search : {"astar", "dijkstra"}) {
     const fw::Plan p = run(s, {{"search", std::string(search)}});
     ASSERT_EQ(p.status, fw::PlanStatus::found) << search;
@@ -124,12 +126,13 @@ TEST(CsoPlanner, PinchBlocksTheDiagonal) {
   // Squares [2,4]^2 and [4,6]^2 touch at (4,4). From (2.5,5.5) to (5.5,2.5) the straight
   // line runs through the pinch; the path goes around either square:
   // (2.5,5.5)->(2,4)->(2,2)->(4,2)->(5.5,2.5): 2*sqrt(0.5^2 + 1.5^2) + 4.
-  const auto s = scene({{0, 0}, {8, 8}}, {}, {fw::rectangle(2, 2, 2, 2), fw::rectangle(4, 4, 2, 2)}, {2.5, 5.5, 0}, {5.5, 2.5, 0});
+  const auto s =
+      scene({{0, 0}, {8, 8}}, {}, {fw::rectangle(2, 2, 2, 2), fw::rectangle(4, 4, 2, 2)}, {2.5, 5.5, 0}, {5.5, 2.5, 0});
   fp::CsoSpace space(s, 0.0, 0.0);
   EXPECT_FALSE(space.roadmap().segment_free({2.5, 5.5}, {5.5, 2.5}));
-  EXPECT_TRUE(space.roadmap().segment_free({2.5, 5.5}, {4, 4}));   // ending at the pinch
+  EXPECT_TRUE(space.roadmap().segment_free({2.5, 5.5}, {4, 4}));  // ending at the pinch
   EXPECT_TRUE(space.roadmap().segment_free({4, 4}, {5.5, 2.5}));
-  EXPECT_TRUE(space.roadmap().segment_free({3, 5}, {5, 7}));       // through it along the wedge
+  EXPECT_TRUE(space.roadmap().segment_free({3, 5}, {5, 7}));  // through it along the wedge
   EXPECT_FALSE(space.roadmap().segment_free({3.5, 4.5}, {4.5, 3.5}));
   const fw::Plan p = run(s, {{"search", std::string("dijkstra")}});
   ASSERT_EQ(p.status, fw::PlanStatus::found);
@@ -166,8 +169,8 @@ TEST(CsoPlanner, StatusesForStartAndGoal) {
 
 TEST(CsoPlanner, WalledInGoalHasNoPath) {
   // Four overlapping bars close a frame around the goal.
-  std::vector<fw::Polygon> walls{fw::rectangle(4, 4, 4, 0.5), fw::rectangle(4, 7.5, 4, 0.5), fw::rectangle(4, 4, 0.5, 4),
-                                 fw::rectangle(7.5, 4, 0.5, 4)};
+  std::vector<fw::Polygon> walls{fw::rectangle(4, 4, 4, 0.5), fw::rectangle(4, 7.5, 4, 0.5),
+                                 fw::rectangle(4, 4, 0.5, 4), fw::rectangle(7.5, 4, 0.5, 4)};
   const auto s = scene({{0, 0}, {10, 10}}, fw::rectangle(-0.1, -0.1, 0.2, 0.2), walls, {1, 1, 0}, {6, 6, 0});
   const fw::Plan p = run(s);
   EXPECT_EQ(p.status, fw::PlanStatus::no_path);
@@ -193,7 +196,8 @@ TEST(CsoPlanner, MarginKeepsClearance) {
 }
 
 TEST(CsoPlanner, SearchAlgorithmsAgreeOrStayValid) {
-  const auto s = scene({{0, 0}, {10, 9}}, {}, {fw::rectangle(4, 1, 2, 3), fw::rectangle(4, 5, 2, 3)}, {1, 2, 0}, {9, 7, 0});
+  const auto s =
+      scene({{0, 0}, {10, 9}}, {}, {fw::rectangle(4, 1, 2, 3), fw::rectangle(4, 5, 2, 3)}, {1, 2, 0}, {9, 7, 0});
   const double best = run(s, {{"search", std::string("dijkstra")}}).length;
   EXPECT_NEAR(run(s, {{"search", std::string("astar")}}).length, best, 1e-12);
   for (const char* alg : {"bfs", "best-first"}) {
@@ -205,7 +209,8 @@ TEST(CsoPlanner, SearchAlgorithmsAgreeOrStayValid) {
 }
 
 TEST(CsoPlanner, GoalOrientationNeedsRotation) {
-  const auto s = scene({{0, 0}, {10, 10}}, fw::rectangle(-0.2, -0.1, 0.4, 0.2), {fw::rectangle(4, 4, 2, 2)}, {2, 5, 0.5}, {8, 5, 1.0});
+  const auto s = scene({{0, 0}, {10, 10}}, fw::rectangle(-0.2, -0.1, 0.4, 0.2), {fw::rectangle(4, 4, 2, 2)},
+                       {2, 5, 0.5}, {8, 5, 1.0});
   // Translation alone cannot turn the robot to the goal's orientation.
   const fw::Plan off = run(s, {{"rotation", false}});
   EXPECT_EQ(off.status, fw::PlanStatus::no_path);

@@ -115,7 +115,8 @@ int compare_queries(const std::vector<std::vector<bool>>& cells, std::mt19937& r
     EXPECT_NEAR(d.length, want, 1e-9 * (1 + want)) << where;
     EXPECT_EQ(r.path.front(), a);
     EXPECT_EQ(r.path.back(), b);
-    for (std::size_t i = 1; i < r.path.size(); ++i) EXPECT_TRUE(roadmap.segment_free(r.path[i - 1], r.path[i])) << where;
+    for (std::size_t i = 1; i < r.path.size(); ++i)
+      EXPECT_TRUE(roadmap.segment_free(r.path[i - 1], r.path[i])) << where;
   }
   return found;
 }
@@ -127,7 +128,8 @@ TEST(RectilinearUnion, MatchesClipper) {
   for (int t = 0; t < 200; ++t) {
     std::uniform_int_distribution<int> c(0, 12), w(1, 4);
     std::vector<fw::Polygon> in;
-    for (int i = 0; i < 1 + t % 30; ++i) in.push_back(fw::rectangle(c(rng) * 0.5, c(rng) * 0.5, w(rng) * 0.5, w(rng) * 0.5));
+    for (int i = 0; i < 1 + t % 30; ++i)
+      in.push_back(fw::rectangle(c(rng) * 0.5, c(rng) * 0.5, w(rng) * 0.5, w(rng) * 0.5));
     const std::vector<fw::Polygon> fast = fp::polygon_union(in);
     std::vector<fw::Polygon> with_triangle = in;
     with_triangle.push_back(fw::Polygon{{{100, 100}, {101, 100}, {100, 101}}});
@@ -212,7 +214,8 @@ TEST(CsoGridQueries, RoadmapEdgesMatchTheNaiveBuild) {
   // with the same lengths, each node's edges in increasing order of the other end.
   std::mt19937 rng(11);
   std::vector<std::vector<std::vector<bool>>> worlds;
-  for (int trial = 0; trial < 4; ++trial) worlds.push_back(random_cells(rng, 10 + 3 * trial, 8 + 2 * trial, 0.2 + 0.04 * trial));
+  for (int trial = 0; trial < 4; ++trial)
+    worlds.push_back(random_cells(rng, 10 + 3 * trial, 8 + 2 * trial, 0.2 + 0.04 * trial));
   worlds.push_back(rooms(rng, 4, 3));
   for (std::size_t i = 0; i < worlds.size(); ++i) {
     const fp::CsoSpace space(grid_world(worlds[i]), 0.0, 0.0);

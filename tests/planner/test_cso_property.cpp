@@ -56,7 +56,8 @@ Case random_case(std::mt19937& rng, int index) {
     // Unit grid cells with a point robot: shared edges, collinear corners and pinches.
     for (int x = 0; x < 8; ++x)
       for (int y = 0; y < 8; ++y)
-        if (unit(rng) < (index % 16 == 8 ? 0.5 : 0.35)) s.obstacles.push_back({"cell", fw::rectangle(1 + x, 1 + y, 1, 1), {}});
+        if (unit(rng) < (index % 16 == 8 ? 0.5 : 0.35))
+          s.obstacles.push_back({"cell", fw::rectangle(1 + x, 1 + y, 1, 1), {}});
     if (index % 8 == 4) s.robot.polygon = fw::rectangle(-0.2, -0.2, 0.4, 0.4);  // overlapping grown cells
   } else {
     std::uniform_real_distribution<double> pos(1.5, 8.5);

@@ -36,7 +36,9 @@ std::vector<std::string> corpus_files() {
   return files;
 }
 
-std::string stem(const std::string& path) { return std::filesystem::path(path).stem().string(); }
+std::string stem(const std::string& path) {
+  return std::filesystem::path(path).stem().string();
+}
 
 using Case = std::tuple<std::string, std::string>;  // file, method
 
@@ -45,11 +47,27 @@ using Case = std::tuple<std::string, std::string>;  // file, method
 TEST(DegenerateCorpus, HoldsEveryKindOfCase) {
   std::set<std::string> names;
   for (const std::string& f : corpus_files()) names.insert(stem(f));
-  for (const char* name : {"shared-edge-wall", "shared-edge-detour", "nested", "overlapping", "pinch-point-robot",
-                           "pinch-square-robot", "pinch-hourglass", "collinear-repeated", "sliver-wall",
-                           "sliver-needle", "huge-coordinates", "huge-world", "tiny-scale", "tiny-at-huge",
-                           "robot-larger-than-world", "start-on-boundary", "start-on-edge-point-robot",
-                           "start-equals-goal", "goal-enclosed", "goal-enclosed-shared-edges", "exact-fit"}) {
+  for (const char* name : {"shared-edge-wall",
+                           "shared-edge-detour",
+                           "nested",
+                           "overlapping",
+                           "pinch-point-robot",
+                           "pinch-square-robot",
+                           "pinch-hourglass",
+                           "collinear-repeated",
+                           "sliver-wall",
+                           "sliver-needle",
+                           "huge-coordinates",
+                           "huge-world",
+                           "tiny-scale",
+                           "tiny-at-huge",
+                           "robot-larger-than-world",
+                           "start-on-boundary",
+                           "start-on-edge-point-robot",
+                           "start-equals-goal",
+                           "goal-enclosed",
+                           "goal-enclosed-shared-edges",
+                           "exact-fit"}) {
     EXPECT_TRUE(names.count(name)) << name << ".json is missing from " << corpus_dir();
   }
 }

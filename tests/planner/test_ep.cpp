@@ -125,7 +125,7 @@ TEST(EpGraph, VertexEdgeIsAParabola) {
         EXPECT_NEAR(s->clearance, (d * d + (lambda - l1) * (lambda - l1)) / (2 * d), 1e-6);
         const double cos_a = dot(o - p3, Vec2{0, -1}) / distance(o, p3);
         EXPECT_NEAR(s->clearance, d / (1 + cos_a), 1e-6);
-        EXPECT_NEAR(o.y - 1, s->clearance, 1e-9);  // equidistant from the edge ...
+        EXPECT_NEAR(o.y - 1, s->clearance, 1e-9);          // equidistant from the edge ...
         EXPECT_NEAR(distance(o, p3), s->clearance, 1e-9);  // ... and the vertex
         if (std::abs(lambda - l1) < 1e-12) {
           apex = true;
@@ -252,12 +252,12 @@ TEST(EpGraph, OverlappingTouchingAndOutsideObstaclesAreUnioned) {
   EpRegion r;
   r.box = {{0, 0}, {10, 10}};
   r.obstacles = {
-      rectangle(2, 2, 3, 3), rectangle(4, 4, 3, 3),  // overlapping
-      rectangle(7, 1, 1, 1), rectangle(8, 1, 1, 1),  // sharing an edge
-      rectangle(1, 7, 1, 1), rectangle(2, 8, 1, 1),  // touching at a corner
-      rectangle(5, 8, 1, 1), rectangle(5.5, 9, 1, 0.5),  // a corner on an edge
-      rectangle(-2, 4, 3, 1),                        // through the wall
-      rectangle(9.5, -5, 20, 20),                    // mostly outside the world
+      rectangle(2, 2, 3, 3),      rectangle(4, 4, 3, 3),      // overlapping
+      rectangle(7, 1, 1, 1),      rectangle(8, 1, 1, 1),      // sharing an edge
+      rectangle(1, 7, 1, 1),      rectangle(2, 8, 1, 1),      // touching at a corner
+      rectangle(5, 8, 1, 1),      rectangle(5.5, 9, 1, 0.5),  // a corner on an edge
+      rectangle(-2, 4, 3, 1),                                 // through the wall
+      rectangle(9.5, -5, 20, 20),                             // mostly outside the world
   };
   const EpGraph g(r, {});
   expect_samples_exact(r, g);

@@ -15,9 +15,7 @@ TEST(EpChecker, EveryBundledEpPlanKeepsItsReportedClearanceUnderTheExactCheck) {
   ASSERT_NE(info, nullptr);
   int checked = 0;
   for (const auto& e : std::filesystem::directory_iterator(FREEWAY_SCENARIO_DIR)) {
-    if (e.path().extension() != ".json" ||
-        e.path().filename().string().find("schema") != std::string::npos)
-      continue;
+    if (e.path().extension() != ".json" || e.path().filename().string().find("schema") != std::string::npos) continue;
     const Scenario s = scenarios::load_scenario(e.path().string());
     for (const std::string objective : {"shortest", "max-clearance", "weighted"}) {
       ParamMap overrides{{"objective", objective}};
@@ -31,8 +29,7 @@ TEST(EpChecker, EveryBundledEpPlanKeepsItsReportedClearanceUnderTheExactCheck) {
       EXPECT_TRUE(c.collision_free) << s.name << " " << objective;
       // Rotations are bounded conservatively by at most the arc tolerance (1e-3 m).
       EXPECT_GE(c.min_clearance, *p.min_clearance - (c.exact ? 1e-9 : 1e-3))
-          << s.name << " " << objective << ": check " << c.min_clearance << " vs reported "
-          << *p.min_clearance;
+          << s.name << " " << objective << ": check " << c.min_clearance << " vs reported " << *p.min_clearance;
       ++checked;
     }
   }

@@ -198,7 +198,8 @@ TEST(EpPlanner, FoundPlanIsWellFormed) {
     for (std::size_t i = 0; i < p.waypoints.size(); ++i) {
       // The profile is the reference point's clearance.
       const Vec2 q = p.waypoints[i].position();
-      const double brute = std::min({q.x, 20 - q.x, q.y, 10 - q.y, point_boundary_distance(q, s.obstacles[0].polygon).distance});
+      const double brute =
+          std::min({q.x, 20 - q.x, q.y, 10 - q.y, point_boundary_distance(q, s.obstacles[0].polygon).distance});
       EXPECT_NEAR(p.clearance_profile[i].second, brute, 1e-9);
     }
   }
@@ -233,8 +234,10 @@ TEST(EpPlanner, ObjectivesChooseTheirRoutes) {
     const Plan p = planner.plan(s, o);
     expect_well_formed(s, p);
     EXPECT_EQ(p.search, alg);
-    if (std::string(alg) == "dijkstra") EXPECT_NEAR(p.length, shortest.length, 1e-9);
-    else EXPECT_GE(p.length, shortest.length - 1e-9);
+    if (std::string(alg) == "dijkstra")
+      EXPECT_NEAR(p.length, shortest.length, 1e-9);
+    else
+      EXPECT_GE(p.length, shortest.length - 1e-9);
   }
 }
 
@@ -275,8 +278,9 @@ TEST(EpPlanner, FixedModeLetsALongRobotThrough) {
   EpPlanner planner;
   // A corridor of width 1 (y in [4.5, 5.5]) and a robot 3 m long, 0.4 m wide along x:
   // its radius (1.5) rules out rotate-anywhere, the C-space of its fixed heading does not.
-  const Scenario s = make_scenario({{0, 0}, {20, 10}}, {2, 5, 0}, {18, 5, 0.5},
-                                   {rectangle(0, 0, 20, 4.5), rectangle(0, 5.5, 20, 4.5)}, rectangle(-1.5, -0.2, 3, 0.4));
+  const Scenario s =
+      make_scenario({{0, 0}, {20, 10}}, {2, 5, 0}, {18, 5, 0.5}, {rectangle(0, 0, 20, 4.5), rectangle(0, 5.5, 20, 4.5)},
+                    rectangle(-1.5, -0.2, 3, 0.4));
   EXPECT_EQ(planner.plan(s, options("shortest", "rotate-anywhere")).status, PlanStatus::invalid_start);
   const Plan p = planner.plan(s, options("shortest", "fixed", 0.1));
   ASSERT_TRUE(p.found()) << p.message;
@@ -310,8 +314,8 @@ TEST(EpPlanner, GeometryAndOptions) {
   EXPECT_EQ(info.name, "ep");
   std::vector<std::string> names;
   for (const ParamSpec& ps : info.params) names.push_back(ps.name);
-  EXPECT_EQ(names, (std::vector<std::string>{"objective", "search", "margin", "clearance_weight", "arc_tolerance", "mode",
-                                             "rotation_weight", "geometry"}));
+  EXPECT_EQ(names, (std::vector<std::string>{"objective", "search", "margin", "clearance_weight", "arc_tolerance",
+                                             "mode", "rotation_weight", "geometry"}));
   const ParamMap resolved = resolve_options(info, {}, {{"objective", std::string("max-clearance")}});
   EXPECT_EQ(param_string(resolved, "objective", ""), "max-clearance");
   EXPECT_EQ(param_string(resolved, "mode", ""), "rotate-anywhere");
@@ -392,7 +396,8 @@ TEST(EpPlanner, RandomScenesKeepTheReportedClearance) {
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> u(0, 1);
   const std::vector<Polygon> robots = {Polygon{}, rectangle(-0.2, -0.1, 0.4, 0.2),
-                                       Polygon{{{-0.3, -0.2}, {0.3, -0.2}, {0.0, 0.3}}}, rectangle(-0.6, -0.1, 0.9, 0.2)};
+                                       Polygon{{{-0.3, -0.2}, {0.3, -0.2}, {0.0, 0.3}}},
+                                       rectangle(-0.6, -0.1, 0.9, 0.2)};
   int found = 0;
   for (int scene = 0; scene < 40; ++scene) {
     std::vector<Polygon> obstacles;

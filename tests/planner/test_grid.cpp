@@ -243,10 +243,10 @@ TEST(GridSearch, MatchesReferenceOnRandomGrids) {
     for (int q = 0; q < 10; ++q) {
       const std::pair<int, int> s{xs(rng), ys(rng)}, t{xs(rng), ys(rng)};
       const auto ref = reference_distances(g, s.first, s.second);
-      const double want = g.blocked(s.first, s.second) ? std::numeric_limits<double>::infinity()
-                                                        : ref[g.index(t.first, t.second)];
-      for (SearchAlgorithm a : {SearchAlgorithm::astar, SearchAlgorithm::dijkstra, SearchAlgorithm::bfs,
-                                SearchAlgorithm::best_first}) {
+      const double want =
+          g.blocked(s.first, s.second) ? std::numeric_limits<double>::infinity() : ref[g.index(t.first, t.second)];
+      for (SearchAlgorithm a :
+           {SearchAlgorithm::astar, SearchAlgorithm::dijkstra, SearchAlgorithm::bfs, SearchAlgorithm::best_first}) {
         GridPath p = find_grid_path(graph, s, t, a, ws);
         if (want == std::numeric_limits<double>::infinity()) {
           EXPECT_TRUE(p.cells.empty()) << to_string(a);

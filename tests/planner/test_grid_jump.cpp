@@ -44,7 +44,7 @@ void expect_allowed_moves(const GridGraph& g, const GridPath& p) {
     const std::size_t u = static_cast<std::size_t>(p.cells[i - 1].second) * static_cast<std::size_t>(g.width()) +
                           static_cast<std::size_t>(p.cells[i - 1].first);
     ASSERT_TRUE((g.moves(u) >> d) & 1u) << "move " << d << " from (" << p.cells[i - 1].first << ", "
-                                         << p.cells[i - 1].second << ")";
+                                        << p.cells[i - 1].second << ")";
     ASSERT_EQ(p.chain_code[i - 1], static_cast<char>('0' + d));
   }
 }

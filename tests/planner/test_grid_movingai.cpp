@@ -38,8 +38,8 @@ TEST_P(MovingAI, GridAStarMatchesEveryOptimum) {
   const std::filesystem::path map_path = dir / (GetParam() + ".map");
   const std::filesystem::path scen_path = dir / (GetParam() + ".map.scen");
   if (!std::filesystem::is_regular_file(map_path) || !std::filesystem::is_regular_file(scen_path))
-    GTEST_SKIP() << "MovingAI data not found in " << dir
-                 << " (set FREEWAY_MOVINGAI_DIR to the folder with " << GetParam() << ".map)";
+    GTEST_SKIP() << "MovingAI data not found in " << dir << " (set FREEWAY_MOVINGAI_DIR to the folder with "
+                 << GetParam() << ".map)";
 
   const scenarios::GridMap map = scenarios::read_movingai_map(map_path.string());
   const std::vector<scenarios::MovingAIQuery> queries = scenarios::read_movingai_scen(scen_path.string());
@@ -63,12 +63,12 @@ TEST_P(MovingAI, GridAStarMatchesEveryOptimum) {
     // value may also be off by the rounding to float, at most one float step at that
     // magnitude (3e-5 at 300); two different grid lengths of these sizes differ by
     // orders of magnitude more.
-    const double float_step = std::nextafter(static_cast<float>(q.optimal_length), 1e30f) -
-                              static_cast<float>(q.optimal_length);
+    const double float_step =
+        std::nextafter(static_cast<float>(q.optimal_length), 1e30f) - static_cast<float>(q.optimal_length);
     const bool ok = !p.cells.empty() && error <= q.optimal_tolerance + float_step + 1e-9;
     EXPECT_TRUE(ok) << scen_path.filename().string() << ":" << q.line << ": (" << q.sx << "," << q.sy << ") -> ("
-                    << q.gx << "," << q.gy << ") length " << p.length << ", optimal " << q.optimal_length
-                    << " +- " << q.optimal_tolerance;
+                    << q.gx << "," << q.gy << ") length " << p.length << ", optimal " << q.optimal_length << " +- "
+                    << q.optimal_tolerance;
     if (ok) ++matched;
     if (strict) ++matched_strictly;
     if (!p.cells.empty()) {
@@ -85,9 +85,9 @@ TEST_P(MovingAI, GridAStarMatchesEveryOptimum) {
     }
   }
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-  std::cout << "[ MovingAI ] " << GetParam() << ": " << matched << "/" << queries.size()
-            << " optima matched (" << matched_strictly << " within the printed precision alone); Dijkstra agreed on "
-            << dijkstra_checked << " checked; " << ms << " ms\n";
+  std::cout << "[ MovingAI ] " << GetParam() << ": " << matched << "/" << queries.size() << " optima matched ("
+            << matched_strictly << " within the printed precision alone); Dijkstra agreed on " << dijkstra_checked
+            << " checked; " << ms << " ms\n";
   RecordProperty("matched", std::to_string(matched) + "/" + std::to_string(queries.size()));
   RecordProperty("matched_printed_precision", std::to_string(matched_strictly) + "/" + std::to_string(queries.size()));
   EXPECT_EQ(matched, queries.size());

@@ -95,10 +95,10 @@ TEST(GridPlanner, OpenSpaceStraightLine) {
 
 TEST(GridPlanner, WallWithGapPointRobot) {
   // A wall at x in [4, 5] with a gap y in [4.5, 5.5].
-  Scenario s = make_scenario({{0, 0}, {10, 10}}, {1, 1, 0}, {9, 9, 0},
-                             {rectangle(4, 0, 1, 4.5), rectangle(4, 5.5, 1, 4.5)});
-  for (SearchAlgorithm a : {SearchAlgorithm::astar, SearchAlgorithm::dijkstra, SearchAlgorithm::bfs,
-                            SearchAlgorithm::best_first}) {
+  Scenario s =
+      make_scenario({{0, 0}, {10, 10}}, {1, 1, 0}, {9, 9, 0}, {rectangle(4, 0, 1, 4.5), rectangle(4, 5.5, 1, 4.5)});
+  for (SearchAlgorithm a :
+       {SearchAlgorithm::astar, SearchAlgorithm::dijkstra, SearchAlgorithm::bfs, SearchAlgorithm::best_first}) {
     GridPlanOptions o;
     o.resolution = 0.25;
     o.search = a;
@@ -159,9 +159,9 @@ TEST(GridPlanner, TouchingAnObstacleIsAllowed) {
 }
 
 TEST(GridPlanner, WalledInGoalIsNoPath) {
-  Scenario s = make_scenario({{0, 0}, {10, 10}}, {1, 1, 0}, {7.5, 7.5, 0},
-                             {rectangle(6, 6, 3, 0.2), rectangle(6, 8.8, 3, 0.2), rectangle(6, 6, 0.2, 3),
-                              rectangle(8.8, 6, 0.2, 3)});
+  Scenario s = make_scenario(
+      {{0, 0}, {10, 10}}, {1, 1, 0}, {7.5, 7.5, 0},
+      {rectangle(6, 6, 3, 0.2), rectangle(6, 8.8, 3, 0.2), rectangle(6, 6, 0.2, 3), rectangle(8.8, 6, 0.2, 3)});
   GridPlanResult r = plan_grid(s, GridPlanOptions{});
   EXPECT_EQ(r.plan.status, PlanStatus::no_path);
   EXPECT_TRUE(r.path.cells.empty());
@@ -269,8 +269,8 @@ TEST(GridPlanner, SmallestGap) {
 TEST(GridPlanner, AutomaticResolutionResolvesANarrowPassage) {
   // A point robot and a 0.1 m slot in a wall across a 20 m world: L/200 = 0.1 would
   // leave no free cell in the slot.
-  Scenario s = make_scenario({{0, 0}, {20, 6}}, {1, 3, 0}, {19, 3, 0},
-                             {rectangle(9, 0, 1, 2.95), rectangle(9, 3.05, 1, 2.95)});
+  Scenario s =
+      make_scenario({{0, 0}, {20, 6}}, {1, 3, 0}, {19, 3, 0}, {rectangle(9, 0, 1, 2.95), rectangle(9, 3.05, 1, 2.95)});
   const auto pieces = c_obstacle_pieces(s, 0.0, 0.0);
   EXPECT_NEAR(default_resolution(s, pieces), 0.1 / 4, 1e-9);
   GridPlanResult r = plan_grid(s, GridPlanOptions{});

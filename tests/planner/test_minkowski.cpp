@@ -128,7 +128,8 @@ TEST(MinkowskiNonConvex, UShapeWithSquareRobotFillsTheSlot) {
 TEST(MinkowskiNonConvex, HolesComeBackClockwise) {
   // A ring-shaped obstacle (a C closed but for a thin cut) grown by a small square:
   // the cut closes and the middle stays free as a clockwise hole.
-  const fw::Polygon c{{{0, 0}, {4, 0}, {4, 4}, {2.05, 4}, {2.05, 3}, {3, 3}, {3, 1}, {1, 1}, {1, 3}, {1.95, 3}, {1.95, 4}, {0, 4}}};
+  const fw::Polygon c{
+      {{0, 0}, {4, 0}, {4, 4}, {2.05, 4}, {2.05, 3}, {3, 3}, {3, 1}, {1, 1}, {1, 3}, {1.95, 3}, {1.95, 4}, {0, 4}}};
   const auto rings = fp::cso(c, fw::rectangle(-0.1, -0.1, 0.2, 0.2), 0.0);
   ASSERT_EQ(rings.size(), 2u);
   int holes = 0;
@@ -167,7 +168,8 @@ TEST(MinkowskiNonConvex, PiecewiseSumMatchesPolygonSum) {
   const fw::Polygon a = random_star(rng, 40, 3.0, {1, 1});
   const fw::Polygon b = random_star(rng, 9, 1.0, {0, 0});
   const auto s1 = fp::minkowski_sum(a, b);
-  const auto s2 = fp::minkowski_sum_pieces(fw::convex_decomposition(fw::normalize(a)), fw::convex_decomposition(fw::normalize(b)));
+  const auto s2 =
+      fp::minkowski_sum_pieces(fw::convex_decomposition(fw::normalize(a)), fw::convex_decomposition(fw::normalize(b)));
   double a1 = 0, a2 = 0;
   for (const auto& r : s1) a1 += fw::signed_area(r);
   for (const auto& r : s2) a2 += fw::signed_area(r);
@@ -223,7 +225,8 @@ TEST(MinkowskiNonConvex, ReducedConvolutionAgreesWithSampledOverlap) {
     // Same set as the union of piecewise sums.
     double area_r = 0, area_p = 0;
     for (const auto& r : rings) area_r += fw::signed_area(r);
-    for (const auto& r : fp::minkowski_sum_pieces(fw::convex_decomposition(fw::normalize(a)), fw::convex_decomposition(fw::normalize(b))))
+    for (const auto& r : fp::minkowski_sum_pieces(fw::convex_decomposition(fw::normalize(a)),
+                                                  fw::convex_decomposition(fw::normalize(b))))
       area_p += fw::signed_area(r);
     EXPECT_NEAR(area_r, area_p, 1e-9 * area_p);
   }

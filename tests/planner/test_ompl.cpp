@@ -45,7 +45,9 @@ fw::ParamMap quick(const std::string& method) {
   return o;
 }
 
-double wrap(double a) { return std::remainder(a, 2.0 * M_PI); }
+double wrap(double a) {
+  return std::remainder(a, 2.0 * M_PI);
+}
 
 /// The plan is made of pure motions from the start to the goal, its length is the
 /// translation plus the weighted rotation, and the exact check accepts it with at least
@@ -184,8 +186,8 @@ TEST(OmplPlanners, InvalidStartGoalAndTimeout) {
   EXPECT_EQ(p.status, fw::PlanStatus::timeout);
   EXPECT_NE(p.message.find("500 iterations"), std::string::npos) << p.message;
   p = fp::run_planner(*fp::find_planner("ompl-bitstar"), walled,
-                           fp::resolve_options(*fp::find_planner("ompl-bitstar"), walled.planner,
-                                               {{"node_budget", 300.0}, {"time_limit", 60.0}}));
+                      fp::resolve_options(*fp::find_planner("ompl-bitstar"), walled.planner,
+                                          {{"node_budget", 300.0}, {"time_limit", 60.0}}));
   EXPECT_EQ(p.status, fw::PlanStatus::timeout);
   EXPECT_NE(p.message.find("node budget of 300"), std::string::npos) << p.message;
 }

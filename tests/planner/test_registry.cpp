@@ -46,7 +46,8 @@ TEST(Registry, HoldsTheCsoPlanner) {
   EXPECT_EQ(names.back(), "node_budget");
   // Names are unique across the registry.
   for (std::size_t i = 0; i < fp::registry().size(); ++i)
-    for (std::size_t j = i + 1; j < fp::registry().size(); ++j) EXPECT_NE(fp::registry()[i].name, fp::registry()[j].name);
+    for (std::size_t j = i + 1; j < fp::registry().size(); ++j)
+      EXPECT_NE(fp::registry()[i].name, fp::registry()[j].name);
 }
 
 TEST(Registry, DefaultsAreDeclared) {
@@ -72,7 +73,8 @@ TEST(Registry, OverridesBeatScenarioDefaultsWhichBeatDeclaredOnes) {
 }
 
 TEST(Registry, ScenarioKeysForOtherPlannersAreIgnored) {
-  const fw::ParamMap scenario{{"method", std::string("grid")}, {"objective", std::string("length")}, {"resolution", 0.1}};
+  const fw::ParamMap scenario{
+      {"method", std::string("grid")}, {"objective", std::string("length")}, {"resolution", 0.1}};
   const fw::ParamMap o = fp::resolve_options(cso(), scenario, {});
   EXPECT_EQ(o.count("method"), 0u);
   EXPECT_EQ(o.count("resolution"), 0u);
@@ -106,8 +108,9 @@ TEST(Registry, KindsChoicesAndRangesAreChecked) {
 }
 
 TEST(Registry, TextValuesAreParsed) {
-  const fw::ParamMap o = fp::resolve_options(cso(), {}, {{"margin", std::string("0.25")}, {"geometry", std::string("true")},
-                                                         {"alternatives", std::string("2")}});
+  const fw::ParamMap o = fp::resolve_options(
+      cso(), {},
+      {{"margin", std::string("0.25")}, {"geometry", std::string("true")}, {"alternatives", std::string("2")}});
   EXPECT_EQ(std::get<double>(o.at("margin")), 0.25);
   EXPECT_EQ(std::get<bool>(o.at("geometry")), true);
   EXPECT_EQ(std::get<double>(o.at("alternatives")), 2.0);

@@ -88,7 +88,8 @@ double rotation_cost(const fw::Plan& p, double w) {
   return L;
 }
 
-fw::Scenario scene(fw::Box bounds, fw::Polygon robot, std::vector<fw::Polygon> obstacles, fw::Pose start, fw::Pose goal) {
+fw::Scenario scene(fw::Box bounds, fw::Polygon robot, std::vector<fw::Polygon> obstacles, fw::Pose start,
+                   fw::Pose goal) {
   fw::Scenario s;
   s.name = "test";
   s.bounds = bounds;
@@ -294,7 +295,8 @@ TEST(Se2, DeclaredParameters) {
   EXPECT_THROW(fp::resolve_options(*info, {}, {{"rotation_weight", -2.0}}), std::invalid_argument);
   EXPECT_THROW(fp::resolve_options(*info, {}, {{"rotation", std::string("yes")}}), std::invalid_argument);
   // Strings from command lines and sweep files.
-  const fw::ParamMap m = fp::resolve_options(*info, {}, {{"rotation", std::string("false")}, {"theta_slices", std::string("16")}});
+  const fw::ParamMap m =
+      fp::resolve_options(*info, {}, {{"rotation", std::string("false")}, {"theta_slices", std::string("16")}});
   EXPECT_EQ(std::get<bool>(m.at("rotation")), false);
   EXPECT_EQ(std::get<double>(m.at("theta_slices")), 16.0);
 }

@@ -15,8 +15,8 @@ using namespace freeway::planner;
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr SearchAlgorithm kAll[] = {SearchAlgorithm::dijkstra, SearchAlgorithm::astar,
-                                    SearchAlgorithm::bfs, SearchAlgorithm::best_first};
+constexpr SearchAlgorithm kAll[] = {SearchAlgorithm::dijkstra, SearchAlgorithm::astar, SearchAlgorithm::bfs,
+                                    SearchAlgorithm::best_first};
 
 /// A random graph whose weights are at least the Euclidean distance between the
 /// endpoints (so the A* heuristic is admissible). Edges are unique and loop-free.
@@ -82,8 +82,8 @@ bool loopless(const std::vector<std::size_t>& path) {
   return s.size() == path.size();
 }
 
-void all_simple_paths(const AdjacencyGraph& g, std::size_t u, std::size_t goal, std::vector<char>& on,
-                      double cost, std::vector<double>& out) {
+void all_simple_paths(const AdjacencyGraph& g, std::size_t u, std::size_t goal, std::vector<char>& on, double cost,
+                      std::vector<double>& out) {
   if (u == goal) {
     out.push_back(cost);
     return;
@@ -101,7 +101,8 @@ void all_simple_paths(const AdjacencyGraph& g, std::size_t u, std::size_t goal, 
 struct Line {
   std::size_t n;
   std::size_t node_count() const { return n; }
-  template <class F> void for_each_neighbor(std::size_t u, F&& f) const {
+  template <class F>
+  void for_each_neighbor(std::size_t u, F&& f) const {
     if (u > 0) f(u - 1, 2.0);
     if (u + 1 < n) f(u + 1, 2.0);
   }
@@ -112,7 +113,8 @@ struct Line {
 /// cost (admissible) but exceeds 1 + h(2) = 1 (inconsistent).
 struct Inconsistent {
   std::size_t node_count() const { return 4; }
-  template <class F> void for_each_neighbor(std::size_t u, F&& f) const {
+  template <class F>
+  void for_each_neighbor(std::size_t u, F&& f) const {
     static const std::vector<std::vector<std::pair<std::size_t, double>>> adj = {
         {{1, 1.0}, {2, 4.0}}, {{0, 1.0}, {2, 1.0}}, {{0, 4.0}, {1, 1.0}, {3, 5.0}}, {{2, 5.0}}};
     for (auto [v, w] : adj[u]) f(v, w);
@@ -242,10 +244,10 @@ TEST(Search, BestFirstFindsAValidPathWhenReachable) {
 TEST(Search, BestFirstFollowsTheHeuristicOnly) {
   // 0 -> 1 is cheap but leads away from the goal; 0 -> 2 is expensive but close to it.
   AdjacencyGraph g;
-  g.add_node({0, 0});    // 0 start
-  g.add_node({-1, 0});   // 1
-  g.add_node({4, 0});    // 2
-  g.add_node({5, 0});    // 3 goal
+  g.add_node({0, 0});   // 0 start
+  g.add_node({-1, 0});  // 1
+  g.add_node({4, 0});   // 2
+  g.add_node({5, 0});   // 3 goal
   g.add_edge(0, 1, 1.0);
   g.add_edge(1, 3, 6.0);
   g.add_edge(0, 2, 100.0);
@@ -373,8 +375,7 @@ TEST(KShortestPaths, MatchesEnumerationOfSimplePaths) {
         std::sort(all.begin(), all.end());
         for (std::size_t k : {1u, 3u, 10u}) {
           auto paths = k_shortest_paths(g, s, t, k);
-          ASSERT_EQ(paths.size(), std::min(k, all.size()))
-              << "trial " << trial << " " << s << "->" << t << " k=" << k;
+          ASSERT_EQ(paths.size(), std::min(k, all.size())) << "trial " << trial << " " << s << "->" << t << " k=" << k;
           std::set<std::vector<std::size_t>> distinct;
           for (std::size_t i = 0; i < paths.size(); ++i) {
             const SearchResult& p = paths[i];

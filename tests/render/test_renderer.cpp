@@ -4,7 +4,7 @@
 #include <numbers>
 
 #include "freeway/render/renderer.hpp"
-#include "scenes.hpp"
+#include "support_scenes.hpp"
 
 using namespace freeway;
 using namespace freeway::render;
@@ -80,13 +80,13 @@ TEST(Renderer, LayersLandOnTheirWorldPoints) {
   const Image img = r.render(f);
   const Camera cam = r.camera(f);
 
-  EXPECT_EQ(at_world(img, cam, {2.0, 1.6}), rgb(pal.obstacle));      // inside the box
-  EXPECT_EQ(at_world(img, cam, {7.0, 5.0}), rgb(pal.obstacle));      // U, left arm
-  EXPECT_EQ(at_world(img, cam, {9.0, 2.0}), rgb(pal.obstacle));      // U, bottom
-  EXPECT_EQ(at_world(img, cam, {14.0, 5.0}), rgb(pal.obstacle));     // U from its outline
+  EXPECT_EQ(at_world(img, cam, {2.0, 1.6}), rgb(pal.obstacle));   // inside the box
+  EXPECT_EQ(at_world(img, cam, {7.0, 5.0}), rgb(pal.obstacle));   // U, left arm
+  EXPECT_EQ(at_world(img, cam, {9.0, 2.0}), rgb(pal.obstacle));   // U, bottom
+  EXPECT_EQ(at_world(img, cam, {14.0, 5.0}), rgb(pal.obstacle));  // U from its outline
   EXPECT_EQ(at_world(img, cam, {18.0, 6.5}), rgb(pal.obstacle));
-  EXPECT_EQ(at_world(img, cam, {10.0, 9.0}), rgb(pal.path));         // on the path: yellow
-  EXPECT_EQ(at_world(img, cam, {4.5, 5.0}), rgb(pal.background));   // free space
+  EXPECT_EQ(at_world(img, cam, {10.0, 9.0}), rgb(pal.path));       // on the path: yellow
+  EXPECT_EQ(at_world(img, cam, {4.5, 5.0}), rgb(pal.background));  // free space
   // Inside the notches (outside the obstacles): a fan over the outline would cover these.
   EXPECT_EQ(at_world(img, cam, {9.0, 5.0}), rgb(pal.background));
   EXPECT_EQ(at_world(img, cam, {9.8, 6.5}), rgb(pal.background));
@@ -118,8 +118,8 @@ TEST(Renderer, MsaaGivesIntermediateColoursOnDiagonalEdges) {
     for (int y = 0; y < img.height; ++y) {
       for (int x = 0; x < img.width; ++x) {
         const Rgb c = img.at(x, y);
-        if (c != rgb(p.background) && c != rgb(p.path) && c != rgb(p.path_edge) &&
-            c != rgb(p.letterbox) && c != rgb(p.bounds)) {
+        if (c != rgb(p.background) && c != rgb(p.path) && c != rgb(p.path_edge) && c != rgb(p.letterbox) &&
+            c != rgb(p.bounds)) {
           ++count;
         }
       }
@@ -351,8 +351,7 @@ TEST_P(CacheTest, CachedStaticLayersGiveTheSameImage) {
   // A run with moving, appearing and vanishing dynamic layers and one change of the
   // static layers (the path) half way.
   for (int k = 0; k < 10; ++k) {
-    f.path = k < 5 ? std::vector<Pose>{{1, 9, 0}, {19, 9, 0}}
-                   : std::vector<Pose>{{1, 8, 0}, {19, 8.5, 0}};
+    f.path = k < 5 ? std::vector<Pose>{{1, 9, 0}, {19, 9, 0}} : std::vector<Pose>{{1, 8, 0}, {19, 8.5, 0}};
     if (k == 3 || k == 7) {
       f.robot_pose.reset();
       f.trail.clear();
@@ -363,8 +362,10 @@ TEST_P(CacheTest, CachedStaticLayersGiveTheSameImage) {
       f.robot_pose = Pose{1.0 + 2.0 * k, 9.0 - 0.5 * k, 0.3 * k};
       f.trail = {{1, 9, 0}, {2, 8, 0}, *f.robot_pose};
       f.overlay_lines = {"frame " + std::to_string(k)};
-      if (k % 2) f.contacts = {{1.5 + 2.0 * k, 9.0 - 0.5 * k}};
-      else f.contacts.clear();
+      if (k % 2)
+        f.contacts = {{1.5 + 2.0 * k, 9.0 - 0.5 * k}};
+      else
+        f.contacts.clear();
       f.clearance_witness = std::pair{f.robot_pose->position(), Vec2{3, 3}};
     }
     const Image x = a.render(f), y = b.render(f);

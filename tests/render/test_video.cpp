@@ -8,7 +8,7 @@
 
 #include "freeway/render/renderer.hpp"
 #include "freeway/render/video.hpp"
-#include "scenes.hpp"
+#include "support_scenes.hpp"
 
 using namespace freeway;
 using namespace freeway::render;
@@ -17,8 +17,7 @@ namespace fs = std::filesystem;
 namespace {
 
 fs::path temp_dir(const std::string& name) {
-  const fs::path p = fs::temp_directory_path() / ("freeway-render-" + name + "-" +
-                                                  std::to_string(::getpid()));
+  const fs::path p = fs::temp_directory_path() / ("freeway-render-" + name + "-" + std::to_string(::getpid()));
   fs::remove_all(p);
   fs::create_directories(p);
   return p;
@@ -58,8 +57,8 @@ TEST(FrameSchedule, PicksTheNearestSample) {
   const auto frames = frame_schedule(201, 0.01, 30.0);
   ASSERT_EQ(frames.size(), 61u);
   EXPECT_EQ(frames[0].sample, 0u);
-  EXPECT_EQ(frames[1].sample, 3u);   // t = 0.0333
-  EXPECT_EQ(frames[2].sample, 7u);   // t = 0.0667
+  EXPECT_EQ(frames[1].sample, 3u);  // t = 0.0333
+  EXPECT_EQ(frames[2].sample, 7u);  // t = 0.0667
   EXPECT_EQ(frames[30].sample, 100u);
   EXPECT_EQ(frames[60].sample, 200u);
   EXPECT_DOUBLE_EQ(frames[60].time, 2.0);
@@ -105,7 +104,8 @@ TEST(VideoWriter, VideoHasTheExpectedFrameCountAndDuration) {
   }
   const std::string probe =
       run("ffprobe -v error -count_frames -select_streams v:0 "
-          "-show_entries stream=nb_read_frames,duration -of csv=p=0 '" + out + "'");
+          "-show_entries stream=nb_read_frames,duration -of csv=p=0 '" +
+          out + "'");
   // "duration,nb_read_frames"
   double duration = 0;
   int frames = 0;
@@ -124,9 +124,10 @@ TEST(VideoWriter, OddSizesArePadded) {
     for (int i = 0; i < 5; ++i) video.write(Image(75, 41, {uint8_t(i * 50), 0, 0}));
     video.close();
   }
-  const std::string probe = run("ffprobe -v error -count_frames -select_streams v:0 "
-                                "-show_entries stream=nb_read_frames,width,height -of csv=p=0 '" +
-                                out + "'");
+  const std::string probe =
+      run("ffprobe -v error -count_frames -select_streams v:0 "
+          "-show_entries stream=nb_read_frames,width,height -of csv=p=0 '" +
+          out + "'");
   EXPECT_EQ(probe, "76,42,5\n");
   fs::remove_all(dir);
 }
@@ -164,8 +165,7 @@ TEST(VideoWriter, FfmpegFailureIsReportedWithoutKillingTheProcess) {
     video.close();
   } catch (const VideoError& e) {
     thrown = true;
-    EXPECT_NE(std::string(e.what()).find("/nonexistent-folder/out.mp4"), std::string::npos)
-        << e.what();
+    EXPECT_NE(std::string(e.what()).find("/nonexistent-folder/out.mp4"), std::string::npos) << e.what();
   }
   EXPECT_TRUE(thrown);
 }
@@ -184,9 +184,10 @@ TEST(VideoWriter, CanBeMovedWhileRunning) {
   holder->write(Image(64, 48, {0, 200, 0}));
   EXPECT_EQ(holder->frames(), 2u);
   holder->close();
-  const std::string probe = run("ffprobe -v error -count_frames -select_streams v:0 "
-                                "-show_entries stream=nb_read_frames -of csv=p=0 '" +
-                                (dir / "m.mp4").string() + "'");
+  const std::string probe =
+      run("ffprobe -v error -count_frames -select_streams v:0 "
+          "-show_entries stream=nb_read_frames -of csv=p=0 '" +
+          (dir / "m.mp4").string() + "'");
   EXPECT_EQ(probe, "2\n");
   fs::remove_all(dir);
 }

@@ -155,11 +155,11 @@ TEST(MovingAIScen, ReportsEveryMalformedLine) {
   expect_issue(issues_of_scen("0 m 4 4 0 0 1 1 1\n"), 1, "version 1");
   auto issues = issues_of_scen(
       "version 1\n"
-      "0 m 4 4 0 0 1 1\n"         // 8 fields
-      "0 m 4 4 0 x 1 1 1.4\n"     // bad start y
-      "0 m 4 4 0 0 1 1 1.4.2\n"   // bad length
-      "0 m 4 4 0 0 4 1 3\n"       // goal outside
-      "0 m 4 4 0 0 1 1 -2\n"      // negative length
+      "0 m 4 4 0 0 1 1\n"            // 8 fields
+      "0 m 4 4 0 x 1 1 1.4\n"        // bad start y
+      "0 m 4 4 0 0 1 1 1.4.2\n"      // bad length
+      "0 m 4 4 0 0 4 1 3\n"          // goal outside
+      "0 m 4 4 0 0 1 1 -2\n"         // negative length
       "0 m 4 4 0 0 1 1 1.41421\n");  // fine
   expect_issue(issues, 2, "expected 9 fields");
   expect_issue(issues, 3, "bad start y");
@@ -209,7 +209,8 @@ TEST(BlockedCellsAsPolygons, CoversExactlyTheBlockedCells) {
   EXPECT_EQ(rects[2], (Polygon{{{0, 1}, {2, 1}, {2, 1.5}, {0, 1.5}}}));
   EXPECT_EQ(rects[3], (Polygon{{{1, 1.5}, {1.5, 1.5}, {1.5, 2}, {1, 2}}}));
   // An all-free map has none.
-  EXPECT_TRUE(blocked_cells_as_polygons(parse_movingai_map("type octile\nheight 1\nwidth 2\nmap\n..\n", "x"), 1.0).empty());
+  EXPECT_TRUE(
+      blocked_cells_as_polygons(parse_movingai_map("type octile\nheight 1\nwidth 2\nmap\n..\n", "x"), 1.0).empty());
 }
 
 TEST(BlockedCellsAsPolygons, FewPolygonsOnTheBenchmarkMaps) {

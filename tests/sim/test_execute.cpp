@@ -37,9 +37,13 @@ Plan make_plan(std::vector<Pose> waypoints, std::vector<Motion> motions, double 
   return p;
 }
 
-Plan straight(Pose a, Pose b, double margin = 0.0) { return make_plan({a, b}, {Motion::translate}, margin); }
+Plan straight(Pose a, Pose b, double margin = 0.0) {
+  return make_plan({a, b}, {Motion::translate}, margin);
+}
 
-Polygon square(double half) { return rectangle(-half, -half, 2 * half, 2 * half); }
+Polygon square(double half) {
+  return rectangle(-half, -half, 2 * half, 2 * half);
+}
 
 /// Options with round-number limits, so analytic times are easy to write down.
 SimOptions plain_options(const Scenario& s) {
@@ -120,9 +124,8 @@ TEST(Execute, DisturbanceFailsAZeroMarginPlanAndPassesAMarginPlan) {
   std::vector<Obstacle> wall = {{"wall", rectangle(4, 6, 12, 1), {}}};
   Scenario s0 = make_scenario(robot, wall, {2, 5.8, 0}, {18, 5.8, 0});
   Scenario s2 = make_scenario(robot, wall, {2, 5.6, 0}, {18, 5.6, 0});
-  ParamMap params = {{"control", std::string("force")},
-                     {"disturbance", std::string("constant")},
-                     {"disturbance_force_y", 0.16}};
+  ParamMap params = {
+      {"control", std::string("force")}, {"disturbance", std::string("constant")}, {"disturbance_force_y", 0.16}};
   SimOptions o0 = SimOptions::from_params(params, s0);
   SimOptions o2 = SimOptions::from_params(params, s2);
   EXPECT_EQ(o0.control, ControlMode::force);
@@ -157,15 +160,13 @@ TEST(Execute, ALargeDisturbanceFailsTheMarginPlanToo) {
   const Polygon robot = square(0.2);
   Scenario s = make_scenario(robot, {{"wall", rectangle(4, 6, 12, 1), {}}}, {2, 5.6, 0}, {18, 5.6, 0});
   SimOptions o = SimOptions::from_params(
-      {{"control", std::string("force")}, {"disturbance", std::string("constant")}, {"disturbance_force_y", 1.6}},
-      s);
+      {{"control", std::string("force")}, {"disturbance", std::string("constant")}, {"disturbance_force_y", 1.6}}, s);
   Execution ex = execute(s, straight(s.start, s.goal, 0.2), o);
   EXPECT_FALSE(ex.pass);
   // Pushed 0.1 m off: the clearance drops below the required 0.2 m - tolerance.
   EXPECT_LT(ex.min_clearance, ex.required_clearance);
-  EXPECT_TRUE(std::any_of(ex.reasons.begin(), ex.reasons.end(), [](const std::string& r) {
-    return r.find("min clearance") != std::string::npos;
-  }));
+  EXPECT_TRUE(std::any_of(ex.reasons.begin(), ex.reasons.end(),
+                          [](const std::string& r) { return r.find("min clearance") != std::string::npos; }));
 }
 
 TEST(Execute, RunsAreDeterministic) {
@@ -332,8 +333,8 @@ TEST(Execute, UnvalidatedRunStepsTheSameWorld) {
 }
 
 TEST(SimOptions, DefaultsScaleWithTheRobot) {
-  Scenario small = make_scenario(square(0.2), {}, {1, 1, 0}, {2, 2, 0});   // radius 0.283
-  Scenario big = make_scenario(square(1.0), {}, {2, 2, 0}, {5, 5, 0});     // radius 1.41
+  Scenario small = make_scenario(square(0.2), {}, {1, 1, 0}, {2, 2, 0});  // radius 0.283
+  Scenario big = make_scenario(square(1.0), {}, {2, 2, 0}, {5, 5, 0});    // radius 1.41
   Scenario point = make_scenario(Polygon{}, {}, {1, 1, 0}, {2, 2, 0});
   SimOptions a = SimOptions::from_params({}, small);
   const double k = std::sqrt(0.08) / 0.3;
@@ -349,10 +350,14 @@ TEST(SimOptions, DefaultsScaleWithTheRobot) {
   EXPECT_NEAR(SimOptions::from_params({}, big).limits.max_speed, 3.0, 1e-12);
   EXPECT_NEAR(SimOptions::from_params({}, point).limits.max_speed, 1.0 / 3.0, 1e-12);
 
-  SimOptions b = SimOptions::from_params({{"dt", 0.005}, {"max_speed", 0.7}, {"time_limit", 30.0},
-                                          {"required_clearance", 0.1}, {"density", 2.0},
+  SimOptions b = SimOptions::from_params({{"dt", 0.005},
+                                          {"max_speed", 0.7},
+                                          {"time_limit", 30.0},
+                                          {"required_clearance", 0.1},
+                                          {"density", 2.0},
                                           {"disturbance", std::string("noise")},
-                                          {"disturbance_noise", 0.3}, {"disturbance_seed", 42.0}},
+                                          {"disturbance_noise", 0.3},
+                                          {"disturbance_seed", 42.0}},
                                          small);
   EXPECT_EQ(b.dt, 0.005);
   EXPECT_EQ(b.limits.max_speed, 0.7);
@@ -368,8 +373,7 @@ TEST(SimOptions, DefaultsScaleWithTheRobot) {
 TEST(Execute, EveryBundledScenarioHoldsStillAtItsStartWithTheExactClearance) {
   int count = 0;
   for (const auto& entry : std::filesystem::directory_iterator(FREEWAY_SCENARIO_DIR)) {
-    if (entry.path().extension() != ".json" ||
-        entry.path().filename().string().find("schema") != std::string::npos)
+    if (entry.path().extension() != ".json" || entry.path().filename().string().find("schema") != std::string::npos)
       continue;
     Scenario s = scenarios::load_scenario(entry.path().string());
     SimOptions o = SimOptions::from_params(s.sim, s);

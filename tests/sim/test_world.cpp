@@ -8,7 +8,9 @@
 
 using namespace freeway;
 
-TEST(SimWorld, SkinIsBox2DPolygonRadius) { EXPECT_NEAR(sim::polygon_skin(), 0.01, 1e-9); }
+TEST(SimWorld, SkinIsBox2DPolygonRadius) {
+  EXPECT_NEAR(sim::polygon_skin(), 0.01, 1e-9);
+}
 
 TEST(SimWorld, PieceProblemNamesWhatBox2DWouldReject) {
   EXPECT_EQ(sim::piece_problem(rectangle(0, 0, 1, 1)), "");
@@ -23,8 +25,7 @@ TEST(SimWorld, PieceProblemNamesWhatBox2DWouldReject) {
 TEST(SimWorld, EveryBundledScenarioBuildsAWorldBox2DAccepts) {
   int count = 0;
   for (const auto& entry : std::filesystem::directory_iterator(FREEWAY_SCENARIO_DIR)) {
-    if (entry.path().extension() != ".json" ||
-        entry.path().filename().string().find("schema") != std::string::npos)
+    if (entry.path().extension() != ".json" || entry.path().filename().string().find("schema") != std::string::npos)
       continue;
     Scenario s = scenarios::load_scenario(entry.path().string());
     sim::World world(s);

@@ -17,24 +17,46 @@ struct Vec2 {
   constexpr Vec2 operator-() const { return {-x, -y}; }
   constexpr Vec2 operator*(double s) const { return {x * s, y * s}; }
   constexpr Vec2 operator/(double s) const { return {x / s, y / s}; }
-  constexpr Vec2& operator+=(Vec2 o) { x += o.x; y += o.y; return *this; }
-  constexpr Vec2& operator-=(Vec2 o) { x -= o.x; y -= o.y; return *this; }
+  constexpr Vec2& operator+=(Vec2 o) {
+    x += o.x;
+    y += o.y;
+    return *this;
+  }
+  constexpr Vec2& operator-=(Vec2 o) {
+    x -= o.x;
+    y -= o.y;
+    return *this;
+  }
   constexpr bool operator==(const Vec2&) const = default;
 };
 
-constexpr Vec2 operator*(double s, Vec2 v) { return {s * v.x, s * v.y}; }
-constexpr double dot(Vec2 a, Vec2 b) { return a.x * b.x + a.y * b.y; }
+constexpr Vec2 operator*(double s, Vec2 v) {
+  return {s * v.x, s * v.y};
+}
+constexpr double dot(Vec2 a, Vec2 b) {
+  return a.x * b.x + a.y * b.y;
+}
 /// z-component of the 3D cross product (a.x*b.y - a.y*b.x); not robust, see predicates.hpp.
-constexpr double cross(Vec2 a, Vec2 b) { return a.x * b.y - a.y * b.x; }
-inline double norm(Vec2 a) { return std::hypot(a.x, a.y); }
-constexpr double norm2(Vec2 a) { return a.x * a.x + a.y * a.y; }
-inline double distance(Vec2 a, Vec2 b) { return norm(a - b); }
+constexpr double cross(Vec2 a, Vec2 b) {
+  return a.x * b.y - a.y * b.x;
+}
+inline double norm(Vec2 a) {
+  return std::hypot(a.x, a.y);
+}
+constexpr double norm2(Vec2 a) {
+  return a.x * a.x + a.y * a.y;
+}
+inline double distance(Vec2 a, Vec2 b) {
+  return norm(a - b);
+}
 /// Counter-clockwise rotation by theta radians.
 inline Vec2 rotate(Vec2 v, double theta) {
   const double c = std::cos(theta), s = std::sin(theta);
   return {c * v.x - s * v.y, s * v.x + c * v.y};
 }
-constexpr Vec2 perp(Vec2 v) { return {-v.y, v.x}; }
+constexpr Vec2 perp(Vec2 v) {
+  return {-v.y, v.x};
+}
 
 /// The turn `a` taken the shorter way round, in (-π, π] (a half turn counts
 /// counter-clockwise): how rotations are planned, checked and executed.
@@ -63,9 +85,7 @@ struct Box {
   constexpr double width() const { return max.x - min.x; }
   constexpr double height() const { return max.y - min.y; }
   /// Closed containment: points on the boundary are inside.
-  constexpr bool contains(Vec2 p) const {
-    return p.x >= min.x && p.x <= max.x && p.y >= min.y && p.y <= max.y;
-  }
+  constexpr bool contains(Vec2 p) const { return p.x >= min.x && p.x <= max.x && p.y >= min.y && p.y <= max.y; }
   constexpr bool overlaps(const Box& o) const {
     return min.x <= o.max.x && o.min.x <= max.x && min.y <= o.max.y && o.min.y <= max.y;
   }

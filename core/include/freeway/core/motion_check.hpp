@@ -36,10 +36,10 @@ struct MotionCheck {
   /// true when `min_clearance` was attained on a translation (an exact value); false
   /// when on a rotating segment (a lower bound).
   bool exact = true;
-  std::size_t segment = 0;   ///< motion index where `min_clearance` is attained
-  Vec2 robot_point;          ///< m, witness on the swept region
-  Vec2 obstacle_point;       ///< m, witness on the obstacle
-  std::string obstacle;      ///< obstacle name; "bounds" for the outside of the world bounds
+  std::size_t segment = 0;  ///< motion index where `min_clearance` is attained
+  Vec2 robot_point;         ///< m, witness on the swept region
+  Vec2 obstacle_point;      ///< m, witness on the obstacle
+  std::string obstacle;     ///< obstacle name; "bounds" for the outside of the world bounds
   /// The first motion whose swept region enters an obstacle, and that obstacle.
   std::optional<std::size_t> collision_segment;
   std::string collision_obstacle;

@@ -41,9 +41,9 @@ struct EpEdge {
 
 /// Shapes a renderer may draw: C-obstacles and the roadmap the planner searched.
 struct PlanGeometry {
-  std::vector<Polygon> cso;                     ///< C-obstacle region outlines
-  std::vector<std::pair<Vec2, Vec2>> roadmap;   ///< roadmap edges
-  std::vector<EpEdge> ep_graph;                 ///< equidistant-path graph (EP planner)
+  std::vector<Polygon> cso;                    ///< C-obstacle region outlines
+  std::vector<std::pair<Vec2, Vec2>> roadmap;  ///< roadmap edges
+  std::vector<EpEdge> ep_graph;                ///< equidistant-path graph (EP planner)
 };
 
 struct Plan {
@@ -51,11 +51,11 @@ struct Plan {
   std::string method;
   std::string search;
   PlanStatus status = PlanStatus::no_path;
-  std::string message;            ///< human-readable detail for a non-found status
-  double length = 0.0;            ///< translation length (+ weighted rotation), metres
+  std::string message;  ///< human-readable detail for a non-found status
+  double length = 0.0;  ///< translation length (+ weighted rotation), metres
   std::vector<Pose> waypoints;
-  std::vector<Motion> motions;    ///< motions[i] goes from waypoints[i] to waypoints[i+1]
-  double margin = 0.0;            ///< safety margin the plan was made with, metres
+  std::vector<Motion> motions;          ///< motions[i] goes from waypoints[i] to waypoints[i+1]
+  double margin = 0.0;                  ///< safety margin the plan was made with, metres
   std::optional<double> min_clearance;  ///< smallest robot–obstacle distance along the path
   PlanStats stats;
   std::vector<std::vector<Pose>> alternatives;  ///< further routes, best first

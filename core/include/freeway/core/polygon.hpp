@@ -23,7 +23,10 @@ struct Polygon {
 
 /// Signed area, m^2: positive when counter-clockwise.
 double signed_area(const Polygon& p);
-inline double area(const Polygon& p) { double a = signed_area(p); return a < 0 ? -a : a; }
+inline double area(const Polygon& p) {
+  double a = signed_area(p);
+  return a < 0 ? -a : a;
+}
 Box bounding_box(const Polygon& p);
 Box bounding_box(const std::vector<Polygon>& ps);
 /// Bounding box of a point set (an inverted infinite box when it is empty).
@@ -51,7 +54,9 @@ enum class PointLocation { outside, boundary, inside };
 /// Exact location of a point relative to a simple polygon.
 PointLocation locate(const Polygon& p, Vec2 q);
 /// Closed containment: inside or on the boundary.
-inline bool contains(const Polygon& p, Vec2 q) { return locate(p, q) != PointLocation::outside; }
+inline bool contains(const Polygon& p, Vec2 q) {
+  return locate(p, q) != PointLocation::outside;
+}
 
 /// The polygon with every vertex mapped by the pose (rotate by theta, then translate).
 Polygon transformed(const Polygon& p, const Pose& pose);

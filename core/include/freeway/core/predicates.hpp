@@ -14,7 +14,9 @@ int orient2d(Vec2 a, Vec2 b, Vec2 c);
 
 /// Approximate value of the doubled signed area of (a, b, c); its sign may be wrong
 /// for nearly collinear points: use orient2d() for decisions.
-inline double orient2d_value(Vec2 a, Vec2 b, Vec2 c) { return cross(b - a, c - a); }
+inline double orient2d_value(Vec2 a, Vec2 b, Vec2 c) {
+  return cross(b - a, c - a);
+}
 
 /// Exact sign of the determinant | a.x-c.x  a.y-c.y ; b.x-c.x b.y-c.y | style dot test:
 /// sign of dot(b - a, c - a), exact for any finite double input.

@@ -47,11 +47,11 @@ struct Robot {
 
 /// Expected outcomes that tests and sweeps check against. Every field is optional.
 struct Expectation {
-  std::optional<std::string> status;     ///< planner status, e.g. "found" or "no_path"
-  std::optional<double> length;          ///< path length, metres
-  double tol = 1e-6;                     ///< absolute tolerance on `length`, metres
-  std::optional<double> min_clearance;   ///< expected lower bound of the path clearance
-  std::optional<std::string> verdict;    ///< execution verdict, "pass" or "fail"
+  std::optional<std::string> status;    ///< planner status, e.g. "found" or "no_path"
+  std::optional<double> length;         ///< path length, metres
+  double tol = 1e-6;                    ///< absolute tolerance on `length`, metres
+  std::optional<double> min_clearance;  ///< expected lower bound of the path clearance
+  std::optional<std::string> verdict;   ///< execution verdict, "pass" or "fail"
   /// Per-method overrides, e.g. {"grid": {...}}: one level deep.
   std::map<std::string, Expectation> methods;
 

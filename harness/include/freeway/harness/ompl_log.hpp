@@ -4,20 +4,19 @@
 /// scenario, each planner configuration one planner, one run line per run.
 
 #include <iosfwd>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 namespace freeway::harness {
 
 /// What the preamble of a log says about the machine and the sweep.
 struct OmplLogInfo {
-  std::string version = "0";       ///< "freeway version <version>"
+  std::string version = "0";           ///< "freeway version <version>"
   std::string hostname = "localhost";  ///< one word
-  std::string date;                ///< when the sweep started (ISO 8601)
-  std::string cpuinfo;             ///< free text
-  double time_limit = 0.0;         ///< seconds per run (0 when there is none)
+  std::string date;                    ///< when the sweep started (ISO 8601)
+  std::string cpuinfo;                 ///< free text
+  double time_limit = 0.0;             ///< seconds per run (0 when there is none)
 };
 
 /// The per-run properties, in order, as "name TYPE" (TYPE is REAL, INTEGER, BOOLEAN or

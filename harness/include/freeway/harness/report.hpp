@@ -6,11 +6,10 @@
 /// reports do not depend on the number of workers or the completion order.
 
 #include <iosfwd>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 namespace freeway::harness {
 
@@ -40,8 +39,8 @@ std::string report_html(const std::vector<nlohmann::json>& records, const nlohma
 
 /// Writes summary.csv, summary.json, report.html and ompl/<scenario>.log into `dir`.
 /// Returns false (reasons on `err`) when a file cannot be written.
-bool write_reports(const std::string& dir, const std::vector<nlohmann::json>& records,
-                   const nlohmann::json& manifest, std::ostream& err);
+bool write_reports(const std::string& dir, const std::vector<nlohmann::json>& records, const nlohmann::json& manifest,
+                   std::ostream& err);
 
 /// `freeway report DIR`: rebuilds the reports from DIR/results.jsonl and
 /// DIR/manifest.json. Exit 0, or 2 when DIR holds no results.

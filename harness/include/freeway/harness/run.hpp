@@ -4,10 +4,9 @@
 /// optional and never stop the run record from being written.
 
 #include <iosfwd>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
-
-#include <nlohmann/json.hpp>
 
 #include "freeway/core/plan.hpp"
 #include "freeway/core/scenario.hpp"
@@ -42,12 +41,10 @@ int run(const RunCommand& cmd, std::ostream& out, std::ostream& err);
 /// Exact continuous check of a plan file against a scenario: prints a JSON verdict with
 /// the exact minimum clearance and its witness. Exit 0 when collision-free, 1 when not,
 /// 2 on bad input.
-int check(const std::string& scenario_path, const std::string& plan_path, std::ostream& out,
-          std::ostream& err);
+int check(const std::string& scenario_path, const std::string& plan_path, std::ostream& out, std::ostream& err);
 
 /// Writes a still image of a plan (no execution). Returns false and writes the reason to
 /// `err` when rendering is not possible; the caller carries on.
-bool render_plan_still(const Scenario& s, const Plan& plan, const VisualOutputs& v,
-                       std::ostream& err);
+bool render_plan_still(const Scenario& s, const Plan& plan, const VisualOutputs& v, std::ostream& err);
 
 }  // namespace freeway::harness

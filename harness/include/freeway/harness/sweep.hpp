@@ -7,12 +7,11 @@
 #include <cstddef>
 #include <cstdint>
 #include <iosfwd>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <utility>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "freeway/scenarios/sweep.hpp"
 
@@ -25,7 +24,7 @@ struct SweepRun {
   std::size_t scenario = 0;  ///< index into SweepSpec::scenarios
   std::size_t planner = 0;   ///< index into SweepSpec::planners
   std::int64_t seed = 0;
-  int repeat = 0;            ///< 0-based repetition
+  int repeat = 0;  ///< 0-based repetition
 };
 
 /// A sweep file with its run list.
@@ -50,7 +49,7 @@ std::vector<SweepRun> list_runs(const scenarios::SweepSpec& spec);
 
 /// Which pictures run_one writes, and where.
 struct RunPictures {
-  std::string out_dir;  ///< the sweep folder; "" writes no pictures
+  std::string out_dir;                                           ///< the sweep folder; "" writes no pictures
   scenarios::PictureMode stills = scenarios::PictureMode::none;  ///< PNG under stills/<id>.png
   scenarios::PictureMode video = scenarios::PictureMode::none;   ///< MP4 under videos/<id>.mp4
   double video_sample = 0.0;  ///< fraction of the other runs, chosen by id, that get a video too
@@ -78,11 +77,11 @@ nlohmann::json run_one(const scenarios::SweepSpec& spec, const SweepRun& run, co
 struct SweepCommand {
   std::string sweep_path;
   std::string out_dir;
-  unsigned jobs = 0;             ///< workers; 0: the hardware's concurrency
-  bool resume = false;           ///< continue an interrupted sweep in out_dir
-  int shard_index = 1;           ///< K of --shard K/N (1-based)
-  int shard_count = 1;           ///< N of --shard K/N
-  std::optional<double> timeout; ///< seconds per run; overrides the sweep file's
+  unsigned jobs = 0;              ///< workers; 0: the hardware's concurrency
+  bool resume = false;            ///< continue an interrupted sweep in out_dir
+  int shard_index = 1;            ///< K of --shard K/N (1-based)
+  int shard_count = 1;            ///< N of --shard K/N
+  std::optional<double> timeout;  ///< seconds per run; overrides the sweep file's
   /// Run each run in its own child process (fork), so that a crash is recorded and a
   /// run over the timeout is stopped. false: in the worker thread; a run over the
   /// timeout is then recorded as a timeout only once it has finished.
@@ -90,8 +89,8 @@ struct SweepCommand {
   /// How progress is shown on stderr.
   enum class Progress { automatic, bar, lines, none };
   Progress progress = Progress::automatic;  ///< automatic: a bar on a terminal, else lines
-  bool reports = true;           ///< write the reports at the end
-  std::string version = "";      ///< the program's version, for the reports
+  bool reports = true;                      ///< write the reports at the end
+  std::string version = "";                 ///< the program's version, for the reports
 };
 
 /// Runs a sweep: loads and checks the file, lists the runs of the shard, skips those

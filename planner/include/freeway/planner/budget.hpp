@@ -27,8 +27,8 @@ class BudgetExceeded : public std::runtime_error {
 
 /// Limits of one request. Zero means "no limit".
 struct BudgetLimits {
-  double time_limit_s = 0.0;     ///< seconds of wall-clock time from installation
-  std::uint64_t node_budget = 0; ///< graph nodes built plus nodes expanded
+  double time_limit_s = 0.0;      ///< seconds of wall-clock time from installation
+  std::uint64_t node_budget = 0;  ///< graph nodes built plus nodes expanded
 };
 
 /// Installs `limits` as the budget of the current thread for its lifetime (nesting

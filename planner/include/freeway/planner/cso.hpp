@@ -23,11 +23,11 @@ namespace freeway::planner {
 /// The answer of one CsoSpace query.
 struct CsoQueryResult {
   PlanStatus status = PlanStatus::no_path;
-  std::vector<Vec2> path;          ///< start, bend points, goal (found only)
-  double length = 0.0;             ///< Euclidean length of `path`, metres
+  std::vector<Vec2> path;                       ///< start, bend points, goal (found only)
+  double length = 0.0;                          ///< Euclidean length of `path`, metres
   std::vector<std::vector<Vec2>> alternatives;  ///< further distinct routes, best first
-  std::size_t expanded = 0;        ///< nodes expanded by the search
-  double query_ms = 0.0;           ///< connecting start and goal and searching
+  std::size_t expanded = 0;                     ///< nodes expanded by the search
+  double query_ms = 0.0;                        ///< connecting start and goal and searching
   /// Start/goal edges of the query: for shortest paths (A*, Dijkstra, no alternatives)
   /// those the search took and found free (the direct segment alone when the start sees
   /// the goal), otherwise every connection of the start and of the goal.

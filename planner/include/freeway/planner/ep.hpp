@@ -39,8 +39,8 @@ std::string_view to_string(EpType t);
 /// The free region an EP graph is built for: the box minus the union (non-zero fill) of
 /// the polygons. Polygons may overlap, touch each other and the box, and reach outside it.
 struct EpRegion {
-  Box box;                        ///< m; its four sides are walls
-  std::vector<Polygon> obstacles; ///< m; any orientation, union by non-zero winding
+  Box box;                         ///< m; its four sides are walls
+  std::vector<Polygon> obstacles;  ///< m; any orientation, union by non-zero winding
 };
 
 /// How an EP graph is built.
@@ -154,12 +154,12 @@ struct EpQueryOptions {
 /// The answer of one EpSpace query.
 struct EpQueryResult {
   PlanStatus status = PlanStatus::no_path;
-  std::string message;               ///< detail for a status other than found
-  std::vector<Vec2> path;            ///< start, retraction point, EP samples, ..., goal (m)
-  std::vector<double> clearance;     ///< m, reference-point clearance at every path point
-  double bottleneck = 0;             ///< m, smallest clearance of the route's pieces
-  double cost = 0;                   ///< objective value of the route
-  std::size_t expanded = 0;          ///< nodes expanded by the searches
+  std::string message;            ///< detail for a status other than found
+  std::vector<Vec2> path;         ///< start, retraction point, EP samples, ..., goal (m)
+  std::vector<double> clearance;  ///< m, reference-point clearance at every path point
+  double bottleneck = 0;          ///< m, smallest clearance of the route's pieces
+  double cost = 0;                ///< objective value of the route
+  std::size_t expanded = 0;       ///< nodes expanded by the searches
   double query_ms = 0;
   std::vector<std::pair<Vec2, Vec2>> connections;  ///< start and goal connectors (m)
   /// True when the start (goal) joined the graph by the retraction straight away from its
@@ -236,8 +236,8 @@ namespace detail {
 /// (box minus obstacle union), free space to the left, pairwise meeting only at shared
 /// endpoints. A point p (m) maps to round((p - origin) / unit).
 struct EpSites {
-  double unit = 1.0;  ///< m per grid unit (a power of two)
-  Vec2 origin;        ///< m
+  double unit = 1.0;                                  ///< m per grid unit (a power of two)
+  Vec2 origin;                                        ///< m
   std::vector<std::array<std::int32_t, 4>> segments;  ///< x0, y0, x1, y1
 };
 EpSites ep_sites(const EpRegion& region);

@@ -45,8 +45,8 @@ class OccupancyGrid {
 
   int width() const { return width_; }
   int height() const { return height_; }
-  double cell() const { return cell_; }     ///< cell side, metres
-  Vec2 origin() const { return origin_; }   ///< lower-left corner of cell (0, 0), metres
+  double cell() const { return cell_; }    ///< cell side, metres
+  Vec2 origin() const { return origin_; }  ///< lower-left corner of cell (0, 0), metres
   std::size_t cell_count() const { return blocked_.size(); }
 
   bool in_bounds(int x, int y) const { return x >= 0 && y >= 0 && x < width_ && y < height_; }
@@ -105,7 +105,8 @@ class GridGraph {
   explicit GridGraph(const OccupancyGrid& grid);
 
   std::size_t node_count() const { return moves_.size(); }
-  template <class F> void for_each_neighbor(std::size_t u, F&& f) const {
+  template <class F>
+  void for_each_neighbor(std::size_t u, F&& f) const {
     unsigned m = moves_[u];
     while (m != 0) {
       const unsigned d = static_cast<unsigned>(__builtin_ctz(m));
@@ -193,8 +194,8 @@ GridPath find_grid_path(const GridGraph& graph, std::pair<int, int> start, std::
 struct GridPlanOptions {
   double resolution = 0.0;  ///< cell size h, metres; 0 = automatic (default_resolution)
   SearchAlgorithm search = SearchAlgorithm::astar;
-  double margin = 0.0;      ///< safety margin added around the C-obstacles, metres
-  bool geometry = false;    ///< fill Plan::geometry with the C-obstacle pieces
+  double margin = 0.0;    ///< safety margin added around the C-obstacles, metres
+  bool geometry = false;  ///< fill Plan::geometry with the C-obstacle pieces
 };
 
 /// Reads "resolution", "search", "margin" and "geometry" from resolved options; absent keys keep

@@ -25,8 +25,7 @@ Polygon minkowski_sum_convex(const Polygon& a, const Polygon& b);
 /// A ⊕ B of two sets each given by convex counter-clockwise pieces (for instance the
 /// pieces of convex_decomposition): the union of all pairwise convex sums, as oriented
 /// rings (outer counter-clockwise, holes clockwise; see polygon_union in cspace.hpp).
-std::vector<Polygon> minkowski_sum_pieces(const std::vector<Polygon>& a_pieces,
-                                          const std::vector<Polygon>& b_pieces);
+std::vector<Polygon> minkowski_sum_pieces(const std::vector<Polygon>& a_pieces, const std::vector<Polygon>& b_pieces);
 
 /// A ⊕ B of two simple polygons (any orientation, convex or not), as oriented rings.
 /// Two convex operands use minkowski_sum_convex; otherwise both are decomposed into

@@ -25,13 +25,12 @@
 ///
 /// Determinism. ompl::RNG::setSeed(seed) is called before any OMPL object of a request
 /// is made (seed 0, a sweep's first, becomes 4294967295: OMPL reserves 0), so every random
-/// generator of the request is seeded from `seed`; requests run one at a time per process. RRT-Connect (it stops at its first solution) gives the
-/// same plan for the same seed whenever it finishes within its time limit. RRT*, PRM*
-/// and BIT* refine until the time limit, so how far they get depends on the machine's
-/// speed: not reproducible. With `iterations` or `node_budget` set (and reached before
-/// the time limit), RRT* and BIT* are reproducible; PRM* is not, because it checks for
-/// solutions in a second thread. A run stopped by any of these limits answers with the
-/// best solution it has, or status timeout when it has none.
+/// generator of the request is seeded from `seed`; requests run one at a time per process. RRT-Connect (it stops at its
+/// first solution) gives the same plan for the same seed whenever it finishes within its time limit. RRT*, PRM* and
+/// BIT* refine until the time limit, so how far they get depends on the machine's speed: not reproducible. With
+/// `iterations` or `node_budget` set (and reached before the time limit), RRT* and BIT* are reproducible; PRM* is not,
+/// because it checks for solutions in a second thread. A run stopped by any of these limits answers with the best
+/// solution it has, or status timeout when it has none.
 
 #include <vector>
 

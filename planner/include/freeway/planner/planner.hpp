@@ -55,7 +55,6 @@ Plan run_planner(const PlannerInfo& info, const Scenario& scenario, const ParamM
 /// Merges scenario defaults (scenario.planner) and explicit overrides over the declared
 /// defaults, checking names, kinds, choices and ranges. Throws std::invalid_argument
 /// with a message naming the parameter on a bad value or unknown name.
-ParamMap resolve_options(const PlannerInfo& info, const ParamMap& scenario_defaults,
-                         const ParamMap& overrides);
+ParamMap resolve_options(const PlannerInfo& info, const ParamMap& scenario_defaults, const ParamMap& overrides);
 
 }  // namespace freeway::planner

@@ -58,8 +58,8 @@ struct Se2Options {
   /// m per radian; negative means the robot's radius about its reference point.
   double rotation_weight = -1.0;
   SearchAlgorithm search = SearchAlgorithm::astar;
-  std::size_t alternatives = 0;   ///< see plan_se2
-  bool geometry = false;          ///< start slice's C-obstacles and roadmap in the plan
+  std::size_t alternatives = 0;  ///< see plan_se2
+  bool geometry = false;         ///< start slice's C-obstacles and roadmap in the plan
   /// Where the rotation points come from (besides the start and goal). By default the
   /// generalised Voronoi diagram of every slice's free space (C-space), sampled at the
   /// local clearance clamped to [sample_min, sample_max] robot radii: points as far from

@@ -13,9 +13,9 @@
 
 #include <cstddef>
 #include <limits>
+#include <optional>
 #include <string>
 #include <string_view>
-#include <optional>
 #include <vector>
 
 #include "freeway/core/geometry.hpp"
@@ -28,9 +28,9 @@ std::optional<SearchAlgorithm> parse_search(std::string_view s);  ///< "dijkstra
 
 struct SearchResult {
   bool found = false;
-  std::vector<std::size_t> path;  ///< node ids from start to goal (inclusive)
+  std::vector<std::size_t> path;                          ///< node ids from start to goal (inclusive)
   double cost = std::numeric_limits<double>::infinity();  ///< sum of edge weights along path
-  std::size_t expanded = 0;       ///< nodes taken off the open list
+  std::size_t expanded = 0;                               ///< nodes taken off the open list
 };
 
 /// An explicit weighted undirected graph with a planar position per node (the A* and
@@ -47,12 +47,11 @@ class AdjacencyGraph {
   std::size_t edge_count() const { return edge_count_; }
   Vec2 position(std::size_t u) const { return positions_[u]; }
   const std::vector<Edge>& edges(std::size_t u) const { return adjacency_[u]; }
-  template <class F> void for_each_neighbor(std::size_t u, F&& f) const {
+  template <class F>
+  void for_each_neighbor(std::size_t u, F&& f) const {
     for (const Edge& e : adjacency_[u]) f(e.to, e.weight);
   }
-  double heuristic(std::size_t u, std::size_t goal) const {
-    return distance(positions_[u], positions_[goal]);
-  }
+  double heuristic(std::size_t u, std::size_t goal) const { return distance(positions_[u], positions_[goal]); }
 
  private:
   std::vector<Vec2> positions_;
@@ -68,8 +67,8 @@ SearchResult search(const G& graph, std::size_t start, std::size_t goal, SearchA
 
 /// Up to k distinct loopless start->goal paths in increasing cost (Yen's algorithm over
 /// Dijkstra), the first being a shortest path.
-std::vector<SearchResult> k_shortest_paths(const AdjacencyGraph& graph, std::size_t start,
-                                           std::size_t goal, std::size_t k);
+std::vector<SearchResult> k_shortest_paths(const AdjacencyGraph& graph, std::size_t start, std::size_t goal,
+                                           std::size_t k);
 
 }  // namespace freeway::planner
 

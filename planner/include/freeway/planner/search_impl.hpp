@@ -145,7 +145,7 @@ class SearchWorkspace {
 
   std::vector<NodeState> states_;
   std::vector<HeapEntry> heap_;
-  HeapEntry next_{};        // the smallest entry when has_next_; never also in heap_
+  HeapEntry next_{};  // the smallest entry when has_next_; never also in heap_
   bool has_next_ = false;
   std::vector<std::uint32_t> fifo_;
   std::uint32_t generation_ = 0;

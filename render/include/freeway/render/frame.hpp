@@ -51,11 +51,11 @@ struct FrameLayers {
 
 /// Facts for the standard text overlay; empty/absent fields are left out.
 struct OverlayInfo {
-  std::string scenario;              ///< scenario name
-  std::string planner;               ///< method (and search) name
-  std::optional<double> time;        ///< simulated time, seconds
-  std::optional<double> clearance;   ///< current or minimum clearance, metres
-  std::string verdict;               ///< e.g. "pass", "fail: collision", "running"
+  std::string scenario;             ///< scenario name
+  std::string planner;              ///< method (and search) name
+  std::optional<double> time;       ///< simulated time, seconds
+  std::optional<double> clearance;  ///< current or minimum clearance, metres
+  std::string verdict;              ///< e.g. "pass", "fail: collision", "running"
 };
 
 /// The overlay lines for `info`, e.g. "scenario: maze", "time: 3.20 s".
@@ -65,21 +65,19 @@ std::vector<std::string> overlay_lines(const OverlayInfo& info);
 /// (origin at the image's top-left corner, y down; pixel (i, j) covers
 /// [i, i+1) x [j, j+1), so its centre is at (i + 0.5, j + 0.5)).
 struct Camera {
-  int width = 0;         ///< image width, pixels
-  int height = 0;        ///< image height, pixels
-  double scale = 1.0;    ///< pixels per metre
-  Vec2 world_origin;     ///< world point that maps to `pixel_origin`
-  Vec2 pixel_origin;     ///< pixel position of `world_origin`
+  int width = 0;       ///< image width, pixels
+  int height = 0;      ///< image height, pixels
+  double scale = 1.0;  ///< pixels per metre
+  Vec2 world_origin;   ///< world point that maps to `pixel_origin`
+  Vec2 pixel_origin;   ///< pixel position of `world_origin`
 
   /// Pixel position of a world point.
   Vec2 to_pixel(Vec2 world) const {
-    return {pixel_origin.x + (world.x - world_origin.x) * scale,
-            pixel_origin.y - (world.y - world_origin.y) * scale};
+    return {pixel_origin.x + (world.x - world_origin.x) * scale, pixel_origin.y - (world.y - world_origin.y) * scale};
   }
   /// World point at a pixel position.
   Vec2 to_world(Vec2 pixel) const {
-    return {world_origin.x + (pixel.x - pixel_origin.x) / scale,
-            world_origin.y - (pixel.y - pixel_origin.y) / scale};
+    return {world_origin.x + (pixel.x - pixel_origin.x) / scale, world_origin.y - (pixel.y - pixel_origin.y) / scale};
   }
 };
 
@@ -97,7 +95,6 @@ Box frame_view(const FrameLayers& layers);
 /// trajectory — or along `layers.path` when the trajectory has fewer than two poses —
 /// and at the final pose (the last trajectory pose, else the path's last waypoint,
 /// else the scenario's goal).
-FrameLayers still_frame(FrameLayers layers, const std::vector<Pose>& trajectory,
-                        std::size_t ghosts = 8);
+FrameLayers still_frame(FrameLayers layers, const std::vector<Pose>& trajectory, std::size_t ghosts = 8);
 
 }  // namespace freeway::render

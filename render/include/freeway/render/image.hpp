@@ -15,8 +15,8 @@ struct Rgb {
 
 /// An 8-bit RGB image, rows top to bottom.
 struct Image {
-  int width = 0;   ///< pixels
-  int height = 0;  ///< pixels
+  int width = 0;                     ///< pixels
+  int height = 0;                    ///< pixels
   std::vector<std::uint8_t> pixels;  ///< width * height * 3 bytes
 
   Image() = default;

@@ -13,12 +13,12 @@ struct Rgba {
 
 /// The colours of all layers. Translucent entries are blended over what is below.
 struct Palette {
-  Rgba letterbox{34, 36, 42};           ///< image area outside the world bounds
-  Rgba background{246, 246, 241};       ///< free space inside the world bounds
-  Rgba bounds{70, 70, 78};              ///< world bounds outline
-  Rgba obstacle{84, 94, 116};           ///< obstacle fill
-  Rgba obstacle_edge{40, 45, 60};       ///< obstacle outline
-  Rgba obstacle_label{236, 238, 244};   ///< obstacle names
+  Rgba letterbox{34, 36, 42};          ///< image area outside the world bounds
+  Rgba background{246, 246, 241};      ///< free space inside the world bounds
+  Rgba bounds{70, 70, 78};             ///< world bounds outline
+  Rgba obstacle{84, 94, 116};          ///< obstacle fill
+  Rgba obstacle_edge{40, 45, 60};      ///< obstacle outline
+  Rgba obstacle_label{236, 238, 244};  ///< obstacle names
   /// C-obstacles, translucent over the background (blended once on the CPU: they are
   /// the first layer over the uniform background, so they are drawn opaque).
   Rgba cso{236, 132, 52, 90};

@@ -19,14 +19,14 @@ class RenderError : public std::runtime_error {
 
 /// How frames look. Widths are pixels at 720 lines and scale with min(width, height).
 struct RenderOptions {
-  int width = 1280;                    ///< image width, pixels (>= 16)
-  int height = 720;                    ///< image height, pixels (>= 16)
-  int samples = 4;                     ///< MSAA samples (1: no anti-aliasing); clamped to what the GL offers
-  Palette palette;                     ///< all colours
-  bool names = true;                   ///< draw obstacle names
-  bool legend = true;                  ///< draw the legend (bottom right)
-  double margin_px = 16.0;             ///< free border around the world bounds, pixels
-  double clearance_reference = 0.5;    ///< clearance (m) at which the witness turns green
+  int width = 1280;                  ///< image width, pixels (>= 16)
+  int height = 720;                  ///< image height, pixels (>= 16)
+  int samples = 4;                   ///< MSAA samples (1: no anti-aliasing); clamped to what the GL offers
+  Palette palette;                   ///< all colours
+  bool names = true;                 ///< draw obstacle names
+  bool legend = true;                ///< draw the legend (bottom right)
+  double margin_px = 16.0;           ///< free border around the world bounds, pixels
+  double clearance_reference = 0.5;  ///< clearance (m) at which the witness turns green
   /// Keep the pixels of the layers that rarely change (world, C-obstacles, obstacles,
   /// roadmap, alternatives, path, names) and redraw only the rest while their geometry
   /// stays identical to the previous frame's. The image is the same either way.

@@ -6,13 +6,12 @@
 /// seeded explicitly, mapped to doubles and integers by the generator itself.
 
 #include <cstdint>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <string_view>
 #include <utility>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "freeway/core/polygon.hpp"
 #include "freeway/core/scenario.hpp"
@@ -24,9 +23,9 @@ struct GeneratorParam {
   /// number: any finite value in [min, max]; integer: also whole; choice: one of
   /// `choices`; path: a non-empty file path.
   enum class Kind { number, integer, choice, path };
-  std::string name;                  ///< the key in a sweep entry's "params"
+  std::string name;  ///< the key in a sweep entry's "params"
   Kind kind = Kind::number;
-  ParamValue default_value;          ///< unused for a required parameter
+  ParamValue default_value;  ///< unused for a required parameter
   std::string help;
   std::vector<std::string> choices;  ///< for Kind::choice
   double min = -1e300;               ///< inclusive, for number/integer

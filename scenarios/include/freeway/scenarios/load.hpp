@@ -1,12 +1,11 @@
 #pragma once
 /// Reading scenario files (format "freeway/scenario@1") with strict validation.
 
+#include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <string>
 #include <string_view>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "freeway/core/scenario.hpp"
 

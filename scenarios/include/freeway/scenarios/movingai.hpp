@@ -42,7 +42,7 @@ struct MovingAIQuery {
   /// Half a unit of the last printed digit of optimal_length (0.5 for "12",
   /// 0.000005 for "3.41421"), cells: the precision the file states.
   double optimal_tolerance = 0.5;
-  int line = 0;               ///< 1-based line in the file
+  int line = 0;  ///< 1-based line in the file
 };
 
 /// Reads a `.map` file: the header lines `type octile`, `height H`, `width W` (height and

@@ -2,9 +2,8 @@
 /// Plan JSON (format "freeway/plan@1"): writing, and reading back for `freeway check`
 /// and `freeway run --plan`.
 
-#include <string>
-
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "freeway/core/plan.hpp"
 

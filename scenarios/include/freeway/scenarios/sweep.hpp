@@ -7,13 +7,12 @@
 #include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <string_view>
 #include <utility>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "freeway/core/scenario.hpp"
 #include "freeway/scenarios/load.hpp"
@@ -27,41 +26,41 @@ std::string to_string(PictureMode m);
 
 /// One planner configuration of a sweep: `{"method": "cso", "margin": 0.05}`.
 struct SweepPlanner {
-  std::string method;     ///< registered planner name
-  std::string label;      ///< unique in the sweep: the entry's "label", else e.g. "cso(margin=0.05)"
-  ParamMap options;       ///< every key of the entry but "method" and "label"
-  nlohmann::json entry;   ///< the entry as written
-  std::string pointer;    ///< its JSON pointer in the sweep file, e.g. "/planners/1"
+  std::string method;    ///< registered planner name
+  std::string label;     ///< unique in the sweep: the entry's "label", else e.g. "cso(margin=0.05)"
+  ParamMap options;      ///< every key of the entry but "method" and "label"
+  nlohmann::json entry;  ///< the entry as written
+  std::string pointer;   ///< its JSON pointer in the sweep file, e.g. "/planners/1"
 };
 
 /// One scenario of a sweep, loaded or generated, and validated.
 struct SweepScenario {
   Scenario scenario;
-  std::string family;        ///< e.g. "field" (generators), the entry's "family" (files), else "file"
-  std::string origin;        ///< the file path, or "generator NAME {params} seed S"
-  nlohmann::json content;    ///< the scenario's JSON (file content or generated document)
-  std::string pointer;       ///< where the sweep file asks for it, e.g. "/generators/0"
+  std::string family;                 ///< e.g. "field" (generators), the entry's "family" (files), else "file"
+  std::string origin;                 ///< the file path, or "generator NAME {params} seed S"
+  nlohmann::json content;             ///< the scenario's JSON (file content or generated document)
+  std::string pointer;                ///< where the sweep file asks for it, e.g. "/generators/0"
   std::size_t obstacle_vertices = 0;  ///< sum of the obstacles' polygon vertex counts
 };
 
 /// A parsed sweep file.
 struct SweepSpec {
-  std::string file;         ///< the file as named
-  std::string base_dir;     ///< its folder: relative paths inside it start here
-  std::string name;         ///< the "name" key, else the file's stem
+  std::string file;      ///< the file as named
+  std::string base_dir;  ///< its folder: relative paths inside it start here
+  std::string name;      ///< the "name" key, else the file's stem
   std::string description;
   std::vector<SweepScenario> scenarios;  ///< files (in listing order, globs sorted), then generated
   std::vector<SweepPlanner> planners;
-  std::vector<std::int64_t> seeds{0};    ///< run seeds
-  int repeats = 1;                       ///< identical repetitions of each run
-  ParamMap sim;                          ///< sim options overriding each scenario's sim block
+  std::vector<std::int64_t> seeds{0};                  ///< run seeds
+  int repeats = 1;                                     ///< identical repetitions of each run
+  ParamMap sim;                                        ///< sim options overriding each scenario's sim block
   nlohmann::json sim_json = nlohmann::json::object();  ///< the sim block as written
   PictureMode video = PictureMode::none;
   PictureMode stills = PictureMode::failures;
-  double video_sample = 0.0;  ///< fraction of the other runs that get a video too (by run id)
-  int width = 640;            ///< picture width, pixels
-  int height = 360;           ///< picture height, pixels
-  double fps = 30.0;          ///< video frames per simulated second
+  double video_sample = 0.0;      ///< fraction of the other runs that get a video too (by run id)
+  int width = 640;                ///< picture width, pixels
+  int height = 360;               ///< picture height, pixels
+  double fps = 30.0;              ///< video frames per simulated second
   std::optional<double> timeout;  ///< seconds per run
 };
 

@@ -36,9 +36,9 @@ std::string to_string(DisturbanceKind d);
 /// the scenario's `sim` block names; a default-constructed value uses the fixed defaults
 /// shown here (sized for a robot of radius 0.3 m).
 struct SimOptions {
-  double dt = 1.0 / 120.0;        ///< s, fixed time step
-  int velocity_iterations = 8;    ///< Box2D velocity iterations per step
-  int position_iterations = 3;    ///< Box2D position iterations per step
+  double dt = 1.0 / 120.0;      ///< s, fixed time step
+  int velocity_iterations = 8;  ///< Box2D velocity iterations per step
+  int position_iterations = 3;  ///< Box2D position iterations per step
   ControlMode control = ControlMode::velocity;
   MotionLimits limits;            ///< reference speed/acceleration limits
   double density = 1.0;           ///< kg/m^2 of the robot's pieces
@@ -58,8 +58,8 @@ struct SimOptions {
   /// allowed_tracking_error).
   std::optional<double> required_clearance;
   DisturbanceKind disturbance = DisturbanceKind::none;
-  Vec2 disturbance_force;           ///< N, for DisturbanceKind::constant
-  double disturbance_noise = 0.0;   ///< N, std-dev per axis for DisturbanceKind::noise
+  Vec2 disturbance_force;          ///< N, for DisturbanceKind::constant
+  double disturbance_noise = 0.0;  ///< N, std-dev per axis for DisturbanceKind::noise
   std::uint32_t disturbance_seed = 0;
   double point_robot_radius = 1e-3;  ///< m, the disk simulated for a point robot
   /// false: step the same world with the same controller but skip every check (contacts,
@@ -100,16 +100,16 @@ struct ContactEvent {
 /// Touching contacts with one obstacle.
 struct ObstacleContacts {
   std::string obstacle;
-  int count = 0;             ///< begin-contact events
-  double first_t = 0.0;      ///< s
+  int count = 0;         ///< begin-contact events
+  double first_t = 0.0;  ///< s
   bool operator==(const ObstacleContacts&) const = default;
 };
 
 /// Where the smallest clearance of the run was measured.
 struct ClearanceWitness {
-  double t = 0.0;        ///< s
-  Vec2 robot_point;      ///< m, on the robot's (core) shape
-  Vec2 obstacle_point;   ///< m, on the obstacle
+  double t = 0.0;       ///< s
+  Vec2 robot_point;     ///< m, on the robot's (core) shape
+  Vec2 obstacle_point;  ///< m, on the obstacle
   std::string obstacle;
   bool operator==(const ClearanceWitness&) const = default;
 };
@@ -129,8 +129,8 @@ struct Execution {
   /// point); unset for a polygon robot.
   std::optional<double> point_robot_radius;
 
-  int contacts = 0;  ///< touching begin-contact events, all obstacles
-  std::size_t contact_steps = 0;  ///< steps in which the robot touched anything
+  int contacts = 0;                                    ///< touching begin-contact events, all obstacles
+  std::size_t contact_steps = 0;                       ///< steps in which the robot touched anything
   std::vector<ObstacleContacts> contacts_by_obstacle;  ///< in order of first contact
   std::optional<ContactEvent> first_contact;
 
@@ -150,7 +150,7 @@ struct Execution {
   double rms_tracking_error = 0.0;  ///< m
 
   bool reached_goal = false;
-  Pose final_pose;                  ///< heading unwrapped
+  Pose final_pose;                   ///< heading unwrapped
   double goal_position_error = 0.0;  ///< m
   double goal_angle_error = 0.0;     ///< rad, wrapped (0 for a point robot)
 

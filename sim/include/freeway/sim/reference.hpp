@@ -45,10 +45,10 @@ struct Trapezoid {
 /// pure translation that is the distance, for a rotation in place the turn.
 struct ReferenceSegment {
   Motion motion = Motion::translate;
-  double t0 = 0.0;     ///< s, start time
-  Pose from;           ///< heading unwrapped: continuous along the reference
-  Pose to;             ///< heading = from.theta + the shortest signed turn
-  Trapezoid profile;   ///< over the distance (m) or the turn (rad), see above
+  double t0 = 0.0;            ///< s, start time
+  Pose from;                  ///< heading unwrapped: continuous along the reference
+  Pose to;                    ///< heading = from.theta + the shortest signed turn
+  Trapezoid profile;          ///< over the distance (m) or the turn (rad), see above
   bool turn_profile = false;  ///< true when `profile` is over the turn
   double duration() const { return profile.duration(); }
 };
@@ -62,8 +62,8 @@ class Reference {
   /// `start_theta` picks the unwrapping branch (the body's initial heading, rad).
   /// Throws std::invalid_argument when motions.size() + 1 != waypoints.size() or the
   /// waypoint list is empty.
-  Reference(const std::vector<Pose>& waypoints, const std::vector<Motion>& motions,
-            const MotionLimits& limits, double start_theta);
+  Reference(const std::vector<Pose>& waypoints, const std::vector<Motion>& motions, const MotionLimits& limits,
+            double start_theta);
 
   /// s.
   double duration() const { return duration_; }

@@ -1,12 +1,11 @@
-#include "freeway/core/distance.hpp"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <random>
 
+#include "freeway/core/distance.hpp"
 #include "freeway/core/segment.hpp"
-#include "support.hpp"
+#include "support_geometry.hpp"
 
 namespace freeway {
 namespace {
@@ -32,7 +31,9 @@ double sampled_boundaries(const Polygon& A, const Polygon& B, int per_edge) {
   return best;
 }
 
-double boundary_gap(Vec2 p, const Polygon& P) { return point_boundary_distance(p, P).distance; }
+double boundary_gap(Vec2 p, const Polygon& P) {
+  return point_boundary_distance(p, P).distance;
+}
 
 Polygon random_convex(std::mt19937& rng, std::size_t n, Vec2 c, double r) {
   // Points on an ellipse at sorted random angles: convex.
@@ -126,7 +127,8 @@ TEST(SegmentSegmentDistance, RandomAgainstSampling) {
     }
     // Brute force: sample A densely, exact point-segment distance to B.
     double s = INFINITY;
-    for (int i = 0; i <= 4000; ++i) s = std::min(s, point_segment_distance(a0 + (a1 - a0) * (i / 4000.0), b0, b1).distance);
+    for (int i = 0; i <= 4000; ++i)
+      s = std::min(s, point_segment_distance(a0 + (a1 - a0) * (i / 4000.0), b0, b1).distance);
     EXPECT_GT(r.distance, 0.0);
     EXPECT_LE(r.distance, s + 1e-12);
     EXPECT_GE(r.distance, s - norm(a1 - a0) / 4000);
@@ -266,7 +268,8 @@ TEST(PointPolygonDistance, InsideOutsideBoundary) {
       const Vec2 q{u(rng), u(rng)};
       const auto rb = point_boundary_distance(q, p);
       double ref = INFINITY;
-      for (std::size_t i = 0; i < p.size(); ++i) ref = std::min(ref, sampled_point_segment(q, p[i], p.at_cyclic(i + 1), 400));
+      for (std::size_t i = 0; i < p.size(); ++i)
+        ref = std::min(ref, sampled_point_segment(q, p[i], p.at_cyclic(i + 1), 400));
       EXPECT_LE(rb.distance, ref + 1e-12);
       EXPECT_GE(rb.distance, ref - 2.0 / 400);
       EXPECT_EQ(rb.distance, distance(rb.a, rb.b));

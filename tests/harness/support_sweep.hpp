@@ -10,11 +10,10 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "freeway/harness/sweep.hpp"
 
@@ -69,8 +68,8 @@ inline Result run_cli(const std::string& args) {
 }
 
 /// Runs a sweep in this process (child processes per run) without progress output.
-inline int run_sweep(const std::string& sweep, const std::string& out, unsigned jobs = 2, int shard = 1,
-                     int shards = 1, bool resume = false, std::string* log = nullptr) {
+inline int run_sweep(const std::string& sweep, const std::string& out, unsigned jobs = 2, int shard = 1, int shards = 1,
+                     bool resume = false, std::string* log = nullptr) {
   freeway::harness::SweepCommand cmd;
   cmd.sweep_path = sweep;
   cmd.out_dir = out;
@@ -90,7 +89,8 @@ inline std::vector<json> raw_lines(const std::string& dir) {
   std::vector<json> out;
   std::istringstream in(read_file(dir + "/results.jsonl"));
   std::string line;
-  while (std::getline(in, line)) out.push_back(json::parse(line, nullptr, false).is_discarded() ? json() : json::parse(line));
+  while (std::getline(in, line))
+    out.push_back(json::parse(line, nullptr, false).is_discarded() ? json() : json::parse(line));
   return out;
 }
 

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <string>
 
-#include "test_support.hpp"
+#include "support_files.hpp"
 
 namespace freeway::scenarios {
 namespace {
@@ -220,8 +220,7 @@ TEST(LoadErrors, MissingMapFile) {
 TEST(LoadErrors, WrongFormatString) {
   const auto issues = bad_fixture_issues("wrong-format.json");
   ASSERT_EQ(issues.size(), 1u) << testing::dump(issues);
-  expect_issue(issues, "/format",
-               "unsupported format \"freeway/scenario@2\"; expected \"freeway/scenario@1\"");
+  expect_issue(issues, "/format", "unsupported format \"freeway/scenario@2\"; expected \"freeway/scenario@1\"");
 }
 
 TEST(LoadErrors, RectWithNonPositiveSize) {

@@ -13,19 +13,26 @@
 
 namespace freeway::render::scenes {
 
-inline Polygon poly(std::initializer_list<Vec2> pts) { return Polygon{std::vector<Vec2>(pts)}; }
+inline Polygon poly(std::initializer_list<Vec2> pts) {
+  return Polygon{std::vector<Vec2>(pts)};
+}
 inline Polygon rect(double x0, double y0, double x1, double y1) {
   return poly({{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}});
 }
 
 /// A U opening upwards: outer [x0, x0+6] x [y0, y0+6], notch [x0+2, x0+4] x [y0+2, y0+6].
 inline Polygon u_shape(double x0, double y0) {
-  return poly({{x0, y0}, {x0 + 6, y0}, {x0 + 6, y0 + 6}, {x0 + 4, y0 + 6}, {x0 + 4, y0 + 2},
-               {x0 + 2, y0 + 2}, {x0 + 2, y0 + 6}, {x0, y0 + 6}});
+  return poly({{x0, y0},
+               {x0 + 6, y0},
+               {x0 + 6, y0 + 6},
+               {x0 + 4, y0 + 6},
+               {x0 + 4, y0 + 2},
+               {x0 + 2, y0 + 2},
+               {x0 + 2, y0 + 6},
+               {x0, y0 + 6}});
 }
 inline std::vector<Polygon> u_pieces(double x0, double y0) {
-  return {rect(x0, y0, x0 + 2, y0 + 6), rect(x0 + 2, y0, x0 + 4, y0 + 2),
-          rect(x0 + 4, y0, x0 + 6, y0 + 6)};
+  return {rect(x0, y0, x0 + 2, y0 + 6), rect(x0 + 2, y0, x0 + 4, y0 + 2), rect(x0 + 4, y0, x0 + 6, y0 + 6)};
 }
 
 /// World [0,20] x [0,10]: a box [1,3]^2, a U at x 6..12 with its convex pieces, the same
@@ -48,12 +55,12 @@ inline Scenario test_scenario() {
 inline int diff(Rgb a, Rgb b) {
   return std::max({std::abs(a.r - b.r), std::abs(a.g - b.g), std::abs(a.b - b.b)});
 }
-inline Rgb rgb(Rgba c) { return {c.r, c.g, c.b}; }
+inline Rgb rgb(Rgba c) {
+  return {c.r, c.g, c.b};
+}
 /// `top` blended over opaque `bottom` with top's alpha.
 inline Rgb over(Rgba top, Rgb bottom) {
-  auto mix = [&](int t, int b) {
-    return static_cast<std::uint8_t>(std::lround(b + (t - b) * (top.a / 255.0)));
-  };
+  auto mix = [&](int t, int b) { return static_cast<std::uint8_t>(std::lround(b + (t - b) * (top.a / 255.0))); };
   return {mix(top.r, bottom.r), mix(top.g, bottom.g), mix(top.b, bottom.b)};
 }
 

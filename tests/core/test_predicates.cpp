@@ -1,12 +1,11 @@
-#include "freeway/core/predicates.hpp"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <limits>
 #include <random>
 
-#include "support.hpp"
+#include "freeway/core/predicates.hpp"
+#include "support_geometry.hpp"
 
 namespace freeway {
 namespace {
@@ -97,7 +96,8 @@ TEST(Orient2d, MixedMagnitudesNeedWideArithmetic) {
   EXPECT_EQ(orient2d({0, 0}, {big, tiny}, {2 * big, 2 * tiny}), 0);
   EXPECT_EQ(orient2d({0, 0}, {big, tiny}, {2 * big, ulps(2 * tiny, 1)}), 1);
   EXPECT_EQ(orient2d({0, 0}, {big, tiny}, {2 * big, ulps(2 * tiny, -1)}), -1);
-  EXPECT_EQ(orient2d({tiny, big}, {0, 0}, {ulps(-tiny, 1), -big}), ref_orient({tiny, big}, {0, 0}, {ulps(-tiny, 1), -big}));
+  EXPECT_EQ(orient2d({tiny, big}, {0, 0}, {ulps(-tiny, 1), -big}),
+            ref_orient({tiny, big}, {0, 0}, {ulps(-tiny, 1), -big}));
 }
 
 /// Random doubles with exponents over the whole range, and near-collinear triples
@@ -115,10 +115,19 @@ TEST(Orient2d, RandomWideRangeMatchesReference) {
     Vec2 a{rnd(wide), rnd(wide)}, b{rnd(wide), rnd(wide)};
     Vec2 c;
     switch (coin(rng)) {
-      case 0: c = {rnd(wide), rnd(wide)}; break;
-      case 1: c = {ulps(2 * b.x - a.x, pert(rng)), ulps(2 * b.y - a.y, pert(rng))}; break;
-      case 2: c = {ulps(0.5 * (a.x + b.x), pert(rng)), ulps(0.5 * (a.y + b.y), pert(rng))}; break;
-      default: c = {ulps(b.x * 3, pert(rng)), ulps(b.y * 3, pert(rng))}; a = {0, 0}; break;
+      case 0:
+        c = {rnd(wide), rnd(wide)};
+        break;
+      case 1:
+        c = {ulps(2 * b.x - a.x, pert(rng)), ulps(2 * b.y - a.y, pert(rng))};
+        break;
+      case 2:
+        c = {ulps(0.5 * (a.x + b.x), pert(rng)), ulps(0.5 * (a.y + b.y), pert(rng))};
+        break;
+      default:
+        c = {ulps(b.x * 3, pert(rng)), ulps(b.y * 3, pert(rng))};
+        a = {0, 0};
+        break;
     }
     if (!std::isfinite(c.x) || !std::isfinite(c.y)) continue;
     ASSERT_EQ(orient2d(a, b, c), ref_orient(a, b, c)) << k;

@@ -1,19 +1,20 @@
-#include "freeway/core/polygon.hpp"
-
 #include <gtest/gtest.h>
 
 #include <chrono>
 #include <cmath>
 #include <random>
 
-#include "support.hpp"
+#include "freeway/core/polygon.hpp"
+#include "support_geometry.hpp"
 
 namespace freeway {
 namespace {
 
 using L = PointLocation;
 
-Polygon poly(std::vector<Vec2> v) { return Polygon{std::move(v)}; }
+Polygon poly(std::vector<Vec2> v) {
+  return Polygon{std::move(v)};
+}
 
 TEST(Polygon, SignedAreaAndBox) {
   EXPECT_DOUBLE_EQ(signed_area(rectangle(1, 2, 3, 4)), 12.0);
@@ -103,7 +104,7 @@ TEST(Polygon, NormalizeOnRandomCollinearHeavyPolygons) {
 
 TEST(Polygon, IsSimpleCases) {
   EXPECT_TRUE(is_simple(rectangle(0, 0, 1, 1)));
-  EXPECT_TRUE(is_simple(poly({{0, 0}, {0, 1}, {1, 1}, {1, 0}})));  // clockwise is fine
+  EXPECT_TRUE(is_simple(poly({{0, 0}, {0, 1}, {1, 1}, {1, 0}})));   // clockwise is fine
   EXPECT_FALSE(is_simple(poly({{0, 0}, {1, 1}, {1, 0}, {0, 1}})));  // bow-tie
   // Two squares touching at a single vertex (pinch).
   EXPECT_FALSE(is_simple(poly({{0, 0}, {1, 0}, {1, 1}, {2, 1}, {2, 2}, {1, 2}, {1, 1}, {0, 1}})));
@@ -133,8 +134,10 @@ TEST(Polygon, IsSimpleMatchesBruteForceOnRandomPolygons) {
     std::vector<Vec2> v;
     for (std::size_t i = 0; i < n; ++i) {
       // Small grids make touching and collinear configurations common.
-      if (k % 2) v.push_back({double(g(rng)), double(g(rng))});
-      else v.push_back({u(rng), u(rng)});
+      if (k % 2)
+        v.push_back({double(g(rng)), double(g(rng))});
+      else
+        v.push_back({u(rng), u(rng)});
     }
     const bool expect = test::brute_is_simple(v);
     ASSERT_EQ(is_simple(Polygon{v}), expect) << k;
@@ -172,11 +175,11 @@ TEST(Polygon, IsSimpleIsFastOnLargePolygons) {
 
 TEST(Polygon, IsConvexCases) {
   EXPECT_TRUE(is_convex(rectangle(0, 0, 2, 1)));
-  EXPECT_TRUE(is_convex(poly({{0, 0}, {1, 0}, {2, 0}, {2, 2}, {0, 2}})));  // collinear allowed
-  EXPECT_FALSE(is_convex(poly({{0, 0}, {0, 1}, {1, 1}, {1, 0}})));         // clockwise
+  EXPECT_TRUE(is_convex(poly({{0, 0}, {1, 0}, {2, 0}, {2, 2}, {0, 2}})));           // collinear allowed
+  EXPECT_FALSE(is_convex(poly({{0, 0}, {0, 1}, {1, 1}, {1, 0}})));                  // clockwise
   EXPECT_FALSE(is_convex(poly({{0, 0}, {2, 0}, {2, 1}, {1, 1}, {1, 2}, {0, 2}})));  // L
-  EXPECT_FALSE(is_convex(poly({{0, 0}, {2, 0}, {1, 0}, {1, 1}})));         // spike
-  EXPECT_FALSE(is_convex(poly({{0, 0}, {1, 0}, {2, 0}})));                 // no area
+  EXPECT_FALSE(is_convex(poly({{0, 0}, {2, 0}, {1, 0}, {1, 1}})));                  // spike
+  EXPECT_FALSE(is_convex(poly({{0, 0}, {1, 0}, {2, 0}})));                          // no area
   // Pentagram: all left turns, but winds twice.
   Polygon star;
   for (int i = 0; i < 5; ++i) star.vertices.push_back({std::cos(i * 4 * M_PI / 5), std::sin(i * 4 * M_PI / 5)});
@@ -218,7 +221,8 @@ TEST(Polygon, LocateInsideOutsideBoundary) {
   // Clockwise order gives the same answers.
   Polygon cw = zig;
   std::reverse(cw.vertices.begin(), cw.vertices.end());
-  for (Vec2 q : {Vec2{0.5, 1}, Vec2{1, 1.5}, Vec2{3, 1}, Vec2{2, 1.5}, Vec2{-1, 2}}) EXPECT_EQ(locate(cw, q), locate(zig, q));
+  for (Vec2 q : {Vec2{0.5, 1}, Vec2{1, 1.5}, Vec2{3, 1}, Vec2{2, 1.5}, Vec2{-1, 2}})
+    EXPECT_EQ(locate(cw, q), locate(zig, q));
 
   // Point near a sloped edge decided exactly.
   const Polygon tri = poly({{0, 0}, {3, 1}, {0, 1}});
@@ -271,9 +275,9 @@ TEST(Polygon, TransformsKeepOrientation) {
 
 TEST(Polygon, ProblemMessages) {
   EXPECT_EQ(polygon_problem(rectangle(0, 0, 1, 1)), "");
-  EXPECT_EQ(polygon_problem(poly({{0, 0}, {0, 1}, {1, 1}, {1, 0}})), "");  // clockwise is valid input
+  EXPECT_EQ(polygon_problem(poly({{0, 0}, {0, 1}, {1, 1}, {1, 0}})), "");          // clockwise is valid input
   EXPECT_EQ(polygon_problem(poly({{0, 0}, {1, 0}, {1, 1}, {0, 1}, {0, 0}})), "");  // closed ring
-  EXPECT_EQ(polygon_problem(poly({{0, 0}, {1, 0}, {2, 0}, {2, 1}})), "");  // collinear vertex
+  EXPECT_EQ(polygon_problem(poly({{0, 0}, {1, 0}, {2, 0}, {2, 1}})), "");          // collinear vertex
   EXPECT_EQ(polygon_problem(poly({{0, 0}, {1, 0}})), "polygon has fewer than 3 distinct vertices (2 of 2 given)");
   EXPECT_EQ(polygon_problem(poly({{0, 0}, {1, 0}, {1, 0}, {0, 0}})),
             "polygon has fewer than 3 distinct vertices (2 of 4 given)");
@@ -281,7 +285,8 @@ TEST(Polygon, ProblemMessages) {
   EXPECT_EQ(polygon_problem(poly({{0, 0}, {1, 1}, {1, 0}, {0, 1}})),
             "polygon is self-intersecting: edge 0 ((0,0)-(1,1)) crosses edge 2 ((1,0)-(0,1))");
   EXPECT_EQ(polygon_problem(poly({{0, 0}, {2, 0}, {1, 0}, {1, 1}})),
-            "polygon is self-intersecting: edge 0 ((0,0)-(2,0)) overlaps edge 1 ((2,0)-(1,0)) (the boundary doubles back on itself)");
+            "polygon is self-intersecting: edge 0 ((0,0)-(2,0)) overlaps edge 1 ((2,0)-(1,0)) (the boundary doubles "
+            "back on itself)");
   EXPECT_EQ(polygon_problem(poly({{0, 0}, {4, 0}, {4, 4}, {2, 0}, {0, 4}})),
             "polygon is self-intersecting: edge 0 ((0,0)-(4,0)) touches edge 3 ((2,0)-(0,4))");
   // Input indices survive dropped duplicates.

@@ -12,7 +12,9 @@
 
 namespace freeway::scenarios::testing {
 
-inline std::string fixture(const std::string& name) { return std::string(FREEWAY_FIXTURE_DIR) + "/" + name; }
+inline std::string fixture(const std::string& name) {
+  return std::string(FREEWAY_FIXTURE_DIR) + "/" + name;
+}
 
 /// The issues of a load that must fail; an empty list (and a test failure) when it does not.
 inline std::vector<InputIssue> issues_of(const std::function<void()>& load) {
@@ -38,13 +40,11 @@ inline std::string dump(const std::vector<InputIssue>& issues) {
 }
 
 /// Asserts an issue at exactly `pointer` whose message contains `text`.
-inline void expect_issue(const std::vector<InputIssue>& issues, const std::string& pointer,
-                         const std::string& text) {
+inline void expect_issue(const std::vector<InputIssue>& issues, const std::string& pointer, const std::string& text) {
   for (const auto& i : issues) {
     if (i.pointer == pointer && i.message.find(text) != std::string::npos) return;
   }
-  ADD_FAILURE() << "no issue at \"" << pointer << "\" containing \"" << text << "\"; issues:\n"
-                << dump(issues);
+  ADD_FAILURE() << "no issue at \"" << pointer << "\" containing \"" << text << "\"; issues:\n" << dump(issues);
 }
 
 }  // namespace freeway::scenarios::testing

@@ -1,5 +1,3 @@
-#include "freeway/core/decomposition.hpp"
-
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -7,7 +5,8 @@
 #include <random>
 #include <set>
 
-#include "support.hpp"
+#include "freeway/core/decomposition.hpp"
+#include "support_geometry.hpp"
 
 namespace freeway {
 namespace {
@@ -26,7 +25,9 @@ Vec2 centroid(const Polygon& p) {
   return o + c / 3.0;
 }
 
-bool lex_less(Vec2 a, Vec2 b) { return a.x < b.x || (a.x == b.x && a.y < b.y); }
+bool lex_less(Vec2 a, Vec2 b) {
+  return a.x < b.x || (a.x == b.x && a.y < b.y);
+}
 
 /// Side of edge u -> v that holds every vertex of Q: true when all are on the closed
 /// right (outer) side.
@@ -316,8 +317,9 @@ TEST(ConvexDecomposition, AdversarialLargePolygons) {
   strip.vertices.push_back({4000, 1});
   strip.vertices.push_back({0, 1});
   const auto t0 = std::chrono::steady_clock::now();
-  for (const auto& [name, p] : {std::pair{"comb", comb}, std::pair{"rotated comb", test::map_polygon(comb, 1.0, 0.7, {0, 0})},
-                                std::pair{"rotated strip", test::map_polygon(strip, 1.0, 0.3, {0, 0})}}) {
+  for (const auto& [name, p] :
+       {std::pair{"comb", comb}, std::pair{"rotated comb", test::map_polygon(comb, 1.0, 0.7, {0, 0})},
+        std::pair{"rotated strip", test::map_polygon(strip, 1.0, 0.3, {0, 0})}}) {
     ASSERT_TRUE(is_simple(p)) << name;
     check_pieces_and_area(p, convex_decomposition(p), name);
     EXPECT_EQ(triangulate(p).size(), normalize(p).size() - 2) << name;

@@ -1,12 +1,11 @@
 // Plan JSON: writing, reading back, and strict errors.
 
 #include <cmath>
+#include <nlohmann/json.hpp>
 #include <string>
 
-#include <nlohmann/json.hpp>
-
 #include "freeway/scenarios/plan_io.hpp"
-#include "test_support.hpp"
+#include "support_files.hpp"
 
 namespace freeway::scenarios {
 namespace {
@@ -32,8 +31,7 @@ Plan sample_plan() {
   PlanGeometry g;
   g.cso = {Polygon{{{4.7, -0.3}, {6.3, -0.3}, {6.3, 4.7}, {4.7, 4.7}}}};
   g.roadmap = {{{1, 1}, {4.7, 4.7}}, {{4.7, 4.7}, {6.3, 4.7}}};
-  g.ep_graph = {EpEdge{{{0, 5}, {2.5, 5.2}, {5, 5}}, "vertex-edge", 0.4},
-                EpEdge{{{5, 5}, {9, 5}}, "edge-edge", 0.5}};
+  g.ep_graph = {EpEdge{{{0, 5}, {2.5, 5.2}, {5, 5}}, "vertex-edge", 0.4}, EpEdge{{{5, 5}, {9, 5}}, "edge-edge", 0.5}};
   p.geometry = g;
   p.clearance_profile = {{0.0, 0.3}, {2.5, 0.45}, {21.123456789012345, 0.3}};
   return p;
@@ -202,7 +200,8 @@ TEST(PlanIo, PlannerSpecificKeysAreChecked) {
   expect_issue(issues, "/clearance_profile/1/0", "must be >= 0, got -1");
   expect_issue(issues, "/clearance_profile/2", "expected a pair [s, clearance], got an array of 1 element");
   expect_issue(issues, "/geometry/ep_graph/0/type", "invalid value \"arc\"");
-  expect_issue(issues, "/geometry/ep_graph/0/clearance", "unknown key \"clearance\"; known keys: \"points\", \"type\", \"min_clearance\"");
+  expect_issue(issues, "/geometry/ep_graph/0/clearance",
+               "unknown key \"clearance\"; known keys: \"points\", \"type\", \"min_clearance\"");
   expect_issue(issues, "/geometry/ep_graph/1", "missing required key \"points\"");
   EXPECT_EQ(issues.size(), 7u) << testing::dump(issues);
 }

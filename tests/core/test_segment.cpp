@@ -1,44 +1,51 @@
-#include "freeway/core/segment.hpp"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <limits>
 #include <random>
 
-#include "support.hpp"
+#include "freeway/core/segment.hpp"
+#include "support_geometry.hpp"
 
 namespace freeway {
 namespace {
 
 using C = SegmentContact;
 
-C contact(Vec2 a, Vec2 b, Vec2 c, Vec2 d) { return segment_contact(a, b, c, d); }
+C contact(Vec2 a, Vec2 b, Vec2 c, Vec2 d) {
+  return segment_contact(a, b, c, d);
+}
 
 /// Every argument permutation that describes the same pair of segments.
 void expect_contact_all_orders(Vec2 a, Vec2 b, Vec2 c, Vec2 d, C expected) {
-  for (auto [p, q, r, s] : {std::array<Vec2, 4>{a, b, c, d}, {b, a, c, d}, {a, b, d, c}, {b, a, d, c},
-                            {c, d, a, b}, {d, c, a, b}, {c, d, b, a}, {d, c, b, a}}) {
-    EXPECT_EQ(contact(p, q, r, s), expected) << "(" << p.x << "," << p.y << ")-(" << q.x << "," << q.y
-                                             << ") vs (" << r.x << "," << r.y << ")-(" << s.x << "," << s.y << ")";
+  for (auto [p, q, r, s] : {std::array<Vec2, 4>{a, b, c, d},
+                            {b, a, c, d},
+                            {a, b, d, c},
+                            {b, a, d, c},
+                            {c, d, a, b},
+                            {d, c, a, b},
+                            {c, d, b, a},
+                            {d, c, b, a}}) {
+    EXPECT_EQ(contact(p, q, r, s), expected) << "(" << p.x << "," << p.y << ")-(" << q.x << "," << q.y << ") vs ("
+                                             << r.x << "," << r.y << ")-(" << s.x << "," << s.y << ")";
   }
 }
 
 TEST(SegmentContact, Classification) {
   expect_contact_all_orders({0, 0}, {2, 2}, {0, 2}, {2, 0}, C::crossing);
-  expect_contact_all_orders({0, 0}, {1, 0}, {0, 1}, {1, 1}, C::disjoint);    // parallel
-  expect_contact_all_orders({0, 0}, {1, 1}, {3, 0}, {2, 1}, C::disjoint);    // lines cross outside
-  expect_contact_all_orders({0, 0}, {2, 0}, {1, 0}, {1, 5}, C::touching);    // T-junction
-  expect_contact_all_orders({0, 0}, {2, 0}, {1, -1}, {1, 0}, C::touching);   // T from below
-  expect_contact_all_orders({0, 0}, {1, 0}, {1, 0}, {1, 1}, C::touching);    // shared endpoint
-  expect_contact_all_orders({0, 0}, {1, 0}, {1, 0}, {2, 0}, C::touching);    // collinear, end to end
-  expect_contact_all_orders({0, 0}, {2, 0}, {1, 0}, {3, 0}, C::overlapping); // collinear overlap
-  expect_contact_all_orders({0, 0}, {3, 0}, {1, 0}, {2, 0}, C::overlapping); // containment
-  expect_contact_all_orders({0, 0}, {1, 1}, {0, 0}, {1, 1}, C::overlapping); // identical
-  expect_contact_all_orders({0, 0}, {1, 0}, {2, 0}, {3, 0}, C::disjoint);    // collinear gap
-  expect_contact_all_orders({0, 0}, {0, 2}, {0, 1}, {0, 3}, C::overlapping); // vertical
+  expect_contact_all_orders({0, 0}, {1, 0}, {0, 1}, {1, 1}, C::disjoint);     // parallel
+  expect_contact_all_orders({0, 0}, {1, 1}, {3, 0}, {2, 1}, C::disjoint);     // lines cross outside
+  expect_contact_all_orders({0, 0}, {2, 0}, {1, 0}, {1, 5}, C::touching);     // T-junction
+  expect_contact_all_orders({0, 0}, {2, 0}, {1, -1}, {1, 0}, C::touching);    // T from below
+  expect_contact_all_orders({0, 0}, {1, 0}, {1, 0}, {1, 1}, C::touching);     // shared endpoint
+  expect_contact_all_orders({0, 0}, {1, 0}, {1, 0}, {2, 0}, C::touching);     // collinear, end to end
+  expect_contact_all_orders({0, 0}, {2, 0}, {1, 0}, {3, 0}, C::overlapping);  // collinear overlap
+  expect_contact_all_orders({0, 0}, {3, 0}, {1, 0}, {2, 0}, C::overlapping);  // containment
+  expect_contact_all_orders({0, 0}, {1, 1}, {0, 0}, {1, 1}, C::overlapping);  // identical
+  expect_contact_all_orders({0, 0}, {1, 0}, {2, 0}, {3, 0}, C::disjoint);     // collinear gap
+  expect_contact_all_orders({0, 0}, {0, 2}, {0, 1}, {0, 3}, C::overlapping);  // vertical
   expect_contact_all_orders({0, 0}, {0, 1}, {0, 2}, {0, 3}, C::disjoint);
-  expect_contact_all_orders({0, 0}, {4, 2}, {2, 1}, {6, 3}, C::overlapping); // sloped collinear
+  expect_contact_all_orders({0, 0}, {4, 2}, {2, 1}, {6, 3}, C::overlapping);  // sloped collinear
   expect_contact_all_orders({0, 0}, {4, 2}, {4, 2}, {6, 3}, C::touching);
 }
 
@@ -110,7 +117,7 @@ TEST(PointOnSegment, Cases) {
   EXPECT_TRUE(point_on_segment({0, 0}, {0, 0}, {2, 2}));
   EXPECT_TRUE(point_on_segment({2, 2}, {0, 0}, {2, 2}));
   EXPECT_TRUE(point_on_segment({1, 1}, {0, 0}, {2, 2}));
-  EXPECT_FALSE(point_on_segment({3, 3}, {0, 0}, {2, 2}));   // on the line, beyond
+  EXPECT_FALSE(point_on_segment({3, 3}, {0, 0}, {2, 2}));  // on the line, beyond
   EXPECT_FALSE(point_on_segment({-1, -1}, {0, 0}, {2, 2}));
   EXPECT_FALSE(point_on_segment({1, 1.5}, {0, 0}, {2, 2}));
   EXPECT_TRUE(point_on_segment({1, 1}, {1, 1}, {1, 1}));

@@ -3,13 +3,12 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <string>
 #include <vector>
 
-#include <nlohmann/json.hpp>
-
-#include "test_support.hpp"
+#include "support_files.hpp"
 
 namespace freeway::scenarios {
 namespace {
@@ -59,7 +58,9 @@ TEST(Bundled, ScenarioNamesAreUnique) {
   }
 }
 
-json schema() { return parse_json(read_text_file(std::string(FREEWAY_SCENARIO_DIR) + "/" + kSchemaName), kSchemaName); }
+json schema() {
+  return parse_json(read_text_file(std::string(FREEWAY_SCENARIO_DIR) + "/" + kSchemaName), kSchemaName);
+}
 
 std::set<std::string> property_names(const json& object_schema) {
   std::set<std::string> out;
@@ -72,9 +73,8 @@ TEST(Bundled, SchemaIsStrictDraft2020) {
   EXPECT_EQ(s.at("$schema"), "https://json-schema.org/draft/2020-12/schema");
   EXPECT_EQ(s.at("additionalProperties"), false);
   EXPECT_EQ(s.at("properties").at("format").at("const"), "freeway/scenario@1");
-  EXPECT_EQ(property_names(s),
-            (std::set<std::string>{"format", "name", "description", "bounds", "robot", "obstacles", "start",
-                                   "goal", "map", "planner", "sim", "render", "expect"}));
+  EXPECT_EQ(property_names(s), (std::set<std::string>{"format", "name", "description", "bounds", "robot", "obstacles",
+                                                      "start", "goal", "map", "planner", "sim", "render", "expect"}));
   std::set<std::string> required;
   for (const auto& r : s.at("required")) required.insert(r.get<std::string>());
   EXPECT_EQ(required, (std::set<std::string>{"format", "name", "bounds", "start", "goal"}));
@@ -91,7 +91,8 @@ TEST(Bundled, SchemaOptionKeysMatchTheLoader) {
     EXPECT_EQ(def.at("additionalProperties"), false);
     for (const auto& key : property_names(def)) {
       const std::string text = R"({"format": "freeway/scenario@1", "name": "n", "bounds": [0, 0, 1, 1],
-          "start": [0, 0], "goal": [1, 1], ")" + block + R"(": {")" + key + R"(": null}})";
+          "start": [0, 0], "goal": [1, 1], ")" +
+                               block + R"(": {")" + key + R"(": null}})";
       try {
         parse_scenario(text, "inline.json", "");
         ADD_FAILURE() << key << ": null was accepted";
@@ -103,7 +104,8 @@ TEST(Bundled, SchemaOptionKeysMatchTheLoader) {
     }
     // A key nobody would mistype gets the loader's full list of keys in its message.
     const std::string text = R"({"format": "freeway/scenario@1", "name": "n", "bounds": [0, 0, 1, 1],
-        "start": [0, 0], "goal": [1, 1], ")" + block + R"(": {"zzzzzzzzzzzz": 1}})";
+        "start": [0, 0], "goal": [1, 1], ")" +
+                             block + R"(": {"zzzzzzzzzzzz": 1}})";
     const auto issues = testing::issues_of([&] { parse_scenario(text, "inline.json", ""); });
     ASSERT_EQ(issues.size(), 1u);
     const std::string& message = issues[0].message;

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "freeway/core/polygon.hpp"
-#include "test_support.hpp"
+#include "support_files.hpp"
 
 namespace freeway::scenarios {
 namespace {

@@ -28,7 +28,9 @@ inline BigInt scaled(double x) {
   return x < 0 ? BigInt(-v) : v;
 }
 
-inline int sign(const BigInt& v) { return v > 0 ? 1 : (v < 0 ? -1 : 0); }
+inline int sign(const BigInt& v) {
+  return v > 0 ? 1 : (v < 0 ? -1 : 0);
+}
 
 /// Exact orientation sign by big-integer arithmetic.
 inline int ref_orient(Vec2 a, Vec2 b, Vec2 c) {
@@ -100,8 +102,7 @@ inline bool brute_is_simple(const std::vector<Vec2>& v) {
 
 /// Random star-shaped polygon around c: sorted angles with gaps below pi, radii in
 /// [rmin, rmax]. Counter-clockwise.
-inline Polygon random_star(std::mt19937& rng, std::size_t n, Vec2 c = {0, 0}, double rmin = 0.2,
-                           double rmax = 1.0) {
+inline Polygon random_star(std::mt19937& rng, std::size_t n, Vec2 c = {0, 0}, double rmin = 0.2, double rmax = 1.0) {
   std::uniform_real_distribution<double> ang(0.0, 2.0 * M_PI), rad(rmin, rmax);
   std::vector<double> a;
   for (;;) {
