@@ -7,15 +7,6 @@
 namespace freeway {
 namespace {
 
-/// Half an ulp of 1.0 (Shewchuk's epsilon): the relative rounding error bound.
-constexpr double kEps = 0x1p-53;
-/// Shewchuk's error bound for the 2x2 determinant filter, applied to |left| + |right|.
-constexpr double kCcwErrBoundA = (3.0 + 16.0 * kEps) * kEps;
-/// Added to the filter bound so that products which underflowed (absolute error up to
-/// 2^-1075 each, not covered by the relative bound) never let a wrong sign through.
-/// Such tiny determinants simply take the exact path.
-constexpr double kUnderflowGuard = 0x1p-1000;
-
 /// One term s * u * v of a sum of products.
 struct Term {
   double u;
@@ -216,6 +207,17 @@ inline bool finite(Vec2 p) {
   return std::isfinite(p.x) && std::isfinite(p.y);
 }
 
+/// An integer of magnitude at most 2^25: differences of two such numbers and products of
+/// two differences are exact in double precision, and so is the difference of two such
+/// products (below 2^53).
+inline bool small_integer(double v) {
+  // Adding and removing 1.5 * 2^52 rounds a number below 2^51 to an integer.
+  return std::fabs(v) <= 0x1p25 && (v + 0x1.8p52) - 0x1.8p52 == v;
+}
+inline bool small_integer(Vec2 p) {
+  return small_integer(p.x) && small_integer(p.y);
+}
+
 /// Exact cross(b - a, d - c) expanded into its eight coordinate products.
 int exact_cross(Vec2 a, Vec2 b, Vec2 c, Vec2 d, double* estimate) {
   // (bx - ax)(dy - cy) - (by - ay)(dx - cx)
@@ -253,13 +255,9 @@ int exact_difference_products(double u1a, double u1b, double v1a, double v1b, do
 
 }  // namespace
 
-int orient2d(Vec2 a, Vec2 b, Vec2 c) {
-  const double detleft = (a.x - c.x) * (b.y - c.y);
-  const double detright = (a.y - c.y) * (b.x - c.x);
-  const double det = detleft - detright;
-  const double bound = kCcwErrBoundA * (std::fabs(detleft) + std::fabs(detright)) + kUnderflowGuard;
-  if (det > bound) return 1;
-  if (-det > bound) return -1;
+int orient2d_exact(Vec2 a, Vec2 b, Vec2 c, double det) {
+  // Grid coordinates, whose many collinear triples defeat the filter: det is exact.
+  if (small_integer(a) && small_integer(b) && small_integer(c)) return sign_of(det);
   if (!finite(a) || !finite(b) || !finite(c)) return 0;
   if (const int s = exact_difference_products(a.x, c.x, b.y, c.y, a.y, c.y, b.x, c.x); s != 2) return s;
   // (bx - ax)(cy - ay) - (by - ay)(cx - ax), expanded; the ax*ay terms cancel.
@@ -268,15 +266,17 @@ int orient2d(Vec2 a, Vec2 b, Vec2 c) {
   return exact_sum_of_products(t, 6, nullptr);
 }
 
+int orient2d(Vec2 a, Vec2 b, Vec2 c) {
+  return orient2d_inline(a, b, c);
+}
+
 int dot_sign(Vec2 a, Vec2 b, Vec2 c) {
   // dot(b - a, c - a) has the structure of orient2d's determinant with one sign
   // flipped, so the same filter bound holds.
   const double left = (b.x - a.x) * (c.x - a.x);
   const double right = (b.y - a.y) * (c.y - a.y);
-  const double sum = left + right;
-  const double bound = kCcwErrBoundA * (std::fabs(left) + std::fabs(right)) + kUnderflowGuard;
-  if (sum > bound) return 1;
-  if (-sum > bound) return -1;
+  // left + right == left - (-right), bit for bit.
+  if (const int s = orient_filter(left, -right); s != 0) return s;
   if (!finite(a) || !finite(b) || !finite(c)) return 0;
   // (bx - ax)(cx - ax) - (by - ay)(ay - cy)
   if (const int s = exact_difference_products(b.x, a.x, c.x, a.x, b.y, a.y, a.y, c.y); s != 2) return s;
@@ -290,10 +290,7 @@ int cross_sign(Vec2 a, Vec2 b, Vec2 c, Vec2 d) {
   // Four rounded differences and two products: the same error analysis as orient2d.
   const double left = (b.x - a.x) * (d.y - c.y);
   const double right = (b.y - a.y) * (d.x - c.x);
-  const double det = left - right;
-  const double bound = kCcwErrBoundA * (std::fabs(left) + std::fabs(right)) + kUnderflowGuard;
-  if (det > bound) return 1;
-  if (-det > bound) return -1;
+  if (const int s = orient_filter(left, right); s != 0) return s;
   if (!finite(a) || !finite(b) || !finite(c) || !finite(d)) return 0;
   if (const int s = exact_difference_products(b.x, a.x, d.y, c.y, b.y, a.y, d.x, c.x); s != 2) return s;
   return exact_cross(a, b, c, d, nullptr);

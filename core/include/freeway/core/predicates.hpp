@@ -2,6 +2,7 @@
 /// Robust geometric predicates: exact signs for double-precision input.
 
 #include "freeway/core/geometry.hpp"
+#include "freeway/core/orient_filter.hpp"
 
 namespace freeway {
 
@@ -10,6 +11,7 @@ namespace freeway {
 /// -1 when to the right, 0 when the three points are exactly collinear.
 /// A fast floating-point filter answers most calls; the rest fall back to exact
 /// expansion arithmetic (Shewchuk's two-sum / two-product), never to an epsilon.
+/// The filter and the exact stages are orient_filter.hpp's (orient2d_inline() for hot loops).
 int orient2d(Vec2 a, Vec2 b, Vec2 c);
 
 /// Approximate value of the doubled signed area of (a, b, c); its sign may be wrong
