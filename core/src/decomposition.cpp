@@ -74,15 +74,10 @@ class ReflexGrid {
   std::vector<std::vector<std::uint32_t>> buckets_;
 };
 
-/// orient2d's floating-point filter alone (same error bound): the exact sign when the
-/// filter is certain, 2 when only the exact evaluation can tell.
+/// orient2d's floating-point filter alone: the exact sign when the filter is certain, 0
+/// when only the exact evaluation can tell.
 inline int filtered_orient(Vec2 a, Vec2 b, Vec2 c) {
-  constexpr double kEps = 0x1p-53;
-  const double l = (a.x - c.x) * (b.y - c.y), r = (a.y - c.y) * (b.x - c.x), det = l - r;
-  const double bound = (3.0 + 16.0 * kEps) * kEps * (std::fabs(l) + std::fabs(r)) + 0x1p-1000;
-  if (det > bound) return 1;
-  if (-det > bound) return -1;
-  return 2;
+  return orient_filter((a.x - c.x) * (b.y - c.y), (a.y - c.y) * (b.x - c.x));
 }
 
 /// r in the closed counter-clockwise triangle (a, b, c), exact. Candidates nearly
@@ -91,8 +86,8 @@ inline int filtered_orient(Vec2 a, Vec2 b, Vec2 c) {
 inline bool in_closed_triangle(Vec2 a, Vec2 b, Vec2 c, Vec2 r) {
   const int o1 = filtered_orient(a, b, r), o2 = filtered_orient(b, c, r), o3 = filtered_orient(c, a, r);
   if (o1 < 0 || o2 < 0 || o3 < 0) return false;
-  return (o1 != 2 || orient2d(a, b, r) >= 0) && (o2 != 2 || orient2d(b, c, r) >= 0) &&
-         (o3 != 2 || orient2d(c, a, r) >= 0);
+  return (o1 != 0 || orient2d(a, b, r) >= 0) && (o2 != 0 || orient2d(b, c, r) >= 0) &&
+         (o3 != 0 || orient2d(c, a, r) >= 0);
 }
 
 /// Ear clipping of a simple polygon without repeated vertices (counter-clockwise).

@@ -1,11 +1,14 @@
 #include "freeway/core/motion_check.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
 
+#include "freeway/core/clearance.hpp"
 #include "freeway/core/distance.hpp"
+#include "freeway/core/pieces.hpp"
 #include "freeway/core/predicates.hpp"
 #include "freeway/core/segment.hpp"
 
@@ -103,11 +106,7 @@ MotionCheck check_motion(const Scenario& s, const std::vector<Pose>& waypoints, 
 
   // Obstacles: every convex piece, and the outside of the bounds as four slabs.
   static const std::string bounds_name = "bounds";
-  const Box& b = s.bounds;
-  const double t = std::max(b.width(), b.height()) + 1.0;
-  std::vector<Polygon> walls = {
-      rectangle(b.min.x - t, b.min.y - t, b.width() + 2 * t, t), rectangle(b.min.x - t, b.max.y, b.width() + 2 * t, t),
-      rectangle(b.min.x - t, b.min.y, t, b.height()), rectangle(b.max.x, b.min.y, t, b.height())};
+  const std::array<Polygon, 4> walls = world_walls(s.bounds, std::max(s.bounds.width(), s.bounds.height()) + 1.0);
   std::vector<Target> targets;
   for (const Obstacle& o : s.obstacles) {
     for (const Polygon& p : o.pieces) targets.push_back({&p, bounding_box(p), &o.name});
@@ -153,12 +152,16 @@ MotionCheck check_motion(const Scenario& s, const std::vector<Pose>& waypoints, 
       const double apex_scale = rotating ? 1.0 / std::cos(half) : 1.0;
       for (const auto& piece : pieces) {
         pts.clear();
-        for (const Vec2& v : piece) {
-          const Vec2 va = rotate(v, ta), vb = rotate(v, tb);
-          for (const Vec2& p : {pa, pb}) {
-            pts.push_back(p + va);
-            pts.push_back(p + vb);
-            if (rotating && norm2(v) > 0.0) pts.push_back(p + rotate(v, ta + half) * apex_scale);
+        if (!rotating) {
+          append_translation_points(piece, ta, pa, pb, pts);
+        } else {
+          for (const Vec2& v : piece) {
+            const Vec2 va = rotate(v, ta), vb = rotate(v, tb);
+            for (const Vec2& p : {pa, pb}) {
+              pts.push_back(p + va);
+              pts.push_back(p + vb);
+              if (norm2(v) > 0.0) pts.push_back(p + rotate(v, ta + half) * apex_scale);
+            }
           }
         }
         const std::vector<Vec2> hull = convex_hull_points(pts);
