@@ -1,10 +1,14 @@
 #include "scene.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
+#include <string>
+
+#include "freeway/core/pieces.hpp"
 
 namespace freeway::sim::detail {
 
@@ -145,11 +149,8 @@ Scene::Scene(const Scenario& s, const SceneOptions& options) {
   for (const Obstacle& o : s.obstacles) add_static(o.pieces, o.name);
   // Walls: four slabs outside the bounds, as thick as the world is wide or high.
   const Box& b = s.bounds;
-  const double t = std::max(b.width(), b.height());
-  add_static({rectangle(b.min.x - t, b.min.y - t, b.width() + 2 * t, t)}, "wall-south");
-  add_static({rectangle(b.min.x - t, b.max.y, b.width() + 2 * t, t)}, "wall-north");
-  add_static({rectangle(b.min.x - t, b.min.y, t, b.height())}, "wall-west");
-  add_static({rectangle(b.max.x, b.min.y, t, b.height())}, "wall-east");
+  const std::array<Polygon, 4> walls = world_walls(b, std::max(b.width(), b.height()));
+  for (std::size_t k = 0; k < walls.size(); ++k) add_static({walls[k]}, std::string(kWallNames[k]));
 
   b2BodyDef def;
   def.type = b2_dynamicBody;
