@@ -7,6 +7,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "freeway/core/pieces.hpp"
 
@@ -149,8 +150,12 @@ Scene::Scene(const Scenario& s, const SceneOptions& options) {
   for (const Obstacle& o : s.obstacles) add_static(o.pieces, o.name);
   // Walls: four slabs outside the bounds, as thick as the world is wide or high.
   const Box& b = s.bounds;
-  const std::array<Polygon, 4> walls = world_walls(b, std::max(b.width(), b.height()));
-  for (std::size_t k = 0; k < walls.size(); ++k) add_static({walls[k]}, std::string(kWallNames[k]));
+  std::array<Polygon, 4> walls = world_walls(b, std::max(b.width(), b.height()));
+  std::vector<Polygon> wall(1);
+  for (std::size_t k = 0; k < walls.size(); ++k) {
+    wall[0] = std::move(walls[k]);
+    add_static(wall, std::string(kWallNames[k]));
+  }
 
   b2BodyDef def;
   def.type = b2_dynamicBody;
