@@ -1,7 +1,14 @@
 add_library(freeway_harness
   src/commands.cpp
+  src/pictures.cpp
+  src/results_file.cpp
   src/run.cpp
+  src/run_record.cpp
   src/sweep.cpp
+  src/sweep_isolate.cpp
+  src/sweep_list.cpp
+  src/sweep_one.cpp
+  src/sweep_progress.cpp
   src/report.cpp
   src/ompl_log.cpp
   src/movingai.cpp)

@@ -1,6 +1,7 @@
 #pragma once
 // Pieces shared by the harness's commands (not installed, not for other modules).
 
+#include <functional>
 #include <iosfwd>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -25,10 +26,11 @@ std::optional<Plan> make_plan(const Scenario& s, const std::optional<std::string
 /// write never leaves half a file. Reports failure on `err`.
 bool write_file(const std::string& path, const std::string& text, std::ostream& err);
 
-/// The `sim` object of a run record (format freeway/run@1).
-nlohmann::json execution_json(const sim::Execution& e);
 nlohmann::json vec_json(Vec2 v);
 nlohmann::json pose_json(const Pose& p);
+
+/// "METHOD" or "METHOD (SEARCH)": a plan's planner, for the pictures' overlay.
+std::string planner_label(const Plan& p);
 
 /// Closest robot and obstacle points at a pose, over all pieces (for video frames: the
 /// simulator measured the run's minimum with its own witness).
@@ -36,5 +38,18 @@ std::optional<std::pair<Vec2, Vec2>> witness_at(const Scenario& s, const Pose& p
 
 render::FrameLayers plan_layers(const Scenario& s, const Plan& plan);
 render::RenderOptions render_options(const Scenario& s, const VisualOutputs& v);
+
+/// What could not be drawn, for the caller to report in its own words.
+enum class PictureProblem { renderer, still, video_open, video, video_close, frame };
+using PictureProblems = std::function<void(PictureProblem, const std::string& what)>;
+
+/// The one pictures routine of `freeway run`, `freeway plan` and the sweeps. With an
+/// execution: the still (every layer and the whole trajectory), the video and the PNG
+/// frames that `v` asks for; without one (`e` null): a still of the plan alone. `label`
+/// names the planner in the overlay. Each problem is passed to `problem` and skipped (a
+/// failed video write stops the video, frames go on); nothing throws but a frames folder
+/// that cannot be created.
+void draw_pictures(const Scenario& s, const Plan& plan, const sim::Execution* e, const std::string& label,
+                   const VisualOutputs& v, const PictureProblems& problem);
 
 }  // namespace freeway::harness::detail

@@ -42,29 +42,23 @@ std::string real(double v) {
   return std::string(buf, r.ptr);
 }
 
-std::string number_or_empty(const json& j) {
-  if (!j.is_number()) return "";
-  if (j.is_number_integer() || j.is_number_unsigned()) return j.dump();
-  return real(j.get<double>());
+std::string real_or_empty(const std::optional<double>& v) {
+  return v ? real(*v) : std::string();
+}
+template <typename Int>
+std::string integer_or_empty(const std::optional<Int>& v) {
+  return v ? std::to_string(*v) : std::string();
 }
 
 std::string boolean(bool b) {
   return b ? "1" : "0";
 }
 
-const json& at(const json& j, const char* key) {
-  static const json null;
-  if (!j.is_object()) return null;
-  auto it = j.find(key);
-  return it == j.end() ? null : *it;
-}
-
 /// OMPL's PlannerStatus values for a record.
-int status_value(const json& rec) {
-  const std::string status = rec.value("status", "");
-  if (status == "timeout") return 4;
-  if (status != "ok") return 7;  // error, crashed: Crash
-  const std::string plan = at(rec, "plan").is_object() ? at(rec, "plan").value("status", "") : "";
+int status_value(const RunRecord& rec) {
+  if (rec.status == "timeout") return 4;
+  if (rec.status != "ok") return 7;  // error, crashed: Crash
+  const std::string plan = rec.plan ? rec.plan->status : "";
   if (plan == "found") return 6;
   if (plan == "invalid_start") return 1;
   if (plan == "invalid_goal") return 2;
@@ -73,37 +67,36 @@ int status_value(const json& rec) {
   return 0;
 }
 
-std::vector<std::string> run_values(const json& rec) {
-  const json& plan = at(rec, "plan");
-  const json& sim = at(rec, "sim");
-  const json& timings = at(rec, "timings");
-  const bool found = plan.is_object() && plan.value("status", "") == "found";
+std::vector<std::string> run_values(const RunRecord& rec) {
+  const std::optional<PlanRecord>& plan = rec.plan;
+  const std::optional<SimRecord>& sim = rec.sim;
+  const bool found = rec.found();
   std::vector<std::string> v;
-  const json& plan_ms = at(timings, "plan_ms");
-  const json& total_ms = at(timings, "total_ms");
-  v.push_back(plan_ms.is_number()    ? real(plan_ms.get<double>() / 1000.0)
-              : total_ms.is_number() ? real(total_ms.get<double>() / 1000.0)
-                                     : "");                              // time
-  v.push_back(boolean(found));                                           // solved
-  v.push_back(boolean(false));                                           // approximate solution
-  v.push_back(found ? number_or_empty(at(plan, "length")) : "");         // solution length
-  v.push_back(found ? number_or_empty(at(plan, "min_clearance")) : "");  // solution clearance
-  v.push_back(found && at(plan, "waypoints").is_array()
-                  ? std::to_string(std::max<std::size_t>(1, at(plan, "waypoints").size()) - 1)
-                  : "");                                            // solution segments
-  v.push_back(std::to_string(status_value(rec)));                   // status
-  v.push_back(rec.value("verdict", "fail") == "pass" ? "0" : "1");  // verdict
-  v.push_back(number_or_empty(at(sim, "min_clearance")));           // simulated clearance
-  v.push_back(number_or_empty(at(sim, "contacts")));                // contacts
-  v.push_back(sim.is_object() && at(sim, "reached_goal").is_boolean() ? boolean(at(sim, "reached_goal").get<bool>())
-                                                                      : "");  // reached goal
-  v.push_back(number_or_empty(at(sim, "max_tracking_error")));                // max tracking error
-  const json& sim_ms = at(timings, "sim_ms");
-  v.push_back(sim_ms.is_number() ? real(sim_ms.get<double>() / 1000.0) : "");  // execution time
-  v.push_back(number_or_empty(at(at(plan, "stats"), "nodes")));                // graph states
-  v.push_back(number_or_empty(at(at(plan, "stats"), "edges")));                // graph motions
-  v.push_back(number_or_empty(at(rec, "seed")));                               // seed
+  const RunTimings& t = rec.timings;
+  v.push_back(t.plan_ms ? real(*t.plan_ms / 1000.0) : real(t.total_ms / 1000.0));  // time
+  v.push_back(boolean(found));                                                     // solved
+  v.push_back(boolean(false));                                                     // approximate solution
+  v.push_back(found ? real_or_empty(plan->length) : "");                           // solution length
+  v.push_back(found ? real_or_empty(plan->min_clearance) : "");                    // solution clearance
+  v.push_back(found && plan->waypoints ? std::to_string(std::max<std::size_t>(1, *plan->waypoints) - 1)
+                                       : "");                                // solution segments
+  v.push_back(std::to_string(status_value(rec)));                            // status
+  v.push_back(rec.verdict == "pass" ? "0" : "1");                            // verdict
+  v.push_back(sim ? real_or_empty(sim->min_clearance) : "");                 // simulated clearance
+  v.push_back(sim ? integer_or_empty(sim->contacts) : "");                   // contacts
+  v.push_back(sim && sim->reached_goal ? boolean(*sim->reached_goal) : "");  // reached goal
+  v.push_back(sim ? real_or_empty(sim->max_tracking_error) : "");            // max tracking error
+  v.push_back(t.sim_ms ? real(*t.sim_ms / 1000.0) : "");                     // execution time
+  v.push_back(plan ? integer_or_empty(plan->nodes) : "");                    // graph states
+  v.push_back(plan ? integer_or_empty(plan->edges) : "");                    // graph motions
+  v.push_back(std::to_string(rec.run.seed));                                 // seed
   return v;
+}
+
+std::string setting(const ParamValue& v) {
+  if (const std::string* s = std::get_if<std::string>(&v)) return *s;
+  if (const bool* b = std::get_if<bool>(&v)) return *b ? "true" : "false";
+  return json(std::get<double>(v)).dump();
 }
 
 }  // namespace
@@ -128,42 +121,40 @@ const std::vector<std::string>& ompl_run_properties() {
   return p;
 }
 
-std::string ompl_log(const std::string& experiment, const std::vector<const json*>& records, const OmplLogInfo& info) {
+std::string ompl_log(const std::string& experiment, const std::vector<const RunRecord*>& records,
+                     const OmplLogInfo& info) {
   std::ostringstream o;
   // Planners in order of first appearance (records come sorted by run index).
   std::vector<std::string> labels;
-  std::map<std::string, std::vector<const json*>> by_label;
+  std::map<std::string, std::vector<const RunRecord*>> by_label;
   double total_seconds = 0;
-  for (const json* r : records) {
-    const std::string label = one_line(r->value("planner", "planner"));
+  for (const RunRecord* r : records) {
+    const std::string label = one_line(r->run.planner);
     if (!by_label.count(label)) labels.push_back(label);
     by_label[label].push_back(r);
-    const json& t = at(at(*r, "timings"), "total_ms");
-    if (t.is_number()) total_seconds += t.get<double>() / 1000.0;
+    total_seconds += r->timings.total_ms / 1000.0;
   }
   std::size_t runs_per_planner = 0;
   for (const auto& [label, rs] : by_label) runs_per_planner = std::max(runs_per_planner, rs.size());
-  const json& first = records.empty() ? json() : *records.front();
-  const json& world = at(first, "world");
+  static const RunRecord none;
+  const RunRecord& first = records.empty() ? none : *records.front();
+  const WorldSize& world = first.world;
 
   o << "freeway version " << one_word(info.version.empty() ? "0" : info.version, "0") << "\n";
   o << "Experiment " << one_word(experiment, "experiment") << "\n";
   o << "3 experiment properties\n";
-  o << "obstacles INTEGER = " << (at(world, "obstacles").is_number() ? at(world, "obstacles").dump() : "0") << "\n";
-  o << "obstacle_vertices INTEGER = "
-    << (at(world, "obstacle_vertices").is_number() ? at(world, "obstacle_vertices").dump() : "0") << "\n";
-  o << "robot_vertices INTEGER = "
-    << (at(world, "robot_vertices").is_number() ? at(world, "robot_vertices").dump() : "0") << "\n";
+  o << "obstacles INTEGER = " << world.obstacles << "\n";
+  o << "obstacle_vertices INTEGER = " << world.obstacle_vertices << "\n";
+  o << "robot_vertices INTEGER = " << world.robot_vertices << "\n";
   o << "Running on " << one_word(info.hostname, "localhost") << "\n";
   o << "Starting at " << one_line(info.date.empty() ? "1970-01-01T00:00:00Z" : info.date) << "\n";
   o << "<<<|\n";
-  o << "freeway sweep run: scenario " << one_line(experiment) << ", family " << one_line(first.value("family", ""))
-    << "\n";
-  o << "origin " << one_line(first.value("origin", "")) << "\n";
+  o << "freeway sweep run: scenario " << one_line(experiment) << ", family " << one_line(first.run.family) << "\n";
+  o << "origin " << one_line(first.run.origin) << "\n";
   o << "planning in Cartesian space, execution checked in Box2D\n";
   o << "|>>>\n";
   o << "<<<|\n" << (info.cpuinfo.empty() ? "unknown" : one_line(info.cpuinfo)) << "\n|>>>\n";
-  o << (records.empty() ? std::string("0") : number_or_empty(at(first, "seed"))) << " is the random seed\n";
+  o << (records.empty() ? std::string("0") : std::to_string(first.run.seed)) << " is the random seed\n";
   o << real(info.time_limit) << " seconds per run\n";
   o << "0 MB per run\n";
   o << runs_per_planner << " runs per planner\n";
@@ -178,19 +169,14 @@ std::string ompl_log(const std::string& experiment, const std::vector<const json
     const auto& rs = by_label[label];
     o << label << "\n";
     std::vector<std::string> settings;
-    settings.push_back("method = " + one_line(rs.front()->value("method", "")));
-    const json& options = at(*rs.front(), "options");
-    if (options.is_object()) {
-      for (const auto& [k, v] : options.items()) {
-        settings.push_back(one_line(k) + " = " + one_line(v.is_string() ? v.get<std::string>() : v.dump()));
-      }
-    }
+    settings.push_back("method = " + one_line(rs.front()->run.method));
+    for (const auto& [k, v] : rs.front()->run.options) settings.push_back(one_line(k) + " = " + one_line(setting(v)));
     o << settings.size() << " common properties\n";
     for (const auto& s : settings) o << s << "\n";
     o << props.size() << " properties for each run\n";
     for (const auto& p : props) o << p << "\n";
     o << rs.size() << " runs\n";
-    for (const json* r : rs) {
+    for (const RunRecord* r : rs) {
       for (const std::string& value : run_values(*r)) o << value << "; ";
       o << "\n";
     }
@@ -199,12 +185,12 @@ std::string ompl_log(const std::string& experiment, const std::vector<const json
   return o.str();
 }
 
-bool write_ompl_logs(const std::string& dir, const std::vector<json>& records, const OmplLogInfo& info,
+bool write_ompl_logs(const std::string& dir, const std::vector<RunRecord>& records, const OmplLogInfo& info,
                      std::ostream& err) {
   std::vector<std::string> order;
-  std::map<std::string, std::vector<const json*>> by_scenario;
-  for (const json& r : records) {
-    const std::string s = r.value("scenario", "scenario");
+  std::map<std::string, std::vector<const RunRecord*>> by_scenario;
+  for (const RunRecord& r : records) {
+    const std::string& s = r.run.scenario;
     if (!by_scenario.count(s)) order.push_back(s);
     by_scenario[s].push_back(&r);
   }

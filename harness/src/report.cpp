@@ -33,48 +33,34 @@ std::optional<double> quantile(std::vector<double> values, double q) {
 
 namespace {
 
-const json& at(const json& j, const char* key) {
-  static const json null;
-  if (!j.is_object()) return null;
-  auto it = j.find(key);
-  return it == j.end() ? null : *it;
-}
-
 std::optional<double> num(const json& j) {
   if (j.is_number()) return j.get<double>();
   return std::nullopt;
 }
 
-bool found(const json& r) {
-  return at(at(r, "plan"), "status") == "found";
+std::optional<double> length_of(const RunRecord& r) {
+  return r.found() ? r.plan->length : std::nullopt;
 }
-bool simulated(const json& r) {
-  return at(r, "sim").is_object();
+std::optional<double> planned_clearance(const RunRecord& r) {
+  return r.found() ? r.plan->min_clearance : std::nullopt;
 }
-bool passed(const json& r) {
-  return r.value("status", "") == "ok" && r.value("verdict", "") == "pass";
+std::optional<double> sim_clearance(const RunRecord& r) {
+  return r.sim ? r.sim->min_clearance : std::nullopt;
 }
-bool failing(const json& r) {
-  return !passed(r);
+std::optional<double> plan_ms(const RunRecord& r) {
+  return r.timings.plan_ms;
 }
-
-std::optional<double> length_of(const json& r) {
-  return found(r) ? num(at(at(r, "plan"), "length")) : std::nullopt;
+std::optional<double> sim_ms(const RunRecord& r) {
+  return r.timings.sim_ms;
 }
-std::optional<double> planned_clearance(const json& r) {
-  return found(r) ? num(at(at(r, "plan"), "min_clearance")) : std::nullopt;
+std::optional<double> vertices(const RunRecord& r) {
+  return static_cast<double>(r.world.obstacle_vertices);
 }
-std::optional<double> sim_clearance(const json& r) {
-  return num(at(at(r, "sim"), "min_clearance"));
+std::string plan_status(const RunRecord& r) {
+  return r.plan ? r.plan->status : std::string();
 }
-std::optional<double> plan_ms(const json& r) {
-  return num(at(at(r, "timings"), "plan_ms"));
-}
-std::optional<double> sim_ms(const json& r) {
-  return num(at(at(r, "timings"), "sim_ms"));
-}
-std::optional<double> vertices(const json& r) {
-  return num(at(at(r, "world"), "obstacle_vertices"));
+std::string contacts_text(const RunRecord& r) {
+  return r.sim && r.sim->contacts ? std::to_string(*r.sim->contacts) : std::string();
 }
 
 // ---------------------------------------------------------------------------------------
@@ -87,11 +73,19 @@ std::string csv_cell(const std::string& s) {
   return out + "\"";
 }
 
-std::string cell(const json& j) {
-  if (j.is_null()) return "";
-  if (j.is_string()) return j.get<std::string>();
-  if (j.is_boolean()) return j.get<bool>() ? "true" : "false";
-  return j.dump();
+/// A number as the record's JSON writes it; empty when absent.
+std::string cell(const std::optional<double>& v) {
+  return v ? json(*v).dump() : std::string();
+}
+template <typename Int>
+std::string cell(const std::optional<Int>& v) {
+  return v ? std::to_string(*v) : std::string();
+}
+std::string cell(const std::optional<bool>& v) {
+  return v ? (*v ? "true" : "false") : std::string();
+}
+std::string cell(const std::optional<std::string>& v) {
+  return v.value_or(std::string());
 }
 
 // ---------------------------------------------------------------------------------------
@@ -106,12 +100,12 @@ json stats_of(const std::vector<double>& v) {
           {"max", *std::max_element(v.begin(), v.end())}};
 }
 
-json aggregate(const std::vector<const json*>& rs) {
+json aggregate(const std::vector<const RunRecord*>& rs) {
   std::size_t ok = 0, error = 0, timeout = 0, crashed = 0, nfound = 0, npass = 0, nsim = 0, nfree = 0, checked = 0,
               met = 0;
   std::vector<double> len, pc, sc, pm, sm;
-  for (const json* r : rs) {
-    const std::string st = r->value("status", "");
+  for (const RunRecord* r : rs) {
+    const std::string& st = r->status;
     if (st == "ok")
       ++ok;
     else if (st == "timeout")
@@ -120,15 +114,15 @@ json aggregate(const std::vector<const json*>& rs) {
       ++crashed;
     else
       ++error;
-    if (found(*r)) ++nfound;
-    if (passed(*r)) ++npass;
-    if (simulated(*r)) {
+    if (r->found()) ++nfound;
+    if (r->passed()) ++npass;
+    if (r->sim) {
       ++nsim;
-      if (at(at(*r, "sim"), "contacts") == 0) ++nfree;
+      if (r->sim->contacts == std::uint64_t{0}) ++nfree;
     }
-    if (at(at(*r, "expect"), "checked") == true) {
+    if (r->expect.checked) {
       ++checked;
-      if (at(at(*r, "expect"), "met") == true) ++met;
+      if (r->expect.met) ++met;
     }
     if (auto v = length_of(*r)) len.push_back(*v);
     if (auto v = planned_clearance(*r)) pc.push_back(*v);
@@ -155,15 +149,22 @@ json aggregate(const std::vector<const json*>& rs) {
           {"sim_ms", stats_of(sm)}};
 }
 
-/// Keys in order of first appearance.
-std::vector<std::string> ordered(const std::vector<json>& records, const char* key) {
+/// Planner labels, or families, in order of first appearance.
+template <typename Key>
+std::vector<std::string> ordered(const std::vector<RunRecord>& records, Key key) {
   std::vector<std::string> out;
   std::set<std::string> seen;
-  for (const json& r : records) {
-    const std::string k = r.value(key, "");
+  for (const RunRecord& r : records) {
+    const std::string& k = key(r);
     if (seen.insert(k).second) out.push_back(k);
   }
   return out;
+}
+const std::string& planner_of(const RunRecord& r) {
+  return r.run.planner;
+}
+const std::string& family_of(const RunRecord& r) {
+  return r.run.family;
 }
 
 // ---------------------------------------------------------------------------------------
@@ -400,10 +401,10 @@ std::string pass_rate_bars(
   return o.str();
 }
 
-std::string scatter(const std::vector<json>& records, const std::vector<std::string>& planners) {
+std::string scatter(const std::vector<RunRecord>& records, const std::vector<std::string>& planners) {
   const double W = 620, H = 320, left = 70, right = 20, top = 30, bottom = 50;
   std::vector<double> xs, ys;
-  for (const json& r : records) {
+  for (const RunRecord& r : records) {
     if (auto v = vertices(r)) xs.push_back(*v);
     if (auto t = plan_ms(r)) ys.push_back(*t);
   }
@@ -421,14 +422,14 @@ std::string scatter(const std::vector<json>& records, const std::vector<std::str
   o << "<text x='" << (left + W - right) / 2 << "' y='" << H - 12
     << "' text-anchor='middle' class='axis'>obstacle "
        "vertices</text>";
-  for (const json& r : records) {
+  for (const RunRecord& r : records) {
     auto v = vertices(r);
     auto t = plan_ms(r);
     if (!v || !t || !(*t > 0)) continue;
-    const auto p = std::find(planners.begin(), planners.end(), r.value("planner", "")) - planners.begin();
+    const auto p = std::find(planners.begin(), planners.end(), r.run.planner) - planners.begin();
     o << "<circle cx='" << x.map(*v) << "' cy='" << y.map(*t) << "' r='3' fill='" << colour(static_cast<std::size_t>(p))
-      << "' fill-opacity='0.6'><title>" << esc(r.value("scenario", "")) << ", " << esc(r.value("planner", "")) << ": "
-      << fmt(*t) << " ms</title></circle>";
+      << "' fill-opacity='0.6'><title>" << esc(r.run.scenario) << ", " << esc(r.run.planner) << ": " << fmt(*t)
+      << " ms</title></circle>";
   }
   for (std::size_t p = 0; p < planners.size(); ++p) {
     o << "<rect x='" << left + 10 << "' y='" << top + 4 + 16 * p << "' width='10' height='10' fill='" << colour(p)
@@ -465,46 +466,44 @@ std::string aggregate_table(const std::string& key_title, const json& rows, cons
 
 }  // namespace
 
-std::string summary_csv(const std::vector<json>& records) {
+std::string summary_csv(const std::vector<RunRecord>& records) {
   std::ostringstream o;
   o << "index,id,scenario,family,planner,method,seed,repeat,status,plan_status,verdict,expect,length,"
        "planned_clearance,sim_clearance,contacts,reached_goal,max_tracking_error,plan_ms,sim_ms,total_ms,obstacles,"
        "obstacle_vertices,nodes,edges,still,video,message\n";
-  for (const json& r : records) {
-    const json& plan = at(r, "plan");
-    const json& sim = at(r, "sim");
-    const json& t = at(r, "timings");
-    const json& e = at(r, "expect");
-    const std::string expect = at(e, "checked") == true ? (at(e, "met") == true ? "met" : "not met") : "";
+  for (const RunRecord& r : records) {
+    const std::optional<PlanRecord>& plan = r.plan;
+    const std::optional<SimRecord>& sim = r.sim;
+    const std::string expect = r.expect.checked ? (r.expect.met ? "met" : "not met") : "";
     std::vector<std::string> cells = {
-        cell(at(r, "index")),
-        cell(at(r, "id")),
-        cell(at(r, "scenario")),
-        cell(at(r, "family")),
-        cell(at(r, "planner")),
-        cell(at(r, "method")),
-        cell(at(r, "seed")),
-        cell(at(r, "repeat")),
-        cell(at(r, "status")),
-        cell(at(plan, "status")),
-        cell(at(r, "verdict")),
+        std::to_string(r.run.index),
+        r.run.id,
+        r.run.scenario,
+        r.run.family,
+        r.run.planner,
+        r.run.method,
+        std::to_string(r.run.seed),
+        std::to_string(r.run.repeat),
+        r.status,
+        plan_status(r),
+        r.verdict,
         expect,
-        found(r) ? cell(at(plan, "length")) : "",
-        found(r) ? cell(at(plan, "min_clearance")) : "",
-        cell(at(sim, "min_clearance")),
-        cell(at(sim, "contacts")),
-        cell(at(sim, "reached_goal")),
-        cell(at(sim, "max_tracking_error")),
-        cell(at(t, "plan_ms")),
-        cell(at(t, "sim_ms")),
-        cell(at(t, "total_ms")),
-        cell(at(at(r, "world"), "obstacles")),
-        cell(at(at(r, "world"), "obstacle_vertices")),
-        cell(at(at(plan, "stats"), "nodes")),
-        cell(at(at(plan, "stats"), "edges")),
-        cell(at(r, "still")),
-        cell(at(r, "video")),
-        cell(at(r, "message")),
+        cell(length_of(r)),
+        cell(planned_clearance(r)),
+        cell(sim_clearance(r)),
+        contacts_text(r),
+        cell(sim ? sim->reached_goal : std::nullopt),
+        cell(sim ? sim->max_tracking_error : std::nullopt),
+        cell(r.timings.plan_ms),
+        cell(r.timings.sim_ms),
+        cell(std::optional<double>(r.timings.total_ms)),
+        std::to_string(r.world.obstacles),
+        std::to_string(r.world.obstacle_vertices),
+        cell(plan ? plan->nodes : std::nullopt),
+        cell(plan ? plan->edges : std::nullopt),
+        cell(r.pictures.still),
+        cell(r.pictures.video),
+        cell(r.message),
     };
     for (std::size_t i = 0; i < cells.size(); ++i) o << (i ? "," : "") << csv_cell(cells[i]);
     o << "\n";
@@ -512,9 +511,9 @@ std::string summary_csv(const std::vector<json>& records) {
   return o.str();
 }
 
-json summary_json(const std::vector<json>& records, const json& manifest) {
-  std::vector<const json*> all;
-  for (const json& r : records) all.push_back(&r);
+json summary_json(const std::vector<RunRecord>& records, const json& manifest) {
+  std::vector<const RunRecord*> all;
+  for (const RunRecord& r : records) all.push_back(&r);
   json s;
   s["format"] = "freeway/sweep-summary@1";
   s["sweep"] = manifest.value("name", "");
@@ -522,22 +521,22 @@ json summary_json(const std::vector<json>& records, const json& manifest) {
   s["expected_runs"] = manifest.contains("selected") ? manifest["selected"] : json(records.size());
   s["quantiles"] = "linear interpolation between closest ranks (position q (n - 1) of the sorted values)";
   s["overall"] = aggregate(all);
-  const auto planners = ordered(records, "planner");
-  const auto families = ordered(records, "family");
+  const auto planners = ordered(records, planner_of);
+  const auto families = ordered(records, family_of);
   json by_planner = json::array(), by_family = json::array(), by_both = json::array();
   for (const auto& p : planners) {
-    std::vector<const json*> rs;
-    for (const json& r : records) {
-      if (r.value("planner", "") == p) rs.push_back(&r);
+    std::vector<const RunRecord*> rs;
+    for (const RunRecord& r : records) {
+      if (r.run.planner == p) rs.push_back(&r);
     }
     json a = aggregate(rs);
     a["planner"] = p;
     by_planner.push_back(a);
   }
   for (const auto& f : families) {
-    std::vector<const json*> rs;
-    for (const json& r : records) {
-      if (r.value("family", "") == f) rs.push_back(&r);
+    std::vector<const RunRecord*> rs;
+    for (const RunRecord& r : records) {
+      if (r.run.family == f) rs.push_back(&r);
     }
     json a = aggregate(rs);
     a["family"] = f;
@@ -545,9 +544,9 @@ json summary_json(const std::vector<json>& records, const json& manifest) {
   }
   for (const auto& p : planners) {
     for (const auto& f : families) {
-      std::vector<const json*> rs;
-      for (const json& r : records) {
-        if (r.value("planner", "") == p && r.value("family", "") == f) rs.push_back(&r);
+      std::vector<const RunRecord*> rs;
+      for (const RunRecord& r : records) {
+        if (r.run.planner == p && r.run.family == f) rs.push_back(&r);
       }
       if (rs.empty()) continue;
       json a = aggregate(rs);
@@ -562,9 +561,9 @@ json summary_json(const std::vector<json>& records, const json& manifest) {
   return s;
 }
 
-std::string report_html(const std::vector<json>& records, const json& summary, const json& manifest) {
-  const auto planners = ordered(records, "planner");
-  const auto families = ordered(records, "family");
+std::string report_html(const std::vector<RunRecord>& records, const json& summary, const json& manifest) {
+  const auto planners = ordered(records, planner_of);
+  const auto families = ordered(records, family_of);
   const json& overall = summary["overall"];
   std::ostringstream o;
   const std::string name = manifest.value("name", summary.value("sweep", "sweep"));
@@ -606,10 +605,10 @@ std::string report_html(const std::vector<json>& records, const json& summary, c
   o << "<h2>By scenario family</h2>\n" << aggregate_table("family", summary["by_family"], "family");
 
   std::map<std::pair<std::string, std::string>, std::pair<std::size_t, std::size_t>> cells;
-  for (const json& r : records) {
-    auto& c = cells[{r.value("family", ""), r.value("planner", "")}];
+  for (const RunRecord& r : records) {
+    auto& c = cells[{r.run.family, r.run.planner}];
     c.second++;
-    if (passed(r)) c.first++;
+    if (r.passed()) c.first++;
   }
   o << "<h2>Pass rate by family and planner</h2>\n<table><thead><tr><th>family</th>";
   for (const auto& p : planners) o << "<th>" << esc(p) << "</th>";
@@ -629,9 +628,9 @@ std::string report_html(const std::vector<json>& records, const json& summary, c
   o << "</tbody></table>\n";
 
   std::vector<std::vector<double>> times(planners.size()), clearances(planners.size());
-  for (const json& r : records) {
-    const auto p = static_cast<std::size_t>(std::find(planners.begin(), planners.end(), r.value("planner", "")) -
-                                            planners.begin());
+  for (const RunRecord& r : records) {
+    const auto p =
+        static_cast<std::size_t>(std::find(planners.begin(), planners.end(), r.run.planner) - planners.begin());
     if (auto t = plan_ms(r)) times[p].push_back(*t);
     if (auto c = sim_clearance(r)) clearances[p].push_back(*c);
   }
@@ -642,47 +641,44 @@ std::string report_html(const std::vector<json>& records, const json& summary, c
   o << scatter(records, planners);
   o << "</div>\n";
 
-  std::vector<const json*> failures;
-  for (const json& r : records) {
-    if (failing(r)) failures.push_back(&r);
+  std::vector<const RunRecord*> failures;
+  for (const RunRecord& r : records) {
+    if (!r.passed()) failures.push_back(&r);
   }
   o << "<h2>Failing runs (" << failures.size() << ")</h2>\n";
   constexpr std::size_t kShown = 300;
   if (failures.empty()) o << "<p>Every run passed.</p>\n";
   o << "<div class='runs'>\n";
   for (std::size_t i = 0; i < failures.size() && i < kShown; ++i) {
-    const json& r = *failures[i];
-    o << "<div class='run' id='run-" << esc(r.value("id", "")) << "'>";
-    if (r.contains("still")) {
-      o << "<a href='" << esc(r.value("still", "")) << "'><img loading='lazy' src='" << esc(r.value("still", ""))
-        << "' alt='still of run " << esc(r.value("id", "")) << "'></a>";
+    const RunRecord& r = *failures[i];
+    o << "<div class='run' id='run-" << esc(r.run.id) << "'>";
+    if (r.pictures.still) {
+      o << "<a href='" << esc(*r.pictures.still) << "'><img loading='lazy' src='" << esc(*r.pictures.still)
+        << "' alt='still of run " << esc(r.run.id) << "'></a>";
     }
-    o << "<div><b>" << esc(r.value("scenario", "")) << "</b> &middot; " << esc(r.value("family", "")) << " &middot; "
-      << esc(r.value("planner", "")) << " &middot; seed " << at(r, "seed") << "</div>";
-    o << "<div>run " << at(r, "index") << ", id <code>" << esc(r.value("id", "")) << "</code>, status <b>"
-      << esc(r.value("status", "")) << "</b>, plan " << esc(cell(at(at(r, "plan"), "status")))
-      << ", verdict <span class='bad'>" << esc(r.value("verdict", "")) << "</span></div>";
+    o << "<div><b>" << esc(r.run.scenario) << "</b> &middot; " << esc(r.run.family) << " &middot; "
+      << esc(r.run.planner) << " &middot; seed " << r.run.seed << "</div>";
+    o << "<div>run " << r.run.index << ", id <code>" << esc(r.run.id) << "</code>, status <b>" << esc(r.status)
+      << "</b>, plan " << esc(plan_status(r)) << ", verdict <span class='bad'>" << esc(r.verdict) << "</span></div>";
     o << "<ul>";
-    for (const json& reason : at(r, "reasons"))
-      o << "<li>" << esc(reason.is_string() ? reason.get<std::string>() : reason.dump()) << "</li>";
-    for (const json& f : at(at(r, "expect"), "failures"))
-      o << "<li>expectation: " << esc(f.get<std::string>()) << "</li>";
+    for (const std::string& reason : r.reasons) o << "<li>" << esc(reason) << "</li>";
+    for (const std::string& f : r.expect.failures) o << "<li>expectation: " << esc(f) << "</li>";
     o << "</ul>";
-    if (r.contains("video")) o << "<div><a href='" << esc(r.value("video", "")) << "'>video</a></div>";
+    if (r.pictures.video) o << "<div><a href='" << esc(*r.pictures.video) << "'>video</a></div>";
     o << "</div>\n";
   }
   o << "</div>\n";
   if (failures.size() > kShown) o << "<p>&hellip; and " << failures.size() - kShown << " more (see summary.csv).</p>\n";
 
-  std::vector<const json*> pass_videos;
-  for (const json& r : records) {
-    if (passed(r) && r.contains("video")) pass_videos.push_back(&r);
+  std::vector<const RunRecord*> pass_videos;
+  for (const RunRecord& r : records) {
+    if (r.passed() && r.pictures.video) pass_videos.push_back(&r);
   }
   if (!pass_videos.empty()) {
     o << "<h2>Videos of passing runs</h2>\n<ul>\n";
-    for (const json* r : pass_videos) {
-      o << "<li><a href='" << esc(r->value("video", "")) << "'>" << esc(r->value("scenario", "")) << " &middot; "
-        << esc(r->value("planner", "")) << " &middot; seed " << at(*r, "seed") << "</a></li>\n";
+    for (const RunRecord* r : pass_videos) {
+      o << "<li><a href='" << esc(*r->pictures.video) << "'>" << esc(r->run.scenario) << " &middot; "
+        << esc(r->run.planner) << " &middot; seed " << r->run.seed << "</a></li>\n";
     }
     o << "</ul>\n";
   }
@@ -691,13 +687,12 @@ std::string report_html(const std::vector<json>& records, const json& summary, c
     << " runs in run order</summary>\n<table><thead><tr><th>run</th><th>scenario</th><th>family</th><th>planner</th>"
        "<th>seed</th><th>status</th><th>plan</th><th>verdict</th><th>length</th><th>planned clearance</th>"
        "<th>simulated clearance</th><th>contacts</th><th>planning ms</th><th>sim ms</th></tr></thead><tbody>\n";
-  for (const json& r : records) {
-    o << "<tr><td>" << at(r, "index") << "</td><td>" << esc(r.value("scenario", "")) << "</td><td>"
-      << esc(r.value("family", "")) << "</td><td>" << esc(r.value("planner", "")) << "</td><td>" << at(r, "seed")
-      << "</td><td>" << esc(r.value("status", "")) << "</td><td>" << esc(cell(at(at(r, "plan"), "status")))
-      << "</td><td class='" << (passed(r) ? "ok" : "bad") << "'>" << esc(r.value("verdict", "")) << "</td><td>"
-      << fmt(length_of(r), 5) << "</td><td>" << fmt(planned_clearance(r)) << "</td><td>" << fmt(sim_clearance(r))
-      << "</td><td>" << esc(cell(at(at(r, "sim"), "contacts"))) << "</td><td>" << fmt(plan_ms(r)) << "</td><td>"
+  for (const RunRecord& r : records) {
+    o << "<tr><td>" << r.run.index << "</td><td>" << esc(r.run.scenario) << "</td><td>" << esc(r.run.family)
+      << "</td><td>" << esc(r.run.planner) << "</td><td>" << r.run.seed << "</td><td>" << esc(r.status) << "</td><td>"
+      << esc(plan_status(r)) << "</td><td class='" << (r.passed() ? "ok" : "bad") << "'>" << esc(r.verdict)
+      << "</td><td>" << fmt(length_of(r), 5) << "</td><td>" << fmt(planned_clearance(r)) << "</td><td>"
+      << fmt(sim_clearance(r)) << "</td><td>" << esc(contacts_text(r)) << "</td><td>" << fmt(plan_ms(r)) << "</td><td>"
       << fmt(sim_ms(r)) << "</td></tr>\n";
   }
   o << "</tbody></table></details>\n";
@@ -708,7 +703,8 @@ std::string report_html(const std::vector<json>& records, const json& summary, c
   return o.str();
 }
 
-bool write_reports(const std::string& dir, const std::vector<json>& records, const json& manifest, std::ostream& err) {
+bool write_reports(const std::string& dir, const std::vector<RunRecord>& records, const json& manifest,
+                   std::ostream& err) {
   const fs::path d(dir);
   const json summary = summary_json(records, manifest);
   bool ok = detail::write_file((d / "summary.csv").string(), summary_csv(records), err);
@@ -729,7 +725,7 @@ int report(const std::string& dir, std::ostream& out, std::ostream& err) {
     err << "freeway report: " << (fs::path(dir) / "results.jsonl").string() << " not found\n";
     return exit_bad_input;
   }
-  const std::vector<json> records = read_results(dir, err);
+  const std::vector<RunRecord> records = read_results(dir, err);
   json manifest = json::object();
   if (fs::exists(fs::path(dir) / "manifest.json", ec)) {
     try {

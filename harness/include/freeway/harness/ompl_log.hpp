@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "freeway/harness/run_record.hpp"
+
 namespace freeway::harness {
 
 /// What the preamble of a log says about the machine and the sweep.
@@ -28,13 +30,13 @@ const std::vector<std::string>& ompl_run_properties();
 /// One log file: the experiment `experiment` (one word) with the records of one
 /// scenario, one planner per planner label in order of first appearance. Every run
 /// line's values end with "; "; values a run does not have are empty.
-std::string ompl_log(const std::string& experiment, const std::vector<const nlohmann::json*>& records,
+std::string ompl_log(const std::string& experiment, const std::vector<const RunRecord*>& records,
                      const OmplLogInfo& info);
 
 /// Writes DIR/ompl/<scenario>.log for every scenario of the records (file names with
 /// characters other than letters, digits, '.', '_' and '-' replaced by '_'). Returns
 /// false (reason on `err`) when a file cannot be written.
-bool write_ompl_logs(const std::string& dir, const std::vector<nlohmann::json>& records, const OmplLogInfo& info,
+bool write_ompl_logs(const std::string& dir, const std::vector<RunRecord>& records, const OmplLogInfo& info,
                      std::ostream& err);
 
 /// The machine's host name (first word) and CPU model, for OmplLogInfo.

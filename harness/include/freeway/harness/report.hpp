@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include "freeway/harness/run_record.hpp"
+
 namespace freeway::harness {
 
 /// The q-quantile (0 <= q <= 1) by linear interpolation between closest ranks (the
@@ -22,24 +24,24 @@ std::optional<double> quantile(std::vector<double> values, double q);
 /// sim_clearance, contacts, reached_goal, max_tracking_error, plan_ms, sim_ms, total_ms,
 /// obstacles, obstacle_vertices, nodes, edges, still, video, message. Empty cells for
 /// values a run does not have; RFC 4180 quoting.
-std::string summary_csv(const std::vector<nlohmann::json>& records);
+std::string summary_csv(const std::vector<RunRecord>& records);
 
 /// Aggregates (format "freeway/sweep-summary@1"): overall, by_planner, by_family and
 /// by_planner_family, each with runs, status counts, found, pass and collision-free
 /// counts and rates, expectations met, and median / 95th percentile / min / max of
 /// length, planned and simulated clearance, planning and simulation time.
-nlohmann::json summary_json(const std::vector<nlohmann::json>& records, const nlohmann::json& manifest);
+nlohmann::json summary_json(const std::vector<RunRecord>& records, const nlohmann::json& manifest);
 
 /// The HTML report: the aggregate tables, SVG charts (planning time and simulated
 /// clearance per planner as box plots, pass rate per family and planner, planning time
 /// against obstacle vertex count), the failing runs with their still images (relative
 /// links into stills/), reasons and video links, and the sampled videos.
-std::string report_html(const std::vector<nlohmann::json>& records, const nlohmann::json& summary,
+std::string report_html(const std::vector<RunRecord>& records, const nlohmann::json& summary,
                         const nlohmann::json& manifest);
 
 /// Writes summary.csv, summary.json, report.html and ompl/<scenario>.log into `dir`.
 /// Returns false (reasons on `err`) when a file cannot be written.
-bool write_reports(const std::string& dir, const std::vector<nlohmann::json>& records, const nlohmann::json& manifest,
+bool write_reports(const std::string& dir, const std::vector<RunRecord>& records, const nlohmann::json& manifest,
                    std::ostream& err);
 
 /// `freeway report DIR`: rebuilds the reports from DIR/results.jsonl and

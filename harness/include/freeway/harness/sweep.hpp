@@ -13,6 +13,7 @@
 #include <utility>
 #include <vector>
 
+#include "freeway/harness/run_record.hpp"
 #include "freeway/scenarios/sweep.hpp"
 
 namespace freeway::harness {
@@ -64,14 +65,11 @@ RunPictures pictures_of(const scenarios::SweepSpec& spec, const std::string& out
 /// Plans one run (the planner entry's options over the scenario's planner block; the
 /// run seed as the planner's `seed` option when it declares one), executes a found plan
 /// in Box2D (the sweep's sim block over the scenario's; the run seed as
-/// `disturbance_seed` unless the sweep's sim block sets it) and returns its record: the
-/// run JSON of `freeway run` (format, scenario, plan, sim, verdict, reasons) plus index,
-/// id, family, origin, planner (label), method, options, seed, repeat, status ("ok" or
-/// "error"), message, expect (the scenario's expectations checked), world (obstacle and
-/// vertex counts) and timings (plan_ms, sim_ms, render_ms, total_ms), and the still and
-/// video paths when written. Never throws: a planner or simulator error is the record's
-/// status "error" with the message.
-nlohmann::json run_one(const scenarios::SweepSpec& spec, const SweepRun& run, const RunPictures& pictures);
+/// `disturbance_seed` unless the sweep's sim block sets it) and returns its record (a
+/// sweep record: see run_record.hpp), with the still and video paths when written.
+/// Never throws: a planner or simulator error is the record's status "error" with the
+/// message.
+RunRecord run_one(const scenarios::SweepSpec& spec, const SweepRun& run, const RunPictures& pictures);
 
 /// `freeway sweep`.
 struct SweepCommand {
@@ -107,11 +105,7 @@ int merge(const std::vector<std::string>& dirs, const std::string& out_dir, std:
 
 /// The records of DIR/results.jsonl: complete, parseable lines only, one per id (the
 /// first), sorted by run index. Problems (a torn last line, bad lines) go to `err`.
-std::vector<nlohmann::json> read_results(const std::string& dir, std::ostream& err);
-
-/// A record without its wall-clock measurements (timings, and the plan's
-/// stats.preprocess_ms and stats.query_ms), for comparing runs.
-nlohmann::json strip_timings(nlohmann::json record);
+std::vector<RunRecord> read_results(const std::string& dir, std::ostream& err);
 
 /// Parses "K/N" with 1 <= K <= N.
 std::optional<std::pair<int, int>> parse_shard(const std::string& text);

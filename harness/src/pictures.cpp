@@ -1,0 +1,183 @@
+// Pictures of a plan or a run, for `freeway run`, `freeway plan` and the sweeps: the still,
+// the video and the PNG frames.
+
+#include <algorithm>
+#include <filesystem>
+#include <limits>
+#include <ostream>
+
+#include "freeway/core/distance.hpp"
+#include "freeway/render/image.hpp"
+#include "freeway/render/video.hpp"
+#include "harness_detail.hpp"
+
+namespace freeway::harness {
+
+namespace detail {
+
+std::string planner_label(const Plan& p) {
+  return p.search.empty() ? p.method : p.method + " (" + p.search + ")";
+}
+
+/// Closest robot/obstacle points at a pose, over all pieces (frames only: the sim
+/// measured the run's minimum with its own witness).
+std::optional<std::pair<Vec2, Vec2>> witness_at(const Scenario& s, const Pose& pose) {
+  double best = std::numeric_limits<double>::infinity();
+  std::optional<std::pair<Vec2, Vec2>> w;
+  std::vector<Polygon> robot;
+  if (s.robot.is_point()) {
+    robot.push_back(Polygon{{pose.position()}});
+  } else {
+    for (const Polygon& p : s.robot.pieces) robot.push_back(transformed(p, pose));
+  }
+  for (const Obstacle& o : s.obstacles) {
+    for (const Polygon& piece : o.pieces) {
+      for (const Polygon& r : robot) {
+        DistanceResult d = convex_distance(r, piece);
+        if (d.distance < best) {
+          best = d.distance;
+          w = std::make_pair(d.a, d.b);
+        }
+      }
+    }
+  }
+  return w;
+}
+
+render::FrameLayers plan_layers(const Scenario& s, const Plan& plan) {
+  render::FrameLayers layers;
+  layers.scenario = &s;
+  if (plan.geometry) {
+    for (const Polygon& ring : plan.geometry->cso) layers.cso_rings.push_back(ring.vertices);
+    layers.roadmap = plan.geometry->roadmap;
+    for (const EpEdge& e : plan.geometry->ep_graph) {
+      for (std::size_t i = 0; i + 1 < e.points.size(); ++i) {
+        layers.roadmap.emplace_back(e.points[i], e.points[i + 1]);
+      }
+    }
+  }
+  layers.alternatives = plan.alternatives;
+  layers.path = plan.waypoints;
+  return layers;
+}
+
+render::RenderOptions render_options(const Scenario& s, const VisualOutputs& v) {
+  render::RenderOptions o;
+  o.width = v.width > 0 ? v.width : static_cast<int>(param_number(s.render, "width", 1280));
+  o.height = v.height > 0 ? v.height : static_cast<int>(param_number(s.render, "height", 720));
+  o.names = param_bool(s.render, "names", true);
+  return o;
+}
+
+void draw_pictures(const Scenario& s, const Plan& plan, const sim::Execution* e, const std::string& label,
+                   const VisualOutputs& v, const PictureProblems& problem) {
+  if (v.frames_dir.empty() && v.video.empty() && v.still.empty()) return;
+  std::optional<render::Renderer> renderer;
+  try {
+    renderer.emplace(render_options(s, v));
+  } catch (const std::exception& ex) {
+    problem(PictureProblem::renderer, ex.what());
+    return;
+  }
+  const render::FrameLayers base = plan_layers(s, plan);
+  if (!e) {
+    // The plan alone.
+    if (v.still.empty()) return;
+    render::FrameLayers layers = base;
+    layers.overlay_lines =
+        render::overlay_lines({s.name, label, std::nullopt, plan.min_clearance, std::string(to_string(plan.status))});
+    try {
+      render::write_png(v.still, renderer->render(render::still_frame(layers, {})));
+    } catch (const std::exception& ex) {
+      problem(PictureProblem::still, ex.what());
+    }
+    return;
+  }
+  std::vector<Pose> poses;
+  for (const auto& t : e->trajectory) poses.push_back(t.pose);
+
+  if (!v.still.empty()) {
+    render::FrameLayers layers = base;
+    layers.clearance_witness = std::make_pair(e->min_clearance_at.robot_point, e->min_clearance_at.obstacle_point);
+    layers.clearance = e->min_clearance;
+    if (e->first_contact) layers.contacts.push_back(e->first_contact->point);
+    layers.overlay_lines = render::overlay_lines({s.name, label, e->sim_time, e->min_clearance, e->verdict});
+    try {
+      render::write_png(v.still, renderer->render(render::still_frame(layers, poses)));
+    } catch (const std::exception& ex) {
+      problem(PictureProblem::still, ex.what());
+    }
+  }
+  if (v.frames_dir.empty() && v.video.empty()) return;
+  if (!v.frames_dir.empty()) std::filesystem::create_directories(v.frames_dir);
+  std::optional<render::VideoWriter> video;
+  if (!v.video.empty()) {
+    try {
+      render::VideoOptions vo;
+      vo.fps = v.fps;
+      video.emplace(v.video, renderer->width(), renderer->height(), vo);
+    } catch (const std::exception& ex) {
+      problem(PictureProblem::video_open, ex.what());
+    }
+  }
+  if (!video && v.frames_dir.empty()) return;
+  const auto schedule = render::frame_schedule(e->trajectory.size(), e->dt, v.fps);
+  render::Image image;
+  std::size_t written = 0;
+  for (const render::FrameSample& fs : schedule) {
+    const bool want_png = !v.frames_dir.empty() && fs.frame % std::max(1, v.every) == 0;
+    if (!video && !want_png) continue;
+    const auto& sample = e->trajectory[fs.sample];
+    render::FrameLayers layers = base;
+    layers.trail.assign(poses.begin(), poses.begin() + static_cast<std::ptrdiff_t>(fs.sample) + 1);
+    layers.robot_pose = sample.pose;
+    layers.clearance_witness = witness_at(s, sample.pose);
+    layers.clearance = sample.clearance;
+    if (e->first_contact && e->first_contact->t <= fs.time) layers.contacts.push_back(e->first_contact->point);
+    const bool last = fs.frame + 1 == schedule.size();
+    layers.overlay_lines =
+        render::overlay_lines({s.name, label, fs.time, sample.clearance, last ? e->verdict : std::string("running")});
+    renderer->render_into(layers, image);
+    if (want_png) {
+      try {
+        render::write_png(render::frame_path(v.frames_dir, written++), image);
+      } catch (const std::exception& ex) {
+        problem(PictureProblem::frame, ex.what());
+      }
+    }
+    if (video) {
+      try {
+        video->write(image);
+      } catch (const std::exception& ex) {
+        problem(PictureProblem::video, ex.what());
+        video.reset();
+      }
+    }
+  }
+  if (video) {
+    try {
+      video->close();
+    } catch (const std::exception& ex) {
+      problem(PictureProblem::video_close, ex.what());
+    }
+  }
+}
+
+}  // namespace detail
+
+bool render_plan_still(const Scenario& s, const Plan& plan, const VisualOutputs& v, std::ostream& err) {
+  if (v.still.empty()) return true;
+  bool ok = true;
+  VisualOutputs still_only;
+  still_only.still = v.still;
+  still_only.width = v.width;
+  still_only.height = v.height;
+  detail::draw_pictures(s, plan, nullptr, detail::planner_label(plan), still_only,
+                        [&](detail::PictureProblem, const std::string& what) {
+                          err << "freeway: still image not written: " << what << "\n";
+                          ok = false;
+                        });
+  return ok;
+}
+
+}  // namespace freeway::harness
