@@ -26,7 +26,13 @@ namespace freeway::harness {
 using json = nlohmann::json;
 namespace fs = std::filesystem;
 using scenarios::SweepSpec;
-using namespace detail;
+using detail::Clock;
+using detail::Counts;
+using detail::manifest_path;
+using detail::ms_since;
+using detail::parse_results;
+using detail::read_manifest;
+using detail::results_path;
 
 namespace {
 
@@ -113,12 +119,12 @@ int sweep(const SweepCommand& cmd, std::ostream& out, std::ostream& err) {
           << "choose another --out\n";
       return exit_bad_input;
     }
-    if (const std::size_t dropped = drop_torn_line(results)) {
+    if (const std::size_t dropped = detail::drop_torn_line(results)) {
       err << "freeway sweep: dropped a torn last line (" << dropped << " bytes) from " << results << "\n";
     }
     for (const RunRecord& r : parse_results(results, err)) finished.insert(r.run.id);
   }
-  ResultsFile file;
+  detail::ResultsFile file;
   std::string error;
   if (!file.open(results, error)) {
     err << "freeway sweep: " << error << "\n";
@@ -159,7 +165,7 @@ int sweep(const SweepCommand& cmd, std::ostream& out, std::ostream& err) {
       const SweepRun& run = *pending[k];
       RunRecord rec;
       if (cmd.isolate) {
-        rec = run_isolated(sw.spec, run, pics, timeout);
+        rec = detail::run_isolated(sw.spec, run, pics, timeout);
       } else {
         const auto t0 = Clock::now();
         rec = run_one(sw.spec, run, pics);
@@ -167,13 +173,13 @@ int sweep(const SweepCommand& cmd, std::ostream& out, std::ostream& err) {
           std::ostringstream m;
           m << "the run took " << ms_since(t0) / 1000.0 << " s, over the timeout of " << *timeout
             << " s (in-process runs cannot be stopped; the result was discarded)";
-          rec = failed_record(sw.spec, run, "timeout", m.str(), ms_since(t0));
+          rec = detail::failed_record(sw.spec, run, "timeout", m.str(), ms_since(t0));
         }
       }
       const bool ok = file.append(rec);
       std::lock_guard<std::mutex> lock(mutex);
       if (!ok) write_failed = true;
-      count(counts, rec);
+      detail::count(counts, rec);
       changed.notify_all();
     }
     std::lock_guard<std::mutex> lock(mutex);
@@ -181,7 +187,7 @@ int sweep(const SweepCommand& cmd, std::ostream& out, std::ostream& err) {
     changed.notify_all();
   };
 
-  Progress progress(err, cmd.progress, selected.size(), selected.size() - pending.size());
+  detail::Progress progress(err, cmd.progress, selected.size(), selected.size() - pending.size());
   const auto t0 = Clock::now();
   std::vector<std::thread> threads;
   for (unsigned i = 0; i < jobs && !pending.empty(); ++i) threads.emplace_back(worker);
@@ -255,7 +261,7 @@ int merge(const std::vector<std::string>& dirs, const std::string& out_dir, std:
       all.push_back(std::move(r));
     }
   }
-  std::vector<RunRecord> records = unique_sorted(std::move(all));
+  std::vector<RunRecord> records = detail::unique_sorted(std::move(all));
   fs::create_directories(out_dir, ec);
   if (ec) {
     err << "freeway merge: cannot create " << out_dir << ": " << ec.message() << "\n";

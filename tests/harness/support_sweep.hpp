@@ -98,8 +98,8 @@ inline std::vector<json> raw_lines(const std::string& dir) {
 inline std::map<std::string, json> by_id(const std::string& dir) {
   std::map<std::string, json> out;
   std::ostringstream ignored;
-  for (const json& r : freeway::harness::read_results(dir, ignored)) {
-    out[r["id"].get<std::string>()] = freeway::harness::strip_timings(r);
+  for (const freeway::harness::RunRecord& r : freeway::harness::read_results(dir, ignored)) {
+    out[r.run.id] = freeway::harness::strip_timings(r);
   }
   return out;
 }
