@@ -25,7 +25,6 @@ namespace freeway::harness {
 
 using json = nlohmann::json;
 namespace fs = std::filesystem;
-using scenarios::SweepSpec;
 using detail::Clock;
 using detail::Counts;
 using detail::manifest_path;
@@ -33,6 +32,7 @@ using detail::ms_since;
 using detail::parse_results;
 using detail::read_manifest;
 using detail::results_path;
+using scenarios::SweepSpec;
 
 namespace {
 
