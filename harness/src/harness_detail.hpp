@@ -10,8 +10,6 @@
 #include "freeway/core/plan.hpp"
 #include "freeway/core/scenario.hpp"
 #include "freeway/harness/run.hpp"
-#include "freeway/render/frame.hpp"
-#include "freeway/render/renderer.hpp"
 #include "freeway/sim/execute.hpp"
 
 namespace freeway::harness::detail {
@@ -26,18 +24,12 @@ std::optional<Plan> make_plan(const Scenario& s, const std::optional<std::string
 /// write never leaves half a file. Reports failure on `err`.
 bool write_file(const std::string& path, const std::string& text, std::ostream& err);
 
+/// [x, y] and [x, y, theta], as the JSON outputs write points and poses.
 nlohmann::json vec_json(Vec2 v);
 nlohmann::json pose_json(const Pose& p);
 
 /// "METHOD" or "METHOD (SEARCH)": a plan's planner, for the pictures' overlay.
 std::string planner_label(const Plan& p);
-
-/// Closest robot and obstacle points at a pose, over all pieces (for video frames: the
-/// simulator measured the run's minimum with its own witness).
-std::optional<std::pair<Vec2, Vec2>> witness_at(const Scenario& s, const Pose& pose);
-
-render::FrameLayers plan_layers(const Scenario& s, const Plan& plan);
-render::RenderOptions render_options(const Scenario& s, const VisualOutputs& v);
 
 /// What could not be drawn, for the caller to report in its own words.
 enum class PictureProblem { renderer, still, video_open, video, video_close, frame };

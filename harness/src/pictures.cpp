@@ -7,17 +7,15 @@
 #include <ostream>
 
 #include "freeway/core/distance.hpp"
+#include "freeway/render/frame.hpp"
 #include "freeway/render/image.hpp"
+#include "freeway/render/renderer.hpp"
 #include "freeway/render/video.hpp"
 #include "harness_detail.hpp"
 
 namespace freeway::harness {
 
-namespace detail {
-
-std::string planner_label(const Plan& p) {
-  return p.search.empty() ? p.method : p.method + " (" + p.search + ")";
-}
+namespace {
 
 /// Closest robot/obstacle points at a pose, over all pieces (frames only: the sim
 /// measured the run's minimum with its own witness).
@@ -67,6 +65,14 @@ render::RenderOptions render_options(const Scenario& s, const VisualOutputs& v) 
   o.height = v.height > 0 ? v.height : static_cast<int>(param_number(s.render, "height", 720));
   o.names = param_bool(s.render, "names", true);
   return o;
+}
+
+}  // namespace
+
+namespace detail {
+
+std::string planner_label(const Plan& p) {
+  return p.search.empty() ? p.method : p.method + " (" + p.search + ")";
 }
 
 void draw_pictures(const Scenario& s, const Plan& plan, const sim::Execution* e, const std::string& label,

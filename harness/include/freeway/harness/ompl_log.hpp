@@ -4,7 +4,6 @@
 /// scenario, each planner configuration one planner, one run line per run.
 
 #include <iosfwd>
-#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
