@@ -53,7 +53,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(POLYCLIPPING REQUIRED IMPORTED_TARGET polyclipping)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 
-# OMPL baselines (planner/src/ompl_planners.cpp). Debian's libompl-dev has no imported
+# OMPL baselines (planner/ompl/src/ompl_planners.cpp). Debian's libompl-dev has no imported
 # target, and its omplConfig.cmake and ompl.pc name a hard-coded libboost_filesystem.so
 # (and ODE), so the header and the library are found directly: libompl.so carries its
 # own Boost dependencies.

@@ -12,10 +12,10 @@
 #include "freeway/core/decomposition.hpp"
 #include "freeway/core/polygon.hpp"
 #include "freeway/core/scenario.hpp"
-#include "freeway/planner/cso.hpp"
-#include "freeway/planner/cspace.hpp"
-#include "freeway/planner/minkowski.hpp"
-#include "freeway/planner/roadmap.hpp"
+#include "freeway/planner/cso/cso.hpp"
+#include "freeway/planner/cso/roadmap.hpp"
+#include "freeway/planner/cspace/cspace.hpp"
+#include "freeway/planner/cspace/minkowski.hpp"
 
 namespace fw = freeway;
 namespace fp = freeway::planner;

@@ -13,7 +13,7 @@
 
 #include "freeway/core/polygon.hpp"
 #include "freeway/core/scenario.hpp"
-#include "freeway/planner/ep.hpp"
+#include "freeway/planner/ep/ep.hpp"
 
 namespace fw = freeway;
 namespace fp = freeway::planner;

@@ -18,7 +18,7 @@
 #include <vector>
 
 #include "bench_support.hpp"
-#include "freeway/planner/grid.hpp"
+#include "freeway/planner/grid/grid.hpp"
 #include "freeway/scenarios/movingai.hpp"
 
 namespace fp = freeway::planner;

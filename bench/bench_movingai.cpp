@@ -33,9 +33,9 @@
 
 #include "bench_support.hpp"
 #include "freeway/core/scenario.hpp"
-#include "freeway/planner/cso.hpp"
-#include "freeway/planner/grid.hpp"
-#include "freeway/planner/roadmap.hpp"
+#include "freeway/planner/cso/cso.hpp"
+#include "freeway/planner/cso/roadmap.hpp"
+#include "freeway/planner/grid/grid.hpp"
 #include "freeway/scenarios/movingai.hpp"
 
 namespace fw = freeway;

@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "freeway/core/motion_check.hpp"
-#include "freeway/planner/se2.hpp"
+#include "freeway/planner/cso/rotation_slices.hpp"
 #include "freeway/scenarios/load.hpp"
 
 namespace fw = freeway;

@@ -7,7 +7,7 @@
 #include <filesystem>
 #include <vector>
 
-#include "freeway/planner/grid.hpp"
+#include "freeway/planner/grid/grid.hpp"
 #include "freeway/scenarios/movingai.hpp"
 
 namespace freeway::bench {

@@ -17,7 +17,7 @@
 #include "freeway/core/decomposition.hpp"
 #include "freeway/core/polygon.hpp"
 #include "freeway/core/predicates.hpp"
-#include "freeway/planner/minkowski.hpp"
+#include "freeway/planner/cspace/minkowski.hpp"
 #include "fuzz_checks.hpp"
 #include "fuzz_support.hpp"
 

@@ -11,8 +11,8 @@
 
 #include "freeway/core/scenario.hpp"
 #include "freeway/harness/commands.hpp"
-#include "freeway/planner/cso.hpp"
-#include "freeway/planner/grid.hpp"
+#include "freeway/planner/cso/cso.hpp"
+#include "freeway/planner/grid/grid.hpp"
 #include "freeway/scenarios/load.hpp"
 #include "freeway/scenarios/movingai.hpp"
 #include "harness_detail.hpp"

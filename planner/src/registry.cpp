@@ -8,10 +8,10 @@
 #include <vector>
 
 #include "freeway/planner/budget.hpp"
-#include "freeway/planner/cso.hpp"
-#include "freeway/planner/ep.hpp"
-#include "freeway/planner/grid.hpp"
-#include "freeway/planner/ompl_planners.hpp"
+#include "freeway/planner/cso/cso.hpp"
+#include "freeway/planner/ep/ep.hpp"
+#include "freeway/planner/grid/grid.hpp"
+#include "freeway/planner/ompl/ompl_planners.hpp"
 #include "freeway/planner/planner.hpp"
 
 namespace freeway::planner {

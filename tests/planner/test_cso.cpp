@@ -7,8 +7,8 @@
 
 #include "freeway/core/plan.hpp"
 #include "freeway/core/scenario.hpp"
-#include "freeway/planner/cso.hpp"
-#include "freeway/planner/cspace.hpp"
+#include "freeway/planner/cso/cso.hpp"
+#include "freeway/planner/cspace/cspace.hpp"
 #include "freeway/planner/planner.hpp"
 #include "freeway/scenarios/load.hpp"
 

@@ -21,9 +21,9 @@
 #include "freeway/core/polygon.hpp"
 #include "freeway/core/predicates.hpp"
 #include "freeway/core/scenario.hpp"
-#include "freeway/planner/cso.hpp"
-#include "freeway/planner/cspace.hpp"
-#include "freeway/planner/roadmap.hpp"
+#include "freeway/planner/cso/cso.hpp"
+#include "freeway/planner/cso/roadmap.hpp"
+#include "freeway/planner/cspace/cspace.hpp"
 
 namespace fw = freeway;
 namespace fp = freeway::planner;

@@ -13,8 +13,8 @@
 #include "freeway/core/predicates.hpp"
 #include "freeway/core/scenario.hpp"
 #include "freeway/core/segment.hpp"
-#include "freeway/planner/cso.hpp"
-#include "freeway/planner/minkowski.hpp"
+#include "freeway/planner/cso/cso.hpp"
+#include "freeway/planner/cspace/minkowski.hpp"
 
 namespace fw = freeway;
 namespace fp = freeway::planner;

@@ -13,7 +13,7 @@
 #include "freeway/core/distance.hpp"
 #include "freeway/core/polygon.hpp"
 #include "freeway/core/scenario.hpp"
-#include "freeway/planner/ep.hpp"
+#include "freeway/planner/ep/ep.hpp"
 
 using namespace freeway;
 using namespace freeway::planner;

@@ -14,8 +14,8 @@
 #include "freeway/core/polygon.hpp"
 #include "freeway/core/scenario.hpp"
 #include "freeway/core/segment.hpp"
-#include "freeway/planner/ep.hpp"
-#include "freeway/planner/se2.hpp"
+#include "freeway/planner/cso/rotation_slices.hpp"
+#include "freeway/planner/ep/ep.hpp"
 #include "freeway/scenarios/load.hpp"
 
 using namespace freeway;

@@ -13,8 +13,8 @@
 
 #include "freeway/core/polygon.hpp"
 #include "freeway/core/scenario.hpp"
-#include "freeway/planner/cso.hpp"
-#include "freeway/planner/ep.hpp"
+#include "freeway/planner/cso/cso.hpp"
+#include "freeway/planner/ep/ep.hpp"
 
 using namespace freeway;
 using namespace freeway::planner;

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "freeway/core/polygon.hpp"
-#include "freeway/planner/grid.hpp"
+#include "freeway/planner/grid/grid.hpp"
 
 using namespace freeway;
 using namespace freeway::planner;

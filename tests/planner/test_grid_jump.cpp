@@ -9,7 +9,7 @@
 #include <utility>
 #include <vector>
 
-#include "freeway/planner/grid.hpp"
+#include "freeway/planner/grid/grid.hpp"
 
 using namespace freeway::planner;
 

@@ -10,7 +10,7 @@
 #include <iostream>
 #include <string>
 
-#include "freeway/planner/grid.hpp"
+#include "freeway/planner/grid/grid.hpp"
 #include "freeway/scenarios/movingai.hpp"
 
 using namespace freeway;

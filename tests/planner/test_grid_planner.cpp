@@ -7,8 +7,8 @@
 
 #include "freeway/core/polygon.hpp"
 #include "freeway/core/scenario.hpp"
-#include "freeway/planner/cspace.hpp"
-#include "freeway/planner/grid.hpp"
+#include "freeway/planner/cspace/cspace.hpp"
+#include "freeway/planner/grid/grid.hpp"
 #include "freeway/scenarios/load.hpp"
 
 using namespace freeway;

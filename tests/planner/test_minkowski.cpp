@@ -10,8 +10,8 @@
 #include "freeway/core/distance.hpp"
 #include "freeway/core/polygon.hpp"
 #include "freeway/core/segment.hpp"
-#include "freeway/planner/cspace.hpp"
-#include "freeway/planner/minkowski.hpp"
+#include "freeway/planner/cspace/cspace.hpp"
+#include "freeway/planner/cspace/minkowski.hpp"
 
 namespace fw = freeway;
 namespace fp = freeway::planner;

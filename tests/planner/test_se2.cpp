@@ -14,9 +14,9 @@
 #include "freeway/core/plan.hpp"
 #include "freeway/core/predicates.hpp"
 #include "freeway/core/scenario.hpp"
-#include "freeway/planner/cso.hpp"
+#include "freeway/planner/cso/cso.hpp"
+#include "freeway/planner/cso/rotation_slices.hpp"
 #include "freeway/planner/planner.hpp"
-#include "freeway/planner/se2.hpp"
 #include "freeway/scenarios/generators.hpp"
 #include "freeway/scenarios/load.hpp"
 

@@ -7,7 +7,7 @@
 #include <set>
 #include <vector>
 
-#include "freeway/planner/search.hpp"
+#include "freeway/planner/search/search.hpp"
 
 using namespace freeway;
 using namespace freeway::planner;

@@ -22,8 +22,8 @@
 #include <vector>
 
 #include "freeway/core/geometry.hpp"
-#include "freeway/planner/cspace.hpp"
-#include "freeway/planner/search.hpp"
+#include "freeway/planner/cspace/cspace.hpp"
+#include "freeway/planner/search/search.hpp"
 
 namespace freeway::planner {
 

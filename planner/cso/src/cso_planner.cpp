@@ -1,5 +1,3 @@
-#include "freeway/planner/cso.hpp"
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -10,8 +8,9 @@
 
 #include "freeway/core/decomposition.hpp"
 #include "freeway/core/distance.hpp"
-#include "freeway/planner/minkowski.hpp"
-#include "freeway/planner/se2.hpp"
+#include "freeway/planner/cso/cso.hpp"
+#include "freeway/planner/cso/rotation_slices.hpp"
+#include "freeway/planner/cspace/minkowski.hpp"
 
 namespace freeway::planner {
 namespace detail {

@@ -1,6 +1,6 @@
 // OMPL's RRT-Connect, RRT*, PRM* and BIT* on an SE(2) space whose validity checks are
 // freeway's continuous swept-region tests (see ompl_planners.hpp for the contract).
-#include "freeway/planner/ompl_planners.hpp"
+#include "freeway/planner/ompl/ompl_planners.hpp"
 
 #include <ompl/base/MotionValidator.h>
 #include <ompl/base/PlannerData.h>

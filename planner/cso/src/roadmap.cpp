@@ -1,4 +1,4 @@
-#include "freeway/planner/roadmap.hpp"
+#include "freeway/planner/cso/roadmap.hpp"
 
 #include <algorithm>
 #include <array>

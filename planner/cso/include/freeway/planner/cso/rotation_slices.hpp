@@ -42,7 +42,7 @@
 #include "freeway/core/geometry.hpp"
 #include "freeway/core/plan.hpp"
 #include "freeway/core/scenario.hpp"
-#include "freeway/planner/search.hpp"
+#include "freeway/planner/search/search.hpp"
 
 namespace freeway::planner {
 

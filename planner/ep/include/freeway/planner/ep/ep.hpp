@@ -27,7 +27,7 @@
 #include "freeway/core/polygon.hpp"
 #include "freeway/core/scenario.hpp"
 #include "freeway/planner/planner.hpp"
-#include "freeway/planner/search.hpp"
+#include "freeway/planner/search/search.hpp"
 
 namespace freeway::planner {
 

@@ -1,4 +1,4 @@
-#include "freeway/planner/cspace.hpp"
+#include "freeway/planner/cspace/cspace.hpp"
 
 #include <algorithm>
 #include <boost/geometry.hpp>
@@ -16,7 +16,7 @@
 #include "freeway/core/predicates.hpp"
 #include "freeway/core/segment.hpp"
 #include "freeway/planner/budget.hpp"
-#include "freeway/planner/minkowski.hpp"
+#include "freeway/planner/cspace/minkowski.hpp"
 
 namespace freeway::planner {
 namespace detail {

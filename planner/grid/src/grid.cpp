@@ -1,4 +1,4 @@
-#include "freeway/planner/grid.hpp"
+#include "freeway/planner/grid/grid.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -11,8 +11,8 @@
 #include "freeway/core/distance.hpp"
 #include "freeway/core/predicates.hpp"
 #include "freeway/planner/budget.hpp"
-#include "freeway/planner/cso.hpp"
-#include "freeway/planner/cspace.hpp"
+#include "freeway/planner/cso/cso.hpp"
+#include "freeway/planner/cspace/cspace.hpp"
 
 namespace freeway::planner {
 

@@ -16,7 +16,7 @@
 
 #include "freeway/core/predicates.hpp"
 #include "freeway/planner/budget.hpp"
-#include "freeway/planner/ep.hpp"
+#include "freeway/planner/ep/ep.hpp"
 
 namespace freeway::planner {
 

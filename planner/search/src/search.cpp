@@ -1,4 +1,4 @@
-#include "freeway/planner/search.hpp"
+#include "freeway/planner/search/search.hpp"
 
 #include <algorithm>
 #include <map>

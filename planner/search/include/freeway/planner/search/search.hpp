@@ -72,4 +72,4 @@ std::vector<SearchResult> k_shortest_paths(const AdjacencyGraph& graph, std::siz
 
 }  // namespace freeway::planner
 
-#include "freeway/planner/search_impl.hpp"
+#include "freeway/planner/search/search_impl.hpp"

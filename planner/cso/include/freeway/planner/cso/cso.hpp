@@ -2,7 +2,7 @@
 /// The CSO planner (`--method cso`): at a fixed orientation every obstacle becomes its
 /// configuration-space obstacle O ⊕ −R(θ) (plus an optional safety margin), and exact
 /// Euclidean shortest paths are searched on the reduced visibility graph of the union;
-/// with rotation, slices of such spaces are joined by rotations in place (se2.hpp).
+/// with rotation, slices of such spaces are joined by rotations in place (cso/rotation_slices.hpp).
 /// Lengths are metres, angles radians, times milliseconds.
 
 #include <cstddef>
@@ -13,10 +13,10 @@
 #include "freeway/core/geometry.hpp"
 #include "freeway/core/plan.hpp"
 #include "freeway/core/scenario.hpp"
-#include "freeway/planner/cspace.hpp"
+#include "freeway/planner/cso/roadmap.hpp"
+#include "freeway/planner/cspace/cspace.hpp"
 #include "freeway/planner/planner.hpp"
-#include "freeway/planner/roadmap.hpp"
-#include "freeway/planner/search.hpp"
+#include "freeway/planner/search/search.hpp"
 
 namespace freeway::planner {
 
@@ -87,7 +87,7 @@ std::optional<double> path_clearance(const Scenario& scenario, const std::vector
 
 /// The planner behind the registry's "cso" entry. Options: search (astar, dijkstra,
 /// bfs, best-first), margin (metres), alternatives (count), geometry (boolean),
-/// rotation (boolean, default true: plan in SE(2) with plan_se2, se2.hpp), theta_slices
+/// rotation (boolean, default true: plan in SE(2) with plan_se2, rotation_slices.hpp), theta_slices
 /// (K >= 1), rotation_weight (metres per radian; negative: the robot's radius). With
 /// rotation off the robot translates at the start orientation, and a goal orientation
 /// other than the start's is no_path (invalid_goal when the robot overlaps at the goal's

@@ -1,4 +1,4 @@
-#include "freeway/planner/minkowski.hpp"
+#include "freeway/planner/cspace/minkowski.hpp"
 
 #include <algorithm>
 #include <clipper.hpp>
@@ -9,7 +9,7 @@
 #include "freeway/core/decomposition.hpp"
 #include "freeway/core/predicates.hpp"
 #include "freeway/core/segment.hpp"
-#include "freeway/planner/cspace.hpp"
+#include "freeway/planner/cspace/cspace.hpp"
 
 namespace freeway::planner {
 namespace detail {

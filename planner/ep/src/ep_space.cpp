@@ -21,8 +21,8 @@
 #include "freeway/core/distance.hpp"
 #include "freeway/core/segment.hpp"
 #include "freeway/planner/budget.hpp"
-#include "freeway/planner/cspace.hpp"
-#include "freeway/planner/ep.hpp"
+#include "freeway/planner/cspace/cspace.hpp"
+#include "freeway/planner/ep/ep.hpp"
 
 namespace freeway::planner {
 

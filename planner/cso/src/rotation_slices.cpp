@@ -1,4 +1,4 @@
-#include "freeway/planner/se2.hpp"
+#include "freeway/planner/cso/rotation_slices.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -20,11 +20,11 @@
 #include "freeway/core/predicates.hpp"
 #include "freeway/core/segment.hpp"
 #include "freeway/planner/budget.hpp"
-#include "freeway/planner/cso.hpp"
-#include "freeway/planner/cspace.hpp"
-#include "freeway/planner/ep.hpp"
-#include "freeway/planner/minkowski.hpp"
-#include "freeway/planner/roadmap.hpp"
+#include "freeway/planner/cso/cso.hpp"
+#include "freeway/planner/cso/roadmap.hpp"
+#include "freeway/planner/cspace/cspace.hpp"
+#include "freeway/planner/cspace/minkowski.hpp"
+#include "freeway/planner/ep/ep.hpp"
 
 namespace freeway::planner {
 namespace {

@@ -10,8 +10,8 @@
 #include <vector>
 
 #include "freeway/core/motion_check.hpp"
-#include "freeway/planner/ep.hpp"
-#include "freeway/planner/se2.hpp"
+#include "freeway/planner/cso/rotation_slices.hpp"
+#include "freeway/planner/ep/ep.hpp"
 
 namespace freeway::planner {
 namespace detail {
