@@ -1,29 +1,80 @@
-add_library(freeway_planner
-  src/registry.cpp
-  src/budget.cpp
-  search/src/search.cpp
+# The planner is a stack of sub-modules, each its own static library with its public
+# headers under <module>/include/freeway/planner/<module>/. The table below is the one
+# declaration of which module may use which: it gives each target its links (so a module
+# cannot include a header of one it does not link), and the test PlannerModules.Includes
+# (tests/planner/check_module_includes.py) checks every include line against it and the
+# table itself for cycles. docs/architecture.md shows the same table.
+#
+#   base      planner.hpp (Planner, ParamSpec, PlannerInfo), budget.hpp
+#   search    Dijkstra, A*, BFS, best-first, Yen's k shortest paths
+#   cspace    Minkowski sums, C-obstacle regions and unions, the Voronoi diagram of free
+#             space, clearance measures, the cache of preprocessed spaces
+#   cso       visibility roadmap, CSO spaces and planner, rotation slices (SE(2) mode)
+#   ep        EP spaces and planner
+#   grid      occupancy grids, grid graph and planner
+#   ompl      OMPL baselines (FREEWAY_WITH_OMPL)
+#   registry  freeway_planner: the registry of every planner (what harness links)
+set(FREEWAY_PLANNER_MODULE_TABLE
+  "base="
+  "search=base"
+  "cspace=base,search"
+  "cso=base,search,cspace"
+  "ep=base,search,cspace"
+  "grid=base,search,cspace"
+  "ompl=base"
+  "registry=base,search,cspace,cso,ep,grid,ompl")
+set(FREEWAY_PLANNER_MODULE_TABLE ${FREEWAY_PLANNER_MODULE_TABLE} PARENT_SCOPE)
+
+# freeway_planner_module(NAME SOURCES...): the target freeway_planner_NAME, linking the
+# modules its table row allows (PUBLIC: their headers appear in NAME's headers).
+function(freeway_planner_module name)
+  set(row "")
+  foreach(entry IN LISTS FREEWAY_PLANNER_MODULE_TABLE)
+    if(entry MATCHES "^${name}=(.*)$")
+      string(REPLACE "," ";" row "${CMAKE_MATCH_1}")
+    endif()
+  endforeach()
+  add_library(freeway_planner_${name} STATIC ${ARGN})
+  target_include_directories(freeway_planner_${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/${name}/include)
+  foreach(dep IN LISTS row)
+    target_link_libraries(freeway_planner_${name} PUBLIC freeway_planner_${dep})
+  endforeach()
+endfunction()
+
+add_library(freeway_planner_base STATIC src/budget.cpp)
+target_include_directories(freeway_planner_base PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(freeway_planner_base PUBLIC freeway_core)
+
+freeway_planner_module(search search/src/search.cpp)
+freeway_planner_module(cspace
   cspace/src/minkowski.cpp
   cspace/src/cspace.cpp
   cspace/src/voronoi.cpp
+  cspace/src/clearance.cpp)
+target_link_libraries(freeway_planner_cspace PRIVATE PkgConfig::POLYCLIPPING Boost::headers)
+freeway_planner_module(cso
   cso/src/roadmap.cpp
-  cso/src/cso_planner.cpp
+  cso/src/space.cpp
   cso/src/rotation_slices.cpp
-  ep/src/ep_space.cpp
-  ep/src/ep_planner.cpp
-  grid/src/grid.cpp)
-target_include_directories(freeway_planner PUBLIC
-  ${CMAKE_CURRENT_SOURCE_DIR}/include
-  ${CMAKE_CURRENT_SOURCE_DIR}/search/include
-  ${CMAKE_CURRENT_SOURCE_DIR}/cspace/include
-  ${CMAKE_CURRENT_SOURCE_DIR}/cso/include
-  ${CMAKE_CURRENT_SOURCE_DIR}/ep/include
-  ${CMAKE_CURRENT_SOURCE_DIR}/grid/include
-  ${CMAKE_CURRENT_SOURCE_DIR}/ompl/include)
-target_link_libraries(freeway_planner PUBLIC freeway_core PRIVATE PkgConfig::POLYCLIPPING Boost::headers)
+  cso/src/cso_planner.cpp)
+freeway_planner_module(ep ep/src/ep_space.cpp ep/src/ep_planner.cpp)
+target_link_libraries(freeway_planner_ep PRIVATE PkgConfig::POLYCLIPPING Boost::headers)
+freeway_planner_module(grid grid/src/grid.cpp)
+
+set(registry_links freeway_planner_cso freeway_planner_ep freeway_planner_grid)
 if(FREEWAY_WITH_OMPL)
-  # OMPL stays private to the planner: users reach its planners through the registry.
-  target_sources(freeway_planner PRIVATE ompl/src/ompl_planners.cpp)
-  target_include_directories(freeway_planner SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
-  target_link_libraries(freeway_planner PRIVATE ${OMPL_LIBRARIES})
+  # OMPL stays private to its module: users reach its planners through the registry.
+  freeway_planner_module(ompl ompl/src/ompl_planners.cpp)
+  target_include_directories(freeway_planner_ompl SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
+  target_link_libraries(freeway_planner_ompl PRIVATE ${OMPL_LIBRARIES})
+  list(APPEND registry_links freeway_planner_ompl)
+endif()
+
+add_library(freeway_planner STATIC src/registry.cpp)
+target_link_libraries(freeway_planner PUBLIC ${registry_links})
+if(FREEWAY_WITH_OMPL)
   target_compile_definitions(freeway_planner PRIVATE FREEWAY_WITH_OMPL=1)
+else()
+  # ompl_planners.hpp declares what the registry calls only with FREEWAY_WITH_OMPL.
+  target_include_directories(freeway_planner PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/ompl/include)
 endif()

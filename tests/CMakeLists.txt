@@ -32,3 +32,10 @@ freeway_module_test(sim freeway_sim freeway_scenarios freeway_core)
 freeway_module_test(render freeway_render freeway_core)
 freeway_module_test(harness freeway_harness freeway_planner freeway_sim freeway_scenarios freeway_core)
 freeway_module_test(cli freeway_scenarios freeway_core)
+
+# The planner's sub-modules include only what planner/CMakeLists.txt's table allows, and
+# the table has no cycle.
+find_package(Python3 COMPONENTS Interpreter REQUIRED)
+add_test(NAME PlannerModules.Includes
+  COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/planner/check_module_includes.py
+          ${CMAKE_SOURCE_DIR}/planner ${FREEWAY_PLANNER_MODULE_TABLE})

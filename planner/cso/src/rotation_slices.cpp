@@ -6,9 +6,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <limits>
-#include <map>
 #include <memory>
-#include <mutex>
 #include <queue>
 #include <stdexcept>
 #include <string>
@@ -20,11 +18,13 @@
 #include "freeway/core/predicates.hpp"
 #include "freeway/core/segment.hpp"
 #include "freeway/planner/budget.hpp"
-#include "freeway/planner/cso/cso.hpp"
 #include "freeway/planner/cso/roadmap.hpp"
+#include "freeway/planner/cso/space.hpp"
+#include "freeway/planner/cspace/clearance.hpp"
 #include "freeway/planner/cspace/cspace.hpp"
 #include "freeway/planner/cspace/minkowski.hpp"
-#include "freeway/planner/ep/ep.hpp"
+#include "freeway/planner/cspace/space_cache.hpp"
+#include "freeway/planner/cspace/voronoi.hpp"
 
 namespace freeway::planner {
 namespace {
@@ -41,12 +41,6 @@ constexpr std::size_t kGridParts = 256;
 
 Box box_around(Vec2 p, double r) {
   return {{p.x - r, p.y - r}, {p.x + r, p.y + r}};
-}
-
-std::vector<Polygon> pieces_of(const Polygon& polygon, const std::vector<Polygon>& pieces) {
-  if (!pieces.empty()) return pieces;
-  if (polygon.size() < 3) return {};
-  return convex_decomposition(normalize(polygon));
 }
 
 // ---------------------------------------------------------------------------------------
@@ -234,163 +228,49 @@ struct WorldKey {
 struct SliceData {
   double theta = 0;
   CObstacleRegion region;
-  std::shared_ptr<const VisibilityRoadmap> roadmap;  ///< null until built (under world_mutex)
+  SpaceCache<bool, const VisibilityRoadmap> roadmap;  ///< one entry (key true) once built
 };
+
+/// How many slices and point lists a world keeps before it drops them all.
+constexpr std::size_t kMaxCached = 4096;
 
 struct World {
-  WorldKey key;
-  std::map<double, std::shared_ptr<SliceData>> slices;
+  SpaceCache<double, SliceData, kMaxCached> slices;
   /// Rotation points by source and parameters (see plan_se2).
-  std::map<std::string, std::shared_ptr<const std::vector<Vec2>>> points;
-  /// Roadmap of the orientation-free lower bound (lower_bound_roadmap), when built.
-  std::shared_ptr<const VisibilityRoadmap> lower_bound;
+  SpaceCache<std::string, const std::vector<Vec2>, kMaxCached> points;
+  /// Roadmap of the orientation-free lower bound (lower_bound_roadmap), once built (key true).
+  SpaceCache<bool, const VisibilityRoadmap> lower_bound;
 };
 
-std::mutex world_mutex;
-std::shared_ptr<World> current_world;
-constexpr std::size_t kMaxCached = 4096;
+/// The last world planned in (process-wide).
+SpaceCache<WorldKey, World> world_cache;
 
 std::shared_ptr<World> world_for(const Scenario& s, double margin) {
   WorldKey key{s.bounds, s.robot.polygon, {}, margin};
   for (const Obstacle& o : s.obstacles) key.obstacles.push_back(o.polygon);
-  std::lock_guard<std::mutex> lock(world_mutex);
-  if (!current_world || !(current_world->key == key)) {
-    current_world = std::make_shared<World>();
-    current_world->key = std::move(key);
-  }
-  return current_world;
+  return world_cache.get(key, [] { return std::make_shared<World>(); });
 }
 
 /// The slice at `theta`: cached, or its region built now (the time added to `built_ms`).
 std::shared_ptr<SliceData> slice_at(World& w, const Scenario& s, double theta, double margin, double& built_ms) {
-  {
-    std::lock_guard<std::mutex> lock(world_mutex);
-    const auto it = w.slices.find(theta);
-    if (it != w.slices.end()) return it->second;
-  }
-  const auto t0 = Clock::now();
-  auto slice = std::make_shared<SliceData>();
-  slice->theta = theta;
-  slice->region = c_obstacle_region(s, theta, margin);
-  built_ms += ms_since(t0);
-  std::lock_guard<std::mutex> lock(world_mutex);
-  if (w.slices.size() >= kMaxCached) w.slices.clear();
-  return w.slices.emplace(theta, slice).first->second;
+  return w.slices.get(theta, [&] {
+    const auto t0 = Clock::now();
+    auto slice = std::make_shared<SliceData>();
+    slice->theta = theta;
+    slice->region = c_obstacle_region(s, theta, margin);
+    built_ms += ms_since(t0);
+    return slice;
+  });
 }
 
 /// The slice's roadmap, built now if it is not yet (the time added to `built_ms`).
 std::shared_ptr<const VisibilityRoadmap> roadmap_of(SliceData& slice, double& built_ms) {
-  {
-    std::lock_guard<std::mutex> lock(world_mutex);
-    if (slice.roadmap) return slice.roadmap;
-  }
-  const auto t0 = Clock::now();
-  auto roadmap = std::make_shared<const VisibilityRoadmap>(slice.region);
-  built_ms += ms_since(t0);
-  std::lock_guard<std::mutex> lock(world_mutex);
-  if (!slice.roadmap) slice.roadmap = std::move(roadmap);
-  return slice.roadmap;
-}
-
-/// Largest number of points gvd_points returns before it samples more sparsely.
-constexpr std::size_t kMaxDiagramPoints = 4096;
-
-/// Points along the generalised Voronoi diagram of a free region (the box minus the
-/// obstacles): its junctions and ends, and points along its edges spaced by the local clearance
-/// clamped to [lo, hi], or a quarter of the clearance where that is more than hi (dense
-/// where the free space is narrow, sparse where it is wide). Clearance is counted beyond
-/// `margin`: the region's obstacles grown by the margin have the same diagram, less
-/// the parts with clearance below the margin, which are left out. When that gives more
-/// than kMaxDiagramPoints, lo and hi are doubled until it does not. Empty when the box
-/// is empty or the diagram cannot be built.
-std::vector<Vec2> gvd_points(const EpRegion& region, double margin, double lo, double hi) {
-  std::vector<Vec2> out;
-  if (!(region.box.width() > 0) || !(region.box.height() > 0)) return out;
-  EpGraph g;
-  try {
-    g = EpGraph(region, {0.0, 1e-3});
-  } catch (const BudgetExceeded&) {
-    throw;
-  } catch (const std::exception&) {
-    return out;  // no diagram: the other rotation points remain
-  }
-  // Chains of edges through nodes of degree 2 (where the nearest pair of boundary
-  // features changes, at every vertex of a rounded corner, say) are sampled as one
-  // polyline; the other nodes (junctions and ends) are points themselves.
-  const std::size_t nodes = g.nodes().size();
-  std::vector<std::size_t> degree(nodes, 0);
-  for (const EpGraph::Edge& e : g.edges()) {
-    ++degree[e.u];
-    ++degree[e.v];
-  }
-  struct Mark {
-    Vec2 point;
-    double clearance, s;
-  };
-  std::vector<std::vector<Mark>> chains;
-  std::vector<char> used(g.edges().size(), 0);
-  auto walk = [&](std::size_t from, std::size_t e) {
-    std::vector<Mark> chain;
-    for (;;) {
-      used[e] = 1;
-      const EpGraph::Edge& edge = g.edges()[e];
-      const auto [b, end] = g.samples_of(e);
-      std::vector<const EpGraph::Sample*> seq;
-      for (const EpGraph::Sample* it = b; it < end; ++it) seq.push_back(it);
-      if (edge.u != from) std::reverse(seq.begin(), seq.end());
-      for (const EpGraph::Sample* it : seq) {
-        const double s0 = chain.empty() ? 0.0 : chain.back().s + distance(chain.back().point, it->point);
-        chain.push_back({it->point, it->clearance - margin, s0});
-      }
-      const std::size_t next = edge.u == from ? edge.v : edge.u;
-      if (degree[next] != 2) break;
-      const auto [ib, ie] = g.incident(next);
-      std::size_t follow = e;
-      for (const std::size_t* it = ib; it < ie; ++it) {
-        if (*it != e && !used[*it]) follow = *it;
-      }
-      if (follow == e) break;
-      from = next;
-      e = follow;
-    }
-    chains.push_back(std::move(chain));
-  };
-  for (std::size_t u = 0; u < nodes; ++u) {
-    if (degree[u] == 2) continue;
-    const auto [ib, ie] = g.incident(u);
-    for (const std::size_t* it = ib; it < ie; ++it) {
-      if (!used[*it]) walk(u, *it);
-    }
-  }
-  for (std::size_t e = 0; e < g.edges().size(); ++e) {
-    if (!used[e]) walk(g.edges()[e].u, e);  // a loop of degree-2 nodes
-  }
-  for (int round = 0; round < 64; ++round) {
-    out.clear();
-    for (std::size_t u = 0; u < nodes; ++u) {
-      if (degree[u] != 2 && g.nodes()[u].clearance >= margin) out.push_back(g.nodes()[u].position);
-    }
-    auto spacing = [&](double c) { return std::max(lo, std::min(c, std::max(hi, 0.25 * c))); };
-    for (const auto& chain : chains) {
-      if (chain.size() < 2 || out.size() > kMaxDiagramPoints) continue;
-      const double L = chain.back().s;
-      double next = spacing(chain.front().clearance);
-      for (std::size_t k = 0; k + 1 < chain.size() && out.size() <= kMaxDiagramPoints; ++k) {
-        const Mark& p = chain[k];
-        const Mark& q = chain[k + 1];
-        while (next < q.s && next < L - 0.5 * lo && out.size() <= kMaxDiagramPoints) {
-          const double u = q.s > p.s ? std::clamp((next - p.s) / (q.s - p.s), 0.0, 1.0) : 0.0;
-          const double c = p.clearance + (q.clearance - p.clearance) * u;
-          if (c >= 0) out.push_back(p.point + (q.point - p.point) * u);
-          next += spacing(c);
-        }
-      }
-    }
-    if (out.size() <= kMaxDiagramPoints) break;
-    lo *= 2;
-    hi *= 2;
-  }
-  return out;
+  return slice.roadmap.get(true, [&] {
+    const auto t0 = Clock::now();
+    auto roadmap = std::make_shared<const VisibilityRoadmap>(slice.region);
+    built_ms += ms_since(t0);
+    return roadmap;
+  });
 }
 
 /// Rotation points of one slice: the Voronoi diagram of its free space (computed on the
@@ -433,18 +313,12 @@ using PointsPtr = std::shared_ptr<const std::vector<Vec2>>;
 /// A cached list of points, or `make()` now (its time added to `built_ms`).
 template <class Make>
 PointsPtr cached_points(World& w, const std::string& key, double& built_ms, Make make) {
-  {
-    std::lock_guard<std::mutex> lock(world_mutex);
-    const auto it = w.points.find(key);
-    if (it != w.points.end()) return it->second;
-  }
-  const auto t0 = Clock::now();
-  auto pts = std::make_shared<const std::vector<Vec2>>(make());
-  built_ms += ms_since(t0);
-  std::lock_guard<std::mutex> lock(world_mutex);
-  if (w.points.size() >= kMaxCached) w.points.clear();
-  w.points.emplace(key, pts);
-  return pts;
+  return w.points.get(key, [&] {
+    const auto t0 = Clock::now();
+    auto pts = std::make_shared<const std::vector<Vec2>>(make());
+    built_ms += ms_since(t0);
+    return pts;
+  });
 }
 
 /// Exact point location in a C-obstacle region (as CObstacleRegion::is_free) that
@@ -1013,10 +887,6 @@ Plan point_robot_plan(const Scenario& s, const Se2Options& o, Plan plan, double 
 
 }  // namespace
 
-double effective_rotation_weight(const Scenario& s, double requested) {
-  return requested >= 0 ? requested : s.robot.radius();
-}
-
 double rotation_clearance(const Scenario& s, Vec2 p, double theta0, double turn, double max_step) {
   if (!(std::abs(turn) < M_PI)) throw std::invalid_argument("rotation_clearance: |turn| must be below pi");
   if (!(max_step > 0)) throw std::invalid_argument("rotation_clearance: max_step must be > 0");
@@ -1136,16 +1006,13 @@ Plan plan_se2(const Scenario& s, const Se2Options& o) {
   }
 
   std::shared_ptr<const VisibilityRoadmap> bound;
-  {
-    std::lock_guard<std::mutex> lock(world_mutex);
-    bound = world->lower_bound;
-  }
-  if (!bound && inner_radius(s.robot) >= 0) {
-    const auto tb = Clock::now();
-    bound = lower_bound_roadmap(s, o.margin);
-    built_ms += ms_since(tb);
-    std::lock_guard<std::mutex> lock(world_mutex);
-    world->lower_bound = bound;
+  if (inner_radius(s.robot) >= 0) {
+    bound = world->lower_bound.get(true, [&] {
+      const auto tb = Clock::now();
+      auto made = lower_bound_roadmap(s, o.margin);
+      built_ms += ms_since(tb);
+      return made;
+    });
   }
   const GoalDistance to_go(bound, s.goal.position());
   const Se2Graph graph(sweeper, circle, slices, points, goal_point, need, w, o.neighbours, o.node_neighbours, to_go);

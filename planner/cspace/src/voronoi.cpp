@@ -2,6 +2,8 @@
 // Boost.Polygon's exact Voronoi construction on integer segments, reduced to the parts
 // in free space with clearance >= threshold and sampled with exact clearances.
 
+#include "freeway/planner/cspace/voronoi.hpp"
+
 #include <algorithm>
 #include <array>
 #include <boost/polygon/voronoi.hpp>
@@ -16,7 +18,6 @@
 
 #include "freeway/core/predicates.hpp"
 #include "freeway/planner/budget.hpp"
-#include "freeway/planner/ep/ep.hpp"
 
 namespace freeway::planner {
 
@@ -680,6 +681,96 @@ std::vector<EpEdge> EpGraph::drawable() const {
     d.type = std::string(to_string(edges_[i].type));
     d.min_clearance = edges_[i].min_clearance;
     out.push_back(std::move(d));
+  }
+  return out;
+}
+
+std::vector<Vec2> gvd_points(const EpRegion& region, double margin, double lo, double hi) {
+  std::vector<Vec2> out;
+  if (!(region.box.width() > 0) || !(region.box.height() > 0)) return out;
+  EpGraph g;
+  try {
+    g = EpGraph(region, {0.0, 1e-3});
+  } catch (const BudgetExceeded&) {
+    throw;
+  } catch (const std::exception&) {
+    return out;  // no diagram: the other rotation points remain
+  }
+  // Chains of edges through nodes of degree 2 (where the nearest pair of boundary
+  // features changes, at every vertex of a rounded corner, say) are sampled as one
+  // polyline; the other nodes (junctions and ends) are points themselves.
+  const std::size_t nodes = g.nodes().size();
+  std::vector<std::size_t> degree(nodes, 0);
+  for (const EpGraph::Edge& e : g.edges()) {
+    ++degree[e.u];
+    ++degree[e.v];
+  }
+  struct Mark {
+    Vec2 point;
+    double clearance, s;
+  };
+  std::vector<std::vector<Mark>> chains;
+  std::vector<char> used(g.edges().size(), 0);
+  auto walk = [&](std::size_t from, std::size_t e) {
+    std::vector<Mark> chain;
+    for (;;) {
+      used[e] = 1;
+      const EpGraph::Edge& edge = g.edges()[e];
+      const auto [b, end] = g.samples_of(e);
+      std::vector<const EpGraph::Sample*> seq;
+      for (const EpGraph::Sample* it = b; it < end; ++it) seq.push_back(it);
+      if (edge.u != from) std::reverse(seq.begin(), seq.end());
+      for (const EpGraph::Sample* it : seq) {
+        const double s0 = chain.empty() ? 0.0 : chain.back().s + distance(chain.back().point, it->point);
+        chain.push_back({it->point, it->clearance - margin, s0});
+      }
+      const std::size_t next = edge.u == from ? edge.v : edge.u;
+      if (degree[next] != 2) break;
+      const auto [ib, ie] = g.incident(next);
+      std::size_t follow = e;
+      for (const std::size_t* it = ib; it < ie; ++it) {
+        if (*it != e && !used[*it]) follow = *it;
+      }
+      if (follow == e) break;
+      from = next;
+      e = follow;
+    }
+    chains.push_back(std::move(chain));
+  };
+  for (std::size_t u = 0; u < nodes; ++u) {
+    if (degree[u] == 2) continue;
+    const auto [ib, ie] = g.incident(u);
+    for (const std::size_t* it = ib; it < ie; ++it) {
+      if (!used[*it]) walk(u, *it);
+    }
+  }
+  for (std::size_t e = 0; e < g.edges().size(); ++e) {
+    if (!used[e]) walk(g.edges()[e].u, e);  // a loop of degree-2 nodes
+  }
+  for (int round = 0; round < 64; ++round) {
+    out.clear();
+    for (std::size_t u = 0; u < nodes; ++u) {
+      if (degree[u] != 2 && g.nodes()[u].clearance >= margin) out.push_back(g.nodes()[u].position);
+    }
+    auto spacing = [&](double c) { return std::max(lo, std::min(c, std::max(hi, 0.25 * c))); };
+    for (const auto& chain : chains) {
+      if (chain.size() < 2 || out.size() > kMaxDiagramPoints) continue;
+      const double L = chain.back().s;
+      double next = spacing(chain.front().clearance);
+      for (std::size_t k = 0; k + 1 < chain.size() && out.size() <= kMaxDiagramPoints; ++k) {
+        const Mark& p = chain[k];
+        const Mark& q = chain[k + 1];
+        while (next < q.s && next < L - 0.5 * lo && out.size() <= kMaxDiagramPoints) {
+          const double u = q.s > p.s ? std::clamp((next - p.s) / (q.s - p.s), 0.0, 1.0) : 0.0;
+          const double c = p.clearance + (q.clearance - p.clearance) * u;
+          if (c >= 0) out.push_back(p.point + (q.point - p.point) * u);
+          next += spacing(c);
+        }
+      }
+    }
+    if (out.size() <= kMaxDiagramPoints) break;
+    lo *= 2;
+    hi *= 2;
   }
   return out;
 }

@@ -3,14 +3,14 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
-#include <mutex>
 #include <sstream>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "freeway/core/motion_check.hpp"
-#include "freeway/planner/cso/rotation_slices.hpp"
+#include "freeway/planner/cspace/clearance.hpp"
+#include "freeway/planner/cspace/space_cache.hpp"
 #include "freeway/planner/ep/ep.hpp"
 
 namespace freeway::planner {
@@ -39,22 +39,13 @@ EpCacheKey ep_key_of(const Scenario& s, EpMode mode, double margin, double arc_t
   return k;
 }
 
-std::mutex ep_cache_mutex;
-std::shared_ptr<const EpSpace> ep_cached_space;
-EpCacheKey ep_cached_key;
+/// The last space built (process-wide).
+SpaceCache<EpCacheKey, const EpSpace> ep_cache;
 
 std::shared_ptr<const EpSpace> ep_space_for(const Scenario& s, EpMode mode, double margin, double arc_tolerance,
                                             double theta) {
-  EpCacheKey key = ep_key_of(s, mode, margin, arc_tolerance, theta);
-  {
-    std::lock_guard<std::mutex> lock(ep_cache_mutex);
-    if (ep_cached_space && ep_cached_key == key) return ep_cached_space;
-  }
-  auto space = std::make_shared<const EpSpace>(s, mode, margin, arc_tolerance, theta);
-  std::lock_guard<std::mutex> lock(ep_cache_mutex);
-  ep_cached_space = space;
-  ep_cached_key = std::move(key);
-  return space;
+  return ep_cache.get(ep_key_of(s, mode, margin, arc_tolerance, theta),
+                      [&] { return std::make_shared<const EpSpace>(s, mode, margin, arc_tolerance, theta); });
 }
 
 EpObjective parse_objective(const std::string& s) {

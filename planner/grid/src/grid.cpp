@@ -11,7 +11,7 @@
 #include "freeway/core/distance.hpp"
 #include "freeway/core/predicates.hpp"
 #include "freeway/planner/budget.hpp"
-#include "freeway/planner/cso/cso.hpp"
+#include "freeway/planner/cspace/clearance.hpp"
 #include "freeway/planner/cspace/cspace.hpp"
 
 namespace freeway::planner {

@@ -1,89 +1,15 @@
 #pragma once
 /// The CSO planner (`--method cso`): at a fixed orientation every obstacle becomes its
 /// configuration-space obstacle O ⊕ −R(θ) (plus an optional safety margin), and exact
-/// Euclidean shortest paths are searched on the reduced visibility graph of the union;
-/// with rotation, slices of such spaces are joined by rotations in place (cso/rotation_slices.hpp).
-/// Lengths are metres, angles radians, times milliseconds.
+/// Euclidean shortest paths are searched on the reduced visibility graph of the union
+/// (space.hpp); with rotation, slices of such spaces are joined by rotations in place
+/// (rotation_slices.hpp). Lengths are metres, angles radians, times milliseconds.
 
-#include <cstddef>
-#include <optional>
-#include <utility>
-#include <vector>
-
-#include "freeway/core/geometry.hpp"
-#include "freeway/core/plan.hpp"
-#include "freeway/core/scenario.hpp"
-#include "freeway/planner/cso/roadmap.hpp"
-#include "freeway/planner/cspace/cspace.hpp"
+#include "freeway/planner/cso/space.hpp"
+#include "freeway/planner/cspace/clearance.hpp"
 #include "freeway/planner/planner.hpp"
-#include "freeway/planner/search/search.hpp"
 
 namespace freeway::planner {
-
-/// The answer of one CsoSpace query.
-struct CsoQueryResult {
-  PlanStatus status = PlanStatus::no_path;
-  std::vector<Vec2> path;                       ///< start, bend points, goal (found only)
-  double length = 0.0;                          ///< Euclidean length of `path`, metres
-  std::vector<std::vector<Vec2>> alternatives;  ///< further distinct routes, best first
-  std::size_t expanded = 0;                     ///< nodes expanded by the search
-  double query_ms = 0.0;                        ///< connecting start and goal and searching
-  /// Start/goal edges of the query: for shortest paths (A*, Dijkstra, no alternatives)
-  /// those the search took and found free (the direct segment alone when the start sees
-  /// the goal), otherwise every connection of the start and of the goal.
-  std::vector<std::pair<Vec2, Vec2>> connections;
-};
-
-/// Preprocessing for one (world, robot, orientation, margin): the C-obstacle region and
-/// its visibility roadmap, built once and queried many times. Queries are const and may
-/// run concurrently.
-class CsoSpace {
- public:
-  /// Builds the C-obstacles of `scenario`'s obstacles and bounds for its robot at
-  /// `theta` (radians) grown by `margin` (metres, >= 0), and the roadmap.
-  CsoSpace(const Scenario& scenario, double theta, double margin);
-
-  /// Shortest (Dijkstra, A*) or algorithm-specific (BFS: fewest bends, best-first:
-  /// greedy) path between two reference positions. Status invalid_start / invalid_goal
-  /// when the position is strictly inside the C-obstacle region or outside the free
-  /// box (on the boundary is allowed), no_path when they are not connected.
-  /// `alternatives` > 0 asks for up to that many further routes (Yen's k shortest paths
-  /// with near-duplicates dropped: a candidate is kept only when its Hausdorff distance
-  /// to every kept route is at least 5% of the shortest length, or 1% when it wraps a
-  /// different sequence of region rings). Shortest paths without alternatives use
-  /// VisibilityRoadmap::shortest_path (bounded sweeps, connections tested when taken,
-  /// landmark heuristic); the rest searches the roadmap with every connection of the
-  /// start and goal. Thread-safe: per-thread buffers.
-  CsoQueryResult query(Vec2 start, Vec2 goal, SearchAlgorithm algorithm, std::size_t alternatives = 0) const;
-
-  /// query() without the point-to-point search, for every algorithm: the roadmap with
-  /// every connection of the start and goal (unbounded sweeps, each tested exactly) and
-  /// the direct segment. The reference and baseline of the shortest-path queries.
-  CsoQueryResult query_all_connections(Vec2 start, Vec2 goal, SearchAlgorithm algorithm) const;
-
-  const CObstacleRegion& region() const { return roadmap_.region(); }
-  const VisibilityRoadmap& roadmap() const { return roadmap_; }
-  double theta() const { return theta_; }
-  double margin() const { return margin_; }
-  double preprocess_ms() const { return preprocess_ms_; }
-
- private:
-  CsoQueryResult run_query(Vec2 start, Vec2 goal, SearchAlgorithm algorithm, std::size_t alternatives,
-                           bool point_to_point) const;
-
-  double theta_, margin_;
-  double preprocess_ms_ = 0.0;
-  VisibilityRoadmap roadmap_;
-};
-
-/// Smallest distance (metres) between the robot and any obstacle of the scenario over a
-/// translation path: for every segment each convex robot piece is swept (the convex hull
-/// of the piece at both ends, exact for a translation) and measured against every
-/// obstacle piece with convex_distance. Every waypoint's heading is taken as the robot's
-/// orientation on the segment that starts there. The outside of the world bounds counts
-/// as an obstacle (as in the simulator and check_motion). nullopt when there are no
-/// waypoints.
-std::optional<double> path_clearance(const Scenario& scenario, const std::vector<Pose>& waypoints);
 
 /// The planner behind the registry's "cso" entry. Options: search (astar, dijkstra,
 /// bfs, best-first), margin (metres), alternatives (count), geometry (boolean),

@@ -42,6 +42,7 @@
 #include "freeway/core/geometry.hpp"
 #include "freeway/core/plan.hpp"
 #include "freeway/core/scenario.hpp"
+#include "freeway/planner/cspace/clearance.hpp"
 #include "freeway/planner/search/search.hpp"
 
 namespace freeway::planner {
@@ -98,10 +99,6 @@ struct Se2Options {
 /// stats.nodes / edges: combined graph nodes and the edges built; preprocess_ms: slices
 /// and rotation points built for this request (0 when all came from the cache).
 Plan plan_se2(const Scenario& scenario, const Se2Options& options);
-
-/// The rotation weight (m/rad) a request uses: `requested` when >= 0, else the robot's
-/// radius about its reference point.
-double effective_rotation_weight(const Scenario& scenario, double requested);
 
 /// Lower bound (m) of the distance between the obstacles (and the outside of the world
 /// bounds) and the region swept by the robot rotating in place at `p` from heading
