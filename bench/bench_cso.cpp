@@ -14,8 +14,10 @@
 #include "freeway/core/scenario.hpp"
 #include "freeway/planner/cso/cso.hpp"
 #include "freeway/planner/cso/roadmap.hpp"
+#include "freeway/planner/cso/testing/baselines.hpp"
 #include "freeway/planner/cspace/cspace.hpp"
 #include "freeway/planner/cspace/minkowski.hpp"
+#include "freeway/planner/cspace/testing/baselines.hpp"
 
 namespace fw = freeway;
 namespace fp = freeway::planner;
@@ -161,7 +163,7 @@ BENCHMARK(BM_RoadmapBuild)->Arg(100)->Arg(1000)->Arg(10000)->Unit(benchmark::kMi
 void BM_RoadmapBuild_NaiveBaseline(benchmark::State& state) {
   const fw::Scenario s = clutter(static_cast<int>(state.range(0)));
   const fp::VisibilityRoadmap rm(fp::c_obstacle_region(s, 0.0, 0.0));
-  for (auto _ : state) benchmark::DoNotOptimize(rm.naive_graph());
+  for (auto _ : state) benchmark::DoNotOptimize(fp::naive_graph(rm));
 }
 BENCHMARK(BM_RoadmapBuild_NaiveBaseline)->Arg(100)->Arg(1000)->Unit(benchmark::kMillisecond)->Iterations(1);
 

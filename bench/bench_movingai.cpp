@@ -17,7 +17,7 @@
 //                                and of the goal found and tested exactly by unbounded
 //                                visibility sweeps, then A* of the search family over the
 //                                roadmap with the Euclidean heuristic
-//                                (CsoSpace::query_all_connections); same roadmap
+//                                (query_all_connections); same roadmap
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -35,6 +35,7 @@
 #include "freeway/core/scenario.hpp"
 #include "freeway/planner/cso/cso.hpp"
 #include "freeway/planner/cso/roadmap.hpp"
+#include "freeway/planner/cso/testing/baselines.hpp"
 #include "freeway/planner/grid/grid.hpp"
 #include "freeway/scenarios/movingai.hpp"
 
@@ -191,7 +192,7 @@ void BM_CsoQueryFullSweep_Baseline(benchmark::State& state) {
   const fp::CsoSpace& space = space_of(*d);
   time_queries(state, *d, kCsoTargetUs[state.range(0)], [&](const fs::MovingAIQuery& q) {
     const fp::CsoQueryResult r =
-        space.query_all_connections(corner(q.sx, q.sy), corner(q.gx, q.gy), fp::SearchAlgorithm::astar);
+        fp::query_all_connections(space, corner(q.sx, q.sy), corner(q.gx, q.gy), fp::SearchAlgorithm::astar);
     benchmark::DoNotOptimize(r.length);
     return r.expanded;
   });

@@ -11,6 +11,7 @@
 
 #include "freeway/core/motion_check.hpp"
 #include "freeway/planner/cso/rotation_slices.hpp"
+#include "freeway/planner/cso/testing/baselines.hpp"
 #include "freeway/scenarios/load.hpp"
 
 namespace fw = freeway;
@@ -21,21 +22,20 @@ namespace {
 struct Source {
   const char* name;
   fp::Se2Options options;
+  fp::Se2ExtraPoints extra;
 };
 
 std::vector<Source> sources() {
-  fp::Se2Options cspace;  // the default: the Voronoi diagram of every slice's free space
-  fp::Se2Options pushed = cspace;
-  pushed.push_distances = {0.125, 0.25, 0.5};
-  fp::Se2Options workspace = cspace;
-  workspace.workspace_gvd = true;
-  fp::Se2Options without = pushed;  // roadmap nodes pushed off and the workspace diagram only
+  fp::Se2Options cspace;            // the default: the Voronoi diagram of every slice's free space
+  fp::Se2Options without = cspace;  // roadmap nodes pushed off and the workspace diagram only
   without.cspace_gvd = false;
-  without.workspace_gvd = true;
-  return {{"cspace-gvd", cspace},
-          {"cspace-gvd+pushed", pushed},
-          {"cspace-gvd+workspace-gvd", workspace},
-          {"pushed+workspace-gvd", without}};
+  const fp::Se2ExtraPoints pushed{{0.125, 0.25, 0.5}, false};
+  const fp::Se2ExtraPoints workspace{{}, true};
+  const fp::Se2ExtraPoints both{{0.125, 0.25, 0.5}, true};
+  return {{"cspace-gvd", cspace, {}},
+          {"cspace-gvd+pushed", cspace, pushed},
+          {"cspace-gvd+workspace-gvd", cspace, workspace},
+          {"pushed+workspace-gvd", without, both}};
 }
 
 /// The bundled piano mover with its corridor `width` metres wide.
@@ -62,9 +62,9 @@ void BM_PianoWidth(benchmark::State& state, Source source, double width, std::si
   o.theta_slices = K;
   fw::Plan p;
   for (auto _ : state) {
-    p = fp::plan_se2(s, o);
+    p = fp::plan_se2(s, o, source.extra);
     state.PauseTiming();
-    fp::plan_se2(piano(width + 0.001), o);  // another world: the next run starts cold
+    fp::plan_se2(piano(width + 0.001), o, source.extra);  // another world: the next run starts cold
     state.ResumeTiming();
   }
   state.counters["found"] = p.found();
@@ -86,7 +86,7 @@ void BM_Bundled(benchmark::State& state, Source source) {
       fp::Se2Options o = source.options;
       o.margin = fw::param_number(s.planner, "margin", 0.0);
       o.rotation_weight = fw::param_number(s.planner, "rotation_weight", -1.0);
-      const fw::Plan p = fp::plan_se2(s, o);
+      const fw::Plan p = fp::plan_se2(s, o, source.extra);
       found += p.found();
       if (p.found() && !sound(s, p)) ok = 0;
     }

@@ -18,6 +18,7 @@
 #include "freeway/core/polygon.hpp"
 #include "freeway/core/predicates.hpp"
 #include "freeway/planner/cspace/minkowski.hpp"
+#include "freeway/planner/cspace/testing/baselines.hpp"
 #include "fuzz_checks.hpp"
 #include "fuzz_support.hpp"
 

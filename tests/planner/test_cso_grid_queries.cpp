@@ -23,6 +23,7 @@
 #include "freeway/core/scenario.hpp"
 #include "freeway/planner/cso/cso.hpp"
 #include "freeway/planner/cso/roadmap.hpp"
+#include "freeway/planner/cso/testing/baselines.hpp"
 #include "freeway/planner/cspace/cspace.hpp"
 
 namespace fw = freeway;
@@ -97,7 +98,7 @@ int compare_queries(const std::vector<std::vector<bool>>& cells, std::mt19937& r
     } else {
       // Reference: every connection of start and goal (unbounded sweeps, each tested
       // exactly) and the direct segment, then Dijkstra of the search family.
-      const fp::CsoQueryResult ref = space.query_all_connections(a, b, fp::SearchAlgorithm::dijkstra);
+      const fp::CsoQueryResult ref = fp::query_all_connections(space, a, b, fp::SearchAlgorithm::dijkstra);
       if (ref.status == fw::PlanStatus::found) want = ref.length;
     }
     const std::string where = what + " query " + std::to_string(q) + " (" + std::to_string(a.x) + ", " +
@@ -220,7 +221,7 @@ TEST(CsoGridQueries, RoadmapEdgesMatchTheNaiveBuild) {
   for (std::size_t i = 0; i < worlds.size(); ++i) {
     const fp::CsoSpace space(grid_world(worlds[i]), 0.0, 0.0);
     const fp::AdjacencyGraph& graph = space.roadmap().graph();
-    const fp::AdjacencyGraph naive = space.roadmap().naive_graph();
+    const fp::AdjacencyGraph naive = fp::naive_graph(space.roadmap());
     ASSERT_EQ(graph.node_count(), naive.node_count());
     EXPECT_GT(graph.edge_count(), 0u) << "world " << i;
     EXPECT_EQ(graph.edge_count(), naive.edge_count()) << "world " << i;

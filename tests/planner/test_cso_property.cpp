@@ -14,6 +14,7 @@
 #include "freeway/core/scenario.hpp"
 #include "freeway/core/segment.hpp"
 #include "freeway/planner/cso/cso.hpp"
+#include "freeway/planner/cso/testing/baselines.hpp"
 #include "freeway/planner/cspace/minkowski.hpp"
 
 namespace fw = freeway;
@@ -286,7 +287,7 @@ TEST(CsoProperty, RandomScenesAgreeWithBruteForce) {
     }
     if (i % 5 == 0) {
       // The indexed roadmap build finds exactly the naive build's edges.
-      EXPECT_EQ(space.roadmap().naive_graph().edge_count(), space.roadmap().edge_count());
+      EXPECT_EQ(fp::naive_graph(space.roadmap()).edge_count(), space.roadmap().edge_count());
     }
   }
   // The scenes exercise every outcome.

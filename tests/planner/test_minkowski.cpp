@@ -12,6 +12,7 @@
 #include "freeway/core/segment.hpp"
 #include "freeway/planner/cspace/cspace.hpp"
 #include "freeway/planner/cspace/minkowski.hpp"
+#include "freeway/planner/cspace/testing/baselines.hpp"
 
 namespace fw = freeway;
 namespace fp = freeway::planner;

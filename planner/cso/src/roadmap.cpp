@@ -18,6 +18,7 @@
 #include "freeway/core/predicates.hpp"
 #include "freeway/core/segment.hpp"
 #include "freeway/planner/budget.hpp"
+#include "freeway/planner/cso/testing/baselines.hpp"
 
 namespace freeway::planner {
 namespace detail {
@@ -1423,8 +1424,12 @@ std::vector<std::pair<Vec2, Vec2>> VisibilityRoadmap::edge_segments() const {
   return out;
 }
 
-AdjacencyGraph VisibilityRoadmap::naive_graph() const {
-  const detail::RoadmapIndex& x = *index_;
+AdjacencyGraph naive_graph(const VisibilityRoadmap& roadmap) {
+  return detail::RoadmapTesting::naive_graph(roadmap);
+}
+
+AdjacencyGraph detail::RoadmapTesting::naive_graph(const VisibilityRoadmap& roadmap) {
+  const detail::RoadmapIndex& x = *roadmap.index_;
   AdjacencyGraph g;
   for (std::uint32_t v : x.node_vertex) g.add_node(x.verts[v]);
   for (std::uint32_t u = 0; u < x.node_vertex.size(); ++u) {

@@ -20,6 +20,7 @@
 #include "freeway/planner/budget.hpp"
 #include "freeway/planner/cso/roadmap.hpp"
 #include "freeway/planner/cso/space.hpp"
+#include "freeway/planner/cso/testing/baselines.hpp"
 #include "freeway/planner/cspace/clearance.hpp"
 #include "freeway/planner/cspace/cspace.hpp"
 #include "freeway/planner/cspace/minkowski.hpp"
@@ -278,11 +279,11 @@ std::shared_ptr<const VisibilityRoadmap> roadmap_of(SliceData& slice, double& bu
 /// than the margin's rounded corners give) and, optionally, its roadmap corners pushed
 /// off the C-obstacle boundary along the outward bisector.
 std::vector<Vec2> slice_points(const Scenario& s, const SliceData& slice, double margin, const Se2Options& o,
-                               double r) {
+                               const Se2ExtraPoints& x, double r) {
   std::vector<Vec2> out;
   const CObstacleRegion& region = slice.region;
   for (const Polygon& ring : region.rings) {
-    if (o.push_distances.empty()) break;
+    if (x.push_distances.empty()) break;
     const std::size_t n = ring.size();
     for (std::size_t i = 0; i < n; ++i) {
       const Vec2 a = ring[(i + n - 1) % n], v = ring[i], b = ring[(i + 1) % n];
@@ -293,7 +294,7 @@ std::vector<Vec2> slice_points(const Scenario& s, const SliceData& slice, double
       const double len = norm(d);
       if (!(len > 0)) continue;
       d = d / len;
-      for (double f : o.push_distances) {
+      for (double f : x.push_distances) {
         const Vec2 p = v + d * (f * r);
         if (region.free_box.contains(p)) out.push_back(p);
       }
@@ -896,6 +897,10 @@ double rotation_clearance(const Scenario& s, Vec2 p, double theta0, double turn,
 }
 
 Plan plan_se2(const Scenario& s, const Se2Options& o) {
+  return plan_se2(s, o, Se2ExtraPoints{});
+}
+
+Plan plan_se2(const Scenario& s, const Se2Options& o, const Se2ExtraPoints& x) {
   const auto t0 = Clock::now();
   Plan plan;
   plan.scenario = s.name;
@@ -974,7 +979,7 @@ Plan plan_se2(const Scenario& s, const Se2Options& o) {
   std::vector<Vec2> extra;
   auto params = [&] {
     std::string k;
-    for (double f : o.push_distances) k += std::to_string(f) + ",";
+    for (double f : x.push_distances) k += std::to_string(f) + ",";
     return k + "|" + std::to_string(o.sample_min) + "," + std::to_string(o.sample_max) + "," +
            std::to_string(o.cspace_gvd) + "|" + std::to_string(o.snap) + "," + std::to_string(o.snap_max);
   }();
@@ -982,10 +987,10 @@ Plan plan_se2(const Scenario& s, const Se2Options& o) {
     char key[64];
     std::snprintf(key, sizeof key, "slice %a ", slices[k]->theta);
     const auto pts = cached_points(*world, key + params, built_ms,
-                                   [&] { return snapped(slice_points(s, *slices[k], o.margin, o, r)); });
+                                   [&] { return snapped(slice_points(s, *slices[k], o.margin, o, x, r)); });
     extra.insert(extra.end(), pts->begin(), pts->end());
   }
-  if (o.workspace_gvd) {
+  if (x.workspace_gvd) {
     const auto pts = cached_points(*world, "workspace " + params, built_ms, [&] {
       EpRegion region{s.bounds, {}};
       for (const Obstacle& ob : s.obstacles) region.obstacles.push_back(ob.polygon);

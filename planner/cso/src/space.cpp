@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "freeway/core/distance.hpp"
+#include "freeway/planner/cso/testing/baselines.hpp"
 
 namespace freeway::planner {
 namespace detail {
@@ -131,8 +132,13 @@ CsoQueryResult CsoSpace::query(Vec2 start, Vec2 goal, SearchAlgorithm algorithm,
   return run_query(start, goal, algorithm, alternatives, true);
 }
 
-CsoQueryResult CsoSpace::query_all_connections(Vec2 start, Vec2 goal, SearchAlgorithm algorithm) const {
-  return run_query(start, goal, algorithm, 0, false);
+CsoQueryResult query_all_connections(const CsoSpace& space, Vec2 start, Vec2 goal, SearchAlgorithm algorithm) {
+  return detail::CsoSpaceTesting::query_all_connections(space, start, goal, algorithm);
+}
+
+CsoQueryResult detail::CsoSpaceTesting::query_all_connections(const CsoSpace& space, Vec2 start, Vec2 goal,
+                                                              SearchAlgorithm algorithm) {
+  return space.run_query(start, goal, algorithm, 0, false);
 }
 
 CsoQueryResult CsoSpace::run_query(Vec2 start, Vec2 goal, SearchAlgorithm algorithm, std::size_t alternatives,

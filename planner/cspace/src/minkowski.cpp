@@ -10,6 +10,7 @@
 #include "freeway/core/predicates.hpp"
 #include "freeway/core/segment.hpp"
 #include "freeway/planner/cspace/cspace.hpp"
+#include "freeway/planner/cspace/testing/baselines.hpp"
 
 namespace freeway::planner {
 namespace detail {

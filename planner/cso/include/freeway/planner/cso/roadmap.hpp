@@ -29,7 +29,8 @@ namespace freeway::planner {
 
 namespace detail {
 class RoadmapIndex;
-}
+struct RoadmapTesting;
+}  // namespace detail
 
 /// A shortest path between two free points found by VisibilityRoadmap::shortest_path.
 struct RoadmapPath {
@@ -94,11 +95,8 @@ class VisibilityRoadmap {
   /// Every roadmap edge as its two end points.
   std::vector<std::pair<Vec2, Vec2>> edge_segments() const;
 
-  /// Baseline for benchmarks and tests: the same nodes and edge rule, with every node
-  /// pair tested against every region edge (O(n^3)); the result has the same edges.
-  AdjacencyGraph naive_graph() const;
-
  private:
+  friend struct detail::RoadmapTesting;  // cso/testing/baselines.hpp
   std::unique_ptr<detail::RoadmapIndex> index_;
 };
 

@@ -68,13 +68,6 @@ struct Se2Options {
   bool cspace_gvd = true;
   double sample_min = 1.0 / 16.0;
   double sample_max = 1.0;
-  /// Optional further sources (measured to add nothing on the bundled scenarios and the
-  /// narrowed piano movers, docs/performance.md, bench/bench_se2_points.cpp): every
-  /// slice's roadmap nodes pushed off the C-obstacle boundary
-  /// along the outward bisector by these fractions of the robot radius, and the Voronoi
-  /// diagram of the workspace (the obstacles themselves).
-  std::vector<double> push_distances{};
-  bool workspace_gvd = false;
   /// Rotation points are rounded to a lattice of `snap` robot radii (0: not rounded), or
   /// where the robot turns freely to the coarsest lattice of up to `snap_max` radii
   /// (`snap` times a power of two) that keeps it turning freely.

@@ -16,6 +16,10 @@
 
 namespace freeway::planner {
 
+namespace detail {
+struct CsoSpaceTesting;
+}
+
 /// The answer of one CsoSpace query.
 struct CsoQueryResult {
   PlanStatus status = PlanStatus::no_path;
@@ -52,11 +56,6 @@ class CsoSpace {
   /// start and goal. Thread-safe: per-thread buffers.
   CsoQueryResult query(Vec2 start, Vec2 goal, SearchAlgorithm algorithm, std::size_t alternatives = 0) const;
 
-  /// query() without the point-to-point search, for every algorithm: the roadmap with
-  /// every connection of the start and goal (unbounded sweeps, each tested exactly) and
-  /// the direct segment. The reference and baseline of the shortest-path queries.
-  CsoQueryResult query_all_connections(Vec2 start, Vec2 goal, SearchAlgorithm algorithm) const;
-
   const CObstacleRegion& region() const { return roadmap_.region(); }
   const VisibilityRoadmap& roadmap() const { return roadmap_; }
   double theta() const { return theta_; }
@@ -64,6 +63,7 @@ class CsoSpace {
   double preprocess_ms() const { return preprocess_ms_; }
 
  private:
+  friend struct detail::CsoSpaceTesting;  // cso/testing/baselines.hpp
   CsoQueryResult run_query(Vec2 start, Vec2 goal, SearchAlgorithm algorithm, std::size_t alternatives,
                            bool point_to_point) const;
 

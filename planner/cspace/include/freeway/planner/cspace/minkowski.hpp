@@ -40,12 +40,6 @@ std::vector<Polygon> minkowski_sum(const Polygon& a, const Polygon& b);
 /// an interior point. Oriented rings as minkowski_sum.
 std::vector<Polygon> minkowski_sum_reduced(const Polygon& a, const Polygon& b);
 
-/// Baseline for benchmarks and tests: Clipper's MinkowskiSum (the union of every
-/// edge-pair quadrilateral, n·m of them) united with both operands placed at a vertex of
-/// the other, so that the interior is filled. Same ring conventions as minkowski_sum;
-/// coordinates are rounded to Clipper's integer grid (about 2^-52 of the extent).
-std::vector<Polygon> minkowski_sum_clipper(const Polygon& a, const Polygon& b);
-
 /// The robot at orientation theta reflected through its reference point, −R(θ):
 /// every vertex v becomes −rotate(v, theta). Keeps counter-clockwise order.
 Polygon reflected_robot(const Polygon& robot, double theta);

@@ -1,0 +1,48 @@
+#pragma once
+/// Baselines and reference queries for tests and benchmarks, not part of the planner's
+/// interface.
+
+#include <vector>
+
+#include "freeway/core/geometry.hpp"
+#include "freeway/core/plan.hpp"
+#include "freeway/core/scenario.hpp"
+#include "freeway/planner/cso/roadmap.hpp"
+#include "freeway/planner/cso/rotation_slices.hpp"
+#include "freeway/planner/cso/space.hpp"
+#include "freeway/planner/search/search.hpp"
+
+namespace freeway::planner {
+
+/// The roadmap's nodes and edge rule, with every node pair tested against every region
+/// edge (O(n^3)); the result has the same edges as roadmap.graph().
+AdjacencyGraph naive_graph(const VisibilityRoadmap& roadmap);
+
+/// space.query() without the point-to-point search, for every algorithm: the roadmap
+/// with every connection of the start and goal (unbounded sweeps, each tested exactly)
+/// and the direct segment. The reference and baseline of the shortest-path queries.
+CsoQueryResult query_all_connections(const CsoSpace& space, Vec2 start, Vec2 goal, SearchAlgorithm algorithm);
+
+/// Rotation points besides Se2Options' (measured to add nothing on the bundled scenarios
+/// and the narrowed piano movers, docs/performance.md, bench/bench_se2_points.cpp).
+struct Se2ExtraPoints {
+  /// Every slice's roadmap nodes pushed off the C-obstacle boundary along the outward
+  /// bisector by these fractions of the robot radius.
+  std::vector<double> push_distances{};
+  /// The Voronoi diagram of the workspace (the obstacles themselves).
+  bool workspace_gvd = false;
+};
+
+/// plan_se2 with the extra rotation points.
+Plan plan_se2(const Scenario& scenario, const Se2Options& options, const Se2ExtraPoints& extra);
+
+namespace detail {
+struct RoadmapTesting {
+  static AdjacencyGraph naive_graph(const VisibilityRoadmap& roadmap);
+};
+struct CsoSpaceTesting {
+  static CsoQueryResult query_all_connections(const CsoSpace& space, Vec2 start, Vec2 goal, SearchAlgorithm algorithm);
+};
+}  // namespace detail
+
+}  // namespace freeway::planner
