@@ -6,5 +6,6 @@ add_library(freeway_core
   src/distance.cpp
   src/scenario.cpp
   src/plan.cpp
-  src/motion_check.cpp)
+  src/motion_check.cpp
+  src/options.cpp)
 target_include_directories(freeway_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

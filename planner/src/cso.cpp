@@ -332,18 +332,17 @@ Plan CsoPlanner::plan(const Scenario& s, const ParamMap& options) {
   const std::string search_name = param_string(options, "search", "astar");
   const SearchAlgorithm algorithm = parse_search(search_name).value_or(SearchAlgorithm::astar);
   plan.search = std::string(to_string(algorithm));
-  const double margin = std::max(0.0, param_number(options, "margin", param_number(s.planner, "margin", 0.0)));
+  const double margin = std::max(0.0, param_number(options, "margin", 0.0));
   const double alt = param_number(options, "alternatives", 0.0);
   const std::size_t alternatives = alt > 0 ? static_cast<std::size_t>(alt) : 0;
   const bool geometry = param_bool(options, "geometry", false);
   plan.margin = margin;
   const double theta = s.start.theta;
-  if (param_bool(options, "rotation", param_bool(s.planner, "rotation", true))) {
+  if (param_bool(options, "rotation", true)) {
     Se2Options o;
     o.margin = margin;
-    o.theta_slices = static_cast<std::size_t>(
-        std::max(1.0, param_number(options, "theta_slices", param_number(s.planner, "theta_slices", 32.0))));
-    o.rotation_weight = param_number(options, "rotation_weight", param_number(s.planner, "rotation_weight", -1.0));
+    o.theta_slices = static_cast<std::size_t>(std::max(1.0, param_number(options, "theta_slices", 32.0)));
+    o.rotation_weight = param_number(options, "rotation_weight", -1.0);
     o.search = algorithm;
     o.alternatives = alternatives;
     o.geometry = geometry;
@@ -415,52 +414,13 @@ Plan CsoPlanner::plan(const Scenario& s, const ParamMap& options) {
 }
 
 PlannerInfo cso_planner_info() {
-  using K = ParamSpec::Kind;
   PlannerInfo info;
   info.name = "cso";
   info.summary =
       "C-obstacles (Minkowski sums with the reflected robot) and exact shortest paths on the "
       "reduced visibility graph; with rotation, K orientation slices joined by checked rotations in place";
-  info.params = {
-      ParamSpec{"search",
-                K::choice,
-                ParamValue{std::string("astar")},
-                "graph search on the roadmap",
-                {"astar", "dijkstra", "bfs", "best-first"}},
-      ParamSpec{"margin",
-                K::number,
-                ParamValue{0.0},
-                "safety margin in metres: obstacles and walls grown by this distance (scenario planner.margin "
-                "when set)",
-                {},
-                0.0,
-                1e6},
-      ParamSpec{
-          "alternatives", K::integer, ParamValue{0.0}, "number of further distinct routes to report", {}, 0.0, 1000.0},
-      ParamSpec{
-          "geometry", K::boolean, ParamValue{false}, "include C-obstacle outlines and roadmap edges in the plan", {}},
-      ParamSpec{"rotation",
-                K::boolean,
-                ParamValue{true},
-                "plan in SE(2): translations at K orientations joined by checked rotations in place (false: "
-                "translation at the start orientation only)",
-                {}},
-      ParamSpec{"theta_slices",
-                K::integer,
-                ParamValue{32.0},
-                "K, orientations theta_start + 2 pi k / K the robot translates at (rotation on)",
-                {},
-                1.0,
-                4096.0},
-      ParamSpec{"rotation_weight",
-                K::number,
-                ParamValue{-1.0},
-                "metres of cost per radian turned; -1 (any negative value): the robot's radius about its reference "
-                "point (scenario planner.rotation_weight when set)",
-                {},
-                -1.0,
-                1e6},
-  };
+  info.params = declared_params(
+      info.name, {"search", "margin", "alternatives", "geometry", "rotation", "theta_slices", "rotation_weight"});
   info.make = [] { return std::make_unique<CsoPlanner>(); };
   return info;
 }

@@ -73,7 +73,7 @@ Plan EpPlanner::plan(const Scenario& s, const ParamMap& options) {
   const SearchAlgorithm algorithm =
       parse_search(param_string(options, "search", "astar")).value_or(SearchAlgorithm::astar);
   plan.search = std::string(to_string(algorithm));
-  const double margin = std::max(0.0, param_number(options, "margin", param_number(s.planner, "margin", 0.0)));
+  const double margin = std::max(0.0, param_number(options, "margin", 0.0));
   const double tol = param_number(options, "arc_tolerance", 1e-3);
   const double arc_tolerance = tol > 0 && std::isfinite(tol) ? tol : 1e-3;
   const EpMode mode =
@@ -85,8 +85,7 @@ Plan EpPlanner::plan(const Scenario& s, const ParamMap& options) {
   const bool geometry = param_bool(options, "geometry", false);
   plan.margin = margin;
   const double theta = s.start.theta;
-  const double rotation_weight = effective_rotation_weight(
-      s, param_number(options, "rotation_weight", param_number(s.planner, "rotation_weight", -1.0)));
+  const double rotation_weight = effective_rotation_weight(s, param_number(options, "rotation_weight", -1.0));
 
   const std::shared_ptr<const EpSpace> space = detail::ep_space_for(s, mode, margin, arc_tolerance, theta);
   const EpQueryResult r = space->query(s.start.position(), s.goal.position(), q);
@@ -148,66 +147,14 @@ Plan EpPlanner::plan(const Scenario& s, const ParamMap& options) {
 }
 
 PlannerInfo ep_planner_info() {
-  using K = ParamSpec::Kind;
   PlannerInfo info;
   info.name = "ep";
   info.summary =
       "equidistant paths (\"freeways\"): routes along the generalised Voronoi diagram of the obstacles and walls, "
       "pruned below robot radius + margin so the robot may turn anywhere on it; shortest, max-clearance or "
       "clearance-weighted";
-  info.params = {
-      ParamSpec{"objective",
-                K::choice,
-                ParamValue{std::string("shortest")},
-                "shortest: length along the EP; max-clearance: largest bottleneck clearance, then length; weighted: "
-                "length + clearance_weight * integral of 1/clearance",
-                {"shortest", "max-clearance", "weighted"}},
-      ParamSpec{"search",
-                K::choice,
-                ParamValue{std::string("astar")},
-                "graph search on the EP graph",
-                {"astar", "dijkstra", "bfs", "best-first"}},
-      ParamSpec{"margin",
-                K::number,
-                ParamValue{0.0},
-                "safety margin in metres kept beyond the robot radius (scenario planner.margin when set)",
-                {},
-                0.0,
-                1e6},
-      ParamSpec{"clearance_weight",
-                K::number,
-                ParamValue{1.0},
-                "weight (metres) of the integral of 1/clearance in the weighted objective",
-                {},
-                0.0,
-                1e6},
-      ParamSpec{"arc_tolerance",
-                K::number,
-                ParamValue{1e-3},
-                "largest distance in metres between a sampled parabolic arc and the true curve",
-                {},
-                1e-6,
-                1e3},
-      ParamSpec{"mode",
-                K::choice,
-                ParamValue{std::string("rotate-anywhere")},
-                "rotate-anywhere: EP of the obstacles, pruned below robot radius + margin, the robot turns at the "
-                "goal; fixed: EP of the C-obstacles at the start orientation, pruned below the margin",
-                {"rotate-anywhere", "fixed"}},
-      ParamSpec{"rotation_weight",
-                K::number,
-                ParamValue{-1.0},
-                "metres of cost per radian of the turn at the goal; -1 (any negative value): the robot's radius about "
-                "its reference point (scenario planner.rotation_weight when set)",
-                {},
-                -1.0,
-                1e6},
-      ParamSpec{"geometry",
-                K::boolean,
-                ParamValue{false},
-                "include the EP graph and the start/goal connectors in the plan",
-                {}},
-  };
+  info.params = declared_params(info.name, {"objective", "search", "margin", "clearance_weight", "arc_tolerance",
+                                            "mode", "rotation_weight", "geometry"});
   info.make = [] { return std::make_unique<EpPlanner>(); };
   return info;
 }

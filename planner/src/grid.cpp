@@ -363,47 +363,7 @@ GridPath find_grid_path(const GridGraph& graph, std::pair<int, int> start, std::
 // Options
 
 std::vector<ParamSpec> grid_param_specs() {
-  std::vector<ParamSpec> specs;
-  {
-    ParamSpec p;
-    p.name = "resolution";
-    p.kind = ParamSpec::Kind::number;
-    p.default_value = 0.0;
-    p.help =
-        "grid cell size in metres; 0 = automatic: L/200 for the larger bounds side L, at most half "
-        "the robot radius, the map cell and a quarter of the narrowest free gap, at least L/2000";
-    p.min = 0.0;
-    p.max = 1e6;
-    specs.push_back(p);
-  }
-  {
-    ParamSpec p;
-    p.name = "search";
-    p.kind = ParamSpec::Kind::choice;
-    p.default_value = std::string("astar");
-    p.help = "graph search over the grid cells";
-    p.choices = {"astar", "dijkstra", "bfs", "best-first"};
-    specs.push_back(p);
-  }
-  {
-    ParamSpec p;
-    p.name = "margin";
-    p.kind = ParamSpec::Kind::number;
-    p.default_value = 0.0;
-    p.help = "safety margin in metres: obstacles and walls grown by this distance before rasterising";
-    p.min = 0.0;
-    p.max = 1e6;
-    specs.push_back(p);
-  }
-  {
-    ParamSpec p;
-    p.name = "geometry";
-    p.kind = ParamSpec::Kind::boolean;
-    p.default_value = false;
-    p.help = "include the rasterised C-obstacle pieces in the plan";
-    specs.push_back(p);
-  }
-  return specs;
+  return declared_params("grid", {"resolution", "search", "margin", "geometry"});
 }
 
 PlannerInfo grid_planner_info() {

@@ -467,13 +467,13 @@ Plan OmplPlanner::plan(const Scenario& s, const ParamMap& options) {
   Plan plan;
   plan.scenario = s.name;
   plan.method = "ompl-" + which_;
-  const double margin = std::max(0.0, param_number(options, "margin", param_number(s.planner, "margin", 0.0)));
+  const double margin = std::max(0.0, param_number(options, "margin", 0.0));
   plan.margin = margin;
   const double time_limit = param_number(options, "time_limit", 1.0);
   // OMPL reserves seed 0: freeway's seed 0 (a sweep's first) is OMPL's 4294967295.
   const double seed_value = std::clamp(param_number(options, "seed", 1.0), 0.0, 4294967294.0);
   const auto seed = static_cast<std::uint_fast32_t>(seed_value == 0.0 ? 4294967295.0 : seed_value);
-  double w = param_number(options, "rotation_weight", param_number(s.planner, "rotation_weight", -1.0));
+  double w = param_number(options, "rotation_weight", -1.0);
   if (w < 0.0) w = s.robot.radius();
   const double range = param_number(options, "range", 0.0);
   const bool simplify = param_bool(options, "simplify", true);
@@ -633,84 +633,14 @@ Plan OmplPlanner::plan(const Scenario& s, const ParamMap& options) {
 }
 
 PlannerInfo info_for(const std::string& which, const std::string& summary, bool optimizing) {
-  using K = ParamSpec::Kind;
   PlannerInfo info;
   info.name = "ompl-" + which;
   info.summary = summary;
-  info.params = {
-      ParamSpec{"time_limit",
-                K::number,
-                ParamValue{1.0},
-                optimizing ? "seconds of planning: the planner refines its solution until then (status timeout "
-                             "when it has none)"
-                           : "seconds before the planner gives up with status timeout",
-                {},
-                1e-3,
-                1e6},
-      ParamSpec{"seed",
-                K::integer,
-                ParamValue{1.0},
-                "seed of OMPL's random generators for this request (sweeps pass their run seed)",
-                {},
-                0.0,
-                4294967294.0},
-      ParamSpec{"margin",
-                K::number,
-                ParamValue{0.0},
-                "safety margin in metres: every pose and swept motion keeps this distance from obstacles and walls "
-                "(scenario planner.margin when set)",
-                {},
-                0.0,
-                1e6},
-      ParamSpec{"rotation_weight",
-                K::number,
-                ParamValue{-1.0},
-                "metres per radian of rotation in the SE(2) distance and the plan cost (negative: the robot's radius "
-                "about its reference point; scenario planner.rotation_weight when set)",
-                {},
-                -1.0,
-                1e6},
-      ParamSpec{"simplify",
-                K::boolean,
-                ParamValue{true},
-                "shorten the solution with OMPL's vertex reduction and shortcuts (no B-spline smoothing)",
-                {}},
-      ParamSpec{"iterations",
-                K::integer,
-                ParamValue{0.0},
-                "stop after this many planner iterations (termination-condition checks) if the time limit has not "
-                "come first; 0: no limit",
-                {},
-                0.0,
-                4e9},
-      ParamSpec{"node_budget",
-                K::integer,
-                ParamValue{0.0},
-                "stop once this many states have been checked for validity (samples and steered states); 0: no "
-                "limit",
-                {},
-                0.0,
-                1e15},
-      ParamSpec{
-          "geometry", K::boolean, ParamValue{false}, "include the planner's tree or roadmap edges in the plan", {}},
-  };
-  if (which == "rrtconnect" || which == "rrtstar") {
-    info.params.push_back(ParamSpec{"range",
-                                    K::number,
-                                    ParamValue{0.0},
-                                    "longest edge the tree grows in one step, in SE(2) distance (0: OMPL's default, "
-                                    "a fifth of the space's extent)",
-                                    {},
-                                    0.0,
-                                    1e6});
-  }
-  if (optimizing) {
-    info.params.push_back(ParamSpec{"first_solution",
-                                    K::boolean,
-                                    ParamValue{false},
-                                    "stop at the first solution instead of refining it until the time limit",
-                                    {}});
-  }
+  std::vector<std::string> names = {"time_limit", "seed",       "margin",      "rotation_weight",
+                                    "simplify",   "iterations", "node_budget", "geometry"};
+  if (which == "rrtconnect" || which == "rrtstar") names.push_back("range");
+  if (optimizing) names.push_back("first_solution");
+  info.params = declared_params(info.name, names);
   info.make = [which] { return std::make_unique<OmplPlanner>(which); };
   return info;
 }

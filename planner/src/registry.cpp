@@ -1,12 +1,10 @@
 #include <algorithm>
-#include <charconv>
-#include <cmath>
-#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "freeway/core/options.hpp"
 #include "freeway/planner/budget.hpp"
 #include "freeway/planner/cso.hpp"
 #include "freeway/planner/ep.hpp"
@@ -17,110 +15,16 @@
 namespace freeway::planner {
 namespace detail {
 
-std::size_t edit_distance(const std::string& a, const std::string& b) {
-  std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    cur[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      const std::size_t sub = prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1);
-      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, sub});
-    }
-    std::swap(prev, cur);
-  }
-  return prev[b.size()];
-}
-
-/// The closest of `known` to `word`, or "" when none is within a third of its length
-/// (at least 2 edits).
-std::string nearest(const std::string& word, const std::vector<std::string>& known) {
-  std::string best;
-  std::size_t best_d = std::max<std::size_t>(2, (word.size() + 2) / 3) + 1;
-  for (const std::string& k : known) {
-    const std::size_t d = edit_distance(word, k);
-    if (d < best_d) {
-      best_d = d;
-      best = k;
-    }
-  }
-  return best;
-}
-
-std::string describe(const ParamValue& v) {
-  if (const bool* b = std::get_if<bool>(&v)) return *b ? "true" : "false";
-  if (const double* d = std::get_if<double>(&v)) {
-    std::ostringstream os;
-    os << *d;
-    return os.str();
-  }
-  return "\"" + std::get<std::string>(v) + "\"";
-}
-
-std::string range_text(const ParamSpec& s) {
-  std::ostringstream os;
-  if (s.min > -1e300 && s.max < 1e300) {
-    os << " in [" << s.min << ", " << s.max << "]";
-  } else if (s.min > -1e300) {
-    os << " >= " << s.min;
-  } else if (s.max < 1e300) {
-    os << " <= " << s.max;
-  }
-  return os.str();
-}
-
-/// A number from a double or from a string holding one (command lines, sweep files).
-std::optional<double> as_number(const ParamValue& v) {
-  if (const double* d = std::get_if<double>(&v)) return *d;
-  if (const std::string* s = std::get_if<std::string>(&v)) {
-    double x = 0;
-    const char* b = s->data();
-    const char* e = b + s->size();
-    const auto [ptr, ec] = std::from_chars(b, e, x);
-    if (ec == std::errc() && ptr == e) return x;
-  }
-  return std::nullopt;
-}
-
+/// `v` checked against `spec`'s declaration; text is read as a command line's value.
 ParamValue checked(const ParamSpec& spec, const ParamValue& v, const std::string& where) {
-  const std::string name = where + " \"" + spec.name + "\"";
-  using K = ParamSpec::Kind;
-  switch (spec.kind) {
-    case K::boolean: {
-      if (std::holds_alternative<bool>(v)) return v;
-      if (const std::string* s = std::get_if<std::string>(&v)) {
-        if (*s == "true") return true;
-        if (*s == "false") return false;
-      }
-      throw std::invalid_argument(name + ": expected true or false, got " + describe(v));
-    }
-    case K::choice: {
-      const std::string* s = std::get_if<std::string>(&v);
-      if (!s) throw std::invalid_argument(name + ": expected one of its choices as a string, got " + describe(v));
-      if (std::find(spec.choices.begin(), spec.choices.end(), *s) != spec.choices.end()) return v;
-      std::string msg = name + ": \"" + *s + "\" is not one of";
-      for (const std::string& c : spec.choices) msg += " " + c;
-      const std::string near = nearest(*s, spec.choices);
-      if (!near.empty()) msg += "; did you mean \"" + near + "\"?";
-      throw std::invalid_argument(msg);
-    }
-    case K::number:
-    case K::integer: {
-      const std::optional<double> x = as_number(v);
-      const char* what = spec.kind == K::integer ? "an integer" : "a number";
-      if (!x || !std::isfinite(*x))
-        throw std::invalid_argument(name + ": expected " + std::string(what) + range_text(spec) + ", got " +
-                                    describe(v));
-      if (spec.kind == K::integer && std::floor(*x) != *x) {
-        throw std::invalid_argument(name + ": expected an integer" + range_text(spec) + ", got " + describe(v));
-      }
-      if (*x < spec.min || *x > spec.max) {
-        throw std::invalid_argument(name + ": expected " + std::string(what) + range_text(spec) + ", got " +
-                                    describe(v));
-      }
-      return *x;
-    }
+  ParamValue value = v;
+  if (const std::string* text = std::get_if<std::string>(&v);
+      text && spec.option->kind != options::Kind::choice && spec.option->kind != options::Kind::string) {
+    value = options::parse_text(*text);
   }
-  return v;
+  const std::string reason = options::check_option(*spec.option, value);
+  if (!reason.empty()) throw std::invalid_argument(where + " \"" + spec.name + "\": " + reason);
+  return value;
 }
 
 std::vector<PlannerInfo> make_registry() {
@@ -134,39 +38,56 @@ std::vector<PlannerInfo> make_registry() {
   return r;
 }
 
-/// Declares the resource limits every planner honours (unless it declares its own
-/// parameter of that name, as the sampling planners do for their time budget).
+/// Declares the resource limits every planner honours (unless it names them itself, as
+/// the sampling planners do, to list them first).
 std::vector<PlannerInfo> with_resource_limits(std::vector<PlannerInfo> r) {
-  using K = ParamSpec::Kind;
   for (PlannerInfo& info : r) {
-    auto declared = [&](const std::string& n) {
-      return std::any_of(info.params.begin(), info.params.end(), [&](const ParamSpec& s) { return s.name == n; });
-    };
-    if (!declared("time_limit")) {
-      info.params.push_back(ParamSpec{"time_limit",
-                                      K::number,
-                                      ParamValue{0.0},
-                                      "seconds of wall-clock time before the planner gives up with status "
-                                      "timeout (0: no limit)",
-                                      {},
-                                      0.0,
-                                      1e9});
-    }
-    if (!declared("node_budget")) {
-      info.params.push_back(ParamSpec{"node_budget",
-                                      K::integer,
-                                      ParamValue{0.0},
-                                      "graph nodes built plus search expansions before the planner gives up "
-                                      "with status timeout (0: no limit)",
-                                      {},
-                                      0.0,
-                                      1e15});
+    for (const std::string name : {"time_limit", "node_budget"}) {
+      const bool named =
+          std::any_of(info.params.begin(), info.params.end(), [&](const ParamSpec& s) { return s.name == name; });
+      if (!named) info.params.push_back(declared_params(info.name, {name}).front());
     }
   }
   return r;
 }
 
 }  // namespace detail
+
+std::vector<ParamSpec> declared_params(const std::string& method, const std::vector<std::string>& names) {
+  using K = ParamSpec::Kind;
+  std::vector<ParamSpec> out;
+  for (const std::string& name : names) {
+    const options::OptionSpec* o = options::find_option(options::Block::planner, name);
+    if (o == nullptr || !options::takes(*o, method)) {
+      throw std::logic_error("planner " + method + " names option " + name + " the option table does not give it");
+    }
+    ParamSpec p;
+    p.name = o->name;
+    switch (o->kind) {
+      case options::Kind::number:
+        p.kind = K::number;
+        break;
+      case options::Kind::integer:
+        p.kind = K::integer;
+        break;
+      case options::Kind::boolean:
+        p.kind = K::boolean;
+        break;
+      case options::Kind::choice:
+      case options::Kind::string:
+        p.kind = K::choice;
+        break;
+    }
+    p.default_value = options::default_for(*o, method).value_or(ParamValue{0.0});
+    p.help = o->doc;
+    p.choices = o->choices;
+    if (o->min) p.min = o->min->value;
+    if (o->max) p.max = o->max->value;
+    p.option = o;
+    out.push_back(std::move(p));
+  }
+  return out;
+}
 
 const std::vector<PlannerInfo>& registry() {
   static const std::vector<PlannerInfo> r = detail::with_resource_limits(detail::make_registry());
@@ -186,7 +107,7 @@ Plan run_planner(const PlannerInfo& info, const Scenario& scenario, const ParamM
     plan.method = info.name;
     plan.search = param_string(options, "search", "");
     plan.status = PlanStatus::timeout;
-    plan.margin = std::max(0.0, param_number(options, "margin", param_number(scenario.planner, "margin", 0.0)));
+    plan.margin = std::max(0.0, param_number(options, "margin", 0.0));
     std::ostringstream os;
     os << e.what() << " after " << budget.elapsed_s() << " s and " << budget.work()
        << " nodes built or expanded; no plan";
@@ -222,7 +143,7 @@ ParamMap resolve_options(const PlannerInfo& info, const ParamMap& scenario_defau
       std::vector<std::string> names;
       for (const ParamSpec& p : info.params) names.push_back(p.name);
       std::string msg = "unknown option \"" + name + "\" for method \"" + info.name + "\"";
-      const std::string near = detail::nearest(name, names);
+      const std::string near = options::nearest_name(name, names);
       if (!near.empty()) msg += "; did you mean \"" + near + "\"?";
       msg += " (options:";
       for (const std::string& n : names) msg += " " + n;

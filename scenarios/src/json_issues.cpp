@@ -4,6 +4,8 @@
 #include <charconv>
 #include <cmath>
 
+#include "freeway/core/options.hpp"
+
 namespace freeway::scenarios::detail {
 
 std::string in_quotes(std::string_view s) {
@@ -55,27 +57,7 @@ std::string describe(const json& j) {
 }
 
 std::string format_number(double v) {
-  if (std::isnan(v)) return "NaN";
-  if (std::isinf(v)) return v > 0 ? "infinity" : "-infinity";
-  char buf[64];
-  const double a = std::fabs(v);
-  if (v == 0.0 || (a >= 1e-4 && a < 1e6)) {
-    auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed);
-    return std::string(buf, r.ptr);
-  }
-  auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::scientific);
-  std::string s(buf, r.ptr);
-  // "2e+06" -> "2e6", "1.5e-07" -> "1.5e-7"
-  const auto e = s.find('e');
-  std::string mantissa = s.substr(0, e);
-  std::string exponent = s.substr(e + 1);
-  bool neg = false;
-  if (!exponent.empty() && (exponent[0] == '+' || exponent[0] == '-')) {
-    neg = exponent[0] == '-';
-    exponent.erase(0, 1);
-  }
-  exponent.erase(0, std::min(exponent.find_first_not_of('0'), exponent.size() - 1));
-  return mantissa + "e" + (neg ? "-" : "") + exponent;
+  return options::format_number(v);
 }
 
 std::string join_quoted(const std::vector<std::string>& names) {

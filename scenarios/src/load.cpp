@@ -20,6 +20,7 @@
 #include <set>
 #include <utility>
 
+#include "freeway/core/options.hpp"
 #include "freeway/scenarios/movingai.hpp"
 #include "json_issues.hpp"
 
@@ -61,50 +62,8 @@ InputError::InputError(std::vector<InputIssue> issues)
 // ---------------------------------------------------------------------------------------
 // Suggestions
 
-namespace {
-
-std::string lower(std::string_view s) {
-  std::string out(s);
-  for (char& c : out) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return out;
-}
-
-/// Optimal string alignment distance: insertions, deletions, substitutions and swaps of
-/// two neighbouring characters each cost 1.
-std::size_t edit_distance(const std::string& a, const std::string& b) {
-  const std::size_t n = a.size(), m = b.size();
-  std::vector<std::vector<std::size_t>> d(n + 1, std::vector<std::size_t>(m + 1, 0));
-  for (std::size_t i = 0; i <= n; ++i) d[i][0] = i;
-  for (std::size_t j = 0; j <= m; ++j) d[0][j] = j;
-  for (std::size_t i = 1; i <= n; ++i) {
-    for (std::size_t j = 1; j <= m; ++j) {
-      const std::size_t cost = a[i - 1] == b[j - 1] ? 0 : 1;
-      d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + cost});
-      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1]) {
-        d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
-      }
-    }
-  }
-  return d[n][m];
-}
-
-}  // namespace
-
 std::string nearest_name(const std::string& word, const std::vector<std::string>& known) {
-  const std::string w = lower(word);
-  const std::size_t threshold = std::max<std::size_t>(2, w.size() / 3);
-  std::string best;
-  std::size_t best_distance = std::numeric_limits<std::size_t>::max();
-  for (const auto& candidate : known) {
-    const std::size_t d = edit_distance(w, lower(candidate));
-    // Replacing every character of a short word is no suggestion at all.
-    if (d > threshold || (d >= w.size() && d > 0)) continue;
-    if (d < best_distance) {
-      best_distance = d;
-      best = candidate;
-    }
-  }
-  return best;
+  return options::nearest_name(word, known);
 }
 
 // ---------------------------------------------------------------------------------------
@@ -264,6 +223,12 @@ std::string syntax_reason(const std::string& what) {
     if (auto p = reason.find(": "); p != std::string::npos) reason = reason.substr(p + 2);
   }
   return reason;
+}
+
+std::string lower(std::string_view s) {
+  std::string out(s);
+  for (char& c : out) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return out;
 }
 
 std::string syntax_hint(const std::string& reason, const std::string& token) {
@@ -452,8 +417,9 @@ class Issues : public detail::JsonIssues {
 };
 
 // ---------------------------------------------------------------------------------------
-// The table of flat option keys: planner, sim, render (stored as ParamMap), and the keys
-// of the map and expect blocks (stored in their structs). Extend here.
+// The planner, sim and render blocks are checked with the option table of core
+// (freeway/core/options.hpp); this table holds the keys of the map and expect blocks
+// (stored in their structs). Extend here.
 
 enum class Kind { boolean, number, integer, string };
 enum class Lower { none, at_least, above };
@@ -473,47 +439,6 @@ constexpr double kLargestInteger = 2147483647.0;
 
 const std::vector<KeyRule>& key_rules() {
   static const std::vector<KeyRule> rules = {
-      // planner
-      {"planner", "method", Kind::string},
-      {"planner", "search", Kind::string, Lower::none, 0, {"astar", "dijkstra", "bfs", "best-first"}},
-      {"planner", "margin", Kind::number, Lower::at_least, 0},
-      {"planner", "alternatives", Kind::integer, Lower::at_least, 0},
-      {"planner", "objective", Kind::string, Lower::none, 0, {"shortest", "max-clearance", "weighted"}},
-      {"planner", "clearance_weight", Kind::number, Lower::at_least, 0},
-      {"planner", "arc_tolerance", Kind::number, Lower::above, 0},
-      {"planner", "resolution", Kind::number, Lower::above, 0},
-      {"planner", "rotation", Kind::boolean},
-      {"planner", "theta_slices", Kind::integer, Lower::at_least, 1},
-      {"planner", "rotation_weight", Kind::number, Lower::at_least, 0},
-      {"planner", "time_limit", Kind::number, Lower::above, 0},
-      {"planner", "node_budget", Kind::integer, Lower::at_least, 0},
-      {"planner", "seed", Kind::integer, Lower::at_least, 0},
-      {"planner", "geometry", Kind::boolean},
-      {"planner", "mode", Kind::string, Lower::none, 0, {"rotate-anywhere", "fixed"}},
-      // sim
-      {"sim", "dt", Kind::number, Lower::above, 0},
-      {"sim", "control", Kind::string, Lower::none, 0, {"velocity", "force"}},
-      {"sim", "max_speed", Kind::number, Lower::above, 0},
-      {"sim", "max_accel", Kind::number, Lower::above, 0},
-      {"sim", "max_turn_rate", Kind::number, Lower::above, 0},
-      {"sim", "max_turn_accel", Kind::number, Lower::above, 0},
-      {"sim", "density", Kind::number, Lower::at_least, 0},
-      {"sim", "friction", Kind::number, Lower::at_least, 0},
-      {"sim", "required_clearance", Kind::number, Lower::at_least, 0},
-      {"sim", "time_limit", Kind::number, Lower::above, 0},
-      {"sim", "position_tolerance", Kind::number, Lower::above, 0},
-      {"sim", "angle_tolerance", Kind::number, Lower::above, 0},
-      {"sim", "disturbance", Kind::string, Lower::none, 0, {"none", "constant", "noise"}},
-      {"sim", "disturbance_force_x", Kind::number},
-      {"sim", "disturbance_force_y", Kind::number},
-      {"sim", "disturbance_noise", Kind::number, Lower::at_least, 0},
-      {"sim", "disturbance_seed", Kind::integer, Lower::at_least, 0},
-      // render
-      {"render", "width", Kind::integer, Lower::at_least, 16, {}, 16384},
-      {"render", "height", Kind::integer, Lower::at_least, 16, {}, 16384},
-      {"render", "fps", Kind::number, Lower::above, 0},
-      {"render", "every", Kind::integer, Lower::at_least, 1},
-      {"render", "names", Kind::boolean},
       // map
       {"map", "movingai", Kind::string},
       {"map", "cell", Kind::number, Lower::above, 0},
@@ -539,7 +464,15 @@ const KeyRule* find_rule(std::string_view block, std::string_view key) {
   return nullptr;
 }
 
+std::optional<options::Block> option_block(std::string_view block) {
+  if (block == "planner") return options::Block::planner;
+  if (block == "sim") return options::Block::sim;
+  if (block == "render") return options::Block::render;
+  return std::nullopt;
+}
+
 std::vector<std::string> rule_keys(std::string_view block) {
+  if (const auto b = option_block(block)) return options::block_option_names(*b);
   std::vector<std::string> out;
   for (const auto& r : key_rules()) {
     if (r.block == block) out.emplace_back(r.key);
@@ -550,9 +483,31 @@ std::vector<std::string> rule_keys(std::string_view block) {
 std::vector<std::string> option_blocks_with(std::string_view key, std::string_view except) {
   std::vector<std::string> out;
   for (std::string_view block : {"planner", "sim", "render"}) {
-    if (block != except && find_rule(block, key) != nullptr) out.emplace_back(block);
+    if (block != except && options::find_option(*option_block(block), key) != nullptr) out.emplace_back(block);
   }
   return out;
+}
+
+/// One option of a planner, sim or render block, checked by the option table's check.
+std::optional<ParamValue> read_option(Issues& issues, const options::OptionSpec& spec, const json& v,
+                                      const std::string& pointer) {
+  ParamValue value;
+  if (v.is_boolean()) {
+    value = v.get<bool>();
+  } else if (v.is_number()) {
+    value = v.get<double>();
+  } else if (v.is_string()) {
+    value = v.get<std::string>();
+  } else {
+    issues.add(pointer, options::wrong_kind(spec, describe(v)));
+    return std::nullopt;
+  }
+  std::string reason = options::check_option(spec, value);
+  if (!reason.empty()) {
+    issues.add(pointer, std::move(reason));
+    return std::nullopt;
+  }
+  return value;
 }
 
 std::optional<ParamValue> read_value(Issues& issues, const KeyRule& rule, const json& v, const std::string& pointer) {
@@ -618,7 +573,14 @@ ParamMap read_flat(Issues& issues, const json& obj, const std::string& pointer, 
   std::vector<std::string> known = rule_keys(block);
   known.insert(known.end(), extra.begin(), extra.end());
   issues.keys(obj, pointer, known, block);
+  const std::optional<options::Block> ob = option_block(block);
   for (const auto& [key, value] : obj.items()) {
+    if (ob) {
+      if (const options::OptionSpec* spec = options::find_option(*ob, key)) {
+        if (auto v = read_option(issues, *spec, value, child(pointer, key))) out[key] = std::move(*v);
+      }
+      continue;
+    }
     const KeyRule* rule = find_rule(block, key);
     if (rule == nullptr) continue;
     if (auto v = read_value(issues, *rule, value, child(pointer, key))) out[key] = std::move(*v);

@@ -122,12 +122,14 @@ TEST(LoadErrors, IntegersAndImageSizesHaveUpperBounds) {
   const auto issues = issues_of([] {
     parse_scenario(R"({"format": "freeway/scenario@1", "name": "n", "bounds": [0, 0, 1, 1],
                        "start": [0, 0], "goal": [1, 1], "planner": {"theta_slices": 1e12},
-                       "render": {"width": 16384, "height": 20000}})",
+                       "sim": {"disturbance_seed": 1e12}, "render": {"width": 16384, "height": 20000}})",
                    "inline.json", "");
   });
-  expect_issue(issues, "/planner/theta_slices", "must be <= 2.147483647e9, got 1e12");
+  // theta_slices is at most 4096 wherever it is given (file, flag, sweep entry).
+  expect_issue(issues, "/planner/theta_slices", "must be <= 4096, got 1e12");
+  expect_issue(issues, "/sim/disturbance_seed", "must be <= 2.147483647e9, got 1e12");
   expect_issue(issues, "/render/height", "must be <= 16384, got 20000");
-  EXPECT_EQ(issues.size(), 2u) << testing::dump(issues);
+  EXPECT_EQ(issues.size(), 3u) << testing::dump(issues);
 }
 
 TEST(LoadErrors, SyntaxHints) {

@@ -10,10 +10,14 @@
 #include "freeway/core/plan.hpp"
 #include "freeway/core/scenario.hpp"
 
+namespace freeway::options {
+struct OptionSpec;  // freeway/core/options.hpp
+}
+
 namespace freeway::planner {
 
-/// A declared planner parameter: its name, kind and default, so command lines and
-/// sweep files can be checked before anything runs.
+/// A planner's view of one declared option (freeway/core/options.hpp): its name, kind,
+/// default for this planner, doc, choices and range, derived from the option table.
 struct ParamSpec {
   enum class Kind { number, integer, boolean, choice };
   std::string name;
@@ -21,9 +25,14 @@ struct ParamSpec {
   ParamValue default_value;
   std::string help;
   std::vector<std::string> choices;  ///< for Kind::choice
-  double min = -1e300;               ///< for number/integer
+  double min = -1e300;               ///< for number/integer (see `option` for exclusive ends)
   double max = 1e300;
+  const options::OptionSpec* option = nullptr;  ///< the declaration
 };
+
+/// The ParamSpecs of planner `method` for the named options of the option table, in that
+/// order. Throws std::logic_error for a name the table does not declare for `method`.
+std::vector<ParamSpec> declared_params(const std::string& method, const std::vector<std::string>& names);
 
 class Planner {
  public:
@@ -53,8 +62,9 @@ const PlannerInfo* find_planner(const std::string& name);
 Plan run_planner(const PlannerInfo& info, const Scenario& scenario, const ParamMap& options);
 
 /// Merges scenario defaults (scenario.planner) and explicit overrides over the declared
-/// defaults, checking names, kinds, choices and ranges. Throws std::invalid_argument
-/// with a message naming the parameter on a bad value or unknown name.
+/// defaults, checking every value with options::check_option (text values, as from a
+/// command line or sweep file, are read with options::parse_text first). Throws
+/// std::invalid_argument with a message naming the parameter on a bad value or unknown name.
 ParamMap resolve_options(const PlannerInfo& info, const ParamMap& scenario_defaults, const ParamMap& overrides);
 
 }  // namespace freeway::planner
