@@ -8,7 +8,7 @@
 #include <cmath>
 #include <limits>
 
-namespace freeway::options {
+namespace freeway::opts {
 
 namespace {
 
@@ -469,4 +469,4 @@ std::string nearest_name(const std::string& word, const std::vector<std::string>
   return best;
 }
 
-}  // namespace freeway::options
+}  // namespace freeway::opts

@@ -19,10 +19,10 @@ namespace detail {
 ParamValue checked(const ParamSpec& spec, const ParamValue& v, const std::string& where) {
   ParamValue value = v;
   if (const std::string* text = std::get_if<std::string>(&v);
-      text && spec.option->kind != options::Kind::choice && spec.option->kind != options::Kind::string) {
-    value = options::parse_text(*text);
+      text && spec.option->kind != opts::Kind::choice && spec.option->kind != opts::Kind::string) {
+    value = opts::parse_text(*text);
   }
-  const std::string reason = options::check_option(*spec.option, value);
+  const std::string reason = opts::check_option(*spec.option, value);
   if (!reason.empty()) throw std::invalid_argument(where + " \"" + spec.name + "\": " + reason);
   return value;
 }
@@ -57,28 +57,28 @@ std::vector<ParamSpec> declared_params(const std::string& method, const std::vec
   using K = ParamSpec::Kind;
   std::vector<ParamSpec> out;
   for (const std::string& name : names) {
-    const options::OptionSpec* o = options::find_option(options::Block::planner, name);
-    if (o == nullptr || !options::takes(*o, method)) {
+    const opts::OptionSpec* o = opts::find_option(opts::Block::planner, name);
+    if (o == nullptr || !opts::takes(*o, method)) {
       throw std::logic_error("planner " + method + " names option " + name + " the option table does not give it");
     }
     ParamSpec p;
     p.name = o->name;
     switch (o->kind) {
-      case options::Kind::number:
+      case opts::Kind::number:
         p.kind = K::number;
         break;
-      case options::Kind::integer:
+      case opts::Kind::integer:
         p.kind = K::integer;
         break;
-      case options::Kind::boolean:
+      case opts::Kind::boolean:
         p.kind = K::boolean;
         break;
-      case options::Kind::choice:
-      case options::Kind::string:
+      case opts::Kind::choice:
+      case opts::Kind::string:
         p.kind = K::choice;
         break;
     }
-    p.default_value = options::default_for(*o, method).value_or(ParamValue{0.0});
+    p.default_value = opts::default_for(*o, method).value_or(ParamValue{0.0});
     p.help = o->doc;
     p.choices = o->choices;
     if (o->min) p.min = o->min->value;
@@ -143,7 +143,7 @@ ParamMap resolve_options(const PlannerInfo& info, const ParamMap& scenario_defau
       std::vector<std::string> names;
       for (const ParamSpec& p : info.params) names.push_back(p.name);
       std::string msg = "unknown option \"" + name + "\" for method \"" + info.name + "\"";
-      const std::string near = options::nearest_name(name, names);
+      const std::string near = opts::nearest_name(name, names);
       if (!near.empty()) msg += "; did you mean \"" + near + "\"?";
       msg += " (options:";
       for (const std::string& n : names) msg += " " + n;

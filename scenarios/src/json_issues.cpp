@@ -57,7 +57,7 @@ std::string describe(const json& j) {
 }
 
 std::string format_number(double v) {
-  return options::format_number(v);
+  return opts::format_number(v);
 }
 
 std::string join_quoted(const std::vector<std::string>& names) {

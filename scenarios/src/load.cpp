@@ -63,7 +63,7 @@ InputError::InputError(std::vector<InputIssue> issues)
 // Suggestions
 
 std::string nearest_name(const std::string& word, const std::vector<std::string>& known) {
-  return options::nearest_name(word, known);
+  return opts::nearest_name(word, known);
 }
 
 // ---------------------------------------------------------------------------------------
@@ -464,15 +464,15 @@ const KeyRule* find_rule(std::string_view block, std::string_view key) {
   return nullptr;
 }
 
-std::optional<options::Block> option_block(std::string_view block) {
-  if (block == "planner") return options::Block::planner;
-  if (block == "sim") return options::Block::sim;
-  if (block == "render") return options::Block::render;
+std::optional<opts::Block> option_block(std::string_view block) {
+  if (block == "planner") return opts::Block::planner;
+  if (block == "sim") return opts::Block::sim;
+  if (block == "render") return opts::Block::render;
   return std::nullopt;
 }
 
 std::vector<std::string> rule_keys(std::string_view block) {
-  if (const auto b = option_block(block)) return options::block_option_names(*b);
+  if (const auto b = option_block(block)) return opts::block_option_names(*b);
   std::vector<std::string> out;
   for (const auto& r : key_rules()) {
     if (r.block == block) out.emplace_back(r.key);
@@ -483,13 +483,13 @@ std::vector<std::string> rule_keys(std::string_view block) {
 std::vector<std::string> option_blocks_with(std::string_view key, std::string_view except) {
   std::vector<std::string> out;
   for (std::string_view block : {"planner", "sim", "render"}) {
-    if (block != except && options::find_option(*option_block(block), key) != nullptr) out.emplace_back(block);
+    if (block != except && opts::find_option(*option_block(block), key) != nullptr) out.emplace_back(block);
   }
   return out;
 }
 
 /// One option of a planner, sim or render block, checked by the option table's check.
-std::optional<ParamValue> read_option(Issues& issues, const options::OptionSpec& spec, const json& v,
+std::optional<ParamValue> read_option(Issues& issues, const opts::OptionSpec& spec, const json& v,
                                       const std::string& pointer) {
   ParamValue value;
   if (v.is_boolean()) {
@@ -499,10 +499,10 @@ std::optional<ParamValue> read_option(Issues& issues, const options::OptionSpec&
   } else if (v.is_string()) {
     value = v.get<std::string>();
   } else {
-    issues.add(pointer, options::wrong_kind(spec, describe(v)));
+    issues.add(pointer, opts::wrong_kind(spec, describe(v)));
     return std::nullopt;
   }
-  std::string reason = options::check_option(spec, value);
+  std::string reason = opts::check_option(spec, value);
   if (!reason.empty()) {
     issues.add(pointer, std::move(reason));
     return std::nullopt;
@@ -573,10 +573,10 @@ ParamMap read_flat(Issues& issues, const json& obj, const std::string& pointer, 
   std::vector<std::string> known = rule_keys(block);
   known.insert(known.end(), extra.begin(), extra.end());
   issues.keys(obj, pointer, known, block);
-  const std::optional<options::Block> ob = option_block(block);
+  const std::optional<opts::Block> ob = option_block(block);
   for (const auto& [key, value] : obj.items()) {
     if (ob) {
-      if (const options::OptionSpec* spec = options::find_option(*ob, key)) {
+      if (const opts::OptionSpec* spec = opts::find_option(*ob, key)) {
         if (auto v = read_option(issues, *spec, value, child(pointer, key))) out[key] = std::move(*v);
       }
       continue;

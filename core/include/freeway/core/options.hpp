@@ -12,7 +12,7 @@
 
 #include "freeway/core/scenario.hpp"
 
-namespace freeway::options {
+namespace freeway::opts {
 
 /// The scenario block an option belongs to.
 enum class Block { planner, sim, render };
@@ -106,4 +106,4 @@ std::string value_text(const ParamValue& v);
 /// when none is close enough to suggest.
 std::string nearest_name(const std::string& word, const std::vector<std::string>& known);
 
-}  // namespace freeway::options
+}  // namespace freeway::opts

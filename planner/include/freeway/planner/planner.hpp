@@ -10,7 +10,7 @@
 #include "freeway/core/plan.hpp"
 #include "freeway/core/scenario.hpp"
 
-namespace freeway::options {
+namespace freeway::opts {
 struct OptionSpec;  // freeway/core/options.hpp
 }
 
@@ -27,7 +27,7 @@ struct ParamSpec {
   std::vector<std::string> choices;  ///< for Kind::choice
   double min = -1e300;               ///< for number/integer (see `option` for exclusive ends)
   double max = 1e300;
-  const options::OptionSpec* option = nullptr;  ///< the declaration
+  const opts::OptionSpec* option = nullptr;  ///< the declaration
 };
 
 /// The ParamSpecs of planner `method` for the named options of the option table, in that
@@ -62,8 +62,8 @@ const PlannerInfo* find_planner(const std::string& name);
 Plan run_planner(const PlannerInfo& info, const Scenario& scenario, const ParamMap& options);
 
 /// Merges scenario defaults (scenario.planner) and explicit overrides over the declared
-/// defaults, checking every value with options::check_option (text values, as from a
-/// command line or sweep file, are read with options::parse_text first). Throws
+/// defaults, checking every value with opts::check_option (text values, as from a
+/// command line or sweep file, are read with opts::parse_text first). Throws
 /// std::invalid_argument with a message naming the parameter on a bad value or unknown name.
 ParamMap resolve_options(const PlannerInfo& info, const ParamMap& scenario_defaults, const ParamMap& overrides);
 
