@@ -1,9 +1,11 @@
 // freeway: the command line over the harness, planners and scenario files.
 #include <CLI/CLI.hpp>
 #include <iostream>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "freeway/core/options.hpp"
 #include "freeway/harness/commands.hpp"
 #include "freeway/harness/movingai.hpp"
 #include "freeway/harness/report.hpp"
@@ -14,56 +16,79 @@ namespace {
 
 using freeway::ParamMap;
 
-/// The planner flags shared by `plan` and `run`; only flags the user gave become
-/// overrides, so scenario defaults and declared defaults apply otherwise.
+/// The planner flags shared by `plan` and `run`, one per planner option the option table
+/// allows as a flag (`--` + name with '_' -> '-'). Values are read as text and checked
+/// by the table's check, so a flag and the scenario file accept and reject the same
+/// values with the same reason. Only flags the user gave become overrides, so scenario
+/// defaults and declared defaults apply otherwise.
 struct PlannerFlags {
-  std::string method, search, objective, mode, rotation;
-  double margin = 0, clearance_weight = 0, arc_tolerance = 0, resolution = 0, time_limit = 0, rotation_weight = 0;
-  int alternatives = 0, theta_slices = 0;
-  long long node_budget = 0, seed = 0;
-  bool geometry = false;
-  CLI::Option *method_opt, *search_opt, *objective_opt, *margin_opt, *cw_opt, *arc_opt, *res_opt, *alt_opt, *geom_opt,
-      *mode_opt, *time_opt, *budget_opt, *seed_opt, *rotation_opt, *slices_opt, *rw_opt;
+  struct Flag {
+    const freeway::opts::OptionSpec* spec = nullptr;
+    std::string text;      ///< the value as given
+    bool present = false;  ///< for a boolean that defaults to false: the flag alone means true
+    CLI::Option* opt = nullptr;
+  };
+  std::string method;
+  CLI::Option* method_opt = nullptr;
+  std::vector<Flag> flags;
+
+  static bool presence_flag(const freeway::opts::OptionSpec& o) {
+    return o.kind == freeway::opts::Kind::boolean && o.default_value && *o.default_value == freeway::ParamValue{false};
+  }
+
+  static std::string help(const freeway::opts::OptionSpec& o) {
+    using freeway::opts::Kind;
+    std::string h = o.doc;
+    if (!o.unit.empty()) h += " (" + o.unit + ")";
+    std::string what = o.kind == Kind::boolean ? (presence_flag(o) ? "" : "on|off") : std::string(json_type(o.kind));
+    if (o.kind == Kind::choice) {
+      what.clear();
+      for (const std::string& c : o.choices) what += (what.empty() ? "" : "|") + c;
+    }
+    const std::string range = range_text(o);
+    if (!range.empty()) what += " " + range;
+    const std::string def = default_words(o);
+    if (!def.empty()) what += (what.empty() ? "" : "; ") + std::string("default ") + def;
+    std::string methods;
+    for (const std::string& m : o.methods) methods += (methods.empty() ? "" : ", ") + m;
+    return h + " [" + what + "; " + methods + "]";
+  }
 
   void add(CLI::App* app) {
+    using namespace freeway::opts;
     method_opt = app->add_option("--method", method, "Planner (see `freeway methods`; default cso)");
-    search_opt = app->add_option("--search", search, "Graph search: astar, dijkstra, bfs, best-first");
-    margin_opt = app->add_option("--margin", margin, "Safety margin in metres (>= 0)");
-    alt_opt = app->add_option("--alternatives", alternatives, "Up to K further distinct routes");
-    objective_opt = app->add_option("--objective", objective, "EP route objective: shortest, max-clearance, weighted");
-    cw_opt = app->add_option("--clearance-weight", clearance_weight, "EP weighted objective: lambda");
-    arc_opt = app->add_option("--arc-tolerance", arc_tolerance, "EP parabolic arc sampling deviation, metres");
-    res_opt = app->add_option("--resolution", resolution, "Grid cell size, metres");
-    mode_opt = app->add_option("--mode", mode, "EP mode: rotate-anywhere or fixed (orientation)");
-    geom_opt = app->add_flag("--geometry", geometry, "Include C-obstacles and roadmap in the plan");
-    time_opt = app->add_option("--time-limit", time_limit, "Seconds before the planner gives up with status timeout");
-    budget_opt = app->add_option("--node-budget", node_budget,
-                                 "Graph nodes built plus expanded before the planner gives up with status timeout");
-    seed_opt = app->add_option("--seed", seed, "Random seed of a sampling planner");
-    rotation_opt =
-        app->add_option("--rotation", rotation, "CSO: plan with rotations in place (on) or translate only (off)")
-            ->check(CLI::IsMember({"on", "off"}));
-    slices_opt = app->add_option("--theta-slices", theta_slices, "CSO with rotation: orientations K (default 32)");
-    rw_opt = app->add_option("--rotation-weight", rotation_weight,
-                             "Metres of cost per radian turned (default: the robot's radius)");
+    const std::vector<const OptionSpec*> specs = block_options(Block::planner);
+    flags.reserve(specs.size());  // CLI11 keeps references into the flags
+    for (const OptionSpec* o : specs) {
+      if (!o->allowed(as_flag)) continue;
+      Flag& f = flags.emplace_back();
+      f.spec = o;
+      f.opt = presence_flag(*o) ? app->add_flag(o->flag(), f.present, help(*o))
+                                : app->add_option(o->flag(), f.text, help(*o));
+    }
   }
-  ParamMap overrides() const {
+
+  /// The overrides the user gave, each checked; on a bad value, "option --flag: reason".
+  std::optional<ParamMap> overrides(std::string& error) const {
     ParamMap m;
-    if (*search_opt) m["search"] = search;
-    if (*margin_opt) m["margin"] = margin;
-    if (*alt_opt) m["alternatives"] = static_cast<double>(alternatives);
-    if (*objective_opt) m["objective"] = objective;
-    if (*cw_opt) m["clearance_weight"] = clearance_weight;
-    if (*arc_opt) m["arc_tolerance"] = arc_tolerance;
-    if (*res_opt) m["resolution"] = resolution;
-    if (*mode_opt) m["mode"] = mode;
-    if (*geom_opt) m["geometry"] = geometry;
-    if (*time_opt) m["time_limit"] = time_limit;
-    if (*budget_opt) m["node_budget"] = static_cast<double>(node_budget);
-    if (*seed_opt) m["seed"] = static_cast<double>(seed);
-    if (*rotation_opt) m["rotation"] = rotation == "on";
-    if (*slices_opt) m["theta_slices"] = static_cast<double>(theta_slices);
-    if (*rw_opt) m["rotation_weight"] = rotation_weight;
+    for (const Flag& f : flags) {
+      if (!*f.opt) continue;
+      freeway::ParamValue v = true;
+      if (!presence_flag(*f.spec)) {
+        const bool boolean = f.spec->kind == freeway::opts::Kind::boolean;
+        if (boolean && (f.text == "on" || f.text == "off")) {
+          v = f.text == "on";
+        } else {
+          v = freeway::opts::parse_text(f.text);
+        }
+      }
+      const std::string reason = freeway::opts::check_option(*f.spec, v);
+      if (!reason.empty()) {
+        error = "option " + f.spec->flag() + ": " + reason;
+        return std::nullopt;
+      }
+      m[f.spec->name] = std::move(v);
+    }
     return m;
   }
   std::optional<std::string> chosen_method() const {
@@ -121,6 +146,8 @@ int main(int argc, char** argv) {
 
   auto* methods = app.add_subcommand("methods", "List the planners and their parameters");
 
+  auto* schema = app.add_subcommand("schema", "Print the scenario JSON Schema generated from the option table");
+
   harness::MovingAICommand mai_cmd;
   auto* mai = app.add_subcommand("movingai", "Run every query of a MovingAI .scen file against its published optimum");
   mai->add_option("map", mai_cmd.map_path, "MovingAI .map file")->required();
@@ -167,18 +194,26 @@ int main(int argc, char** argv) {
     return 0;
   }
   if (*validate) return harness::validate(validate_files, std::cout, std::cerr);
-  if (*plan) {
-    plan_cmd.method = plan_flags.chosen_method();
-    plan_cmd.overrides = plan_flags.overrides();
-    return harness::plan(plan_cmd, std::cout, std::cerr);
-  }
-  if (*run) {
-    run_cmd.method = run_flags.chosen_method();
-    run_cmd.overrides = run_flags.overrides();
+  if (*plan || *run) {
+    const PlannerFlags& flags = *plan ? plan_flags : run_flags;
+    std::string error;
+    const std::optional<ParamMap> overrides = flags.overrides(error);
+    if (!overrides) {
+      std::cerr << "freeway " << (*plan ? "plan" : "run") << ": " << error << "\n";
+      return harness::exit_bad_input;
+    }
+    if (*plan) {
+      plan_cmd.method = flags.chosen_method();
+      plan_cmd.overrides = *overrides;
+      return harness::plan(plan_cmd, std::cout, std::cerr);
+    }
+    run_cmd.method = flags.chosen_method();
+    run_cmd.overrides = *overrides;
     return harness::run(run_cmd, std::cout, std::cerr);
   }
   if (*check) return harness::check(check_scenario, check_plan, std::cout, std::cerr);
   if (*methods) return harness::list_methods(std::cout);
+  if (*schema) return harness::print_schema(std::cout);
   if (*mai) return harness::movingai(mai_cmd, std::cout, std::cerr);
   if (*sweep) {
     if (*shard_opt) {

@@ -1,12 +1,17 @@
 #include "freeway/harness/commands.hpp"
 
+#include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <stdexcept>
+#include <string_view>
 
+#include "freeway/core/options.hpp"
 #include "freeway/planner/planner.hpp"
 #include "freeway/scenarios/load.hpp"
 #include "freeway/scenarios/plan_io.hpp"
@@ -26,12 +31,6 @@ std::string pose_text(const Pose& p) {
   std::ostringstream s;
   s << std::setprecision(6) << '(' << p.x << ", " << p.y << ", " << p.theta << ')';
   return s.str();
-}
-
-std::string param_text(const ParamValue& v) {
-  if (const bool* b = std::get_if<bool>(&v)) return *b ? "true" : "false";
-  if (const double* d = std::get_if<double>(&v)) return fmt(*d);
-  return std::get<std::string>(v);
 }
 
 }  // namespace
@@ -158,14 +157,380 @@ int list_methods(std::ostream& out) {
   for (const auto& info : planner::registry()) {
     out << info.name << " - " << info.summary << "\n";
     for (const auto& spec : info.params) {
-      out << "    " << spec.name << " (default " << param_text(spec.default_value) << ")";
-      if (!spec.choices.empty()) {
+      const opts::OptionSpec& o = *spec.option;
+      out << "    " << o.name << " (" << opts::json_type(o.kind);
+      if (!o.choices.empty()) {
         out << " one of";
-        for (const auto& c : spec.choices) out << " " << c;
+        for (const auto& c : o.choices) out << " " << c;
       }
-      out << ": " << spec.help << "\n";
+      const std::string range = opts::range_text(o);
+      if (!range.empty()) out << " " << range;
+      if (!o.unit.empty()) out << ", " << o.unit;
+      out << ", default " << opts::default_words(o, info.name) << "): " << o.doc << "\n";
     }
   }
+  return exit_ok;
+}
+
+namespace {
+
+/// The scenario schema without its option blocks ($defs planner, sim and render are
+/// null here and generated from the option table).
+constexpr std::string_view kScenarioSchemaFrame = R"json({
+  "$schema": "https://json-schema.org/draft/2020-12/schema",
+  "$id": "https://freeway.invalid/schemas/scenario@1.json",
+  "title": "freeway scenario (format freeway/scenario@1)",
+  "description": "A robot, a 2D polygonal world and a start/goal query. Lengths in metres, angles in radians.",
+  "type": "object",
+  "additionalProperties": false,
+  "required": [
+    "format",
+    "name",
+    "bounds",
+    "start",
+    "goal"
+  ],
+  "properties": {
+    "format": {
+      "const": "freeway/scenario@1"
+    },
+    "name": {
+      "type": "string",
+      "minLength": 1
+    },
+    "description": {
+      "type": "string"
+    },
+    "bounds": {
+      "description": "[xmin, ymin, xmax, ymax] with xmin < xmax and ymin < ymax (not expressible here; the loader checks it).",
+      "type": "array",
+      "prefixItems": [
+        {
+          "$ref": "#/$defs/coordinate"
+        },
+        {
+          "$ref": "#/$defs/coordinate"
+        },
+        {
+          "$ref": "#/$defs/coordinate"
+        },
+        {
+          "$ref": "#/$defs/coordinate"
+        }
+      ],
+      "items": false,
+      "minItems": 4
+    },
+    "robot": {
+      "$ref": "#/$defs/robot"
+    },
+    "obstacles": {
+      "type": "array",
+      "items": {
+        "$ref": "#/$defs/obstacle"
+      },
+      "default": []
+    },
+    "start": {
+      "$ref": "#/$defs/pose"
+    },
+    "goal": {
+      "$ref": "#/$defs/pose"
+    },
+    "map": {
+      "$ref": "#/$defs/map"
+    },
+    "planner": {
+      "$ref": "#/$defs/planner"
+    },
+    "sim": {
+      "$ref": "#/$defs/sim"
+    },
+    "render": {
+      "$ref": "#/$defs/render"
+    },
+    "expect": {
+      "$ref": "#/$defs/expect"
+    }
+  },
+  "$defs": {
+    "coordinate": {
+      "type": "number",
+      "minimum": -1000000.0,
+      "maximum": 1000000.0,
+      "description": "A coordinate, metres, within ±1e6."
+    },
+    "point": {
+      "type": "array",
+      "prefixItems": [
+        {
+          "$ref": "#/$defs/coordinate"
+        },
+        {
+          "$ref": "#/$defs/coordinate"
+        }
+      ],
+      "items": false,
+      "minItems": 2
+    },
+    "pose": {
+      "description": "[x, y, theta] or [x, y] (theta = 0); metres and radians. Must lie inside the closed bounds.",
+      "type": "array",
+      "prefixItems": [
+        {
+          "$ref": "#/$defs/coordinate"
+        },
+        {
+          "$ref": "#/$defs/coordinate"
+        },
+        {
+          "type": "number"
+        }
+      ],
+      "items": false,
+      "minItems": 2
+    },
+    "polygon": {
+      "description": "Vertices of a simple polygon of positive area, in either orientation, first vertex not repeated.",
+      "type": "array",
+      "items": {
+        "$ref": "#/$defs/point"
+      },
+      "minItems": 3
+    },
+    "rect": {
+      "description": "[x, y, w, h]: the rectangle [x, x+w] x [y, y+h], w and h > 0.",
+      "type": "array",
+      "prefixItems": [
+        {
+          "$ref": "#/$defs/coordinate"
+        },
+        {
+          "$ref": "#/$defs/coordinate"
+        },
+        {
+          "type": "number",
+          "exclusiveMinimum": 0,
+          "maximum": 1000000.0
+        },
+        {
+          "type": "number",
+          "exclusiveMinimum": 0,
+          "maximum": 1000000.0
+        }
+      ],
+      "items": false,
+      "minItems": 4
+    },
+    "robot": {
+      "type": "object",
+      "additionalProperties": false,
+      "required": [
+        "polygon"
+      ],
+      "properties": {
+        "polygon": {
+          "$ref": "#/$defs/polygon",
+          "description": "Robot outline in its own frame at theta = 0; the reference point is the origin."
+        }
+      }
+    },
+    "obstacle": {
+      "type": "object",
+      "additionalProperties": false,
+      "properties": {
+        "name": {
+          "type": "string",
+          "minLength": 1,
+          "description": "Unique; default \"obstacle-<index>\"."
+        },
+        "polygon": {
+          "$ref": "#/$defs/polygon"
+        },
+        "rect": {
+          "$ref": "#/$defs/rect"
+        }
+      },
+      "oneOf": [
+        {
+          "required": [
+            "polygon"
+          ]
+        },
+        {
+          "required": [
+            "rect"
+          ]
+        }
+      ]
+    },
+    "map": {
+      "type": "object",
+      "additionalProperties": false,
+      "required": [
+        "movingai"
+      ],
+      "properties": {
+        "movingai": {
+          "type": "string",
+          "minLength": 1,
+          "description": "MovingAI .map file, relative to the scenario's folder; must exist."
+        },
+        "cell": {
+          "type": "number",
+          "exclusiveMinimum": 0,
+          "default": 1.0,
+          "description": "Cell size, metres."
+        }
+      }
+    },
+    "planner": null,
+    "sim": null,
+    "render": null,
+    "expect": {
+      "type": "object",
+      "additionalProperties": false,
+      "properties": {
+        "status": {
+          "description": "Expected planner status.",
+          "type": "string",
+          "enum": [
+            "found",
+            "no_path",
+            "invalid_start",
+            "invalid_goal",
+            "timeout"
+          ]
+        },
+        "length": {
+          "type": "number",
+          "minimum": 0,
+          "description": "Expected path length, metres."
+        },
+        "tol": {
+          "type": "number",
+          "exclusiveMinimum": 0,
+          "description": "Absolute tolerance on length, metres (default 1e-6)."
+        },
+        "min_clearance": {
+          "type": "number",
+          "description": "Expected lower bound of the path clearance, metres."
+        },
+        "verdict": {
+          "description": "Expected execution verdict.",
+          "type": "string",
+          "enum": [
+            "pass",
+            "fail"
+          ]
+        },
+        "methods": {
+          "type": "object",
+          "description": "Per-method overrides: each starts from the fields above and replaces those it names.",
+          "propertyNames": {
+            "minLength": 1
+          },
+          "additionalProperties": {
+            "$ref": "#/$defs/expectOverride"
+          }
+        }
+      }
+    },
+    "expectOverride": {
+      "type": "object",
+      "additionalProperties": false,
+      "properties": {
+        "status": {
+          "description": "Expected planner status.",
+          "type": "string",
+          "enum": [
+            "found",
+            "no_path",
+            "invalid_start",
+            "invalid_goal",
+            "timeout"
+          ]
+        },
+        "length": {
+          "type": "number",
+          "minimum": 0,
+          "description": "Expected path length, metres."
+        },
+        "tol": {
+          "type": "number",
+          "exclusiveMinimum": 0,
+          "description": "Absolute tolerance on length, metres (default 1e-6)."
+        },
+        "min_clearance": {
+          "type": "number",
+          "description": "Expected lower bound of the path clearance, metres."
+        },
+        "verdict": {
+          "description": "Expected execution verdict.",
+          "type": "string",
+          "enum": [
+            "pass",
+            "fail"
+          ]
+        }
+      }
+    }
+  }
+})json";
+
+nlohmann::ordered_json number_json(double v) {
+  if (std::floor(v) == v && std::fabs(v) < 9e15) return static_cast<std::int64_t>(v);
+  return v;
+}
+
+nlohmann::ordered_json value_json(const ParamValue& v) {
+  if (const bool* b = std::get_if<bool>(&v)) return *b;
+  if (const double* d = std::get_if<double>(&v)) return number_json(*d);
+  return std::get<std::string>(v);
+}
+
+/// The JSON Schema of one option block, from the option table.
+nlohmann::ordered_json block_schema(opts::Block block) {
+  nlohmann::ordered_json props = nlohmann::ordered_json::object();
+  for (const opts::OptionSpec* o : opts::block_options(block)) {
+    nlohmann::ordered_json p;
+    p["type"] = std::string(opts::json_type(o->kind));
+    if (!o->choices.empty()) p["enum"] = o->choices;
+    if (o->min) p[o->min->inclusive ? "minimum" : "exclusiveMinimum"] = number_json(o->min->value);
+    if (o->max) p[o->max->inclusive ? "maximum" : "exclusiveMaximum"] = number_json(o->max->value);
+    if (o->default_value && o->default_text.empty() && o->method_defaults.empty()) {
+      p["default"] = value_json(*o->default_value);
+    }
+    std::string description = o->doc;
+    if (!o->unit.empty()) description += " (" + o->unit + ")";
+    if (!o->default_text.empty()) description += "; default: " + o->default_text;
+    if (!o->methods.empty()) {
+      std::string methods;
+      for (const std::string& m : o->methods) methods += (methods.empty() ? "" : ", ") + m;
+      description += "; methods: " + methods;
+    }
+    p["description"] = description;
+    props[o->name] = std::move(p);
+  }
+  nlohmann::ordered_json def;
+  def["type"] = "object";
+  def["additionalProperties"] = false;
+  def["properties"] = std::move(props);
+  return def;
+}
+
+}  // namespace
+
+std::string scenario_schema() {
+  nlohmann::ordered_json doc = nlohmann::ordered_json::parse(kScenarioSchemaFrame);
+  for (const opts::Block b : {opts::Block::planner, opts::Block::sim, opts::Block::render}) {
+    doc["$defs"][std::string(opts::to_string(b))] = block_schema(b);
+  }
+  return doc.dump(2) + "\n";
+}
+
+int print_schema(std::ostream& out) {
+  out << scenario_schema();
   return exit_ok;
 }
 

@@ -34,7 +34,15 @@ struct PlanCommand {
 /// 1 for another status, 2 on bad input (file, method or option).
 int plan(const PlanCommand& cmd, std::ostream& out, std::ostream& err);
 
-/// `freeway methods`: the registered planners with their declared parameters.
+/// `freeway methods`: the registered planners with their declared parameters (kind,
+/// range, unit, default and doc from the option table).
 int list_methods(std::ostream& out);
+
+/// The scenario file's JSON Schema: the structure (robot, obstacles, bounds, map, expect)
+/// and the planner, sim and render blocks generated from the option table.
+/// scenarios/data/scenario.schema.json is this text.
+std::string scenario_schema();
+/// `freeway schema`: prints scenario_schema().
+int print_schema(std::ostream& out);
 
 }  // namespace freeway::harness
