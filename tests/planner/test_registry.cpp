@@ -4,6 +4,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "freeway/core/options.hpp"
 #include "freeway/planner/planner.hpp"
 
 namespace fw = freeway;
@@ -121,4 +122,26 @@ TEST(Registry, EveryPlannerResolvesItsOwnDefaults) {
     const fw::ParamMap o = fp::resolve_options(info, {}, {});
     EXPECT_EQ(o.size(), info.params.size()) << info.name;
   }
+}
+
+TEST(Registry, ParamsAreTheOptionTablesDeclarations) {
+  namespace fo = fw::opts;
+  for (const auto& info : fp::registry()) {
+    for (const fp::ParamSpec& p : info.params) {
+      ASSERT_NE(p.option, nullptr) << info.name << " " << p.name;
+      EXPECT_EQ(p.option, fo::find_option(fo::Block::planner, p.name)) << info.name << " " << p.name;
+      EXPECT_TRUE(fo::takes(*p.option, info.name)) << info.name << " " << p.name;
+      EXPECT_EQ(p.help, p.option->doc);
+    }
+    // Every option the table gives this planner is one of its params.
+    for (const fo::OptionSpec* o : fo::block_options(fo::Block::planner)) {
+      if (!fo::takes(*o, info.name)) continue;
+      bool found = false;
+      for (const fp::ParamSpec& p : info.params) found = found || p.option == o;
+      EXPECT_TRUE(found) << info.name << " does not take " << o->name;
+    }
+  }
+  // theta_slices: one range in the file, on the command line and in sweep entries.
+  EXPECT_NE(error_of(cso(), {}, {{"theta_slices", 5000.0}}).find("must be <= 4096, got 5000"), std::string::npos);
+  EXPECT_NO_THROW(fp::resolve_options(cso(), {{"rotation_weight", -1.0}}, {{"rotation_weight", std::string("-1")}}));
 }

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "freeway/core/options.hpp"
 #include "support_files.hpp"
 
 namespace freeway::scenarios {
@@ -80,44 +81,37 @@ TEST(Bundled, SchemaIsStrictDraft2020) {
   EXPECT_EQ(required, (std::set<std::string>{"format", "name", "bounds", "start", "goal"}));
 }
 
-/// The schema's option keys are exactly the loader's: each is accepted (its bad value is
-/// not reported as an unknown key), and the loader lists no other.
+/// The schema's option keys are exactly the option table's, which is what the loader
+/// checks: each is accepted (its bad value is not reported as an unknown key), and an
+/// unknown key's message lists every one of them.
 TEST(Bundled, SchemaOptionKeysMatchTheLoader) {
   const json s = schema();
   const json& defs = s.at("$defs");
-  for (const std::string block : {"planner", "sim", "render"}) {
+  for (const opts::Block b : {opts::Block::planner, opts::Block::sim, opts::Block::render}) {
+    const std::string block(opts::to_string(b));
     SCOPED_TRACE(block);
     const json& def = defs.at(block);
     EXPECT_EQ(def.at("additionalProperties"), false);
-    for (const auto& key : property_names(def)) {
+    const std::vector<std::string> names = opts::block_option_names(b);
+    EXPECT_EQ(property_names(def), std::set<std::string>(names.begin(), names.end()));
+    for (const auto& key : names) {
       const std::string text = R"({"format": "freeway/scenario@1", "name": "n", "bounds": [0, 0, 1, 1],
           "start": [0, 0], "goal": [1, 1], ")" +
                                block + R"(": {")" + key + R"(": null}})";
-      try {
-        parse_scenario(text, "inline.json", "");
-        ADD_FAILURE() << key << ": null was accepted";
-      } catch (const InputError& e) {
-        for (const auto& i : e.issues()) {
-          EXPECT_EQ(i.message.find("unknown key"), std::string::npos) << block << "." << key << ": " << i.message;
-        }
-      }
+      const auto issues = testing::issues_of([&] { parse_scenario(text, "inline.json", ""); });
+      ASSERT_EQ(issues.size(), 1u) << key;
+      EXPECT_EQ(issues[0].pointer, "/" + block + "/" + key);
+      EXPECT_EQ(issues[0].message.find("unknown key"), std::string::npos) << block << "." << key;
     }
-    // A key nobody would mistype gets the loader's full list of keys in its message.
+    // A key nobody would mistype gets the full list of keys in its message.
     const std::string text = R"({"format": "freeway/scenario@1", "name": "n", "bounds": [0, 0, 1, 1],
         "start": [0, 0], "goal": [1, 1], ")" +
                              block + R"(": {"zzzzzzzzzzzz": 1}})";
     const auto issues = testing::issues_of([&] { parse_scenario(text, "inline.json", ""); });
     ASSERT_EQ(issues.size(), 1u);
     const std::string& message = issues[0].message;
-    const auto list = message.find("known keys: ");
-    ASSERT_NE(list, std::string::npos) << message;
-    std::set<std::string> loader_keys;
-    for (auto p = message.find('"', list); p != std::string::npos; p = message.find('"', p + 1)) {
-      const auto q = message.find('"', p + 1);
-      loader_keys.insert(message.substr(p + 1, q - p - 1));
-      p = q;
-    }
-    EXPECT_EQ(loader_keys, property_names(def));
+    EXPECT_NE(message.find("known keys: "), std::string::npos) << message;
+    for (const auto& key : names) EXPECT_NE(message.find("\"" + key + "\""), std::string::npos) << key;
   }
 }
 

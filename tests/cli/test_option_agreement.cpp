@@ -1,0 +1,275 @@
+// Every declared option (freeway/core/options.hpp) accepts and rejects the same values in
+// the same way wherever it is given: `freeway validate FILE`, `freeway plan FILE` (value
+// in the file) and `freeway plan FILE --flag VALUE` for planner options; validate and
+// `freeway run FILE` for sim and render options. The cases come from the option table:
+// below min, min, max, above max, a fraction for integers, a wrong kind, the choices and
+// an unknown choice.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <array>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "freeway/core/options.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+namespace fo = freeway::opts;
+using nlohmann::json;
+
+struct Result {
+  int code = -1;
+  std::string out;  // stdout and stderr, in order
+};
+
+Result run(const std::string& args) {
+  Result r;
+  const std::string cmd = std::string(FREEWAY_BINARY) + " " + args + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  std::array<char, 4096> buf;
+  std::size_t n;
+  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
+  int status = pclose(p);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+/// One value to try: as JSON (in the file) and as text (on the command line).
+struct Case {
+  json value;
+  std::string text;
+  bool flag = true;  ///< whether the flag can carry it (a presence flag carries only true)
+};
+
+std::string number_text(double v) {
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
+}
+
+Case number_case(double v) {
+  return Case{json(v), number_text(v)};
+}
+
+/// The cases of one option, from its declaration.
+std::vector<Case> cases_of(const fo::OptionSpec& o) {
+  std::vector<Case> out;
+  switch (o.kind) {
+    case fo::Kind::number:
+    case fo::Kind::integer: {
+      const bool integer = o.kind == fo::Kind::integer;
+      auto delta = [&](double v) { return integer ? 1.0 : std::max(1e-3, std::fabs(v) * 1e-3); };
+      if (o.min) {
+        const double m = o.min->value;
+        out.push_back(number_case(m - delta(m)));                         // below min
+        out.push_back(number_case(o.min->inclusive ? m : m + delta(m)));  // min (or just above)
+        if (!o.min->inclusive) out.push_back(number_case(m));
+        if (integer) out.push_back(number_case(m + 0.5));  // not an integer
+      }
+      if (o.max) {
+        const double m = o.max->value;
+        out.push_back(number_case(o.max->inclusive ? m : m - delta(m)));  // max (or just below)
+        out.push_back(number_case(m + delta(m)));                         // above max
+      }
+      if (!o.min && !o.max) {
+        out.push_back(number_case(0.0));
+        out.push_back(number_case(-2.5));
+      }
+      out.push_back(Case{json("abc"), "abc"});  // wrong kind
+      break;
+    }
+    case fo::Kind::boolean: {
+      const bool presence = o.default_value && *o.default_value == freeway::ParamValue{false};
+      out.push_back(Case{json(true), presence ? "" : "true"});
+      out.push_back(Case{json(false), "false", !presence});
+      out.push_back(Case{json(1), "1", !presence});  // wrong kind
+      break;
+    }
+    case fo::Kind::choice: {
+      out.push_back(Case{json(o.choices.front()), o.choices.front()});
+      out.push_back(Case{json(o.choices.back()), o.choices.back()});
+      const std::string near = o.choices.front().substr(0, o.choices.front().size() - 1);
+      out.push_back(Case{json(near), near});                    // a near miss: did you mean
+      out.push_back(Case{json("zzz-unknown"), "zzz-unknown"});  // unknown choice
+      out.push_back(Case{json(2), "2"});                        // wrong kind
+      break;
+    }
+    case fo::Kind::string:
+      out.push_back(Case{json("cso"), "cso"});
+      out.push_back(Case{json(2), "2"});  // wrong kind
+      break;
+  }
+  return out;
+}
+
+json base_scenario() {
+  return json::parse(std::ifstream(std::string(FREEWAY_SCENARIO_DIR) + "/open-space.json"));
+}
+
+std::string temp_dir() {
+  const fs::path d = fs::temp_directory_path() / ("freeway-option-agreement-" + std::to_string(getpid()));
+  fs::create_directories(d);
+  return d.string();
+}
+
+/// The methods this build has, from `freeway methods` (one "NAME - summary" line each).
+bool method_built(const std::string& method) {
+  static const std::string listing = run("methods").out;
+  return listing.find("\n" + method + " - ") != std::string::npos || listing.rfind(method + " - ", 0) == 0;
+}
+
+/// The method an option's plans run with: its first one that this build has.
+std::string method_for(const fo::OptionSpec& o) {
+  for (std::string m : o.methods) {
+    if (m == "ompl-*") m = "ompl-rrtconnect";
+    if (method_built(m)) return m;
+  }
+  return "";
+}
+
+/// The reason after "POINTER: " on the line of `out` that names `file`, or "".
+std::string file_reason(const std::string& out, const std::string& file, const std::string& pointer) {
+  const std::string head = file + ": " + pointer + ": ";
+  const auto at = out.find(head);
+  if (at == std::string::npos) return "";
+  const auto start = at + head.size();
+  return out.substr(start, out.find('\n', start) - start);
+}
+
+struct Written {
+  const fo::OptionSpec* option;
+  Case c;
+  std::string file;
+};
+
+/// Writes one scenario file per case of every option of `block` into `dir`.
+std::vector<Written> write_cases(fo::Block block, const std::string& dir) {
+  std::vector<Written> out;
+  for (const fo::OptionSpec* o : fo::block_options(block)) {
+    const std::vector<Case> cases = cases_of(*o);
+    for (std::size_t i = 0; i < cases.size(); ++i) {
+      json doc = base_scenario();
+      doc[std::string(fo::to_string(block))][o->name] = cases[i].value;
+      // Keep accepted runs short: a simulated time limit unless that is the option tried.
+      if (block != fo::Block::planner && !(block == fo::Block::sim && o->name == "time_limit")) {
+        doc["sim"]["time_limit"] = 0.5;
+      }
+      const std::string file = dir + "/" + o->name + "-" + std::to_string(i) + ".json";
+      std::ofstream(file) << doc.dump(2);
+      out.push_back(Written{o, cases[i], file});
+    }
+  }
+  return out;
+}
+
+/// One `freeway validate` over every file: the reason for each rejected one.
+std::map<std::string, std::string> validate_all(const std::vector<Written>& written, std::string& listing) {
+  std::string args = "validate";
+  for (const Written& w : written) args += " " + w.file;
+  listing = run(args).out;
+  std::map<std::string, std::string> rejected;
+  for (const Written& w : written) {
+    const std::string reason = file_reason(listing, w.file, w.option->pointer());
+    if (!reason.empty()) rejected[w.file] = reason;
+  }
+  return rejected;
+}
+
+std::string describe(const Written& w) {
+  return w.option->pointer() + " = " + w.c.value.dump();
+}
+
+}  // namespace
+
+TEST(OptionAgreement, EveryOptionHasCases) {
+  for (const fo::OptionSpec& o : fo::option_table()) {
+    EXPECT_GE(cases_of(o).size(), 2u) << o.name;
+    if (o.block == fo::Block::planner && o.name != "method") {
+      EXPECT_TRUE(o.allowed(fo::as_flag)) << o.name;
+      EXPECT_FALSE(o.methods.empty()) << o.name;
+    }
+  }
+}
+
+TEST(OptionAgreement, PlannerOptionsAgreeInTheFileAndAsFlags) {
+  const std::string dir = temp_dir() + "/planner";
+  fs::create_directories(dir);
+  const std::vector<Written> written = write_cases(fo::Block::planner, dir);
+  std::string listing;
+  const std::map<std::string, std::string> rejected = validate_all(written, listing);
+  for (const Written& w : written) {
+    SCOPED_TRACE(describe(w));
+    const fo::OptionSpec& o = *w.option;
+    const bool ok = listing.find(w.file + ": ok: ") != std::string::npos;
+    ASSERT_NE(ok, rejected.count(w.file) != 0) << listing;
+    // The reason is the table's own check of the value.
+    freeway::ParamValue v = w.c.value.is_boolean()  ? freeway::ParamValue(w.c.value.get<bool>())
+                            : w.c.value.is_number() ? freeway::ParamValue(w.c.value.get<double>())
+                                                    : freeway::ParamValue(w.c.value.get<std::string>());
+    EXPECT_EQ(fo::check_option(o, v), ok ? "" : rejected.at(w.file));
+
+    std::string method_args;
+    if (o.name != "method") {
+      const std::string method = method_for(o);
+      if (method.empty()) continue;  // none of its planners is built
+      method_args = " --method " + method;
+    } else if (w.c.value.is_string() && !method_built(w.c.value.get<std::string>())) {
+      continue;
+    }
+    // Accepted plans stay cheap (e.g. 4096 orientations); values are checked before planning.
+    if (o.name != "time_limit") method_args += " --time-limit 0.05";
+    const Result in_file = run("plan " + w.file + method_args + " -o " + dir + "/out.json");
+    if (ok) {
+      EXPECT_NE(in_file.code, 2) << in_file.out;
+    } else {
+      EXPECT_EQ(in_file.code, 2) << in_file.out;
+      EXPECT_NE(in_file.out.find(w.file + ": " + o.pointer() + ": " + rejected.at(w.file)), std::string::npos)
+          << in_file.out;
+    }
+    if (!o.allowed(fo::as_flag) || !w.c.flag) continue;
+    const std::string flag = o.flag() + (w.c.text.empty() ? "" : "='" + w.c.text + "'");
+    const std::string plain = std::string(FREEWAY_SCENARIO_DIR) + "/open-space.json";
+    const Result as_flag = run("plan " + plain + method_args + " " + flag + " -o " + dir + "/out.json");
+    if (ok) {
+      EXPECT_NE(as_flag.code, 2) << flag << ": " << as_flag.out;
+    } else {
+      EXPECT_EQ(as_flag.code, 2) << flag << ": " << as_flag.out;
+      EXPECT_NE(as_flag.out.find("option " + o.flag() + ": " + rejected.at(w.file)), std::string::npos)
+          << flag << ": " << as_flag.out;
+    }
+  }
+  fs::remove_all(dir);
+}
+
+TEST(OptionAgreement, SimAndRenderOptionsAgreeInValidateAndRun) {
+  const std::string dir = temp_dir() + "/sim-render";
+  fs::create_directories(dir);
+  std::vector<Written> written = write_cases(fo::Block::sim, dir);
+  for (Written& w : write_cases(fo::Block::render, dir)) written.push_back(std::move(w));
+  std::string listing;
+  const std::map<std::string, std::string> rejected = validate_all(written, listing);
+  for (const Written& w : written) {
+    SCOPED_TRACE(describe(w));
+    const bool ok = listing.find(w.file + ": ok: ") != std::string::npos;
+    ASSERT_NE(ok, rejected.count(w.file) != 0) << listing;
+    const Result r = run("run " + w.file + " -o " + dir + "/out.json");
+    if (ok) {
+      EXPECT_NE(r.code, 2) << r.out;
+    } else {
+      EXPECT_EQ(r.code, 2) << r.out;
+      EXPECT_NE(r.out.find(w.file + ": " + w.option->pointer() + ": " + rejected.at(w.file)), std::string::npos)
+          << r.out;
+    }
+  }
+  fs::remove_all(dir);
+}
