@@ -435,7 +435,11 @@ TEST(EpPlanner, BundledScenarios) {
   for (const auto& entry : std::filesystem::directory_iterator(FREEWAY_SCENARIO_DIR)) {
     if (entry.path().extension() != ".json" || entry.path().filename() == "scenario.schema.json") continue;
     const Scenario s = scenarios::load_scenario(entry.path().string());
-    const Plan p = planner.plan(s, options());
+    // Planners read resolved options only: the scenario's rotation weight is passed as
+    // resolve_options would.
+    ParamMap o = options();
+    if (auto it = s.planner.find("rotation_weight"); it != s.planner.end()) o[it->first] = it->second;
+    const Plan p = planner.plan(s, o);
     if (s.expect.methods.count("ep") && s.expect.methods.at("ep").status) {
       EXPECT_EQ(std::string(to_string(p.status)), *s.expect.methods.at("ep").status) << s.name;
     }
