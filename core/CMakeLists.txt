@@ -8,5 +8,6 @@ add_library(freeway_core
   src/plan.cpp
   src/motion_check.cpp
   src/pieces.cpp
-  src/clearance.cpp)
+  src/clearance.cpp
+  src/options.cpp)
 target_include_directories(freeway_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
