@@ -41,7 +41,7 @@ function(freeway_planner_module name)
   endforeach()
 endfunction()
 
-add_library(freeway_planner_base STATIC src/budget.cpp)
+add_library(freeway_planner_base STATIC src/budget.cpp src/params.cpp)
 target_include_directories(freeway_planner_base PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(freeway_planner_base PUBLIC freeway_core)
 

@@ -53,42 +53,6 @@ std::vector<PlannerInfo> with_resource_limits(std::vector<PlannerInfo> r) {
 
 }  // namespace detail
 
-std::vector<ParamSpec> declared_params(const std::string& method, const std::vector<std::string>& names) {
-  using K = ParamSpec::Kind;
-  std::vector<ParamSpec> out;
-  for (const std::string& name : names) {
-    const opts::OptionSpec* o = opts::find_option(opts::Block::planner, name);
-    if (o == nullptr || !opts::takes(*o, method)) {
-      throw std::logic_error("planner " + method + " names option " + name + " the option table does not give it");
-    }
-    ParamSpec p;
-    p.name = o->name;
-    switch (o->kind) {
-      case opts::Kind::number:
-        p.kind = K::number;
-        break;
-      case opts::Kind::integer:
-        p.kind = K::integer;
-        break;
-      case opts::Kind::boolean:
-        p.kind = K::boolean;
-        break;
-      case opts::Kind::choice:
-      case opts::Kind::string:
-        p.kind = K::choice;
-        break;
-    }
-    p.default_value = opts::default_for(*o, method).value_or(ParamValue{0.0});
-    p.help = o->doc;
-    p.choices = o->choices;
-    if (o->min) p.min = o->min->value;
-    if (o->max) p.max = o->max->value;
-    p.option = o;
-    out.push_back(std::move(p));
-  }
-  return out;
-}
-
 const std::vector<PlannerInfo>& registry() {
   static const std::vector<PlannerInfo> r = detail::with_resource_limits(detail::make_registry());
   return r;
