@@ -5,6 +5,7 @@
 #include <memory>
 #include <string>
 
+#include "freeway/core/clearance.hpp"
 #include "freeway/core/distance.hpp"
 #include "freeway/planner/cso/cso.hpp"
 #include "freeway/planner/cso/rotation_slices.hpp"

@@ -15,7 +15,7 @@
 #include <emmintrin.h>
 #endif
 
-#include "freeway/core/predicates.hpp"
+#include "freeway/core/orient_filter.hpp"
 #include "freeway/core/segment.hpp"
 #include "freeway/planner/budget.hpp"
 #include "freeway/planner/cso/testing/baselines.hpp"
@@ -68,50 +68,6 @@ inline VecKey key_of(Vec2 p) {
   std::memcpy(&k.x, &x, sizeof x);
   std::memcpy(&k.y, &y, sizeof y);
   return k;
-}
-
-// ---- exact predicates with a cheap stage for grid coordinates -----------------------
-
-/// An integer of magnitude at most 2^25: differences of two such numbers and products of
-/// two differences are exact in double precision, and so is the difference of two such
-/// products (below 2^53).
-inline bool small_integer(double v) {
-  // Adding and removing 1.5 * 2^52 rounds a number below 2^51 to an integer.
-  return std::fabs(v) <= 0x1p25 && (v + 0x1.8p52) - 0x1.8p52 == v;
-}
-inline bool small_integer(Vec2 p) {
-  return small_integer(p.x) && small_integer(p.y);
-}
-
-/// orient2d(a, b, c), the same exact sign, with cheap stages in front of the call: the
-/// floating-point filter (its bound rounded up from orient2d's (3 + 16 eps) eps to
-/// 2^-51); a zero factor in both products (a difference of two doubles is 0 only when
-/// they are equal, so both products are exactly 0: axis-parallel collinear triples); and,
-/// for integer coordinates of magnitude at most 2^25 (MovingAI maps and other grid
-/// worlds, whose many collinear triples defeat the filter), the determinant itself, which
-/// is then computed without rounding.
-/// orient's stages after the filter (out of line: rarely reached off grid maps).
-[[gnu::noinline]] int orient_unfiltered(Vec2 a, Vec2 b, Vec2 c, double det) {
-  if (small_integer(a) && small_integer(b) && small_integer(c)) return (det > 0) - (det < 0);
-  return orient2d(a, b, c);
-}
-[[gnu::always_inline]] inline int orient(Vec2 a, Vec2 b, Vec2 c) {
-  const double ux = a.x - c.x, vy = b.y - c.y, uy = a.y - c.y, vx = b.x - c.x;
-  const double l = ux * vy;
-  const double r = uy * vx;
-  const double det = l - r;
-  const double bound = 0x1p-51 * (std::fabs(l) + std::fabs(r)) + 0x1p-1000;
-  if (det > bound) return 1;
-  if (-det > bound) return -1;
-  if ((ux == 0 || vy == 0) && (uy == 0 || vx == 0)) return 0;
-  return orient_unfiltered(a, b, c, det);
-}
-
-/// point_on_segment with orient.
-inline bool on_segment(Vec2 p, Vec2 a, Vec2 b) {
-  if (p.x < std::min(a.x, b.x) || p.x > std::max(a.x, b.x)) return false;
-  if (p.y < std::min(a.y, b.y) || p.y > std::max(a.y, b.y)) return false;
-  return orient(a, b, p) == 0;
 }
 
 /// bins[k] = std::min(bins[k], D) for k < count.
@@ -188,35 +144,6 @@ inline double max_difference(const double* a, const double* b) {
 #endif
 }
 
-inline bool lex_less(Vec2 p, Vec2 q) {
-  return p.x < q.x || (p.x == q.x && p.y < q.y);
-}
-
-/// segment_contact (core/segment.hpp) with orient: the same classification.
-[[gnu::always_inline]] inline SegmentContact contact(Vec2 a, Vec2 b, Vec2 c, Vec2 d) {
-  if (a == b || c == d) return segment_contact(a, b, c, d);
-  if (std::max(a.x, b.x) < std::min(c.x, d.x) || std::max(c.x, d.x) < std::min(a.x, b.x) ||
-      std::max(a.y, b.y) < std::min(c.y, d.y) || std::max(c.y, d.y) < std::min(a.y, b.y)) {
-    return SegmentContact::disjoint;
-  }
-  const int o1 = orient(a, b, c);
-  const int o2 = orient(a, b, d);
-  if (o1 == 0 && o2 == 0) {
-    // Collinear: lexicographic order is the order along the line.
-    const Vec2 lo0 = lex_less(b, a) ? b : a, hi0 = lex_less(a, b) ? b : a;
-    const Vec2 lo1 = lex_less(d, c) ? d : c, hi1 = lex_less(c, d) ? d : c;
-    const Vec2 lo = lex_less(lo0, lo1) ? lo1 : lo0, hi = lex_less(hi1, hi0) ? hi1 : hi0;
-    if (lex_less(lo, hi)) return SegmentContact::overlapping;
-    return lo == hi ? SegmentContact::touching : SegmentContact::disjoint;
-  }
-  if (o1 * o2 > 0) return SegmentContact::disjoint;
-  const int o3 = orient(c, d, a);
-  const int o4 = orient(c, d, b);
-  if (o3 * o4 > 0) return SegmentContact::disjoint;
-  if (o1 != 0 && o2 != 0 && o3 != 0 && o4 != 0) return SegmentContact::crossing;
-  return SegmentContact::touching;
-}
-
 /// The bins k0..k1 (k0 <= k1 + 1, indices modulo kB) as at most two ranges of
 /// [first, last] indices in 0..kB-1; returns how many.
 template <std::size_t kB = kBins>
@@ -259,7 +186,7 @@ int collinear_direction(Vec2 u, Vec2 w, Vec2 P, Vec2 Q) {
 struct Occurrence {
   Vec2 prev, next;
   std::uint32_t ring;
-  std::int32_t turn;  // orient(prev, v, next): +1 a convex corner, -1 reflex, 0 straight
+  std::int32_t turn;  // orient2d_inline(prev, v, next): +1 a convex corner, -1 reflex, 0 straight
 };
 
 /// Per-query mutable buffers (edge stamps, occlusion bins, the edges a sweep has met).
@@ -378,7 +305,7 @@ class RoadmapIndex {
         }
         ids[i] = it->second;
         const Vec2 prev = v[(i + n - 1) % n], next = v[(i + 1) % n];
-        per[it->second].push_back({prev, next, r, orient(prev, v[i], next)});
+        per[it->second].push_back({prev, next, r, orient2d_inline(prev, v[i], next)});
       }
       for (std::size_t i = 0; i < n; ++i) {
         const Vec2 a = v[i], b = v[(i + 1) % n];
@@ -409,7 +336,7 @@ class RoadmapIndex {
       const Occurrence& o = occs[k];
       const int turn = o.turn;
       if (turn < 0) return false;  // reflex region corner: every line through it enters
-      const int s1 = orient(P, Q, o.next), s2 = orient(P, Q, o.prev);
+      const int s1 = orient2d_inline(P, Q, o.next), s2 = orient2d_inline(P, Q, o.prev);
       int sd;
       if (turn > 0) {
         if (s1 >= 0 && s2 >= 0) {
@@ -443,11 +370,11 @@ class RoadmapIndex {
       const Occurrence& o = occs[k];
       const int turn = o.turn;
       if (turn > 0) {
-        if (orient(c, o.next, Q) > 0 && orient(c, o.prev, Q) < 0) return false;
+        if (orient2d_inline(c, o.next, Q) > 0 && orient2d_inline(c, o.prev, Q) < 0) return false;
       } else if (turn < 0) {
-        if (orient(c, o.prev, Q) < 0 || orient(c, o.next, Q) > 0) return false;
+        if (orient2d_inline(c, o.prev, Q) < 0 || orient2d_inline(c, o.next, Q) > 0) return false;
       } else {
-        if (orient(o.prev, o.next, Q) > 0) return false;
+        if (orient2d_inline(o.prev, o.next, Q) > 0) return false;
       }
     }
     return true;
@@ -463,16 +390,16 @@ class RoadmapIndex {
       // The edge ends at p or q, where the segment is known to be tangent: unless it is
       // collinear with the segment, it meets the segment only there.
       const bool at_a = e.a == checked_p || e.a == checked_q;
-      if (orient(p, q, verts[at_a ? e.b : e.a]) != 0) return true;
+      if (orient2d_inline(p, q, verts[at_a ? e.b : e.a]) != 0) return true;
     }
     const Vec2 a = verts[e.a], b = verts[e.b];
-    const SegmentContact c = contact(p, q, a, b);
+    const SegmentContact c = segment_contact_inline(p, q, a, b);
     if (c == SegmentContact::disjoint) return true;
     if (c == SegmentContact::crossing) return false;
     for (int k = 0; k < 2; ++k) {
       const std::uint32_t vid = k == 0 ? e.a : e.b;
       const Vec2 x = verts[vid];
-      if (!on_segment(x, p, q)) continue;
+      if (!point_on_segment_inline(x, p, q)) continue;
       bool ok;
       if (x == p) {
         ok = tp ? (vid == checked_p || passes(vid, p, q)) : leaves(vid, q);
@@ -483,8 +410,8 @@ class RoadmapIndex {
       }
       if (!ok) return false;
     }
-    if (!(p == a) && !(p == b) && on_segment(p, a, b) && orient(a, b, q) > 0) return false;
-    if (!(q == a) && !(q == b) && on_segment(q, a, b) && orient(a, b, p) > 0) return false;
+    if (!(p == a) && !(p == b) && point_on_segment_inline(p, a, b) && orient2d_inline(a, b, q) > 0) return false;
+    if (!(q == a) && !(q == b) && point_on_segment_inline(q, a, b) && orient2d_inline(a, b, p) > 0) return false;
     return true;
   }
 
@@ -602,10 +529,10 @@ class RoadmapIndex {
       const SlabEdge& e = slab_edges[i];
       if (e.max_x < p.x) break;
       const Vec2 a = e.a, b = e.b;
-      if (on_segment(p, a, b)) return PointLocation::boundary;
+      if (point_on_segment_inline(p, a, b)) return PointLocation::boundary;
       if (a.y <= p.y) {
-        if (b.y > p.y && orient(a, b, p) > 0) ++winding;
-      } else if (b.y <= p.y && orient(a, b, p) < 0) {
+        if (b.y > p.y && orient2d_inline(a, b, p) > 0) ++winding;
+      } else if (b.y <= p.y && orient2d_inline(a, b, p) < 0) {
         --winding;
       }
     }
@@ -647,16 +574,12 @@ class RoadmapIndex {
                     std::uint32_t checked_q = kNoVertex) const {
     if (p == q) return true;
     sc.next();
-    // The side of the line p -> q a point is on where orient's filter tells it (0 where
+    // The side of the line p -> q a point is on where the orientation filter tells it (0 where
     // it does not): an edge with both ends clearly on one side is passed over, and so is
     // one whose bounding box misses the segment's.
     const double dx = q.x - p.x, dy = q.y - p.y;
     const double x0 = std::min(p.x, q.x), x1 = std::max(p.x, q.x), y0 = std::min(p.y, q.y), y1 = std::max(p.y, q.y);
-    auto side = [&](Vec2 x) {
-      const double l = dx * (x.y - p.y), r = dy * (x.x - p.x);
-      const double det = l - r, bound = 0x1p-51 * (std::fabs(l) + std::fabs(r)) + 0x1p-1000;
-      return det > bound ? 1 : (-det > bound ? -1 : 0);
-    };
+    auto side = [&](Vec2 x) { return orient_filter(dx * (x.y - p.y), dy * (x.x - p.x)); };
     return for_each_cell(p, q, [&](std::size_t k) {
       for (std::uint32_t i = cell_edge_begin[k]; i < cell_edge_begin[k + 1]; ++i) {
         const std::uint32_t id = cell_edges[i];
@@ -758,7 +681,7 @@ class RoadmapIndex {
     if (tangent_at != kNoVertex) {
       for (std::uint32_t k = occ_begin[tangent_at]; k < occ_begin[tangent_at + 1]; ++k) {
         const Occurrence& o = occs[k];
-        if (orient(o.prev, s, o.next) <= 0) continue;
+        if (orient2d_inline(o.prev, s, o.next) <= 0) continue;
         // The corner runs counter-clockwise from next to prev (below half a turn).
         for (const double sign : {1.0, -1.0}) {
           const double a0 = pseudo(sign * (o.next.x - s.x), sign * (o.next.y - s.y));
@@ -780,12 +703,12 @@ class RoadmapIndex {
         const double lower = std::max(0.0, d * (1.0 - 1e-12) - slack);
         sc.edge_near2[id] = lower * lower * (1.0 - 1e-12);
       }
-      const int o = orient(s, a, b);
+      const int o = orient2d_inline(s, a, b);
       if (o == 0) {
         // On a line through s: no angular width, nothing to block. An edge through s
         // meets every segment from s; one beside s, the segments along its direction.
         if (!kFile) return;
-        if (on_segment(s, a, b)) {
+        if (point_on_segment_inline(s, a, b)) {
           sc.wide.push_back(id);
         } else {
           const double t = pseudo(a.x - s.x, a.y - s.y);
@@ -944,7 +867,7 @@ class RoadmapIndex {
           [&](std::uint32_t w) {
             const std::uint32_t vw = node_vertex[w];
             const Vec2 q = verts[vw];
-            if (!lex_less(p, q)) return;
+            if (!freeway::detail::lex_less(p, q)) return;
             if (!passes(vu, p, q) || !passes(vw, q, p)) return;
             if (!segment_free(p, q, true, true, seg, vu, vw)) return;
             found.push_back({std::min(u, w), std::max(u, w), distance(p, q)});
@@ -1080,7 +1003,7 @@ class RoadmapIndex {
   int corner_side(std::uint32_t v, Vec2 a, Vec2 b) const {
     int side = 0;
     for (std::uint32_t k = occ_begin[v]; k < occ_begin[v + 1]; ++k) {
-      const int s1 = orient(a, b, occs[k].next), s2 = orient(a, b, occs[k].prev);
+      const int s1 = orient2d_inline(a, b, occs[k].next), s2 = orient2d_inline(a, b, occs[k].prev);
       const int sd = s1 != 0 ? s1 : s2;
       if (sd == 0 || (s1 != 0 && s2 != 0 && s1 != s2) || (side != 0 && side != sd)) return 0;
       side = sd;

@@ -12,6 +12,7 @@
 #include <string>
 #include <utility>
 
+#include "freeway/core/clearance.hpp"
 #include "freeway/core/decomposition.hpp"
 #include "freeway/core/distance.hpp"
 #include "freeway/core/motion_check.hpp"

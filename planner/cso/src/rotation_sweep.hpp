@@ -18,6 +18,7 @@
 #include "freeway/core/decomposition.hpp"
 #include "freeway/core/distance.hpp"
 #include "freeway/core/motion_check.hpp"
+#include "freeway/core/pieces.hpp"
 #include "freeway/core/predicates.hpp"
 #include "freeway/core/segment.hpp"
 #include "freeway/planner/budget.hpp"
@@ -25,7 +26,6 @@
 #include "freeway/planner/cso/rotation_slices.hpp"
 #include "freeway/planner/cso/space.hpp"
 #include "freeway/planner/cso/testing/baselines.hpp"
-#include "freeway/planner/cspace/clearance.hpp"
 #include "freeway/planner/cspace/cspace.hpp"
 #include "freeway/planner/cspace/minkowski.hpp"
 #include "freeway/planner/cspace/space_cache.hpp"
@@ -51,29 +51,15 @@ Box box_around(Vec2 p, double r) {
 // ---------------------------------------------------------------------------------------
 // The swept region of a rotation in place, bounded by hulls of arcs' tangent triangles.
 
-struct Piece {
-  Polygon poly;
-  Box box;
-};
-
 class Sweeper {
  public:
   explicit Sweeper(const Scenario& s) {
     for (const Obstacle& o : s.obstacles) {
-      for (Polygon& p : pieces_of(o.polygon, o.pieces)) {
-        const Box b = bounding_box(p);
-        pieces_.push_back({std::move(p), b});
-      }
+      for (Polygon& p : pieces_of(o.polygon, o.pieces)) pieces_.push_back(boxed(std::move(p)));
     }
     // The outside of the world bounds, as in check_motion.
     const Box& b = s.bounds;
-    const double t = std::max(b.width(), b.height()) + 1.0;
-    for (Polygon w : {rectangle(b.min.x - t, b.min.y - t, b.width() + 2 * t, t),
-                      rectangle(b.min.x - t, b.max.y, b.width() + 2 * t, t),
-                      rectangle(b.min.x - t, b.min.y, t, b.height()), rectangle(b.max.x, b.min.y, t, b.height())}) {
-      const Box wb = bounding_box(w);
-      pieces_.push_back({std::move(w), wb});
-    }
+    for (Polygon& w : world_walls(b, std::max(b.width(), b.height()) + 1.0)) pieces_.push_back(boxed(std::move(w)));
     for (const Polygon& p : pieces_of(s.robot.polygon, s.robot.pieces)) robot_.push_back(p.vertices);
     for (const auto& p : robot_) {
       for (const Vec2& v : p) r_max_ = std::max(r_max_, norm(v));
@@ -86,9 +72,9 @@ class Sweeper {
   double point_clearance(Vec2 p) const {
     double best = kInf;
     const Box pb{p, p};
-    for (const Piece& o : pieces_) {
+    for (const BoxedPiece& o : pieces_) {
       if (box_gap(pb, o.box) >= best) continue;
-      best = std::min(best, point_polygon_distance(p, o.poly).distance);
+      best = std::min(best, point_polygon_distance(p, o.polygon).distance);
       if (best <= 0) break;
     }
     return best;
@@ -129,9 +115,9 @@ class Sweeper {
         const Box hb = bounding_box(hull);
         const std::size_t count = list ? list->size() : pieces_.size();
         for (std::size_t k = 0; k < count; ++k) {
-          const Piece& o = pieces_[list ? (*list)[k] : k];
+          const BoxedPiece& o = pieces_[list ? (*list)[k] : k];
           if (box_gap(hb, o.box) >= best) continue;
-          best = std::min(best, convex_distance(hull, o.poly).distance);
+          best = std::min(best, convex_distance(hull, o.polygon).distance);
           if (best < stop) return best;
         }
       }
@@ -140,7 +126,7 @@ class Sweeper {
   }
 
  private:
-  std::vector<Piece> pieces_;
+  std::vector<BoxedPiece> pieces_;
   std::vector<std::vector<Vec2>> robot_;
   double r_max_ = 0.0;
 };

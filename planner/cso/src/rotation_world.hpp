@@ -24,7 +24,6 @@
 #include "freeway/planner/cso/roadmap.hpp"
 #include "freeway/planner/cso/space.hpp"
 #include "freeway/planner/cso/testing/baselines.hpp"
-#include "freeway/planner/cspace/clearance.hpp"
 #include "freeway/planner/cspace/cspace.hpp"
 #include "freeway/planner/cspace/minkowski.hpp"
 #include "freeway/planner/cspace/space_cache.hpp"

@@ -8,10 +8,10 @@
 #include <stdexcept>
 #include <string>
 
+#include "freeway/core/clearance.hpp"
 #include "freeway/core/distance.hpp"
 #include "freeway/core/predicates.hpp"
 #include "freeway/planner/budget.hpp"
-#include "freeway/planner/cspace/clearance.hpp"
 #include "freeway/planner/cspace/cspace.hpp"
 
 namespace freeway::planner {

@@ -38,6 +38,7 @@
 
 #include "freeway/core/distance.hpp"
 #include "freeway/core/motion_check.hpp"
+#include "freeway/core/pieces.hpp"
 #include "freeway/core/polygon.hpp"
 #include "freeway/core/predicates.hpp"
 
@@ -80,16 +81,12 @@ class SweptGeometry {
  public:
   SweptGeometry(const Scenario& s, double margin) : margin_(margin) {
     for (const Obstacle& o : s.obstacles) {
-      for (const Polygon& p : o.pieces) targets_.push_back({p, bounding_box(p)});
+      for (const Polygon& p : o.pieces) targets_.push_back(boxed(p));
     }
     // The outside of the bounds as four slabs, thicker than anything the margin reaches.
     const Box& b = s.bounds;
-    const double t = std::max(b.width(), b.height()) + 1.0 + margin;
-    for (const Polygon& w :
-         {rectangle(b.min.x - t, b.min.y - t, b.width() + 2 * t, t),
-          rectangle(b.min.x - t, b.max.y, b.width() + 2 * t, t), rectangle(b.min.x - t, b.min.y, t, b.height()),
-          rectangle(b.max.x, b.min.y, t, b.height())}) {
-      targets_.push_back({w, bounding_box(w)});
+    for (Polygon& w : world_walls(b, std::max(b.width(), b.height()) + 1.0 + margin)) {
+      targets_.push_back(boxed(std::move(w)));
     }
     for (const Polygon& p : s.robot.pieces) pieces_.push_back(p.vertices);
     if (pieces_.empty()) pieces_.push_back({Vec2{0.0, 0.0}});  // a point robot
@@ -173,15 +170,10 @@ class SweptGeometry {
   }
 
  private:
-  struct Target {
-    Polygon polygon;
-    Box box;
-  };
-
   /// hull(`s`) keeps at least the margin from every target, without touching.
   bool set_free(const std::vector<Vec2>& s) const {
     const Box hb = bounding_box(s);
-    for (const Target& t : targets_) {
+    for (const BoxedPiece& t : targets_) {
       if (box_gap(hb, t.box) > margin_) continue;
       const double d = set_distance(s, t.polygon);
       if (!(d > 0.0 && d >= margin_)) return false;
@@ -191,7 +183,7 @@ class SweptGeometry {
 
   double margin_;
   double max_sub_ = M_PI / 4.0;
-  std::vector<Target> targets_;
+  std::vector<BoxedPiece> targets_;
   std::vector<std::vector<Vec2>> pieces_;
 };
 
