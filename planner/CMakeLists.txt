@@ -54,6 +54,8 @@ freeway_planner_module(cspace
 target_link_libraries(freeway_planner_cspace PRIVATE PkgConfig::POLYCLIPPING Boost::headers)
 freeway_planner_module(cso
   cso/src/roadmap.cpp
+  cso/src/roadmap_build.cpp
+  cso/src/roadmap_landmarks.cpp
   cso/src/space.cpp
   cso/src/rotation_slices.cpp
   cso/src/cso_planner.cpp)

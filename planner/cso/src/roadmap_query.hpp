@@ -1,0 +1,330 @@
+#pragma once
+/// RoadmapIndex (roadmap_index.hpp): point-to-point shortest paths (bounded rounds of A*
+/// with landmark bounds) and the connections of a free point. Inline (hot); included
+/// only by roadmap.cpp.
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <memory>
+#include <utility>
+#include <vector>
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
+#include "freeway/planner/budget.hpp"
+#include "roadmap_index.hpp"
+#include "roadmap_segment.hpp"
+#include "roadmap_sweep.hpp"
+
+namespace freeway::planner::detail {
+
+/// The first bound on a point-to-point shortest path, as a multiple of the straight-line
+/// distance (VisibilityRoadmap::shortest_path): on the MovingAI maps about three queries
+/// in four are no longer.
+inline constexpr double kFirstBound = 1.25;
+
+/// acc[k] = std::min(acc[k], row[k] + x) for k < kLandmarks.
+inline void min_plus(double* acc, const double* row, double x) {
+#if defined(__SSE2__)
+  const __m128d v = _mm_set1_pd(x);
+  for (std::size_t k = 0; k < kLandmarks; k += 2) {
+    // minpd(a, b) is a < b ? a : b, as std::min(b, a).
+    _mm_storeu_pd(acc + k, _mm_min_pd(_mm_add_pd(_mm_loadu_pd(row + k), v), _mm_loadu_pd(acc + k)));
+  }
+#else
+  for (std::size_t k = 0; k < kLandmarks; ++k) acc[k] = std::min(acc[k], row[k] + x);
+#endif
+}
+
+/// The largest a[k] - b[k], k < kLandmarks, for differences that are never NaN.
+inline double max_difference(const double* a, const double* b) {
+  static_assert(kLandmarks % 8 == 0);
+#if defined(__SSE2__)
+  __m128d m0 = _mm_sub_pd(_mm_loadu_pd(a), _mm_loadu_pd(b));
+  __m128d m1 = _mm_sub_pd(_mm_loadu_pd(a + 2), _mm_loadu_pd(b + 2));
+  __m128d m2 = _mm_sub_pd(_mm_loadu_pd(a + 4), _mm_loadu_pd(b + 4));
+  __m128d m3 = _mm_sub_pd(_mm_loadu_pd(a + 6), _mm_loadu_pd(b + 6));
+  for (std::size_t k = 8; k < kLandmarks; k += 8) {
+    m0 = _mm_max_pd(m0, _mm_sub_pd(_mm_loadu_pd(a + k), _mm_loadu_pd(b + k)));
+    m1 = _mm_max_pd(m1, _mm_sub_pd(_mm_loadu_pd(a + k + 2), _mm_loadu_pd(b + k + 2)));
+    m2 = _mm_max_pd(m2, _mm_sub_pd(_mm_loadu_pd(a + k + 4), _mm_loadu_pd(b + k + 4)));
+    m3 = _mm_max_pd(m3, _mm_sub_pd(_mm_loadu_pd(a + k + 6), _mm_loadu_pd(b + k + 6)));
+  }
+  const __m128d m = _mm_max_pd(_mm_max_pd(m0, m1), _mm_max_pd(m2, m3));
+  return std::max(_mm_cvtsd_f64(m), _mm_cvtsd_f64(_mm_unpackhi_pd(m, m)));
+#else
+  double m = a[0] - b[0];
+  for (std::size_t k = 1; k < kLandmarks; ++k) m = std::max(m, a[k] - b[k]);
+  return m;
+#endif
+}
+
+inline RoadmapIndex::QueryBuffers& RoadmapIndex::buffers() const {
+  // The buffers of the last few indexes this thread queried (planners that alternate
+  // between several roadmaps, such as orientation slices, keep theirs), the least
+  // recently used replaced.
+  struct Entry {
+    std::uint64_t owner = 0, used = 0;
+    std::unique_ptr<QueryBuffers> buffers;
+  };
+  thread_local std::array<Entry, 8> cache;
+  thread_local std::uint64_t clock = 0;
+  Entry* slot = &cache[0];
+  for (Entry& e : cache) {
+    if (e.owner == instance && e.buffers) {
+      e.used = ++clock;
+      return *e.buffers;
+    }
+    if (e.used < slot->used) slot = &e;
+  }
+  const std::size_t n = node_vertex.size();
+  slot->buffers.reset(new QueryBuffers{Scratch(edges.size(), cell_count()),
+                                       Scratch(edges.size(), cell_count()),
+                                       Scratch(edges.size(), 0),
+                                       SearchWorkspace(),
+                                       std::vector<double>(n, 0.0),
+                                       std::vector<double>(n, 0.0),
+                                       std::vector<std::uint32_t>(n, 0),
+                                       std::vector<std::uint32_t>(n, 0),
+                                       0,
+                                       {},
+                                       {},
+                                       std::vector<double>(n, 0.0),
+                                       std::vector<std::uint32_t>(n, 0)});
+  slot->owner = instance;
+  slot->used = ++clock;
+  return *slot->buffers;
+}
+
+/// One bounded round of a point-to-point shortest path (see
+/// VisibilityRoadmap::shortest_path): the start's and goal's tangent candidates w with
+/// |s w| + |w g| <= bound from their sweeps, then A* (Dijkstra without the heuristic) in which a
+/// candidate connection is checked exactly only when the search takes it: a start
+/// candidate when it comes off the open list, a goal connection when the goal entry
+/// it made does. Entries are node ids below n + 1 (the goal is n), start candidates
+/// offset by n + 1, goal entries through node u by 2 (n + 1).
+inline void RoadmapIndex::shortest_round(Vec2 s, Vec2 g, bool astar, double bound, RoadmapPath& out) const {
+  QueryBuffers& b = buffers();
+  const auto n = static_cast<std::uint32_t>(node_vertex.size());
+  if (++b.stamp == 0) {
+    std::fill(b.start_stamp.begin(), b.start_stamp.end(), 0);
+    std::fill(b.goal_stamp.begin(), b.goal_stamp.end(), 0);
+    std::fill(b.h_stamp.begin(), b.h_stamp.end(), 0);
+    b.stamp = 1;
+  }
+  const std::uint32_t stamp = b.stamp;
+  std::vector<std::uint32_t>& start_nodes = b.start_nodes;
+  std::vector<std::uint32_t>& goal_nodes = b.goal_nodes;
+  start_nodes.clear();
+  goal_nodes.clear();
+  auto collect = [&](Vec2 p, Vec2 other, Scratch& sc, std::vector<double>& len, std::vector<std::uint32_t>& stamps,
+                     std::vector<std::uint32_t>* list) {
+    for_each_candidate<false>(
+        p, sc,
+        [&](std::uint32_t w) {
+          const std::uint32_t vw = node_vertex[w];
+          const Vec2 q = verts[vw];
+          if (!(p == q) && !passes(vw, q, p)) return;
+          len[w] = distance(p, q);
+          stamps[w] = stamp;
+          if (list) list->push_back(w);
+        },
+        kNoVertex, other, bound);
+  };
+  collect(s, g, b.sweep, b.start_len, b.start_stamp, &start_nodes);
+  collect(g, s, b.goal_sweep, b.goal_len, b.goal_stamp, &goal_nodes);
+  auto verified = [&](Vec2 p, std::uint32_t w) {
+    const std::uint32_t vw = node_vertex[w];
+    const Vec2 q = verts[vw];
+    return p == q || segment_free(p, q, false, true, b.segment, kNoVertex, vw);
+  };
+
+  SearchWorkspace& ws = b.search;
+  ws.begin(n + 1);
+  const std::uint32_t start_base = n + 1, goal_base = 2 * (n + 1);
+  // The heuristic: the larger of the straight-line distance and, per landmark L,
+  // d(L, goal) - d(L, u), where d(L, goal) is the least d(L, w) + |w goal| over the goal
+  // candidates w (a superset of its connections, so no more than the distance) and
+  // d(L, u) the roadmap distance (no less than the distance with the goal's
+  // connections): a lower bound by the triangle inequality, and consistent. Infinite
+  // when u reaches no goal candidate.
+  //
+  // Evaluated without branches: an unreachable goal side (d(L, goal) infinite) is held
+  // as the largest double, so that d(L, goal) - d(L, u) is -infinity where u is not
+  // reachable from L either (no bound, as it should) and the largest double where it
+  // is (u reaches no goal candidate: infinite); landmarks beyond landmark_count give
+  // -infinity.
+  alignas(16) std::array<double, kLandmarks> to_goal;
+  if (astar) {
+    to_goal.fill(kInf);
+    for (const std::uint32_t w : goal_nodes)
+      min_plus(to_goal.data(), landmark_dist.data() + std::size_t{w} * kLandmarks, b.goal_len[w]);
+    for (std::size_t k = 0; k < kLandmarks; ++k) {
+      if (k >= landmark_count) {
+        to_goal[k] = -kInf;
+      } else if (to_goal[k] == kInf) {
+        to_goal[k] = std::numeric_limits<double>::max();
+      }
+    }
+  }
+  auto h = [&](std::uint32_t u) {
+    if (!astar) return 0.0;
+    if (b.h_stamp[u] != stamp) {
+      b.h_stamp[u] = stamp;
+      // sqrt of the rounded square: within an ulp of the distance, cheaper than hypot.
+      const double straight = std::sqrt(norm2(verts[node_vertex[u]] - g)) * (1.0 - 0x1p-50);
+      const double best =
+          std::max(straight, max_difference(to_goal.data(), landmark_dist.data() + std::size_t{u} * kLandmarks));
+      b.h[u] = best >= std::numeric_limits<double>::max() ? kInf : best;
+    }
+    return b.h[u];
+  };
+  for (const std::uint32_t w : start_nodes) {
+    const double hw = h(w);
+    if (hw == kInf) continue;
+    ws.push(b.start_len[w] + hw, static_cast<float>(hw), start_base + w);
+  }
+  std::size_t expanded = 1;  // the start
+  // A shortest path turns only around a region corner at its bend, which lies on the
+  // inner side of the turn for both segments (else the bend could be cut short, through
+  // free space): arcs turning the other way are skipped. Straight continuations are
+  // kept, and so is everything at a node whose corners lie on both sides. An arc whose
+  // corners lie on the other side of it than of the incoming segment (side == -inner)
+  // never continues a shortest path: it turns away from the corners, or goes straight
+  // back (a straight continuation has the incoming segment's side), so only the arcs
+  // of turn_arcs are looked at.
+  auto expand = [&](std::uint32_t u) {
+    ++expanded;
+    check_budget();
+    const double gu = ws.state(u).g;
+    const std::uint32_t parent = ws.state(u).parent;
+    const Vec2 up = verts[node_vertex[u]];
+    const Vec2 from = parent == SearchWorkspace::none ? s : verts[node_vertex[parent]];
+    const int inner = from == up ? 0 : corner_side(node_vertex[u], from, up);
+    const Vec2 in = up - from;
+    const Arc* first = arcs.data() + arc_begin[u];
+    const Arc* last = arcs.data() + arc_begin[u + 1];
+    if (inner != 0) {
+      const int t = inner > 0 ? 0 : 1;
+      first = turn_arcs[t].data() + turn_begin[t][u];
+      last = turn_arcs[t].data() + turn_begin[t][u + 1];
+    }
+    for (const Arc* ap = first; ap != last; ++ap) {
+      const Arc& a = *ap;
+      if (inner != 0 && a.side != 0) {
+        // a.side == inner. The turn's sign where the rounded cross product is clear by
+        // far more than its error; a turn not clear counts as straight (the arc is kept).
+        const Vec2 out_dir = a.at - up;
+        const double l = in.x * out_dir.y, r = in.y * out_dir.x;
+        const double margin = 1e-12 * (std::fabs(l) + std::fabs(r));
+        const int turn = l - r > margin ? 1 : (r - l > margin ? -1 : 0);
+        if (turn != 0 && turn != inner) continue;
+      }
+      const double gv = gu + a.weight;
+      SearchWorkspace::NodeState& sv = ws.touch(a.to);
+      if (!(gv < sv.g)) continue;
+      if (ws.closed(a.to)) {
+        if (!(gv < sv.g - search_detail::kReopenTolerance * sv.g)) continue;
+        ws.reopen(a.to);
+      }
+      sv.g = gv;
+      sv.parent = u;
+      const double hv = h(a.to);
+      if (hv == kInf) continue;
+      ws.push(gv + hv, static_cast<float>(hv), a.to);
+    }
+    if (b.goal_stamp[u] == stamp) ws.push(gu + b.goal_len[u], 0.0f, goal_base + u);
+  };
+  while (!ws.heap_empty()) {
+    const auto id = static_cast<std::uint32_t>(ws.pop().node());
+    if (id < start_base) {
+      if (ws.closed(id)) continue;
+      ws.close(id);
+      expand(id);
+    } else if (id < goal_base) {
+      const std::uint32_t w = id - start_base;
+      const double c = b.start_len[w];
+      SearchWorkspace::NodeState& sw = ws.touch(w);
+      if (ws.closed(w) || !(c < sw.g)) continue;
+      if (!verified(s, w)) continue;
+      out.connections.emplace_back(s, verts[node_vertex[w]]);
+      sw.g = c;
+      sw.parent = SearchWorkspace::none;  // the start
+      ws.close(w);
+      expand(w);
+    } else {
+      const std::uint32_t u = id - goal_base;
+      if (!verified(g, u)) continue;
+      out.connections.emplace_back(g, verts[node_vertex[u]]);
+      out.found = true;
+      out.length = ws.state(u).g + b.goal_len[u];
+      std::vector<Vec2>& pts = out.points;
+      pts.assign(1, g);
+      for (std::uint32_t v = u;; v = ws.state(v).parent) {
+        const Vec2 q = verts[node_vertex[v]];
+        if (!(pts.back() == q)) pts.push_back(q);
+        if (ws.state(v).parent == SearchWorkspace::none) break;
+      }
+      if (!(pts.back() == s)) pts.push_back(s);
+      std::reverse(pts.begin(), pts.end());
+      ++expanded;  // the goal
+      break;
+    }
+  }
+  out.expanded += expanded;
+}
+
+inline void RoadmapIndex::shortest_path(Vec2 s, Vec2 g, bool astar, RoadmapPath& out) const {
+  out = RoadmapPath{};
+  const double direct = distance(s, g);
+  if (segment_free(s, g, false, false, buffers().segment)) {
+    out.found = true;
+    out.points = {s, g};
+    out.length = direct;
+    out.connections.emplace_back(s, g);
+    return;
+  }
+  // A bound U on the shortest length: the connections to nodes w with
+  // |s w| + |w g| <= U suffice (a path through another costs more than U), so a path
+  // found no longer than U is shortest. Otherwise U becomes the length found (the next
+  // round is then shortest), or unbounded when there was none.
+  // (A third bounded round, which only rounding could ask for, is made unbounded.)
+  double bound = kFirstBound * direct;
+  for (int round = 1;; ++round) {
+    out.found = false;
+    out.points.clear();
+    out.connections.clear();
+    shortest_round(s, g, astar, bound, out);
+    if (!std::isfinite(bound) || (out.found && out.length <= bound)) return;
+    bound = out.found && round < 2 ? out.length : kInf;
+  }
+}
+
+/// The connections of the free point p no longer than max_distance (every one of them).
+inline void RoadmapIndex::connections(Vec2 p, double max_distance,
+                                      std::vector<std::pair<std::size_t, double>>& out) const {
+  out.clear();
+  Scratch& sc = buffers().sweep;
+  for_each_candidate(
+      p, sc,
+      [&](std::uint32_t w) {
+        const std::uint32_t vw = node_vertex[w];
+        const Vec2 q = verts[vw];
+        if (p == q) {
+          out.emplace_back(w, 0.0);
+          return;
+        }
+        if (!passes(vw, q, p)) return;
+        if (!sweep_free(sc, p, q, false, true, kNoVertex, vw)) return;
+        out.emplace_back(w, distance(p, q));
+      },
+      kNoVertex, p, 2.0 * max_distance);
+  std::sort(out.begin(), out.end());
+}
+
+}  // namespace freeway::planner::detail
