@@ -1,5 +1,6 @@
 // freeway: the command line over the harness, planners and scenario files.
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <iostream>
 #include <optional>
 #include <string>
@@ -16,20 +17,18 @@ namespace {
 
 using freeway::ParamMap;
 
-/// The planner flags shared by `plan` and `run`, one per planner option the option table
-/// allows as a flag (`--` + name with '_' -> '-'). Values are read as text and checked
-/// by the table's check, so a flag and the scenario file accept and reject the same
-/// values with the same reason. Only flags the user gave become overrides, so scenario
-/// defaults and declared defaults apply otherwise.
-struct PlannerFlags {
+/// Command-line flags generated from the option table, one per option of a block the table
+/// allows as a flag (`--` + name with '_' -> '-'). Values are read as text and checked by
+/// the table's check, so a flag and the scenario file accept and reject the same values
+/// with the same reason. Only flags the user gave become overrides, so scenario defaults
+/// and declared defaults apply otherwise.
+struct OptionFlags {
   struct Flag {
     const freeway::opts::OptionSpec* spec = nullptr;
     std::string text;      ///< the value as given
     bool present = false;  ///< for a boolean that defaults to false: the flag alone means true
     CLI::Option* opt = nullptr;
   };
-  std::string method;
-  CLI::Option* method_opt = nullptr;
   std::vector<Flag> flags;
 
   static bool presence_flag(const freeway::opts::OptionSpec& o) {
@@ -51,16 +50,17 @@ struct PlannerFlags {
     if (!def.empty()) what += (what.empty() ? "" : "; ") + std::string("default ") + def;
     std::string methods;
     for (const std::string& m : o.methods) methods += (methods.empty() ? "" : ", ") + m;
-    return h + " [" + what + "; " + methods + "]";
+    return h + " [" + what + (methods.empty() ? "" : "; " + methods) + "]";
   }
 
-  void add(CLI::App* app) {
+  /// Adds the flags of `block`'s options, those `keep` accepts (all when empty).
+  void add(CLI::App* app, freeway::opts::Block block, const std::vector<std::string>& keep = {}) {
     using namespace freeway::opts;
-    method_opt = app->add_option("--method", method, "Planner (see `freeway methods`; default cso)");
-    const std::vector<const OptionSpec*> specs = block_options(Block::planner);
+    const std::vector<const OptionSpec*> specs = block_options(block);
     flags.reserve(specs.size());  // CLI11 keeps references into the flags
     for (const OptionSpec* o : specs) {
       if (!o->allowed(as_flag)) continue;
+      if (!keep.empty() && std::find(keep.begin(), keep.end(), o->name) == keep.end()) continue;
       Flag& f = flags.emplace_back();
       f.spec = o;
       f.opt = presence_flag(*o) ? app->add_flag(o->flag(), f.present, help(*o))
@@ -91,15 +91,45 @@ struct PlannerFlags {
     }
     return m;
   }
+};
+
+/// The planner flags shared by `plan` and `run`, and --method, the planner.
+struct PlannerFlags : OptionFlags {
+  std::string method;
+  CLI::Option* method_opt = nullptr;
+
+  void add(CLI::App* app) {
+    method_opt = app->add_option("--method", method, "Planner (see `freeway methods`; default cso)");
+    OptionFlags::add(app, freeway::opts::Block::planner);
+  }
   std::optional<std::string> chosen_method() const {
     return *method_opt ? std::optional<std::string>(method) : std::nullopt;
   }
 };
 
-void add_size_flags(CLI::App* app, freeway::harness::VisualOutputs& v) {
-  app->add_option("--width", v.width, "Image width, pixels (default 1280)");
-  app->add_option("--height", v.height, "Image height, pixels (default 720)");
-}
+/// The picture flags of `plan` (a still's size) and `run` (also the video's rate and the
+/// frames kept), from the render options; applied to the command's visual outputs.
+struct RenderFlags : OptionFlags {
+  void add(CLI::App* app, bool still_only) {
+    if (still_only) {
+      OptionFlags::add(app, freeway::opts::Block::render, {"width", "height"});
+    } else {
+      OptionFlags::add(app, freeway::opts::Block::render);
+    }
+  }
+  bool apply(freeway::harness::VisualOutputs& v, std::string& error) const {
+    const std::optional<ParamMap> m = overrides(error);
+    if (!m) return false;
+    for (const auto& [name, value] : *m) {
+      const double x = std::get<double>(value);
+      if (name == "width") v.width = static_cast<int>(x);
+      if (name == "height") v.height = static_cast<int>(x);
+      if (name == "fps") v.fps = x;
+      if (name == "every") v.every = static_cast<int>(x);
+    }
+    return true;
+  }
+};
 
 }  // namespace
 
@@ -121,7 +151,8 @@ int main(int argc, char** argv) {
   plan_flags.add(plan);
   plan->add_option("-o,--output", plan_cmd.output, "Write the plan JSON here instead of stdout");
   plan->add_option("--still", plan_cmd.visuals.still, "Write a PNG of the plan with every layer");
-  add_size_flags(plan, plan_cmd.visuals);
+  RenderFlags plan_render;
+  plan_render.add(plan, true);
 
   harness::RunCommand run_cmd;
   PlannerFlags run_flags;
@@ -132,12 +163,10 @@ int main(int argc, char** argv) {
   run->add_option("-o,--output", run_cmd.output, "Write the run JSON here instead of stdout");
   run->add_option("--trajectory", run_cmd.trajectory_csv, "Write t,x,y,theta,clearance,contacts per step");
   run->add_option("--frames", run_cmd.visuals.frames_dir, "Write PNG frames into this folder");
-  run->add_option("--every", run_cmd.visuals.every, "Keep every N-th frame as PNG")->check(CLI::PositiveNumber);
   run->add_option("--video", run_cmd.visuals.video, "Write an mp4 video (needs ffmpeg)");
-  run->add_option("--fps", run_cmd.visuals.fps, "Video frames per simulated second (default 30)")
-      ->check(CLI::PositiveNumber);
   run->add_option("--still", run_cmd.visuals.still, "Write a PNG of the whole run");
-  add_size_flags(run, run_cmd.visuals);
+  RenderFlags run_render;
+  run_render.add(run, false);
 
   std::string check_scenario, check_plan;
   auto* check = app.add_subcommand("check", "Exact continuous collision check of a plan, no physics");
@@ -198,7 +227,9 @@ int main(int argc, char** argv) {
     const PlannerFlags& flags = *plan ? plan_flags : run_flags;
     std::string error;
     const std::optional<ParamMap> overrides = flags.overrides(error);
-    if (!overrides) {
+    const bool visuals_ok =
+        overrides && (*plan ? plan_render.apply(plan_cmd.visuals, error) : run_render.apply(run_cmd.visuals, error));
+    if (!visuals_ok) {
       std::cerr << "freeway " << (*plan ? "plan" : "run") << ": " << error << "\n";
       return harness::exit_bad_input;
     }

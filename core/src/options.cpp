@@ -7,6 +7,7 @@
 #include <charconv>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 namespace freeway::opts {
 
@@ -29,6 +30,9 @@ const std::vector<std::string> kSearches = {"astar", "dijkstra", "bfs", "best-fi
 const std::vector<std::string> kGraphPlanners = {"cso", "ep", "grid"};
 const std::vector<std::string> kAllPlanners = {"cso", "ep", "grid", "ompl-*"};
 const std::vector<std::string> kOmpl = {"ompl-*"};
+/// Every planner name, in registry order; the ompl-* ones exist when OMPL is built.
+const std::vector<std::string> kMethodNames = {"cso",          "ep",           "grid",        "ompl-rrtconnect",
+                                               "ompl-rrtstar", "ompl-prmstar", "ompl-bitstar"};
 
 OptionSpec planner(std::string name, Kind kind, std::optional<ParamValue> def, std::optional<Bound> min,
                    std::optional<Bound> max, std::string unit, std::string doc, std::vector<std::string> methods,
@@ -74,8 +78,10 @@ std::vector<OptionSpec> make_table() {
   std::vector<OptionSpec> t;
   // --- planner ---------------------------------------------------------------------------
   {
-    OptionSpec m = planner("method", K::string, std::nullopt, {}, {}, "",
-                           "planner name (see `freeway methods`); the command line's --method wins", {});
+    OptionSpec m = planner("method", K::choice, std::nullopt, {}, {}, "",
+                           "planner name (see `freeway methods`; ompl-* when built with OMPL); the command line's "
+                           "--method wins",
+                           {}, kMethodNames);
     m.default_text = "cso";
     m.places = in_scenario | in_sweep;  // --method is the command line's planner choice, not an option flag
     t.push_back(std::move(m));
@@ -154,13 +160,14 @@ std::vector<OptionSpec> make_table() {
   t.push_back(other(sim, "control", K::choice, ParamValue{std::string("velocity")}, "", {}, {}, "",
                     "drive the body by setting velocities, or by forces and torques", sim_places,
                     {"velocity", "force"}));
-  t.push_back(other(sim, "max_speed", K::number, std::nullopt, "scaled: k", above(0), {}, "m/s",
-                    "speed limit of the reference motion", sim_places));
-  t.push_back(other(sim, "max_accel", K::number, std::nullopt, "scaled: 2k", above(0), {}, "m/s^2",
+  t.push_back(other(sim, "max_speed", K::number, std::nullopt,
+                    "k m/s, k = min(max(r, 0.1 m) / 0.3 m, 3) for the robot's radius r (0 for a point)", above(0), {},
+                    "m/s", "speed limit of the reference motion", sim_places));
+  t.push_back(other(sim, "max_accel", K::number, std::nullopt, "2k m/s^2 (k as for max_speed)", above(0), {}, "m/s^2",
                     "acceleration limit of the reference motion", sim_places));
-  t.push_back(other(sim, "max_turn_rate", K::number, std::nullopt, "scaled: max_speed / (2 max(r, 0.1 m))", above(0),
-                    {}, "rad/s", "turn rate limit of the reference motion", sim_places));
-  t.push_back(other(sim, "max_turn_accel", K::number, std::nullopt, "scaled: 2 max_turn_rate", above(0), {}, "rad/s^2",
+  t.push_back(other(sim, "max_turn_rate", K::number, std::nullopt, "max_speed / (2 max(r, 0.1 m)) rad/s", above(0), {},
+                    "rad/s", "turn rate limit of the reference motion", sim_places));
+  t.push_back(other(sim, "max_turn_accel", K::number, std::nullopt, "2 max_turn_rate rad/s^2", above(0), {}, "rad/s^2",
                     "angular acceleration limit of the reference motion", sim_places));
   t.push_back(other(sim, "density", K::number, ParamValue{1.0}, "", at_least(0), {}, "kg/m^2",
                     "density of the robot's pieces", sim_places));
@@ -170,8 +177,8 @@ std::vector<OptionSpec> make_table() {
                     "m", "smallest acceptable clearance during the run", sim_places));
   t.push_back(other(sim, "time_limit", K::number, std::nullopt, "reference duration + 5 s", above(0), {}, "s",
                     "simulated seconds before the run stops", sim_places));
-  t.push_back(other(sim, "position_tolerance", K::number, std::nullopt, "scaled: 0.02k", above(0), {}, "m",
-                    "distance from the goal position that counts as arrived", sim_places));
+  t.push_back(other(sim, "position_tolerance", K::number, std::nullopt, "0.02k m (k as for max_speed)", above(0), {},
+                    "m", "distance from the goal position that counts as arrived", sim_places));
   t.push_back(other(sim, "angle_tolerance", K::number, ParamValue{0.02}, "", above(0), {}, "rad",
                     "difference from the goal heading that counts as arrived", sim_places));
   t.push_back(other(sim, "disturbance", K::choice, ParamValue{std::string("none")}, "", {}, {}, "",
@@ -186,13 +193,13 @@ std::vector<OptionSpec> make_table() {
                     "random seed of the noise disturbance (runs are reproducible)", sim_places));
   // --- render ----------------------------------------------------------------------------
   t.push_back(other(render, "width", K::integer, ParamValue{1280.0}, "", at_least(16), at_most(16384), "px",
-                    "image width", in_scenario | in_sweep));
+                    "image width", in_scenario | as_flag | in_sweep));
   t.push_back(other(render, "height", K::integer, ParamValue{720.0}, "", at_least(16), at_most(16384), "px",
-                    "image height", in_scenario | in_sweep));
+                    "image height", in_scenario | as_flag | in_sweep));
   t.push_back(other(render, "fps", K::number, ParamValue{30.0}, "", above(0), {}, "1/s",
-                    "video frames per simulated second", in_scenario | in_sweep));
+                    "video frames per simulated second", in_scenario | as_flag | in_sweep));
   t.push_back(other(render, "every", K::integer, ParamValue{1.0}, "", at_least(1), at_most(kLargestInt), "",
-                    "keep every n-th frame only"));
+                    "keep every n-th frame only", in_scenario | as_flag));
   t.push_back(other(render, "names", K::boolean, ParamValue{true}, "", {}, {}, "", "label obstacles with their names"));
   return t;
 }
@@ -305,6 +312,29 @@ std::vector<std::string> block_option_names(Block block) {
   std::vector<std::string> out;
   for (const OptionSpec* s : block_options(block)) out.push_back(s->name);
   return out;
+}
+
+namespace {
+template <class T>
+const T& declared_default(Block block, std::string_view name) {
+  const OptionSpec* spec = find_option(block, name);
+  const T* v = spec && spec->default_value ? std::get_if<T>(&*spec->default_value) : nullptr;
+  if (v == nullptr) {
+    throw std::logic_error("option " + std::string(to_string(block)) + "." + std::string(name) +
+                           " has no constant default of that kind");
+  }
+  return *v;
+}
+}  // namespace
+
+double default_number(Block block, std::string_view name) {
+  return declared_default<double>(block, name);
+}
+bool default_bool(Block block, std::string_view name) {
+  return declared_default<bool>(block, name);
+}
+std::string default_string(Block block, std::string_view name) {
+  return declared_default<std::string>(block, name);
 }
 
 bool takes(const OptionSpec& spec, std::string_view method) {

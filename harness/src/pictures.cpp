@@ -7,6 +7,7 @@
 #include <ostream>
 
 #include "freeway/core/distance.hpp"
+#include "freeway/core/options.hpp"
 #include "freeway/render/frame.hpp"
 #include "freeway/render/image.hpp"
 #include "freeway/render/renderer.hpp"
@@ -61,9 +62,14 @@ render::FrameLayers plan_layers(const Scenario& s, const Plan& plan) {
 
 render::RenderOptions render_options(const Scenario& s, const VisualOutputs& v) {
   render::RenderOptions o;
-  o.width = v.width > 0 ? v.width : static_cast<int>(param_number(s.render, "width", 1280));
-  o.height = v.height > 0 ? v.height : static_cast<int>(param_number(s.render, "height", 720));
-  o.names = param_bool(s.render, "names", true);
+  using opts::Block;
+  o.width = v.width > 0
+                ? v.width
+                : static_cast<int>(param_number(s.render, "width", opts::default_number(Block::render, "width")));
+  o.height = v.height > 0
+                 ? v.height
+                 : static_cast<int>(param_number(s.render, "height", opts::default_number(Block::render, "height")));
+  o.names = param_bool(s.render, "names", opts::default_bool(Block::render, "names"));
   return o;
 }
 

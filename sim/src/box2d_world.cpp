@@ -1,5 +1,6 @@
 #include <algorithm>
 
+#include "freeway/core/options.hpp"
 #include "freeway/sim/world.hpp"
 #include "scene.hpp"
 
@@ -22,7 +23,8 @@ std::string piece_problem(const Polygon& piece) {
 
 struct World::Impl {
   explicit Impl(const Scenario& s)
-      : scene(s, {param_number(s.sim, "density", 1.0), param_number(s.sim, "friction", 0.3), 1e-3}) {}
+      : scene(s, {param_number(s.sim, "density", opts::default_number(opts::Block::sim, "density")),
+                  param_number(s.sim, "friction", opts::default_number(opts::Block::sim, "friction")), 1e-3}) {}
   detail::Scene scene;
 };
 

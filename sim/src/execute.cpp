@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "freeway/core/distance.hpp"
+#include "freeway/core/options.hpp"
 #include "scene.hpp"
 
 namespace freeway::sim {
@@ -351,23 +352,27 @@ SimOptions SimOptions::from_params(const ParamMap& m, const Scenario& s) {
   SimOptions o;
   const double r = std::max(s.robot.is_point() ? 0.0 : s.robot.radius(), 0.1);
   const double k = std::min(r / 0.3, 3.0);
-  o.dt = param_number(m, "dt", o.dt);
-  o.control = parse_control(param_string(m, "control", "velocity"));
+  using opts::Block;
+  o.dt = param_number(m, "dt", opts::default_number(Block::sim, "dt"));
+  o.control = parse_control(param_string(m, "control", opts::default_string(Block::sim, "control")));
   o.limits.max_speed = param_number(m, "max_speed", 1.0 * k);
   o.limits.max_accel = param_number(m, "max_accel", 2.0 * k);
   o.limits.max_turn_rate = param_number(m, "max_turn_rate", 0.5 * o.limits.max_speed / r);
   o.limits.max_turn_accel = param_number(m, "max_turn_accel", 2.0 * o.limits.max_turn_rate);
-  o.density = param_number(m, "density", o.density);
-  o.friction = param_number(m, "friction", o.friction);
+  o.density = param_number(m, "density", opts::default_number(Block::sim, "density"));
+  o.friction = param_number(m, "friction", opts::default_number(Block::sim, "friction"));
   if (m.count("time_limit")) o.time_limit = param_number(m, "time_limit", 0.0);
   o.position_tolerance = param_number(m, "position_tolerance", 0.02 * k);
-  o.angle_tolerance = param_number(m, "angle_tolerance", o.angle_tolerance);
+  o.angle_tolerance = param_number(m, "angle_tolerance", opts::default_number(Block::sim, "angle_tolerance"));
   o.allowed_tracking_error = o.position_tolerance;
   if (m.count("required_clearance")) o.required_clearance = param_number(m, "required_clearance", 0.0);
-  o.disturbance = parse_disturbance(param_string(m, "disturbance", "none"));
-  o.disturbance_force = {param_number(m, "disturbance_force_x", 0.0), param_number(m, "disturbance_force_y", 0.0)};
-  o.disturbance_noise = param_number(m, "disturbance_noise", 0.0);
-  o.disturbance_seed = static_cast<std::uint32_t>(param_number(m, "disturbance_seed", 0.0));
+  o.disturbance = parse_disturbance(param_string(m, "disturbance", opts::default_string(Block::sim, "disturbance")));
+  o.disturbance_force = {
+      param_number(m, "disturbance_force_x", opts::default_number(Block::sim, "disturbance_force_x")),
+      param_number(m, "disturbance_force_y", opts::default_number(Block::sim, "disturbance_force_y"))};
+  o.disturbance_noise = param_number(m, "disturbance_noise", opts::default_number(Block::sim, "disturbance_noise"));
+  o.disturbance_seed = static_cast<std::uint32_t>(
+      param_number(m, "disturbance_seed", opts::default_number(Block::sim, "disturbance_seed")));
   return o;
 }
 

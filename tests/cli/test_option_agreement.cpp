@@ -1,18 +1,21 @@
 // Every declared option (freeway/core/options.hpp) accepts and rejects the same values in
 // the same way wherever it is given: `freeway validate FILE`, `freeway plan FILE` (value
 // in the file) and `freeway plan FILE --flag VALUE` for planner options; validate and
-// `freeway run FILE` for sim and render options. The cases come from the option table:
+// `freeway run FILE` for sim and render options, and `freeway run FILE --flag VALUE` for
+// the render options `run` takes as flags. The cases come from the option table:
 // below min, min, max, above max, a fraction for integers, a wrong kind, the choices and
 // an unknown choice.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -223,8 +226,8 @@ TEST(OptionAgreement, PlannerOptionsAgreeInTheFileAndAsFlags) {
       const std::string method = method_for(o);
       if (method.empty()) continue;  // none of its planners is built
       method_args = " --method " + method;
-    } else if (w.c.value.is_string() && !method_built(w.c.value.get<std::string>())) {
-      continue;
+    } else if (ok && !method_built(w.c.value.get<std::string>())) {
+      continue;  // a planner name this build does not have
     }
     // Accepted plans stay cheap (e.g. 4096 orientations); values are checked before planning.
     if (o.name != "time_limit") method_args += " --time-limit 0.05";
@@ -256,6 +259,10 @@ TEST(OptionAgreement, SimAndRenderOptionsAgreeInValidateAndRun) {
   fs::create_directories(dir);
   std::vector<Written> written = write_cases(fo::Block::sim, dir);
   for (Written& w : write_cases(fo::Block::render, dir)) written.push_back(std::move(w));
+  json fast = base_scenario();
+  fast["sim"]["time_limit"] = 0.5;
+  const std::string plain = dir + "/plain.json";
+  std::ofstream(plain) << fast.dump(2);
   std::string listing;
   const std::map<std::string, std::string> rejected = validate_all(written, listing);
   for (const Written& w : written) {
@@ -270,6 +277,114 @@ TEST(OptionAgreement, SimAndRenderOptionsAgreeInValidateAndRun) {
       EXPECT_NE(r.out.find(w.file + ": " + w.option->pointer() + ": " + rejected.at(w.file)), std::string::npos)
           << r.out;
     }
+    // The render options `run` takes as flags (--width, --height, --fps, --every): the same
+    // verdict and reason on a short run of the plain scenario.
+    if (!w.option->allowed(fo::as_flag) || !w.c.flag) continue;
+    const std::string flag = w.option->flag() + "='" + w.c.text + "'";
+    const Result as_flag = run("run " + plain + " " + flag + " -o " + dir + "/out.json");
+    if (ok) {
+      EXPECT_NE(as_flag.code, 2) << flag << ": " << as_flag.out;
+    } else {
+      EXPECT_EQ(as_flag.code, 2) << flag << ": " << as_flag.out;
+      EXPECT_NE(as_flag.out.find("option " + w.option->flag() + ": " + rejected.at(w.file)), std::string::npos)
+          << flag << ": " << as_flag.out;
+    }
+  }
+  fs::remove_all(dir);
+}
+
+TEST(OptionAgreement, RenderFlagsAreTheTablesOptions) {
+  const std::string help = run("run --help").out;
+  for (const fo::OptionSpec* o : fo::block_options(fo::Block::render)) {
+    EXPECT_EQ(help.find(o->flag() + " ") != std::string::npos, o->allowed(fo::as_flag)) << o->name << help;
+  }
+  // A plan writes at most a still: only its size.
+  const std::string plan_help = run("plan --help").out;
+  EXPECT_NE(plan_help.find("--width "), std::string::npos) << plan_help;
+  EXPECT_NE(plan_help.find("--height "), std::string::npos) << plan_help;
+  EXPECT_EQ(plan_help.find("--fps "), std::string::npos) << plan_help;
+  EXPECT_EQ(plan_help.find("--every "), std::string::npos) << plan_help;
+}
+
+TEST(OptionAgreement, MethodChoicesAreThePlanners) {
+  const fo::OptionSpec* method = fo::find_option(fo::Block::planner, "method");
+  ASSERT_NE(method, nullptr);
+  ASSERT_EQ(method->kind, fo::Kind::choice);
+  // Every planner `freeway methods` lists is a choice, and every choice is listed when built.
+  const std::string listing = run("methods").out;
+  std::istringstream lines(listing);
+  std::string line;
+  std::size_t listed = 0;
+  while (std::getline(lines, line)) {
+    if (line.empty() || line[0] == ' ') continue;
+    const std::string name = line.substr(0, line.find(" - "));
+    ++listed;
+    EXPECT_NE(std::find(method->choices.begin(), method->choices.end(), name), method->choices.end()) << name;
+  }
+  for (const std::string& c : method->choices) {
+    if (c.rfind("ompl-", 0) != 0) {
+      EXPECT_TRUE(method_built(c)) << c;
+    }
+  }
+  if (method_built("ompl-rrtconnect")) {
+    EXPECT_EQ(listed, method->choices.size()) << listing;
+  }
+  // Every method an option names is a choice.
+  for (const fo::OptionSpec* o : fo::block_options(fo::Block::planner)) {
+    for (const std::string& m : o->methods) {
+      const bool known = m.back() == '*'
+                             ? std::any_of(method->choices.begin(), method->choices.end(),
+                                           [&](const std::string& c) { return fo::takes(*o, c); })
+                             : std::find(method->choices.begin(), method->choices.end(), m) != method->choices.end();
+      EXPECT_TRUE(known) << o->name << ": " << m;
+    }
+  }
+}
+
+// The sim and the renderer use the table's constant defaults: a run whose file writes every
+// constant-default sim option with its declared value equals the run that leaves them out,
+// and so do the stills of a plan with and without the render defaults written out.
+TEST(OptionAgreement, SimAndRenderUseTheDeclaredDefaults) {
+  const std::string dir = temp_dir() + "/defaults";
+  fs::create_directories(dir);
+  json bare = base_scenario();
+  bare["sim"] = {{"time_limit", 1.0}};
+  json full = bare;
+  std::size_t written = 0;
+  for (const fo::Block b : {fo::Block::sim, fo::Block::render}) {
+    for (const fo::OptionSpec* o : fo::block_options(b)) {
+      if (!o->default_value) continue;
+      const freeway::ParamValue& v = *o->default_value;
+      json j = std::holds_alternative<bool>(v)     ? json(std::get<bool>(v))
+               : std::holds_alternative<double>(v) ? json(std::get<double>(v))
+                                                   : json(std::get<std::string>(v));
+      full[std::string(fo::to_string(b))][o->name] = j;
+      ++written;
+    }
+  }
+  EXPECT_GE(written, 10u);
+  std::ofstream(dir + "/bare.json") << bare.dump(2);
+  std::ofstream(dir + "/full.json") << full.dump(2);
+  const Result a = run("run " + dir + "/bare.json -o " + dir + "/bare-run.json --still " + dir + "/bare.png");
+  const Result b = run("run " + dir + "/full.json -o " + dir + "/full-run.json --still " + dir + "/full.png");
+  ASSERT_NE(a.code, 2) << a.out;
+  ASSERT_NE(b.code, 2) << b.out;
+  json ra = json::parse(std::ifstream(dir + "/bare-run.json"));
+  json rb = json::parse(std::ifstream(dir + "/full-run.json"));
+  ra["plan"].erase("stats");  // wall-clock times
+  rb["plan"].erase("stats");
+  EXPECT_EQ(ra.at("sim"), rb.at("sim"));
+  EXPECT_EQ(ra.at("plan"), rb.at("plan"));
+  EXPECT_EQ(ra.at("verdict"), rb.at("verdict"));
+  EXPECT_EQ(ra.at("sim").at("dt"), json(fo::default_number(fo::Block::sim, "dt")));
+  EXPECT_EQ(ra.at("sim").at("control"), json(fo::default_string(fo::Block::sim, "control")));
+  EXPECT_EQ(ra.at("sim").at("disturbance"), json(fo::default_string(fo::Block::sim, "disturbance")));
+  auto bytes = [](const std::string& f) {
+    std::ifstream in(f, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  if (fs::exists(dir + "/bare.png") || fs::exists(dir + "/full.png")) {
+    EXPECT_EQ(bytes(dir + "/bare.png"), bytes(dir + "/full.png"));
   }
   fs::remove_all(dir);
 }

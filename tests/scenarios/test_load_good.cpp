@@ -93,7 +93,7 @@ TEST_F(FullScenario, MapPathIsResolvedAgainstTheScenarioFolder) {
 TEST_F(FullScenario, PlannerSimRenderOptions) {
   const ParamMap& p = s().planner;
   EXPECT_EQ(p.size(), 6u);
-  EXPECT_EQ(std::get<std::string>(p.at("method")), "visibility");
+  EXPECT_EQ(std::get<std::string>(p.at("method")), "cso");
   EXPECT_EQ(std::get<std::string>(p.at("search")), "astar");
   EXPECT_EQ(std::get<double>(p.at("margin")), 0.05);
   EXPECT_EQ(std::get<double>(p.at("alternatives")), 2.0);  // integers are stored as numbers

@@ -20,7 +20,7 @@ enum class Block { planner, sim, render };
 std::string_view to_string(Block b);
 
 /// integer: a whole number (stored as a double); choice: one of `choices` (a string);
-/// string: any string.
+/// string: any string. The planner option `method` is a choice of every planner name.
 enum class Kind { number, integer, boolean, choice, string };
 /// "number", "integer", "boolean", "string" (choice and string), as in JSON Schema.
 std::string_view json_type(Kind k);
@@ -28,8 +28,10 @@ std::string_view json_type(Kind k);
 /// Where an option may be written (bits of OptionSpec::places).
 enum Place : unsigned {
   in_scenario = 1u,  ///< the scenario file's block
-  as_flag = 2u,      ///< a `plan`/`run` command-line flag: `--` + name with '_' -> '-'
-  in_sweep = 4u,     ///< a sweep file (planner entries; the sweep's sim block; output width/height/fps)
+  /// a `plan`/`run` command-line flag: `--` + name with '_' -> '-' (planner options; the
+  /// render options `run` takes for its pictures, `plan` only those of a still's size)
+  as_flag = 2u,
+  in_sweep = 4u,  ///< a sweep file (planner entries; the sweep's sim block; output width/height/fps)
 };
 
 /// One end of a range: the value and whether it is allowed itself.
@@ -73,6 +75,13 @@ const OptionSpec* find_option(Block block, std::string_view name);
 std::vector<const OptionSpec*> block_options(Block block);
 /// The names of the options of one block, in table order.
 std::vector<std::string> block_option_names(Block block);
+
+/// The declared default of an option with a constant default (std::logic_error when the
+/// option is unknown, has no constant default or is of another kind). The sim and the
+/// renderer read their defaults here.
+double default_number(Block block, std::string_view name);
+bool default_bool(Block block, std::string_view name);
+std::string default_string(Block block, std::string_view name);
 
 /// Whether planner `method` takes planner option `spec`.
 bool takes(const OptionSpec& spec, std::string_view method);
