@@ -73,6 +73,18 @@ render::RenderOptions render_options(const Scenario& s, const VisualOutputs& v) 
   return o;
 }
 
+/// Video frames per simulated second: the command's, else the scenario's render.fps, else the declared default.
+double frames_per_second(const Scenario& s, const VisualOutputs& v) {
+  return v.fps > 0 ? v.fps : param_number(s.render, "fps", opts::default_number(opts::Block::render, "fps"));
+}
+
+/// Every how many video frames one is kept as a PNG, chosen the same way.
+int png_every(const Scenario& s, const VisualOutputs& v) {
+  return v.every > 0
+             ? v.every
+             : static_cast<int>(param_number(s.render, "every", opts::default_number(opts::Block::render, "every")));
+}
+
 }  // namespace
 
 namespace detail {
@@ -126,18 +138,19 @@ void draw_pictures(const Scenario& s, const Plan& plan, const sim::Execution* e,
   if (!v.video.empty()) {
     try {
       render::VideoOptions vo;
-      vo.fps = v.fps;
+      vo.fps = frames_per_second(s, v);
       video.emplace(v.video, renderer->width(), renderer->height(), vo);
     } catch (const std::exception& ex) {
       problem(PictureProblem::video_open, ex.what());
     }
   }
   if (!video && v.frames_dir.empty()) return;
-  const auto schedule = render::frame_schedule(e->trajectory.size(), e->dt, v.fps);
+  const auto schedule = render::frame_schedule(e->trajectory.size(), e->dt, frames_per_second(s, v));
+  const int every = png_every(s, v);
   render::Image image;
   std::size_t written = 0;
   for (const render::FrameSample& fs : schedule) {
-    const bool want_png = !v.frames_dir.empty() && fs.frame % std::max(1, v.every) == 0;
+    const bool want_png = !v.frames_dir.empty() && fs.frame % std::max(1, every) == 0;
     if (!video && !want_png) continue;
     const auto& sample = e->trajectory[fs.sample];
     render::FrameLayers layers = base;

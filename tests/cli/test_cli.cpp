@@ -9,24 +9,12 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "support_cli.hpp"
+
 namespace {
 
-struct Result {
-  int code = -1;
-  std::string out;  // stdout and stderr, in order
-};
-
-Result run(const std::string& args) {
-  Result r;
-  const std::string cmd = std::string(FREEWAY_BINARY) + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::array<char, 4096> buf;
-  std::size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
-  int status = pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+using freeway::testing::Result;
+using freeway::testing::run;
 
 std::string scenario(const std::string& name) {
   return std::string(FREEWAY_SCENARIO_DIR) + "/" + name + ".json";
@@ -254,4 +242,39 @@ TEST(Cli, MissingFfmpegIsReportedAndTheRunRecordIsStillWritten) {
   EXPECT_THAT(text, HasSubstr("no video written"));
   ASSERT_TRUE(std::filesystem::exists(out));
   EXPECT_EQ(read_json(out)["verdict"], "pass");
+}
+
+namespace {
+
+/// PNG frames `freeway run` writes for open-space with the given render block and flags.
+std::size_t frames_written(const std::string& tag, const nlohmann::json& render_block, const std::string& flags) {
+  nlohmann::json s;
+  std::ifstream(scenario("open-space")) >> s;
+  if (!render_block.is_null()) s["render"] = render_block;
+  const std::string file = temp_file("frames-" + tag + ".json");
+  std::ofstream(file) << s.dump();
+  const std::filesystem::path dir = temp_file("frames-" + tag);
+  std::filesystem::remove_all(dir);
+  Result r = run("run " + file + " --width 64 --height 48 --frames " + dir.string() + " " + flags + " -o /dev/null");
+  EXPECT_EQ(r.code, 0) << r.out;
+  std::size_t n = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) n += e.path().extension() == ".png";
+  std::filesystem::remove_all(dir);
+  std::filesystem::remove(file);
+  return n;
+}
+
+}  // namespace
+
+TEST(Cli, RunTakesFramesPerSecondAndEveryFromTheScenarioUnlessFlagsSayOtherwise) {
+  const std::size_t from_file = frames_written("file", {{"fps", 2}, {"every", 2}}, "");
+  const std::size_t from_flags = frames_written("flags", nullptr, "--fps 2 --every 2");
+  EXPECT_GT(from_file, 1u);
+  EXPECT_EQ(from_file, from_flags);
+  // every: the file's 1 keeps about twice as many of the same 2 frames per second.
+  const std::size_t every_one = frames_written("every1", {{"fps", 2}, {"every", 1}}, "");
+  EXPECT_GE(every_one, 2 * from_file - 1);
+  EXPECT_LE(every_one, 2 * from_file);
+  // The flags win over the file.
+  EXPECT_EQ(frames_written("both", {{"fps", 30}, {"every", 7}}, "--fps 2 --every 2"), from_file);
 }

@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "freeway/core/options.hpp"
+#include "support_cli.hpp"
 
 namespace {
 
@@ -30,22 +31,8 @@ namespace fs = std::filesystem;
 namespace fo = freeway::opts;
 using nlohmann::json;
 
-struct Result {
-  int code = -1;
-  std::string out;  // stdout and stderr, in order
-};
-
-Result run(const std::string& args) {
-  Result r;
-  const std::string cmd = std::string(FREEWAY_BINARY) + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::array<char, 4096> buf;
-  std::size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
-  int status = pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+using freeway::testing::Result;
+using freeway::testing::run;
 
 /// One value to try: as JSON (in the file) and as text (on the command line).
 struct Case {

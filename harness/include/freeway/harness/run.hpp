@@ -16,9 +16,9 @@ namespace freeway::harness {
 /// Pictures of a run or a plan; empty strings switch an output off.
 struct VisualOutputs {
   std::string frames_dir;  ///< PNG frames (created when missing)
-  int every = 1;           ///< keep every N-th video frame as a PNG
+  int every = 0;           ///< keep every N-th video frame as a PNG; 0: the scenario's render.every, else 1
   std::string video;       ///< mp4 path
-  double fps = 30.0;       ///< frames per simulated second
+  double fps = 0;          ///< frames per simulated second; 0: the scenario's render.fps, else 30
   std::string still;       ///< one PNG with every layer and the whole trajectory
   int width = 0;           ///< pixels; 0: the scenario's render.width, else 1280
   int height = 0;          ///< pixels; 0: the scenario's render.height, else 720
