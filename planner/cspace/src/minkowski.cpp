@@ -214,7 +214,7 @@ std::vector<Polygon> minkowski_sum(const Polygon& a, const Polygon& b) {
   }
   const bool ca = is_convex(na), cb = is_convex(nb);
   if (ca && cb) return {minkowski_sum_convex(na, nb)};
-  // Chosen by measurement (docs/performance.md): with Clipper's union run as a tree
+  // Chosen by measurement (docs/decisions.md): with Clipper's union run as a tree
   // over small spatially coherent batches, the union of pairwise convex sums is as fast
   // as the reduced convolution for two 200-vertex stars (about 160 ms each) and faster
   // for smaller or convex operands (200 x 8: 1 ms against 7 ms), and needs no hole

@@ -30,7 +30,7 @@ std::vector<Polygon> minkowski_sum_pieces(const std::vector<Polygon>& a_pieces, 
 /// A ⊕ B of two simple polygons (any orientation, convex or not), as oriented rings.
 /// Two convex operands use minkowski_sum_convex; otherwise both are decomposed into
 /// convex pieces and the pairwise sums united (minkowski_sum_pieces), chosen over the
-/// reduced convolution by measurement (docs/performance.md).
+/// reduced convolution by measurement (docs/decisions.md).
 std::vector<Polygon> minkowski_sum(const Polygon& a, const Polygon& b);
 
 /// A ⊕ B of two simple polygons by the reduced convolution: the edge-at-convex-vertex

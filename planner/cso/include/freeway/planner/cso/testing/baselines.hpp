@@ -24,7 +24,7 @@ AdjacencyGraph naive_graph(const VisibilityRoadmap& roadmap);
 CsoQueryResult query_all_connections(const CsoSpace& space, Vec2 start, Vec2 goal, SearchAlgorithm algorithm);
 
 /// Rotation points besides Se2Options' (measured to add nothing on the bundled scenarios
-/// and the narrowed piano movers, docs/performance.md, bench/bench_se2_points.cpp).
+/// and the narrowed piano movers, docs/decisions.md, bench/bench_se2_points.cpp).
 struct Se2ExtraPoints {
   /// Every slice's roadmap nodes pushed off the C-obstacle boundary along the outward
   /// bisector by these fractions of the robot radius.
