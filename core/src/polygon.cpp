@@ -172,14 +172,14 @@ std::vector<Vec2> convex_hull_points(std::vector<Vec2> pts) {
   return h;
 }
 
-Polygon normalize(const Polygon& p) {
+std::vector<Vec2> clean_ring(const std::vector<Vec2>& ring) {
   // Single pass with a stack: a vertex equal to the top is skipped; while the top two
   // and the new vertex are collinear (straight continuation or a spike doubling back)
   // the top is dropped. Then the seam between the end and the start is repaired the
   // same way until stable.
   std::vector<Vec2> s;
-  s.reserve(p.size());
-  for (const Vec2& v : p.vertices) {
+  s.reserve(ring.size());
+  for (const Vec2& v : ring) {
     if (!s.empty() && s.back() == v) continue;
     while (s.size() >= 2 && orient2d(s[s.size() - 2], s.back(), v) == 0) s.pop_back();
     if (!s.empty() && s.back() == v) continue;
@@ -200,8 +200,12 @@ Polygon normalize(const Polygon& p) {
       changed = true;
     }
   }
+  return {s.begin() + static_cast<std::ptrdiff_t>(lo), s.end()};
+}
+
+Polygon normalize(const Polygon& p) {
   Polygon out;
-  out.vertices.assign(s.begin() + static_cast<std::ptrdiff_t>(lo), s.end());
+  out.vertices = clean_ring(p.vertices);
   const std::size_t n = out.size();
   if (n < 3) return out;
   // Orientation from the lexicographically smallest vertex: it is a strictly convex

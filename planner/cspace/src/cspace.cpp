@@ -33,35 +33,6 @@ struct IntPointHash {
   }
 };
 
-/// Removes repeated and collinear (straight or spike) vertices of a closed ring, keeping
-/// its orientation; may leave fewer than 3 vertices for a degenerate ring.
-std::vector<Vec2> clean_ring(const std::vector<Vec2>& in) {
-  std::vector<Vec2> s;
-  s.reserve(in.size());
-  for (const Vec2& v : in) {
-    if (!s.empty() && s.back() == v) continue;
-    while (s.size() >= 2 && orient2d(s[s.size() - 2], s.back(), v) == 0) s.pop_back();
-    if (!s.empty() && s.back() == v) continue;
-    s.push_back(v);
-  }
-  std::size_t lo = 0;
-  for (bool changed = true; changed;) {
-    changed = false;
-    const std::size_t m = s.size() - lo;
-    if (m >= 2 && s.back() == s[lo]) {
-      s.pop_back();
-      changed = true;
-    } else if (m >= 3 && orient2d(s[s.size() - 2], s.back(), s[lo]) == 0) {
-      s.pop_back();
-      changed = true;
-    } else if (m >= 3 && orient2d(s.back(), s[lo], s[lo + 1]) == 0) {
-      ++lo;
-      changed = true;
-    }
-  }
-  return {s.begin() + static_cast<std::ptrdiff_t>(lo), s.end()};
-}
-
 inline bool lex_less(Vec2 p, Vec2 q) {
   return p.x < q.x || (p.x == q.x && p.y < q.y);
 }

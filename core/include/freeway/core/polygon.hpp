@@ -37,6 +37,10 @@ Box bounding_box(const std::vector<Vec2>& points);
 /// 1 or 2 points for degenerate input (all points equal or collinear: the two extremes).
 std::vector<Vec2> convex_hull_points(std::vector<Vec2> points);
 
+/// The closed ring without repeated and collinear (straight or spike) vertices, seam
+/// included, in its own orientation; fewer than 3 vertices for a degenerate ring.
+std::vector<Vec2> clean_ring(const std::vector<Vec2>& ring);
+
 /// Removes repeated vertices and vertices collinear with their neighbours (exact test),
 /// then orders counter-clockwise. The result may have fewer than 3 vertices when the
 /// input is degenerate.
