@@ -17,6 +17,7 @@
 #endif
 
 #include "freeway/planner/budget.hpp"
+#include "freeway/planner/search/astar_core.hpp"
 #include "roadmap_index.hpp"
 #include "roadmap_segment.hpp"
 #include "roadmap_sweep.hpp"
@@ -101,6 +102,120 @@ inline RoadmapIndex::QueryBuffers& RoadmapIndex::buffers() const {
   return *slot->buffers;
 }
 
+/// The A* core's policy for one round of RoadmapIndex::shortest_round: nodes are roadmap
+/// nodes (ids below n + 1), the start's candidate connections and the goal's entries are
+/// own entries (see shortest_round), and the heuristic is the landmark bound.
+struct RoundPolicy {
+  static constexpr bool kHeuristic = true;  // without astar, heuristic() is 0: Dijkstra's order
+  static constexpr bool kPruneUnreachable = true;
+  static constexpr bool kSpecialEntries = true;
+
+  const RoadmapIndex& ix;
+  RoadmapIndex::QueryBuffers& b;
+  SearchWorkspace& ws;
+  Vec2 s, g;
+  bool astar;
+  std::uint32_t stamp, start_base, goal_base;
+  const double* to_goal;  // kLandmarks entries: d(L, goal), see shortest_round
+  RoadmapPath& out;
+
+  std::size_t node_count() const { return start_base; }
+  bool is_goal(std::size_t) const { return false; }
+
+  /// The larger of the straight-line distance and the landmark bounds (see
+  /// shortest_round), once per node and round; infinite when u reaches no goal candidate.
+  double heuristic(std::size_t v) {
+    if (!astar) return 0.0;
+    const auto u = static_cast<std::uint32_t>(v);
+    if (b.h_stamp[u] != stamp) {
+      b.h_stamp[u] = stamp;
+      // sqrt of the rounded square: within an ulp of the distance, cheaper than hypot.
+      const double straight = std::sqrt(norm2(ix.verts[ix.node_vertex[u]] - g)) * (1.0 - 0x1p-50);
+      const double best =
+          std::max(straight, max_difference(to_goal, ix.landmark_dist.data() + std::size_t{u} * kLandmarks));
+      b.h[u] = best >= std::numeric_limits<double>::max() ? kInf : best;
+    }
+    return b.h[u];
+  }
+
+  bool verified(Vec2 p, std::uint32_t w) {
+    const std::uint32_t vw = ix.node_vertex[w];
+    const Vec2 q = ix.verts[vw];
+    return p == q || ix.segment_free(p, q, false, true, b.segment, kNoVertex, vw);
+  }
+
+  /// A start candidate: checked exactly when it comes off the open list, then expanded as
+  /// a node entered from the start. A goal entry: its connection checked, the path read off.
+  std::size_t special(std::size_t id) {
+    if (id < goal_base) {
+      const auto w = static_cast<std::uint32_t>(id - start_base);
+      const double c = b.start_len[w];
+      SearchWorkspace::NodeState& sw = ws.touch(w);
+      if (ws.closed(w) || !(c < sw.g)) return kAStarSkip;
+      if (!verified(s, w)) return kAStarSkip;
+      out.connections.emplace_back(s, ix.verts[ix.node_vertex[w]]);
+      sw.g = c;
+      sw.parent = SearchWorkspace::none;  // the start
+      return w;
+    }
+    const auto u = static_cast<std::uint32_t>(id - goal_base);
+    if (!verified(g, u)) return kAStarSkip;
+    out.connections.emplace_back(g, ix.verts[ix.node_vertex[u]]);
+    out.found = true;
+    out.length = ws.state(u).g + b.goal_len[u];
+    std::vector<Vec2>& pts = out.points;
+    pts.assign(1, g);
+    for (std::uint32_t v = u;; v = ws.state(v).parent) {
+      const Vec2 q = ix.verts[ix.node_vertex[v]];
+      if (!(pts.back() == q)) pts.push_back(q);
+      if (ws.state(v).parent == SearchWorkspace::none) break;
+    }
+    if (!(pts.back() == s)) pts.push_back(s);
+    std::reverse(pts.begin(), pts.end());
+    return kAStarStop;
+  }
+
+  /// A shortest path turns only around a region corner at its bend, which lies on the
+  /// inner side of the turn for both segments (else the bend could be cut short, through
+  /// free space): arcs turning the other way are skipped. Straight continuations are
+  /// kept, and so is everything at a node whose corners lie on both sides. An arc whose
+  /// corners lie on the other side of it than of the incoming segment (side == -inner)
+  /// never continues a shortest path: it turns away from the corners, or goes straight
+  /// back (a straight continuation has the incoming segment's side), so only the arcs
+  /// of turn_arcs are looked at. Then the goal entry through u, when u is a goal candidate.
+  template <class Relax>
+  void expand(std::size_t node, double gu, Relax&& relax) {
+    const auto u = static_cast<std::uint32_t>(node);
+    const std::uint32_t parent = ws.state(u).parent;
+    const Vec2 up = ix.verts[ix.node_vertex[u]];
+    const Vec2 from = parent == SearchWorkspace::none ? s : ix.verts[ix.node_vertex[parent]];
+    const int inner = from == up ? 0 : ix.corner_side(ix.node_vertex[u], from, up);
+    const Vec2 in = up - from;
+    using Arc = RoadmapIndex::Arc;
+    const Arc* first = ix.arcs.data() + ix.arc_begin[u];
+    const Arc* last = ix.arcs.data() + ix.arc_begin[u + 1];
+    if (inner != 0) {
+      const int t = inner > 0 ? 0 : 1;
+      first = ix.turn_arcs[t].data() + ix.turn_begin[t][u];
+      last = ix.turn_arcs[t].data() + ix.turn_begin[t][u + 1];
+    }
+    for (const Arc* ap = first; ap != last; ++ap) {
+      const Arc& a = *ap;
+      if (inner != 0 && a.side != 0) {
+        // a.side == inner. The turn's sign where the rounded cross product is clear by
+        // far more than its error; a turn not clear counts as straight (the arc is kept).
+        const Vec2 out_dir = a.at - up;
+        const double l = in.x * out_dir.y, r = in.y * out_dir.x;
+        const double margin = 1e-12 * (std::fabs(l) + std::fabs(r));
+        const int turn = l - r > margin ? 1 : (r - l > margin ? -1 : 0);
+        if (turn != 0 && turn != inner) continue;
+      }
+      relax(a.to, a.weight);
+    }
+    if (b.goal_stamp[u] == stamp) ws.push(gu + b.goal_len[u], 0.0f, goal_base + u);
+  }
+};
+
 /// One bounded round of a point-to-point shortest path (see
 /// VisibilityRoadmap::shortest_path): the start's and goal's tangent candidates w with
 /// |s w| + |w g| <= bound from their sweeps, then A* (Dijkstra without the heuristic) in which a
@@ -138,11 +253,6 @@ inline void RoadmapIndex::shortest_round(Vec2 s, Vec2 g, bool astar, double boun
   };
   collect(s, g, b.sweep, b.start_len, b.start_stamp, &start_nodes);
   collect(g, s, b.goal_sweep, b.goal_len, b.goal_stamp, &goal_nodes);
-  auto verified = [&](Vec2 p, std::uint32_t w) {
-    const std::uint32_t vw = node_vertex[w];
-    const Vec2 q = verts[vw];
-    return p == q || segment_free(p, q, false, true, b.segment, kNoVertex, vw);
-  };
 
   SearchWorkspace& ws = b.search;
   ws.begin(n + 1);
@@ -172,111 +282,14 @@ inline void RoadmapIndex::shortest_round(Vec2 s, Vec2 g, bool astar, double boun
       }
     }
   }
-  auto h = [&](std::uint32_t u) {
-    if (!astar) return 0.0;
-    if (b.h_stamp[u] != stamp) {
-      b.h_stamp[u] = stamp;
-      // sqrt of the rounded square: within an ulp of the distance, cheaper than hypot.
-      const double straight = std::sqrt(norm2(verts[node_vertex[u]] - g)) * (1.0 - 0x1p-50);
-      const double best =
-          std::max(straight, max_difference(to_goal.data(), landmark_dist.data() + std::size_t{u} * kLandmarks));
-      b.h[u] = best >= std::numeric_limits<double>::max() ? kInf : best;
-    }
-    return b.h[u];
-  };
+  RoundPolicy policy{*this, b, ws, s, g, astar, stamp, start_base, goal_base, to_goal.data(), out};
   for (const std::uint32_t w : start_nodes) {
-    const double hw = h(w);
+    const double hw = policy.heuristic(w);
     if (hw == kInf) continue;
     ws.push(b.start_len[w] + hw, static_cast<float>(hw), start_base + w);
   }
-  std::size_t expanded = 1;  // the start
-  // A shortest path turns only around a region corner at its bend, which lies on the
-  // inner side of the turn for both segments (else the bend could be cut short, through
-  // free space): arcs turning the other way are skipped. Straight continuations are
-  // kept, and so is everything at a node whose corners lie on both sides. An arc whose
-  // corners lie on the other side of it than of the incoming segment (side == -inner)
-  // never continues a shortest path: it turns away from the corners, or goes straight
-  // back (a straight continuation has the incoming segment's side), so only the arcs
-  // of turn_arcs are looked at.
-  auto expand = [&](std::uint32_t u) {
-    ++expanded;
-    check_budget();
-    const double gu = ws.state(u).g;
-    const std::uint32_t parent = ws.state(u).parent;
-    const Vec2 up = verts[node_vertex[u]];
-    const Vec2 from = parent == SearchWorkspace::none ? s : verts[node_vertex[parent]];
-    const int inner = from == up ? 0 : corner_side(node_vertex[u], from, up);
-    const Vec2 in = up - from;
-    const Arc* first = arcs.data() + arc_begin[u];
-    const Arc* last = arcs.data() + arc_begin[u + 1];
-    if (inner != 0) {
-      const int t = inner > 0 ? 0 : 1;
-      first = turn_arcs[t].data() + turn_begin[t][u];
-      last = turn_arcs[t].data() + turn_begin[t][u + 1];
-    }
-    for (const Arc* ap = first; ap != last; ++ap) {
-      const Arc& a = *ap;
-      if (inner != 0 && a.side != 0) {
-        // a.side == inner. The turn's sign where the rounded cross product is clear by
-        // far more than its error; a turn not clear counts as straight (the arc is kept).
-        const Vec2 out_dir = a.at - up;
-        const double l = in.x * out_dir.y, r = in.y * out_dir.x;
-        const double margin = 1e-12 * (std::fabs(l) + std::fabs(r));
-        const int turn = l - r > margin ? 1 : (r - l > margin ? -1 : 0);
-        if (turn != 0 && turn != inner) continue;
-      }
-      const double gv = gu + a.weight;
-      SearchWorkspace::NodeState& sv = ws.touch(a.to);
-      if (!(gv < sv.g)) continue;
-      if (ws.closed(a.to)) {
-        if (!(gv < sv.g - search_detail::kReopenTolerance * sv.g)) continue;
-        ws.reopen(a.to);
-      }
-      sv.g = gv;
-      sv.parent = u;
-      const double hv = h(a.to);
-      if (hv == kInf) continue;
-      ws.push(gv + hv, static_cast<float>(hv), a.to);
-    }
-    if (b.goal_stamp[u] == stamp) ws.push(gu + b.goal_len[u], 0.0f, goal_base + u);
-  };
-  while (!ws.heap_empty()) {
-    const auto id = static_cast<std::uint32_t>(ws.pop().node());
-    if (id < start_base) {
-      if (ws.closed(id)) continue;
-      ws.close(id);
-      expand(id);
-    } else if (id < goal_base) {
-      const std::uint32_t w = id - start_base;
-      const double c = b.start_len[w];
-      SearchWorkspace::NodeState& sw = ws.touch(w);
-      if (ws.closed(w) || !(c < sw.g)) continue;
-      if (!verified(s, w)) continue;
-      out.connections.emplace_back(s, verts[node_vertex[w]]);
-      sw.g = c;
-      sw.parent = SearchWorkspace::none;  // the start
-      ws.close(w);
-      expand(w);
-    } else {
-      const std::uint32_t u = id - goal_base;
-      if (!verified(g, u)) continue;
-      out.connections.emplace_back(g, verts[node_vertex[u]]);
-      out.found = true;
-      out.length = ws.state(u).g + b.goal_len[u];
-      std::vector<Vec2>& pts = out.points;
-      pts.assign(1, g);
-      for (std::uint32_t v = u;; v = ws.state(v).parent) {
-        const Vec2 q = verts[node_vertex[v]];
-        if (!(pts.back() == q)) pts.push_back(q);
-        if (ws.state(v).parent == SearchWorkspace::none) break;
-      }
-      if (!(pts.back() == s)) pts.push_back(s);
-      std::reverse(pts.begin(), pts.end());
-      ++expanded;  // the goal
-      break;
-    }
-  }
-  out.expanded += expanded;
+  const AStarRun run = astar_core(ws, policy);
+  out.expanded += 1 + run.expanded + (run.found ? 1 : 0);  // the start, the nodes, the goal
 }
 
 inline void RoadmapIndex::shortest_path(Vec2 s, Vec2 g, bool astar, RoadmapPath& out) const {

@@ -182,9 +182,8 @@ namespace {
 /// along either of their components stops; a diagonal move has no forced neighbours when
 /// corners may not be cut. A jump point reached by a straight move keeps that direction
 /// plus its forced sides and the diagonals towards them, one reached diagonally keeps the
-/// diagonal and its two components, and the start keeps every allowed move. The open
-/// list, its order (f, h, id), lazy deletion and reopening are those of the search
-/// family's A* (search_impl.hpp).
+/// diagonal and its two components, and the start keeps every allowed move. The search is
+/// the A* core (astar_core.hpp) with this class as its policy.
 class JumpPointSearch {
  public:
   static constexpr std::size_t kNone = std::numeric_limits<std::size_t>::max();
@@ -197,44 +196,36 @@ class JumpPointSearch {
     }
   }
 
-  SearchResult run(std::size_t start, SearchWorkspace& ws) const {
+  /// The A* core's policy (astar_core.hpp): successors are the jump points.
+  static constexpr bool kHeuristic = true;
+  static constexpr bool kPruneUnreachable = false;
+  static constexpr bool kSpecialEntries = false;
+  double heuristic(std::size_t v) const { return graph_.heuristic(v, goal_); }
+  bool is_goal(std::size_t u) const { return u == goal_; }
+  template <class Relax>
+  void expand(std::size_t u, double, Relax&& relax) const {
+    const std::uint32_t parent = ws_->state(u).parent;
+    unsigned successors = this->successors(u, parent == SearchWorkspace::none ? -1 : direction(parent, u));
+    while (successors != 0) {
+      const int d = __builtin_ctz(successors);
+      successors &= successors - 1;
+      std::size_t steps = 0;
+      const std::size_t v = (d % 2 == 0) ? straight(u, d, steps) : diagonal(u, d, steps);
+      if (v == kNone) continue;
+      relax(v, static_cast<double>(steps) * weight_[d]);
+    }
+  }
+
+  SearchResult run(std::size_t start, SearchWorkspace& ws) {
     SearchResult r;
     ws.begin(graph_.node_count());
     ws.touch(start).g = 0.0;
     const double h0 = graph_.heuristic(start, goal_);
     ws.push(h0, static_cast<float>(h0), start);
-    while (!ws.heap_empty()) {
-      const std::size_t u = ws.pop().node();
-      if (ws.closed(u)) continue;
-      ws.close(u);
-      ++r.expanded;
-      check_budget();
-      if (u == goal_) {
-        reconstruct(ws, start, r);
-        return r;
-      }
-      const std::uint32_t parent = ws.state(u).parent;
-      unsigned successors = this->successors(u, parent == SearchWorkspace::none ? -1 : direction(parent, u));
-      const double gu = ws.state(u).g;
-      while (successors != 0) {
-        const int d = __builtin_ctz(successors);
-        successors &= successors - 1;
-        std::size_t steps = 0;
-        const std::size_t v = (d % 2 == 0) ? straight(u, d, steps) : diagonal(u, d, steps);
-        if (v == kNone) continue;
-        const double gv = gu + static_cast<double>(steps) * weight_[d];
-        SearchWorkspace::NodeState& sv = ws.touch(v);
-        if (!(gv < sv.g)) continue;
-        if (ws.closed(v)) {
-          if (!(gv < sv.g - search_detail::kReopenTolerance * sv.g)) continue;
-          ws.reopen(v);
-        }
-        sv.g = gv;
-        sv.parent = static_cast<std::uint32_t>(u);
-        const double h = graph_.heuristic(v, goal_);
-        ws.push(gv + h, static_cast<float>(h), v);
-      }
-    }
+    ws_ = &ws;
+    const AStarRun run = astar_core(ws, *this);
+    r.expanded = run.expanded;
+    if (run.found) reconstruct(ws, start, r);
     return r;
   }
 
@@ -317,6 +308,7 @@ class JumpPointSearch {
 
   const GridGraph& graph_;
   std::size_t goal_;
+  const SearchWorkspace* ws_ = nullptr;  // the workspace of the search running
   std::array<std::ptrdiff_t, 8> offset_{};
   std::array<double, 8> weight_{};
 };
