@@ -50,6 +50,7 @@ freeway_planner_module(cspace
   cspace/src/minkowski.cpp
   cspace/src/cspace.cpp
   cspace/src/voronoi.cpp
+  cspace/src/voronoi_sites.cpp
   cspace/src/clearance.cpp)
 target_link_libraries(freeway_planner_cspace PRIVATE PkgConfig::POLYCLIPPING Boost::headers)
 freeway_planner_module(cso
@@ -59,7 +60,7 @@ freeway_planner_module(cso
   cso/src/space.cpp
   cso/src/rotation_slices.cpp
   cso/src/cso_planner.cpp)
-freeway_planner_module(ep ep/src/ep_space.cpp ep/src/ep_planner.cpp)
+freeway_planner_module(ep ep/src/ep_space.cpp ep/src/ep_query.cpp ep/src/ep_planner.cpp)
 target_link_libraries(freeway_planner_ep PRIVATE PkgConfig::POLYCLIPPING Boost::headers)
 freeway_planner_module(grid grid/src/grid.cpp)
 

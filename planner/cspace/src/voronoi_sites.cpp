@@ -1,0 +1,283 @@
+// The sites of the EP graph's Voronoi diagram: the free-space boundary (the world's box
+// minus the union of the obstacles, by Clipper on an integer grid) as integer segments,
+// noded so that no two of them cross (Boost.Polygon's construction requires it).
+
+#include <algorithm>
+#include <clipper.hpp>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <stdexcept>
+#include <utility>
+#include <vector>
+
+#include "freeway/planner/cspace/voronoi.hpp"
+
+namespace freeway::planner {
+
+namespace detail {
+namespace {
+
+using I64 = long long;
+using I128 = __int128;
+
+struct IPt {
+  I64 x = 0, y = 0;
+  bool operator==(const IPt&) const = default;
+  bool operator<(const IPt& o) const { return x != o.x ? x < o.x : y < o.y; }
+};
+
+struct ISeg {
+  IPt a, b;
+};
+
+int orient(IPt a, IPt b, IPt c) {
+  const I128 v = static_cast<I128>(b.x - a.x) * (c.y - a.y) - static_cast<I128>(b.y - a.y) * (c.x - a.x);
+  return (v > 0) - (v < 0);
+}
+
+/// p on the closed segment [a, b] but not one of its ends (exact).
+bool strictly_inside(IPt a, IPt b, IPt p) {
+  if (p == a || p == b || orient(a, b, p) != 0) return false;
+  return std::min(a.x, b.x) <= p.x && p.x <= std::max(a.x, b.x) && std::min(a.y, b.y) <= p.y &&
+         p.y <= std::max(a.y, b.y);
+}
+
+/// The intersection of two properly crossing segments, rounded to the grid.
+IPt crossing_point(const ISeg& s, const ISeg& t) {
+  const long double rx = static_cast<long double>(s.b.x - s.a.x), ry = static_cast<long double>(s.b.y - s.a.y);
+  const long double qx = static_cast<long double>(t.b.x - t.a.x), qy = static_cast<long double>(t.b.y - t.a.y);
+  const long double wx = static_cast<long double>(t.a.x - s.a.x), wy = static_cast<long double>(t.a.y - s.a.y);
+  const long double den = rx * qy - ry * qx;
+  const long double u = (wx * qy - wy * qx) / den;
+  return {static_cast<I64>(std::llround(static_cast<long double>(s.a.x) + u * rx)),
+          static_cast<I64>(std::llround(static_cast<long double>(s.a.y) + u * ry))};
+}
+
+/// Makes the segments meet only at shared endpoints: a segment with another's endpoint
+/// in its interior is split there, properly crossing segments are split at their
+/// rounded crossing (and the check repeated), zero-length and duplicate segments are
+/// removed. Directions are kept. Clipper's output normally passes unchanged.
+void node_segments(std::vector<ISeg>& segs) {
+  for (int round = 0; round < 32; ++round) {
+    const std::size_t n = segs.size();
+    std::vector<std::size_t> order(n);
+    for (std::size_t i = 0; i < n; ++i) order[i] = i;
+    auto xmin = [&](std::size_t i) { return std::min(segs[i].a.x, segs[i].b.x); };
+    std::sort(order.begin(), order.end(), [&](std::size_t i, std::size_t j) { return xmin(i) < xmin(j); });
+    std::vector<std::vector<IPt>> splits;
+    auto add_split = [&](std::size_t i, IPt p) {
+      if (splits.empty()) splits.resize(n);
+      splits[i].push_back(p);
+    };
+    for (std::size_t oi = 0; oi < n; ++oi) {
+      const std::size_t i = order[oi];
+      const ISeg& s = segs[i];
+      const I64 sx1 = std::max(s.a.x, s.b.x);
+      const I64 sy0 = std::min(s.a.y, s.b.y), sy1 = std::max(s.a.y, s.b.y);
+      for (std::size_t oj = oi + 1; oj < n && xmin(order[oj]) <= sx1; ++oj) {
+        const std::size_t j = order[oj];
+        const ISeg& t = segs[j];
+        if (std::max(t.a.y, t.b.y) < sy0 || std::min(t.a.y, t.b.y) > sy1) continue;
+        const int o1 = orient(s.a, s.b, t.a), o2 = orient(s.a, s.b, t.b);
+        const int o3 = orient(t.a, t.b, s.a), o4 = orient(t.a, t.b, s.b);
+        if (o1 * o2 < 0 && o3 * o4 < 0) {
+          const IPt p = crossing_point(s, t);
+          add_split(i, p);
+          add_split(j, p);
+          continue;
+        }
+        if (strictly_inside(s.a, s.b, t.a)) add_split(i, t.a);
+        if (strictly_inside(s.a, s.b, t.b)) add_split(i, t.b);
+        if (strictly_inside(t.a, t.b, s.a)) add_split(j, s.a);
+        if (strictly_inside(t.a, t.b, s.b)) add_split(j, s.b);
+      }
+    }
+    bool changed = !splits.empty();
+    if (changed) {
+      std::vector<ISeg> out;
+      out.reserve(n + 16);
+      for (std::size_t i = 0; i < n; ++i) {
+        if (splits[i].empty()) {
+          out.push_back(segs[i]);
+          continue;
+        }
+        const ISeg s = segs[i];
+        std::vector<IPt>& pts = splits[i];
+        const long double dx = static_cast<long double>(s.b.x - s.a.x), dy = static_cast<long double>(s.b.y - s.a.y);
+        auto key = [&](IPt p) {
+          return static_cast<long double>(p.x - s.a.x) * dx + static_cast<long double>(p.y - s.a.y) * dy;
+        };
+        std::sort(pts.begin(), pts.end(), [&](IPt p, IPt q) { return key(p) < key(q); });
+        IPt prev = s.a;
+        for (const IPt& p : pts) {
+          if (!(p == prev)) out.push_back({prev, p});
+          prev = p;
+        }
+        if (!(prev == s.b)) out.push_back({prev, s.b});
+      }
+      segs = std::move(out);
+    }
+    // Zero-length and duplicate segments (either direction): keep the first.
+    std::vector<std::pair<std::pair<IPt, IPt>, std::size_t>> keys;
+    keys.reserve(segs.size());
+    for (std::size_t i = 0; i < segs.size(); ++i) {
+      if (segs[i].a == segs[i].b) {
+        changed = true;
+        continue;
+      }
+      IPt p = segs[i].a, q = segs[i].b;
+      if (q < p) std::swap(p, q);
+      keys.push_back({{p, q}, i});
+    }
+    std::sort(keys.begin(), keys.end(), [](const auto& u, const auto& v) {
+      if (!(u.first.first == v.first.first)) return u.first.first < v.first.first;
+      if (!(u.first.second == v.first.second)) return u.first.second < v.first.second;
+      return u.second < v.second;
+    });
+    std::vector<char> keep(segs.size(), 0);
+    for (std::size_t k = 0; k < keys.size(); ++k) {
+      if (k > 0 && keys[k].first.first == keys[k - 1].first.first && keys[k].first.second == keys[k - 1].first.second) {
+        changed = true;
+        continue;
+      }
+      keep[keys[k].second] = 1;
+    }
+    if (changed) {
+      std::vector<ISeg> out;
+      out.reserve(segs.size());
+      for (std::size_t i = 0; i < segs.size(); ++i)
+        if (keep[i]) out.push_back(segs[i]);
+      segs = std::move(out);
+    }
+    if (!changed) return;
+  }
+  throw std::runtime_error("EP graph: could not make the boundary segments non-crossing");
+}
+
+/// Sutherland–Hodgman clip of a polygon against a box (only used for polygons reaching
+/// far outside the world, to keep integer coordinates in Clipper's fast range).
+std::vector<Vec2> clip_to_box(const std::vector<Vec2>& poly, const Box& b) {
+  std::vector<Vec2> cur = poly;
+  for (int side = 0; side < 4 && !cur.empty(); ++side) {
+    auto inside = [&](Vec2 p) {
+      switch (side) {
+        case 0:
+          return p.x >= b.min.x;
+        case 1:
+          return p.x <= b.max.x;
+        case 2:
+          return p.y >= b.min.y;
+        default:
+          return p.y <= b.max.y;
+      }
+    };
+    auto cut = [&](Vec2 p, Vec2 q) {
+      double t = 0;
+      switch (side) {
+        case 0:
+          t = (b.min.x - p.x) / (q.x - p.x);
+          break;
+        case 1:
+          t = (b.max.x - p.x) / (q.x - p.x);
+          break;
+        case 2:
+          t = (b.min.y - p.y) / (q.y - p.y);
+          break;
+        default:
+          t = (b.max.y - p.y) / (q.y - p.y);
+          break;
+      }
+      Vec2 r = p + (q - p) * t;
+      if (side < 2)
+        r.x = side == 0 ? b.min.x : b.max.x;
+      else
+        r.y = side == 2 ? b.min.y : b.max.y;
+      return r;
+    };
+    std::vector<Vec2> out;
+    for (std::size_t i = 0; i < cur.size(); ++i) {
+      const Vec2 p = cur[i], q = cur[(i + 1) % cur.size()];
+      const bool ip = inside(p), iq = inside(q);
+      if (ip) out.push_back(p);
+      if (ip != iq) out.push_back(cut(p, q));
+    }
+    cur = std::move(out);
+  }
+  return cur;
+}
+
+}  // namespace
+
+EpSites ep_sites(const EpRegion& region) {
+  const Box& box = region.box;
+  if (!(box.width() > 0) || !(box.height() > 0) || !std::isfinite(box.width()) || !std::isfinite(box.height()))
+    throw std::invalid_argument("EP graph: the world bounds are empty");
+  EpSites out;
+  out.origin = {0.5 * (box.min.x + box.max.x), 0.5 * (box.min.y + box.max.y)};
+  const double half = 0.5 * std::max(box.width(), box.height());
+  const double limit = std::ldexp(1.0, 30);
+  int k = static_cast<int>(std::floor(std::log2(limit / half)));
+  while (half * std::ldexp(1.0, k) > limit) --k;
+  const double per_m = std::ldexp(1.0, k);
+  out.unit = std::ldexp(1.0, -k);
+  auto to_grid = [&](Vec2 p) {
+    return ClipperLib::IntPoint(static_cast<ClipperLib::cInt>(std::llround((p.x - out.origin.x) * per_m)),
+                                static_cast<ClipperLib::cInt>(std::llround((p.y - out.origin.y) * per_m)));
+  };
+
+  // Free space = box minus the union of the obstacles.
+  ClipperLib::Path frame{to_grid(box.min), to_grid({box.max.x, box.min.y}), to_grid(box.max),
+                         to_grid({box.min.x, box.max.y})};
+  const Box window{{out.origin.x - 2 * half, out.origin.y - 2 * half},
+                   {out.origin.x + 2 * half, out.origin.y + 2 * half}};
+  ClipperLib::Paths clip;
+  clip.reserve(region.obstacles.size());
+  for (const Polygon& p : region.obstacles) {
+    if (p.size() < 3) continue;
+    const Box bb = bounding_box(p);
+    if (!bb.overlaps(box)) continue;
+    const bool far = !(window.contains(bb.min) && window.contains(bb.max));
+    const std::vector<Vec2> pts = far ? clip_to_box(p.vertices, window) : p.vertices;
+    if (pts.size() < 3) continue;
+    ClipperLib::Path path;
+    path.reserve(pts.size());
+    for (const Vec2& v : pts) path.push_back(to_grid(v));
+    clip.push_back(std::move(path));
+  }
+  std::vector<ISeg> segs;
+  auto add_ring = [&](const ClipperLib::Path& ring, bool hole) {
+    if (ring.size() < 3) return;
+    const bool ccw = ClipperLib::Orientation(ring);  // true: positive area (counter-clockwise)
+    const bool reverse = (ccw == hole);              // outer rings ccw, holes cw: free on the left
+    const std::size_t n = ring.size();
+    for (std::size_t i = 0; i < n; ++i) {
+      const ClipperLib::IntPoint& p = ring[reverse ? n - 1 - i : i];
+      const ClipperLib::IntPoint& q = ring[reverse ? (2 * n - 2 - i) % n : (i + 1) % n];
+      segs.push_back({{p.X, p.Y}, {q.X, q.Y}});
+    }
+  };
+  if (clip.empty()) {
+    add_ring(frame, false);
+  } else {
+    ClipperLib::Clipper c;
+    c.StrictlySimple(true);
+    c.AddPath(frame, ClipperLib::ptSubject, true);
+    c.AddPaths(clip, ClipperLib::ptClip, true);
+    ClipperLib::PolyTree tree;
+    c.Execute(ClipperLib::ctDifference, tree, ClipperLib::pftNonZero, ClipperLib::pftNonZero);
+    for (ClipperLib::PolyNode* node = tree.GetFirst(); node; node = node->GetNext())
+      add_ring(node->Contour, node->IsHole());
+  }
+  node_segments(segs);
+  out.segments.reserve(segs.size());
+  for (const ISeg& s : segs) {
+    out.segments.push_back({static_cast<std::int32_t>(s.a.x), static_cast<std::int32_t>(s.a.y),
+                            static_cast<std::int32_t>(s.b.x), static_cast<std::int32_t>(s.b.y)});
+  }
+  return out;
+}
+
+}  // namespace detail
+
+}  // namespace freeway::planner
