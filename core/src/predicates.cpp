@@ -255,9 +255,11 @@ int exact_difference_products(double u1a, double u1b, double v1a, double v1b, do
 
 }  // namespace
 
-int orient2d_exact(Vec2 a, Vec2 b, Vec2 c, double det) {
-  // Grid coordinates, whose many collinear triples defeat the filter: det is exact.
-  if (small_integer(a) && small_integer(b) && small_integer(c)) return sign_of(det);
+namespace {
+
+/// orient2d's exact stages without the integer shortcut: exact differences and
+/// two-products when they apply, else the expansion.
+int orient2d_expansions(Vec2 a, Vec2 b, Vec2 c) {
   if (!finite(a) || !finite(b) || !finite(c)) return 0;
   if (const int s = exact_difference_products(a.x, c.x, b.y, c.y, a.y, c.y, b.x, c.x); s != 2) return s;
   // (bx - ax)(cy - ay) - (by - ay)(cx - ax), expanded; the ax*ay terms cancel.
@@ -266,8 +268,22 @@ int orient2d_exact(Vec2 a, Vec2 b, Vec2 c, double det) {
   return exact_sum_of_products(t, 6, nullptr);
 }
 
+}  // namespace
+
+int orient2d_exact(Vec2 a, Vec2 b, Vec2 c, double det) {
+  // Grid coordinates, whose many collinear triples defeat the filter: det is exact.
+  if (small_integer(a) && small_integer(b) && small_integer(c)) return sign_of(det);
+  return orient2d_expansions(a, b, c);
+}
+
 int orient2d(Vec2 a, Vec2 b, Vec2 c) {
-  return orient2d_inline(a, b, c);
+  // The filter, then straight to the exact stages: the out-of-line callers (hulls,
+  // decompositions, Minkowski sums) meet mostly non-integer collinear triples, for which
+  // orient2d_inline's integer shortcut would only add work.
+  const double l = (a.x - c.x) * (b.y - c.y);
+  const double r = (a.y - c.y) * (b.x - c.x);
+  if (const int s = orient_filter(l, r); s != 0) return s;
+  return orient2d_expansions(a, b, c);
 }
 
 int dot_sign(Vec2 a, Vec2 b, Vec2 c) {

@@ -1,7 +1,8 @@
 #pragma once
 /// The orientation predicate's floating-point filter, inline for hot loops, and its exact
-/// stages out of line. orient2d() (predicates.hpp) is this filter in front of these stages;
-/// every other filtered orientation test in the project uses the same bound from here.
+/// stages out of line. orient2d() (predicates.hpp) is this filter in front of the exact
+/// expansions; orient2d_inline() adds an integer shortcut for grid coordinates; every other
+/// filtered orientation test in the project uses the same bound from here.
 ///
 /// The bound. With eps = 2^-53 (half an ulp of 1), the determinant
 ///   det = fl(fl(l) - fl(r)),  l = fl(a.x - c.x) * fl(b.y - c.y),  r = fl(a.y - c.y) * fl(b.x - c.x)
