@@ -175,7 +175,8 @@ int list_methods(std::ostream& out) {
 namespace {
 
 /// The scenario schema without its option blocks ($defs planner, sim and render are
-/// null here and generated from the option table).
+/// null here and generated from the option table) and without expectOverride (`expect`'s
+/// fields, made from it).
 constexpr std::string_view kScenarioSchemaFrame = R"json({
   "$schema": "https://json-schema.org/draft/2020-12/schema",
   "$id": "https://freeway.invalid/schemas/scenario@1.json",
@@ -436,45 +437,7 @@ constexpr std::string_view kScenarioSchemaFrame = R"json({
         }
       }
     },
-    "expectOverride": {
-      "type": "object",
-      "additionalProperties": false,
-      "properties": {
-        "status": {
-          "description": "Expected planner status.",
-          "type": "string",
-          "enum": [
-            "found",
-            "no_path",
-            "invalid_start",
-            "invalid_goal",
-            "timeout"
-          ]
-        },
-        "length": {
-          "type": "number",
-          "minimum": 0,
-          "description": "Expected path length, metres."
-        },
-        "tol": {
-          "type": "number",
-          "exclusiveMinimum": 0,
-          "description": "Absolute tolerance on length, metres (default 1e-6)."
-        },
-        "min_clearance": {
-          "type": "number",
-          "description": "Expected lower bound of the path clearance, metres."
-        },
-        "verdict": {
-          "description": "Expected execution verdict.",
-          "type": "string",
-          "enum": [
-            "pass",
-            "fail"
-          ]
-        }
-      }
-    }
+    "expectOverride": null
   }
 })json";
 
@@ -526,6 +489,10 @@ std::string scenario_schema() {
   for (const opts::Block b : {opts::Block::planner, opts::Block::sim, opts::Block::render}) {
     doc["$defs"][std::string(opts::to_string(b))] = block_schema(b);
   }
+  // A per-method override names the same fields as `expect`, without further overrides.
+  nlohmann::ordered_json override_def = doc["$defs"]["expect"];
+  override_def["properties"].erase("methods");
+  doc["$defs"]["expectOverride"] = std::move(override_def);
   return doc.dump(2) + "\n";
 }
 
