@@ -56,9 +56,10 @@ struct AStarRun {
   std::size_t expanded = 0;  ///< nodes closed and expanded (or found to be the goal)
 };
 
-/// Runs A* on the seeded workspace `ws` with policy `p` (see above).
+/// Runs A* on the seeded workspace `ws` with policy `p` (see above). Always inlined: each
+/// caller gets its own loop, specialised for its policy, as when the loops were separate.
 template <class P>
-AStarRun astar_core(SearchWorkspace& ws, P& p) {
+[[gnu::always_inline]] inline AStarRun astar_core(SearchWorkspace& ws, P& p) {
   AStarRun run;
   while (!ws.heap_empty()) {
     std::size_t u = ws.pop().node();
