@@ -11,6 +11,7 @@
 #include "freeway/harness/movingai.hpp"
 #include "freeway/harness/report.hpp"
 #include "freeway/harness/run.hpp"
+#include "freeway/harness/slurm.hpp"
 #include "freeway/harness/sweep.hpp"
 
 namespace {
@@ -208,6 +209,33 @@ int main(int argc, char** argv) {
   merge->add_option("dirs", merge_dirs, "Sweep folders (shards)")->required();
   merge->add_option("--out", merge_out, "Folder for the merged results and reports")->required();
 
+  harness::SlurmCommand slurm_cmd;
+  std::string slurm_status_dir, slurm_resubmit_dir;
+  auto* slurm = app.add_subcommand(
+      "slurm", "Run a sweep on a Slurm cluster: a job array of shards, then a merge job (see docs/sweeps.md)");
+  auto* slurm_sweep = slurm->add_option("sweep", slurm_cmd.sweep_path, "Sweep JSON file (freeway/sweep@1)");
+  auto* slurm_out = slurm->add_option("--out", slurm_cmd.out_dir,
+                                      "Folder for the scripts, the shards, the merged results, the reports");
+  auto* slurm_tasks =
+      slurm->add_option("--tasks", slurm_cmd.tasks, "Array tasks, one shard each")->check(CLI::PositiveNumber);
+  auto* slurm_partition = slurm->add_option("--partition", slurm_cmd.options.partition, "sbatch --partition");
+  auto* slurm_time = slurm->add_option("--time", slurm_cmd.options.time, "sbatch --time of each job (e.g. 02:00:00)");
+  auto* slurm_cpus = slurm
+                         ->add_option("--cpus-per-task", slurm_cmd.options.cpus_per_task,
+                                      "sbatch --cpus-per-task, and the workers of each shard (default 1)")
+                         ->check(CLI::PositiveNumber);
+  auto* slurm_mem = slurm->add_option("--mem", slurm_cmd.options.mem, "sbatch --mem of each job (e.g. 4G)");
+  auto* slurm_arg = slurm
+                        ->add_option("--sbatch-arg", slurm_cmd.options.sbatch_args,
+                                     "One more sbatch argument for both jobs, as --sbatch-arg=--account=A (repeatable)")
+                        ->allow_extra_args(false);
+  auto* slurm_dry =
+      slurm->add_flag("--dry-run", slurm_cmd.dry_run, "Write the scripts, print the sbatch commands, submit nothing");
+  auto* slurm_status =
+      slurm->add_option("--status", slurm_status_dir, "Show the progress of the sweep submitted into this folder");
+  auto* slurm_resubmit = slurm->add_option("--resubmit", slurm_resubmit_dir,
+                                           "Submit the unfinished array tasks of this folder again, then the merge");
+
   std::string report_dir;
   auto* report = app.add_subcommand("report", "Rebuild the reports of a sweep folder from its results.jsonl");
   report->add_option("dir", report_dir, "Sweep folder")->required();
@@ -262,6 +290,25 @@ int main(int argc, char** argv) {
     return harness::sweep(sweep_cmd, std::cout, std::cerr);
   }
   if (*merge) return harness::merge(merge_dirs, merge_out, std::cout, std::cerr);
+  if (*slurm) {
+    const std::vector<CLI::Option*> submit_only = {slurm_sweep, slurm_out,  slurm_tasks, slurm_partition,
+                                                   slurm_time,  slurm_cpus, slurm_mem,   slurm_arg};
+    const bool submit_given =
+        std::any_of(submit_only.begin(), submit_only.end(), [](CLI::Option* o) { return o->count() > 0; });
+    if (*slurm_status || *slurm_resubmit) {
+      if (submit_given || (*slurm_status && *slurm_resubmit) || (*slurm_status && *slurm_dry)) {
+        std::cerr << "freeway slurm: --status DIR and --resubmit DIR [--dry-run] take no other option\n";
+        return harness::exit_bad_input;
+      }
+      if (*slurm_status) return harness::slurm_status(slurm_status_dir, std::cout, std::cerr);
+      return harness::slurm_resubmit(slurm_resubmit_dir, slurm_cmd.dry_run, std::cout, std::cerr);
+    }
+    if (!*slurm_sweep || !*slurm_out || !*slurm_tasks) {
+      std::cerr << "freeway slurm: give SWEEP.json --out DIR --tasks N (or --status DIR, or --resubmit DIR)\n";
+      return harness::exit_bad_input;
+    }
+    return harness::slurm_submit(slurm_cmd, std::cout, std::cerr);
+  }
   if (*report) return harness::report(report_dir, std::cout, std::cerr);
   std::cout << app.help();
   return harness::exit_bad_input;

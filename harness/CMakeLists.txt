@@ -4,6 +4,8 @@ add_library(freeway_harness
   src/results_file.cpp
   src/run.cpp
   src/run_record.cpp
+  src/slurm.cpp
+  src/slurm_exec.cpp
   src/sweep.cpp
   src/sweep_isolate.cpp
   src/sweep_list.cpp

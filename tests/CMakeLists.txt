@@ -39,3 +39,6 @@ find_package(Python3 COMPONENTS Interpreter REQUIRED)
 add_test(NAME PlannerModules.Includes
   COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/planner/check_module_includes.py
           ${CMAKE_SOURCE_DIR}/planner ${FREEWAY_PLANNER_MODULE_TABLE})
+
+# freeway slurm on a real single-node Slurm cluster (tests/slurm/).
+add_subdirectory(slurm)
