@@ -134,17 +134,17 @@ std::string shell_quote(const std::string& s) {
 
 namespace {
 
-/// A value on an `#SBATCH` line: sbatch reads the line's words with its own quoting, in
-/// which a backslash escapes the next character.
+/// A word on an `#SBATCH` line. sbatch splits the line at spaces outside quotes; inside
+/// double quotes a backslash escapes the next character. Nothing else is special there.
 std::string directive_value(const std::string& s) {
-  std::string q;
+  static const std::regex safe("[A-Za-z0-9_./:=+,@%-]+");
+  if (std::regex_match(s, safe)) return s;
+  std::string q = "\"";
   for (char c : s) {
-    if (!std::isalnum(static_cast<unsigned char>(c)) && std::string("_./:=+,@%-").find(c) == std::string::npos) {
-      q += '\\';
-    }
+    if (c == '"' || c == '\\') q += '\\';
     q += c;
   }
-  return q;
+  return q + "\"";
 }
 
 /// A folder in an sbatch file name pattern, where '%' starts a replacement: "%%" is one.
@@ -580,7 +580,7 @@ int slurm_status(const std::string& dir_arg, std::ostream& out, std::ostream& er
   const std::vector<ShardState> shards = shard_states(*job, dir, ts);
   out << "sweep " << job->name << ": " << job->runs << " runs in " << job->tasks << " shards";
   if (job->submissions.empty()) {
-    out << "; not submitted (dry run)\n";
+    out << "; not submitted yet\n";
   } else {
     out << "; array job " << job->submissions.front().array_job << ", merge job " << job->submissions.front().merge_job;
     for (std::size_t i = 1; i < job->submissions.size(); ++i) {
@@ -589,11 +589,13 @@ int slurm_status(const std::string& dir_arg, std::ostream& out, std::ostream& er
     }
     out << "\n";
   }
-  out << "task states: "
-      << (ts.source == "sacct"    ? "sacct"
-          : ts.source == "squeue" ? "squeue for queued and running tasks (no accounting), the shard folders otherwise"
-                                  : "the shard folders (neither sacct nor squeue answered)")
-      << "\n";
+  if (!job->submissions.empty()) {
+    out << "task states: "
+        << (ts.source == "sacct"    ? "sacct"
+            : ts.source == "squeue" ? "squeue for queued and running tasks (no accounting), the shard folders otherwise"
+                                    : "the shard folders (neither sacct nor squeue answered)")
+        << "\n";
+  }
   std::size_t recorded = 0;
   int complete = 0;
   for (const ShardState& s : shards) {

@@ -106,13 +106,14 @@ TEST(SlurmCli, DryRunWritesReadableScriptsAndSubmitsNothing) {
 
   const auto status = run("slurm --status " + dir);
   EXPECT_EQ(status.code, 1) << status.out;
-  EXPECT_THAT(status.out, HasSubstr("80 runs in 4 shards; not submitted (dry run)"));
+  EXPECT_THAT(status.out, HasSubstr("80 runs in 4 shards; not submitted yet"));
   EXPECT_THAT(status.out, HasSubstr("task 1 (shard 2/4): 0/20 runs recorded, incomplete; not submitted"));
   EXPECT_THAT(status.out, HasSubstr("unfinished tasks: 0-3\n"));
   // --resubmit of a folder never submitted submits every task.
   const auto again = run("slurm --resubmit " + dir + " --dry-run");
   EXPECT_EQ(again.code, 0) << again.out;
   EXPECT_THAT(again.out, HasSubstr("sbatch --parsable --array=0-3 --account=proj --qos=short " + dir));
+  if (!HasFailure()) fs::remove_all(dir);
 }
 
 TEST(SlurmCli, TheScriptsRunUnderBashWithAFolderThatNeedsQuoting) {
@@ -120,9 +121,9 @@ TEST(SlurmCli, TheScriptsRunUnderBashWithAFolderThatNeedsQuoting) {
   const auto r = run("slurm " + small_sweep() + " --out " + q(dir) + " --tasks 3 --dry-run");
   ASSERT_EQ(r.code, 0) << r.out;
   const std::string array = read(dir + "/sweep.sbatch");
-  // The #SBATCH value escapes what sbatch's reader would split; the shell lines quote.
-  EXPECT_THAT(array, HasSubstr("#SBATCH --output=" + fs::path(dir).parent_path().string() +
-                               "/it\\'s\\ a\\ \\$HOME\\ \\`dir\\`/logs/sweep-%A_%a.out\n"));
+  // The #SBATCH value is in sbatch's double quotes (a space would split it); the shell
+  // lines quote in the shell's way.
+  EXPECT_THAT(array, HasSubstr("#SBATCH \"--output=" + dir + "/logs/sweep-%A_%a.out\"\n"));
   EXPECT_THAT(array, HasSubstr("dir='" + fs::path(dir).parent_path().string() + "/it'\\''s a $HOME `dir`'\n"));
   // Array task 2 as Slurm would start it: shard 3/3 of the 20 runs, 6 of them.
   const auto task = sh("env SLURM_ARRAY_TASK_ID=2 bash " + q(dir + "/sweep.sbatch"));
@@ -139,6 +140,7 @@ TEST(SlurmCli, TheScriptsRunUnderBashWithAFolderThatNeedsQuoting) {
   EXPECT_THAT(merge.out, HasSubstr("merged 3 folders: 6 runs of 20"));
   EXPECT_THAT(merge.out, HasSubstr("1 of 3 shards complete, 6 of 20 runs recorded"));
   EXPECT_TRUE(fs::exists(dir + "/report.html"));
+  if (!HasFailure()) fs::remove_all(dir);
 }
 
 TEST(SlurmCli, WithoutSbatchTheSubmissionFailsWithTheReason) {
@@ -148,6 +150,7 @@ TEST(SlurmCli, WithoutSbatchTheSubmissionFailsWithTheReason) {
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_THAT(r.out, HasSubstr("cannot run sbatch"));
   EXPECT_EQ(nlohmann::json::parse(read(dir + "/slurm.json"))["submissions"], nlohmann::json::array());
+  if (!HasFailure()) fs::remove_all(dir);
 }
 
 TEST(SlurmCli, BadInputExitsWith2AndSaysWhy) {
@@ -190,6 +193,7 @@ TEST(SlurmCli, BadInputExitsWith2AndSaysWhy) {
   const auto twice = run(base + "/again --tasks 2");
   EXPECT_EQ(twice.code, 2) << twice.out;
   EXPECT_THAT(twice.out, HasSubstr("already holds a submitted sweep"));
+  if (!HasFailure()) fs::remove_all(dir);
 }
 
 }  // namespace

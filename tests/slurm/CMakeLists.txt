@@ -10,4 +10,6 @@ target_compile_definitions(test_slurm PRIVATE
   FREEWAY_BINARY="$<TARGET_FILE:freeway>")
 add_dependencies(test_slurm freeway)
 add_test(NAME SlurmCluster.ArrayMergeStatusResubmit COMMAND test_slurm)
-set_tests_properties(SlurmCluster.ArrayMergeStatusResubmit PROPERTIES LABELS slurm TIMEOUT 900)
+set_tests_properties(SlurmCluster.ArrayMergeStatusResubmit PROPERTIES LABELS slurm TIMEOUT 900
+  # The longest test: start it first, so the rest of the suite runs beside it.
+  COST 10000)

@@ -10,11 +10,13 @@
 #include <set>
 
 #include "../harness/support_sweep.hpp"
+#include "freeway/harness/slurm.hpp"
 #include "slurm_cluster.hpp"
 
 namespace {
 
 using namespace sweep_test;
+using freeway::harness::shell_quote;
 using slurm_test::Cluster;
 using slurm_test::shell;
 using ::testing::HasSubstr;
@@ -137,12 +139,18 @@ TEST(SlurmCluster, DemoSweepAsAFourTaskArrayMergesToTheLocalResults) {
   EXPECT_THAT(status.out,
               HasSubstr("task 3 (shard 4/4): 20/20 runs recorded, complete; job " + ids.array_job + "_3 COMPLETED"));
   EXPECT_THAT(status.out, Not(HasSubstr("unfinished")));
+  if (!HasFailure()) {
+    fs::remove_all(dir);
+    fs::remove_all(local);
+  }
 }
 
 TEST(SlurmCluster, ACancelledTaskIsReportedResubmittedAndCompletes) {
   const std::string sweep = fixture("kill.json");
-  const std::string dir = fresh_dir("slurm-cancel"), local = fresh_dir("slurm-cancel-local");
-  const auto r = run_cli("slurm " + sweep + " --out " + dir + " --tasks 2 --time 5:00");
+  // A folder with a space: sbatch reads the quoted #SBATCH --output line, the shell the
+  // quoted paths.
+  const std::string dir = fresh_dir("slurm cancel"), local = fresh_dir("slurm-cancel-local");
+  const auto r = run_cli("slurm " + sweep + " --out " + shell_quote(dir) + " --tasks 2 --time 5:00");
   ASSERT_EQ(r.code, 0) << r.out;
   const Submitted first = job_ids(r.out);
   ASSERT_FALSE(first.merge_job.empty()) << r.out;
@@ -157,17 +165,17 @@ TEST(SlurmCluster, ACancelledTaskIsReportedResubmittedAndCompletes) {
   ASSERT_LT(at_cancel, 16u) << "the task finished before it was cancelled";
   EXPECT_EQ(wait_for_end(first.merge_job, 120), "FAILED") << "the merge ends with the status: a shard is incomplete";
 
-  const auto status = run_cli("slurm --status " + dir);
+  const auto status = run_cli("slurm --status " + shell_quote(dir));
   EXPECT_EQ(status.code, 1) << status.out;
   EXPECT_THAT(status.out, HasSubstr("task 0 (shard 1/2): 16/16 runs recorded, complete"));
   EXPECT_THAT(status.out, HasSubstr("task 1 (shard 2/2): " + std::to_string(at_cancel) +
                                     "/16 runs recorded, incomplete; job " + task + " CANCELLED"));
   EXPECT_THAT(status.out, HasSubstr("unfinished tasks: 1\n"));
-  EXPECT_THAT(status.out, HasSubstr(" slurm --resubmit " + dir + "\n"));
+  EXPECT_THAT(status.out, HasSubstr(" slurm --resubmit " + shell_quote(dir) + "\n"));
 
   // The local run, then the resubmission the status names.
   ASSERT_EQ(run_cli("sweep " + sweep + " --out " + local + " --jobs 2").code, 0);
-  const auto again = run_cli("slurm --resubmit " + dir);
+  const auto again = run_cli("slurm --resubmit " + shell_quote(dir));
   ASSERT_EQ(again.code, 0) << again.out;
   EXPECT_THAT(again.out, HasSubstr("(tasks 1 of 2)"));
   const Submitted second = job_ids(again.out);
@@ -180,14 +188,19 @@ TEST(SlurmCluster, ACancelledTaskIsReportedResubmittedAndCompletes) {
   for (const json& line : raw_lines(dir + "/shards/1")) ids.insert(line["id"].get<std::string>());
   EXPECT_EQ(ids.size(), 16u);
   expect_same_results(dir, local);
-  const auto done = run_cli("slurm --status " + dir);
+  EXPECT_TRUE(fs::exists(dir + "/logs/sweep-" + second.array_job + "_1.out"));
+  const auto done = run_cli("slurm --status " + shell_quote(dir));
   EXPECT_EQ(done.code, 0) << done.out;
   EXPECT_THAT(done.out, HasSubstr("2 of 2 shards complete, 32 of 32 runs recorded"));
   EXPECT_THAT(done.out, HasSubstr("merged: 32 of 32 runs"));
   // Nothing left to resubmit.
-  const auto nothing = run_cli("slurm --resubmit " + dir);
+  const auto nothing = run_cli("slurm --resubmit " + shell_quote(dir));
   EXPECT_EQ(nothing.code, 0) << nothing.out;
   EXPECT_THAT(nothing.out, HasSubstr("nothing to resubmit"));
+  if (!HasFailure()) {
+    fs::remove_all(dir);
+    fs::remove_all(local);
+  }
 }
 
 }  // namespace
