@@ -317,7 +317,8 @@ std::vector<std::string> array_command(const SlurmJob& job, const std::string& d
 }
 
 std::vector<std::string> merge_command(const SlurmJob& job, const std::string& dir, const std::string& after) {
-  std::vector<std::string> a = {"sbatch", "--parsable", "--dependency=afterany:" + after};
+  std::vector<std::string> a = {"sbatch", "--parsable"};
+  if (!after.empty()) a.push_back("--dependency=afterany:" + after);
   for (const std::string& x : job.options.sbatch_args) a.push_back(x);
   a.push_back(merge_script_path(dir));
   return a;
@@ -395,7 +396,7 @@ void add_tasks(const std::string& field, const std::string& array_job, const std
   std::string part;
   while (std::getline(parts, part, ',')) {
     std::smatch m;
-    if (!std::regex_match(part, m, std::regex("([0-9]+)(-([0-9]+))?"))) continue;
+    if (!std::regex_match(part, m, std::regex("([0-9]{1,9})(-([0-9]{1,9}))?"))) continue;
     const int lo = std::stoi(m[1]);
     const int hi = m[3].matched ? std::stoi(m[3]) : lo;
     for (int t = lo; t <= hi && t - lo < 1000000; ++t) states[t] = state;
@@ -413,9 +414,11 @@ TaskStates query_states(const SlurmJob& job) {
   if (job.submissions.empty()) return ts;
   std::string ids;
   for (const SlurmJob::Submission& s : job.submissions) {
-    if (!ids.empty()) ids += ',';
-    ids += s.array_job;
-    if (!s.merge_job.empty()) ids += "," + s.merge_job;
+    for (const std::string* id : {&s.array_job, &s.merge_job}) {
+      if (id->empty()) continue;
+      if (!ids.empty()) ids += ',';
+      ids += *id;
+    }
   }
   auto parse = [&](const std::string& text) {
     std::istringstream lines(text);
@@ -438,11 +441,25 @@ TaskStates query_states(const SlurmJob& job) {
     parse(acct.out);
     return ts;
   }
-  const detail::ProgramResult queue =
-      detail::run_program({"squeue", "--noheader", "--array", "--states=all", "--jobs=" + ids, "--format=%i|%T"});
+  auto squeue = [](const std::string& jobs) {
+    return detail::run_program({"squeue", "--noheader", "--array", "--states=all", "--jobs=" + jobs, "--format=%i|%T"});
+  };
+  const detail::ProgramResult queue = squeue(ids);
   if (queue.started && queue.code == 0) {
     ts.source = "squeue";
     parse(queue.out);
+  } else if (queue.started && job.submissions.size() > 1) {
+    // squeue refuses the whole list when it no longer knows one of the jobs: ask for
+    // each submission's jobs alone.
+    for (const SlurmJob::Submission& s : job.submissions) {
+      const std::string jobs =
+          s.array_job.empty() || s.merge_job.empty() ? s.array_job + s.merge_job : s.array_job + "," + s.merge_job;
+      if (jobs.empty()) continue;
+      const detail::ProgramResult one = squeue(jobs);
+      if (!one.started || one.code != 0) continue;
+      ts.source = "squeue";
+      parse(one.out);
+    }
   }
   return ts;
 }
@@ -584,8 +601,13 @@ int slurm_status(const std::string& dir_arg, std::ostream& out, std::ostream& er
   } else {
     out << "; array job " << job->submissions.front().array_job << ", merge job " << job->submissions.front().merge_job;
     for (std::size_t i = 1; i < job->submissions.size(); ++i) {
-      out << "; resubmitted: array job " << job->submissions[i].array_job << " (tasks "
-          << task_list(job->submissions[i].tasks) << "), merge job " << job->submissions[i].merge_job;
+      const SlurmJob::Submission& sub = job->submissions[i];
+      if (sub.array_job.empty()) {
+        out << "; merge job " << sub.merge_job << " alone";
+      } else {
+        out << "; resubmitted: array job " << sub.array_job << " (tasks " << task_list(sub.tasks) << "), merge job "
+            << sub.merge_job;
+      }
     }
     out << "\n";
   }
@@ -635,9 +657,26 @@ int slurm_resubmit(const std::string& dir_arg, bool dry_run, std::ostream& out, 
   std::optional<SlurmJob> job = read_job(dir, err);
   if (!job) return exit_bad_input;
   const TaskStates ts = query_states(*job);
-  const std::vector<int> left = unfinished(shard_states(*job, dir, ts));
+  const std::vector<ShardState> shards = shard_states(*job, dir, ts);
+  const std::vector<int> left = unfinished(shards);
   if (left.empty()) {
-    out << "freeway slurm: nothing to resubmit: every shard is complete or still queued or running\n";
+    const bool complete = std::all_of(shards.begin(), shards.end(), [](const ShardState& s) { return s.complete(); });
+    std::ostringstream ignored;
+    if (!complete || !ts.active_jobs.empty() || read_results(dir, ignored).size() >= job->runs) {
+      out << "freeway slurm: nothing to resubmit: every shard is complete or still queued or running\n";
+      return exit_ok;
+    }
+    // Every shard is complete but their merge is not (its submission or its job failed).
+    const std::vector<std::string> merge_cmd = merge_command(*job, dir, "");
+    if (dry_run) {
+      out << "would submit the merge:\n  " << command_text(merge_cmd) << "\n";
+      return exit_ok;
+    }
+    const std::string merge_job = sbatch(merge_cmd, err);
+    if (merge_job.empty()) return exit_bad_input;
+    job->submissions.push_back({"", {}, merge_job, iso_now()});
+    if (!write_job(dir, *job, err)) return exit_bad_input;
+    out << "every shard is complete; submitted merge job " << merge_job << "\n";
     return exit_ok;
   }
   // The new merge waits for the jobs of this folder still going, so it is the last.

@@ -140,6 +140,20 @@ TEST(SlurmCli, TheScriptsRunUnderBashWithAFolderThatNeedsQuoting) {
   EXPECT_THAT(merge.out, HasSubstr("merged 3 folders: 6 runs of 20"));
   EXPECT_THAT(merge.out, HasSubstr("1 of 3 shards complete, 6 of 20 runs recorded"));
   EXPECT_TRUE(fs::exists(dir + "/report.html"));
+  // The other two tasks; then every shard is complete but the merge is not: --resubmit
+  // offers the merge alone, which then merges everything and ends complete.
+  for (const char* t : {"0", "1"}) {
+    const auto rest = sh(std::string("env SLURM_ARRAY_TASK_ID=") + t + " bash " + q(dir + "/sweep.sbatch"));
+    ASSERT_EQ(rest.code, 0) << rest.out;
+  }
+  const auto only_merge = run("slurm --resubmit " + q(dir) + " --dry-run");
+  EXPECT_EQ(only_merge.code, 0) << only_merge.out;
+  EXPECT_THAT(only_merge.out, HasSubstr("would submit the merge:\n  sbatch --parsable " + q(dir + "/merge.sbatch")));
+  const auto full = sh("bash " + q(dir + "/merge.sbatch"));
+  EXPECT_EQ(full.code, 0) << full.out;
+  EXPECT_THAT(full.out, HasSubstr("merged 3 folders: 20 runs of 20"));
+  EXPECT_THAT(full.out, HasSubstr("3 of 3 shards complete, 20 of 20 runs recorded"));
+  EXPECT_THAT(run("slurm --resubmit " + q(dir)).out, HasSubstr("nothing to resubmit"));
   if (!HasFailure()) fs::remove_all(dir);
 }
 
