@@ -22,8 +22,9 @@ using ::testing::Not;
 std::string demo_sweep() {
   return std::string(FREEWAY_SCENARIO_DIR) + "/../sweeps/demo.json";
 }
-std::string small_sweep() {
-  return std::string(FREEWAY_FIXTURE_DIR) + "/sweeps/small.json";
+/// Six quick runs (tests/slurm/tiny.json).
+std::string tiny_sweep() {
+  return std::string(FREEWAY_FIXTURE_DIR) + "/../slurm/tiny.json";
 }
 
 /// A fresh folder under the temporary directory; `name` may hold characters a shell
@@ -118,27 +119,27 @@ TEST(SlurmCli, DryRunWritesReadableScriptsAndSubmitsNothing) {
 
 TEST(SlurmCli, TheScriptsRunUnderBashWithAFolderThatNeedsQuoting) {
   const std::string dir = fresh("it's a $HOME `dir`");
-  const auto r = run("slurm " + small_sweep() + " --out " + q(dir) + " --tasks 3 --dry-run");
+  const auto r = run("slurm " + tiny_sweep() + " --out " + q(dir) + " --tasks 3 --dry-run");
   ASSERT_EQ(r.code, 0) << r.out;
   const std::string array = read(dir + "/sweep.sbatch");
   // The #SBATCH value is in sbatch's double quotes (a space would split it); the shell
   // lines quote in the shell's way.
   EXPECT_THAT(array, HasSubstr("#SBATCH \"--output=" + dir + "/logs/sweep-%A_%a.out\"\n"));
   EXPECT_THAT(array, HasSubstr("dir='" + fs::path(dir).parent_path().string() + "/it'\\''s a $HOME `dir`'\n"));
-  // Array task 2 as Slurm would start it: shard 3/3 of the 20 runs, 6 of them.
+  // Array task 2 as Slurm would start it: shard 3/3 of the 6 runs, 2 of them.
   const auto task = sh("env SLURM_ARRAY_TASK_ID=2 bash " + q(dir + "/sweep.sbatch"));
   ASSERT_EQ(task.code, 0) << task.out;
-  EXPECT_THAT(task.out, HasSubstr("6 runs (shard 3/3 of 20)"));
+  EXPECT_THAT(task.out, HasSubstr("2 runs (shard 3/3 of 6)"));
   const auto status = run("slurm --status " + q(dir));
   EXPECT_EQ(status.code, 1) << status.out;
-  EXPECT_THAT(status.out, HasSubstr("task 2 (shard 3/3): 6/6 runs recorded, complete"));
-  EXPECT_THAT(status.out, HasSubstr("task 0 (shard 1/3): 0/7 runs recorded, incomplete"));
+  EXPECT_THAT(status.out, HasSubstr("task 2 (shard 3/3): 2/2 runs recorded, complete"));
+  EXPECT_THAT(status.out, HasSubstr("task 0 (shard 1/3): 0/2 runs recorded, incomplete"));
   EXPECT_THAT(status.out, HasSubstr("unfinished tasks: 0-1\n"));
   // The merge job's script merges what there is and ends with the status: incomplete.
   const auto merge = sh("bash " + q(dir + "/merge.sbatch"));
   EXPECT_EQ(merge.code, 1) << merge.out;
-  EXPECT_THAT(merge.out, HasSubstr("merged 3 folders: 6 runs of 20"));
-  EXPECT_THAT(merge.out, HasSubstr("1 of 3 shards complete, 6 of 20 runs recorded"));
+  EXPECT_THAT(merge.out, HasSubstr("merged 3 folders: 2 runs of 6"));
+  EXPECT_THAT(merge.out, HasSubstr("1 of 3 shards complete, 2 of 6 runs recorded"));
   EXPECT_TRUE(fs::exists(dir + "/report.html"));
   // The other two tasks; then every shard is complete but the merge is not: --resubmit
   // offers the merge alone, which then merges everything and ends complete.
@@ -151,15 +152,15 @@ TEST(SlurmCli, TheScriptsRunUnderBashWithAFolderThatNeedsQuoting) {
   EXPECT_THAT(only_merge.out, HasSubstr("would submit the merge:\n  sbatch --parsable " + q(dir + "/merge.sbatch")));
   const auto full = sh("bash " + q(dir + "/merge.sbatch"));
   EXPECT_EQ(full.code, 0) << full.out;
-  EXPECT_THAT(full.out, HasSubstr("merged 3 folders: 20 runs of 20"));
-  EXPECT_THAT(full.out, HasSubstr("3 of 3 shards complete, 20 of 20 runs recorded"));
+  EXPECT_THAT(full.out, HasSubstr("merged 3 folders: 6 runs of 6"));
+  EXPECT_THAT(full.out, HasSubstr("3 of 3 shards complete, 6 of 6 runs recorded"));
   EXPECT_THAT(run("slurm --resubmit " + q(dir)).out, HasSubstr("nothing to resubmit"));
   if (!HasFailure()) fs::remove_all(dir);
 }
 
 TEST(SlurmCli, WithoutSbatchTheSubmissionFailsWithTheReason) {
   const std::string dir = fresh("no-sbatch");
-  const auto r = sh("env PATH=/nonexistent " + std::string(FREEWAY_BINARY) + " slurm " + small_sweep() + " --out " +
+  const auto r = sh("env PATH=/nonexistent " + std::string(FREEWAY_BINARY) + " slurm " + tiny_sweep() + " --out " +
                     dir + " --tasks 2");
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_THAT(r.out, HasSubstr("cannot run sbatch"));
@@ -169,13 +170,13 @@ TEST(SlurmCli, WithoutSbatchTheSubmissionFailsWithTheReason) {
 
 TEST(SlurmCli, BadInputExitsWith2AndSaysWhy) {
   const std::string dir = fresh("bad");
-  const std::string base = "slurm " + small_sweep() + " --out " + dir;
+  const std::string base = "slurm " + tiny_sweep() + " --out " + dir;
   const std::vector<std::pair<std::string, std::string>> cases = {
       {base + " --tasks 2 --time ten --dry-run", "--time: expected a Slurm time"},
       {base + " --tasks 2 --partition 'a b' --dry-run", "--partition: expected partition names"},
       {base + " --tasks 2 --mem lots --dry-run", "--mem: expected a size"},
       {base + " --tasks 2 --sbatch-arg=account --dry-run", "--sbatch-arg: expected an sbatch option"},
-      {base + " --tasks 21 --dry-run", "--tasks must be between 1 and the sweep's 20 runs, got 21"},
+      {base + " --tasks 7 --dry-run", "--tasks must be between 1 and the sweep's 6 runs, got 7"},
       {base + " --tasks 0 --dry-run", "--tasks"},
       {base + " --dry-run", "give SWEEP.json --out DIR --tasks N"},
       {"slurm " + dir + "/none.json --out " + dir + " --tasks 2 --dry-run", "none.json"},
@@ -199,7 +200,7 @@ TEST(SlurmCli, BadInputExitsWith2AndSaysWhy) {
   std::ofstream(dir + "/slurm.json") << "{\"format\": ";
   EXPECT_THAT(run("slurm --status " + dir).out, HasSubstr(dir + "/slurm.json: not JSON"));
   // A folder already submitted is not submitted again.
-  ASSERT_EQ(run("slurm " + small_sweep() + " --out " + dir + "/again --tasks 2 --dry-run").code, 0);
+  ASSERT_EQ(run("slurm " + tiny_sweep() + " --out " + dir + "/again --tasks 2 --dry-run").code, 0);
   job = read(dir + "/again/slurm.json");
   job.replace(job.find("\"submissions\": []"), 17,
               R"("submissions": [{"array_job": "7", "tasks": [0, 1], "merge_job": "8", "submitted": "x"}])");
