@@ -30,9 +30,8 @@ std::string tiny_sweep() {
 /// A fresh folder under the temporary directory; `name` may hold characters a shell
 /// would split or expand.
 std::string fresh(const std::string& name) {
-  const fs::path p = fs::temp_directory_path() / ("freeway-slurm-cli-" + std::to_string(::getpid())) / name;
+  const fs::path p = fs::temp_directory_path() / ("freeway-slurm-cli-" + std::to_string(::getpid()) + "-" + name);
   fs::remove_all(p);
-  fs::create_directories(p.parent_path());
   return p.string();
 }
 
@@ -125,7 +124,8 @@ TEST(SlurmCli, TheScriptsRunUnderBashWithAFolderThatNeedsQuoting) {
   // The #SBATCH value is in sbatch's double quotes (a space would split it); the shell
   // lines quote in the shell's way.
   EXPECT_THAT(array, HasSubstr("#SBATCH \"--output=" + dir + "/logs/sweep-%A_%a.out\"\n"));
-  EXPECT_THAT(array, HasSubstr("dir='" + fs::path(dir).parent_path().string() + "/it'\\''s a $HOME `dir`'\n"));
+  EXPECT_THAT(array, HasSubstr("dir=" + q(dir) + "\n"));
+  EXPECT_THAT(q(dir), HasSubstr("it'\\''s a $HOME `dir`'"));
   // Array task 2 as Slurm would start it: shard 3/3 of the 6 runs, 2 of them.
   const auto task = sh("env SLURM_ARRAY_TASK_ID=2 bash " + q(dir + "/sweep.sbatch"));
   ASSERT_EQ(task.code, 0) << task.out;
