@@ -1,5 +1,5 @@
 # freeway slurm against a real single-node Slurm cluster that the test itself starts and
-# stops (slurm_cluster.hpp). One CTest test for both cases, so they share one cluster
+# stops (support_slurm_cluster.hpp). One CTest test for both cases, so they share one cluster
 # start; labelled "slurm" so that scripts/sanitize can leave it out (it runs the same
 # freeway code that the sweep tests cover, plus Slurm's daemons).
 add_executable(test_slurm test_slurm_cluster.cpp)

@@ -1,4 +1,4 @@
-// `freeway slurm` on a real single-node Slurm cluster (slurm_cluster.hpp), started once for
+// `freeway slurm` on a real single-node Slurm cluster (support_slurm_cluster.hpp), started once for
 // both cases: the demo sweep as a 4-task array merges to the results of a local run, and a
 // task cancelled mid-run is reported by --status, resubmitted and completes the same
 // results.
@@ -11,7 +11,7 @@
 
 #include "../harness/support_sweep.hpp"
 #include "freeway/harness/slurm.hpp"
-#include "slurm_cluster.hpp"
+#include "support_slurm_cluster.hpp"
 
 namespace {
 
