@@ -223,7 +223,7 @@ class JumpPointSearch {
     const double h0 = graph_.heuristic(start, goal_);
     ws.push(h0, static_cast<float>(h0), start);
     ws_ = &ws;
-    const AStarRun run = astar_core(ws, *this);
+    const AStarRun run = astar_core<JumpPointSearch&>(ws, *this);  // by reference: offsets, weights
     r.expanded = run.expanded;
     if (run.found) reconstruct(ws, start, r);
     return r;

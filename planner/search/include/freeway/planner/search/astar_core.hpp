@@ -36,6 +36,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <type_traits>
 
 #include "freeway/planner/budget.hpp"
 #include "freeway/planner/search/workspace.hpp"
@@ -56,14 +57,16 @@ struct AStarRun {
   std::size_t expanded = 0;  ///< nodes closed and expanded (or found to be the goal)
 };
 
-/// Runs A* on the seeded workspace `ws` with policy `p` (see above). Always inlined: each
-/// caller gets its own loop, specialised for its policy, as when the loops were separate.
+/// Runs A* on the seeded workspace `ws` with policy `p` (see above). A policy is taken by
+/// value (small ones hold references and constants, which then stay in registers in the
+/// loop); astar_core<Big&>(ws, big) takes a large one by reference.
 template <class P>
-[[gnu::always_inline]] inline AStarRun astar_core(SearchWorkspace& ws, P& p) {
+AStarRun astar_core(SearchWorkspace& ws, P p) {
+  using Policy = std::remove_cvref_t<P>;
   AStarRun run;
   while (!ws.heap_empty()) {
     std::size_t u = ws.pop().node();
-    if constexpr (P::kSpecialEntries) {
+    if constexpr (Policy::kSpecialEntries) {
       if (u >= p.node_count()) {
         u = p.special(u);
         if (u == kAStarSkip) continue;
@@ -97,9 +100,9 @@ template <class P>
       }
       sv.g = gv;
       sv.parent = parent;
-      if constexpr (P::kHeuristic) {
+      if constexpr (Policy::kHeuristic) {
         const double h = p.heuristic(v);
-        if constexpr (P::kPruneUnreachable) {
+        if constexpr (Policy::kPruneUnreachable) {
           if (h == std::numeric_limits<double>::infinity()) return;
         }
         ws.push(gv + h, static_cast<float>(h), v);
