@@ -2,6 +2,7 @@
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <iostream>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
@@ -131,10 +132,33 @@ struct RenderFlags : OptionFlags {
   }
 };
 
+/// `plan|run ... --command PROGRAM [ARG ...]`: the rest of the line is the exec planner's
+/// argument vector (its arguments may look like flags). It becomes the one value
+/// `--command=["PROGRAM", "ARG", ...]` (JSON text, the option's form everywhere), which the
+/// flag generated from the option table then reads and checks like any other.
+std::vector<std::string> command_rest(int argc, char** argv) {
+  std::vector<std::string> args(argv, argv + argc);
+  const auto subcommand = std::find_if(args.begin() + std::min<std::ptrdiff_t>(1, argc), args.end(),
+                                       [](const std::string& a) { return a == "plan" || a == "run"; });
+  const auto at = std::find(subcommand, args.end(), std::string("--command"));
+  if (subcommand == args.end() || at == args.end() || at + 1 == args.end()) return args;
+  nlohmann::json vector = nlohmann::json::array();
+  for (auto it = at + 1; it != args.end(); ++it) vector.push_back(*it);
+  args.erase(at, args.end());
+  args.push_back("--command=" + vector.dump());
+  return args;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   using namespace freeway;
+  std::vector<std::string> args = command_rest(argc, argv);
+  std::vector<char*> arg_pointers;
+  for (std::string& a : args) arg_pointers.push_back(a.data());
+  argc = static_cast<int>(arg_pointers.size());
+  arg_pointers.push_back(nullptr);
+  argv = arg_pointers.data();
   CLI::App app{"freeway: plan paths for polygon robots in 2D worlds and verify them in Box2D"};
   app.require_subcommand(0, 1);
   bool version = false;

@@ -11,7 +11,9 @@ add_library(freeway_harness
   src/sweep_progress.cpp
   src/report.cpp
   src/ompl_log.cpp
-  src/movingai.cpp)
+  src/movingai.cpp
+  src/exec_planner.cpp
+  src/process.cpp)
 target_include_directories(freeway_harness PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(freeway_harness
   PUBLIC freeway_core freeway_scenarios

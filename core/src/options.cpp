@@ -30,9 +30,12 @@ const std::vector<std::string> kSearches = {"astar", "dijkstra", "bfs", "best-fi
 const std::vector<std::string> kGraphPlanners = {"cso", "ep", "grid"};
 const std::vector<std::string> kAllPlanners = {"cso", "ep", "grid", "ompl-*"};
 const std::vector<std::string> kOmpl = {"ompl-*"};
-/// Every planner name, in registry order; the ompl-* ones exist when OMPL is built.
-const std::vector<std::string> kMethodNames = {"cso",          "ep",           "grid",        "ompl-rrtconnect",
-                                               "ompl-rrtstar", "ompl-prmstar", "ompl-bitstar"};
+/// The planners an option is passed to as is, the external ones (`exec`) among them.
+const std::vector<std::string> kAllAndExec = {"cso", "ep", "grid", "ompl-*", "exec"};
+/// Every planner name, in registry order; the ompl-* ones exist when OMPL is built, exec
+/// (an external program, registered by the harness) always.
+const std::vector<std::string> kMethodNames = {"cso",          "ep",           "grid",         "ompl-rrtconnect",
+                                               "ompl-rrtstar", "ompl-prmstar", "ompl-bitstar", "exec"};
 
 OptionSpec planner(std::string name, Kind kind, std::optional<ParamValue> def, std::optional<Bound> min,
                    std::optional<Bound> max, std::string unit, std::string doc, std::vector<std::string> methods,
@@ -89,7 +92,7 @@ std::vector<OptionSpec> make_table() {
   t.push_back(planner("search", K::choice, ParamValue{std::string("astar")}, {}, {}, "",
                       "graph search over the roadmap, EP graph or grid", kGraphPlanners, kSearches));
   t.push_back(planner("margin", K::number, ParamValue{0.0}, at_least(0), at_most(1e6), "m",
-                      "safety margin kept from obstacles and walls", kAllPlanners));
+                      "safety margin kept from obstacles and walls", kAllAndExec));
   t.push_back(planner("alternatives", K::integer, ParamValue{0.0}, at_least(0), at_most(1000), "",
                       "number of further distinct routes to report besides the best", {"cso"}));
   t.push_back(planner("geometry", K::boolean, ParamValue{false}, {}, {}, "",
@@ -129,17 +132,18 @@ std::vector<OptionSpec> make_table() {
     OptionSpec s = planner("time_limit", K::number, ParamValue{0.0}, above(0), at_most(1e9), "s",
                            "seconds of wall-clock planning before giving up with status timeout (sampling planners "
                            "refine until then)",
-                           kAllPlanners);
-    s.default_text = "no limit; ompl-*: 1";
-    s.method_defaults = {{"ompl-*", ParamValue{1.0}}};
+                           kAllAndExec);
+    s.default_text = "no limit; ompl-*: 1; exec: 60";
+    s.method_defaults = {{"ompl-*", ParamValue{1.0}}, {"exec", ParamValue{60.0}}};
     t.push_back(std::move(s));
   }
   t.push_back(planner("node_budget", K::integer, ParamValue{0.0}, at_least(0), at_most(1e15), "",
                       "graph nodes built plus search expansions (sampling planners: states checked for validity) "
                       "before giving up with status timeout; 0: no limit",
-                      kAllPlanners));
+                      kAllAndExec));
   t.push_back(planner("seed", K::integer, ParamValue{1.0}, at_least(0), at_most(4294967294.0), "",
-                      "seed of a sampling planner's random generators (sweeps pass their run seed)", kOmpl));
+                      "seed of a sampling planner's random generators (sweeps pass their run seed)",
+                      {"ompl-*", "exec"}));
   t.push_back(planner("simplify", K::boolean, ParamValue{true}, {}, {}, "",
                       "shorten a sampling planner's solution with OMPL's vertex reduction and shortcuts", kOmpl));
   t.push_back(planner("iterations", K::integer, ParamValue{0.0}, at_least(0), at_most(4e9), "",
@@ -154,6 +158,17 @@ std::vector<OptionSpec> make_table() {
                       "stop an optimising sampling planner at its first solution instead of refining it until the "
                       "time limit",
                       {"ompl-rrtstar", "ompl-prmstar", "ompl-bitstar"}));
+  {
+    // The program of the exec planner (docs/external-planners.md). Its one text is either a
+    // program name alone or a JSON array of strings: a sweep entry's array is kept as that
+    // text, and `--command PROGRAM [ARG ...]` is turned into it by the command line.
+    OptionSpec c = planner("command", K::string, ParamValue{std::string()}, {}, {}, "",
+                           "the external planner's program and arguments, run without a shell (sweeps: an array of "
+                           "strings; command line: --command PROGRAM [ARG ...], last)",
+                           {"exec"});
+    c.default_text = "none (required)";
+    t.push_back(std::move(c));
+  }
   // --- sim -------------------------------------------------------------------------------
   t.push_back(
       other(sim, "dt", K::number, ParamValue{1.0 / 120.0}, "1/120", above(0), {}, "s", "time step", sim_places));

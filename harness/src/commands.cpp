@@ -11,6 +11,7 @@
 #include <stdexcept>
 #include <string_view>
 
+#include "external.hpp"
 #include "freeway/core/options.hpp"
 #include "freeway/planner/planner.hpp"
 #include "freeway/scenarios/load.hpp"
@@ -54,7 +55,8 @@ bool write_file(const std::string& path, const std::string& text, std::ostream& 
 }
 
 std::optional<Plan> make_plan(const Scenario& s, const std::optional<std::string>& method_arg, ParamMap overrides,
-                              bool with_geometry, std::string& error) {
+                              bool with_geometry, std::string& error, bool* external_failure) {
+  register_planners();
   const std::string method = method_arg ? *method_arg : param_string(s.planner, "method", std::string("cso"));
   const planner::PlannerInfo* info = planner::find_planner(method);
   if (!info) {
@@ -80,6 +82,10 @@ std::optional<Plan> make_plan(const Scenario& s, const std::optional<std::string
   }
   try {
     return planner::run_planner(*info, s, options);
+  } catch (const ExternalPlannerError& e) {
+    error = "method " + method + " failed: " + e.what();
+    if (external_failure) *external_failure = true;
+    return std::nullopt;
   } catch (const std::exception& e) {
     // Planners report expected outcomes as statuses; what they throw is a request they
     // cannot serve (for example a grid resolution too fine for memory).
@@ -132,10 +138,12 @@ int plan(const PlanCommand& cmd, std::ostream& out, std::ostream& err) {
     return exit_bad_input;
   }
   std::string error;
-  std::optional<Plan> p = detail::make_plan(s, cmd.method, cmd.overrides, !cmd.visuals.still.empty(), error);
+  bool external_failure = false;
+  std::optional<Plan> p =
+      detail::make_plan(s, cmd.method, cmd.overrides, !cmd.visuals.still.empty(), error, &external_failure);
   if (!p) {
-    err << cmd.scenario_path << ": " << error << "\n";
-    return exit_bad_input;
+    err << cmd.scenario_path << ": " << (external_failure ? "error: " : "") << error << "\n";
+    return external_failure ? exit_negative : exit_bad_input;
   }
   const std::string text = scenarios::plan_to_json(*p).dump(2) + "\n";
   if (cmd.output.empty()) {
@@ -154,6 +162,7 @@ int plan(const PlanCommand& cmd, std::ostream& out, std::ostream& err) {
 }
 
 int list_methods(std::ostream& out) {
+  detail::register_planners();
   for (const auto& info : planner::registry()) {
     out << info.name << " - " << info.summary << "\n";
     for (const auto& spec : info.params) {

@@ -16,9 +16,16 @@ namespace freeway::harness::detail {
 
 /// Plans with the named method (default: the scenario's planner.method, else "cso").
 /// `with_geometry` asks planners that declare a `geometry` option for their C-obstacles
-/// and roadmap (for pictures). On bad input returns nullopt and sets `error`.
+/// and roadmap (for pictures). On bad input returns nullopt and sets `error`; when the
+/// reason is a planner outside freeway that misbehaved (external.hpp), also sets
+/// `*external_failure` (when given).
 std::optional<Plan> make_plan(const Scenario& s, const std::optional<std::string>& method, ParamMap overrides,
-                              bool with_geometry, std::string& error);
+                              bool with_geometry, std::string& error, bool* external_failure = nullptr);
+
+/// m: how deep a motion may overlap an obstacle and still count as touching it. A plan
+/// that touches an obstacle exactly overlaps it by rounding (~1e-15 m) once its waypoints
+/// are doubles.
+inline constexpr double kGrazeTolerance = 1e-9;
 
 /// Writes `text` to `path` through a temporary file renamed into place, so a failed
 /// write never leaves half a file. Reports failure on `err`.

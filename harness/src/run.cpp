@@ -5,6 +5,7 @@
 #include <iomanip>
 #include <iostream>
 
+#include "external.hpp"
 #include "freeway/core/motion_check.hpp"
 #include "freeway/harness/commands.hpp"
 #include "freeway/harness/run_record.hpp"
@@ -82,10 +83,11 @@ int run(const RunCommand& cmd, std::ostream& out, std::ostream& err) {
     ParamMap overrides = cmd.overrides;
     const bool visuals = !cmd.visuals.still.empty() || !cmd.visuals.video.empty() || !cmd.visuals.frames_dir.empty();
     std::string error;
-    auto planned = detail::make_plan(s, cmd.method, overrides, visuals, error);
+    bool external_failure = false;
+    auto planned = detail::make_plan(s, cmd.method, overrides, visuals, error, &external_failure);
     if (!planned) {
-      err << cmd.scenario_path << ": " << error << "\n";
-      return exit_bad_input;
+      err << cmd.scenario_path << ": " << (external_failure ? "error: " : "") << error << "\n";
+      return external_failure ? exit_negative : exit_bad_input;
     }
     plan = std::move(*planned);
   }
@@ -105,6 +107,13 @@ int run(const RunCommand& cmd, std::ostream& out, std::ostream& err) {
       record.verdict = e.verdict;
       record.reasons = e.reasons;
       code = e.pass ? exit_ok : exit_negative;
+      if (detail::external_method(plan.method)) {
+        if (const auto collision = detail::external_collision(s, plan)) {
+          record.verdict = "fail";
+          record.reasons.push_back(*collision);
+          code = exit_negative;
+        }
+      }
       if (!cmd.trajectory_csv.empty() && !write_trajectory_csv(cmd.trajectory_csv, e, err)) {
         code = exit_bad_input;
       }
@@ -141,9 +150,8 @@ int check(const std::string& scenario_path, const std::string& plan_path, std::o
     return exit_negative;
   }
   MotionCheck c = check_motion(s, plan.waypoints, plan.motions);
-  // A plan that touches an obstacle exactly overlaps it by rounding (~1e-15 m) once its
-  // waypoints are doubles: such grazes count as touching, which is allowed.
-  constexpr double graze = 1e-9;
+  // Grazes (rounding overlaps of a touching plan) count as touching, which is allowed.
+  constexpr double graze = detail::kGrazeTolerance;
   const bool free = c.collision_free || c.penetration <= graze;
   json j;
   j["format"] = "freeway/check@1";

@@ -13,52 +13,13 @@
 #include <cstring>
 #include <sstream>
 
+#include "process.hpp"
 #include "sweep_detail.hpp"
-
-#ifdef __has_feature
-#if __has_feature(address_sanitizer)
-// AddressSanitizer before LLVM 18 takes no locks around fork(): a child forked while another
-// thread holds one of its allocator or stack-depot locks deadlocks on its first allocation.
-// The sanitizer build (scripts/sanitize) holds them across the fork, as LLVM 18 does itself.
-namespace __asan {
-void asan_mz_force_lock();
-void asan_mz_force_unlock();
-}  // namespace __asan
-namespace __sanitizer {
-void StackDepotLockAll();
-void StackDepotUnlockAll();
-}  // namespace __sanitizer
-#define FREEWAY_SANITIZER_FORK_LOCKS 1
-#endif
-#endif
 
 namespace freeway::harness {
 
 using json = nlohmann::json;
 using scenarios::SweepSpec;
-
-namespace {
-
-std::string signal_text(int sig) {
-  const char* name = ::strsignal(sig);
-  return "signal " + std::to_string(sig) + (name ? std::string(" (") + name + ")" : std::string());
-}
-
-/// fork(), with the sanitizer runtime's locks held across it in the sanitizer build.
-pid_t fork_process() {
-#ifdef FREEWAY_SANITIZER_FORK_LOCKS
-  __asan::asan_mz_force_lock();
-  __sanitizer::StackDepotLockAll();
-  const pid_t pid = ::fork();
-  __sanitizer::StackDepotUnlockAll();
-  __asan::asan_mz_force_unlock();
-  return pid;
-#else
-  return ::fork();
-#endif
-}
-
-}  // namespace
 
 namespace detail {
 

@@ -4,6 +4,7 @@
 #include <map>
 #include <stdexcept>
 
+#include "external.hpp"
 #include "freeway/harness/sweep.hpp"
 #include "freeway/planner/planner.hpp"
 #include "freeway/scenarios/generators.hpp"
@@ -17,6 +18,7 @@ using scenarios::SweepSpec;
 
 std::vector<std::pair<std::string, std::string>> check_planner_entry(const SweepPlanner& entry) {
   std::vector<std::pair<std::string, std::string>> out;
+  detail::register_planners();
   const planner::PlannerInfo* info = planner::find_planner(entry.method);
   if (!info) {
     std::vector<std::string> names;
@@ -69,7 +71,7 @@ std::vector<SweepRun> list_runs(const SweepSpec& spec) {
 }
 
 Sweep load_sweep(const std::string& path) {
-  planner::registry();  // built here, before any worker thread or child process exists
+  detail::register_planners();  // the registry is complete here, before any worker thread or child process exists
   Sweep sw;
   sw.spec = scenarios::load_sweep(path, check_planner_entry);
   sw.runs = list_runs(sw.spec);

@@ -7,6 +7,7 @@
 #include <mutex>
 #include <sstream>
 
+#include "external.hpp"
 #include "freeway/planner/planner.hpp"
 #include "freeway/sim/execute.hpp"
 #include "harness_detail.hpp"
@@ -155,9 +156,12 @@ RunRecord run_one(const SweepSpec& spec, const SweepRun& run, const RunPictures&
   RunRecord rec = base_record(spec, run);
 
   ParamMap overrides = pe.options;
+  bool draws_geometry = false;  // whether a second request would add the planner's geometry
+  detail::register_planners();
   if (const planner::PlannerInfo* info = planner::find_planner(pe.method)) {
     for (const auto& p : info->params) {
       if (p.name == "seed" && !overrides.count("seed")) overrides["seed"] = static_cast<double>(run.seed);
+      if (p.name == "geometry") draws_geometry = true;
     }
   }
   std::optional<Plan> plan;
@@ -190,6 +194,12 @@ RunRecord run_one(const SweepSpec& spec, const SweepRun& run, const RunPictures&
         rec.sim = SimRecord::of(*execution);
         rec.verdict = execution->verdict;
         rec.reasons = execution->reasons;
+        if (detail::external_method(pe.method)) {
+          if (const auto collision = detail::external_collision(s, *plan)) {
+            rec.verdict = "fail";
+            rec.reasons.push_back(*collision);
+          }
+        }
       } catch (const std::exception& e) {
         rec.status = "error";
         rec.message = std::string("cannot execute: ") + e.what();
@@ -219,7 +229,9 @@ RunRecord run_one(const SweepSpec& spec, const SweepRun& run, const RunPictures&
     // The record's plan has no geometry (it is not part of the result); the pictures
     // show it, from the same deterministic planner asked once more.
     std::optional<Plan> drawn;
-    if (plan) {
+    if (plan && !draws_geometry) {
+      drawn = plan;  // nothing more to draw: the planner is not asked again
+    } else if (plan) {
       std::string ignored;
       try {
         drawn = detail::make_plan(s, pe.method, overrides, true, ignored);

@@ -53,9 +53,24 @@ std::vector<PlannerInfo> with_resource_limits(std::vector<PlannerInfo> r) {
 
 }  // namespace detail
 
-const std::vector<PlannerInfo>& registry() {
-  static const std::vector<PlannerInfo> r = detail::with_resource_limits(detail::make_registry());
+namespace {
+std::vector<PlannerInfo>& the_registry() {
+  static std::vector<PlannerInfo> r = detail::with_resource_limits(detail::make_registry());
   return r;
+}
+}  // namespace
+
+const std::vector<PlannerInfo>& registry() {
+  return the_registry();
+}
+
+void add_planner(PlannerInfo info) {
+  if (info.name.empty() || !info.make) throw std::invalid_argument("a planner needs a name and a factory");
+  if (find_planner(info.name))
+    throw std::invalid_argument("a planner named \"" + info.name + "\" is registered already");
+  std::vector<PlannerInfo> one;
+  one.push_back(std::move(info));
+  the_registry().push_back(std::move(detail::with_resource_limits(std::move(one)).front()));
 }
 
 Plan run_planner(const PlannerInfo& info, const Scenario& scenario, const ParamMap& options) {

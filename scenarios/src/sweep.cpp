@@ -12,6 +12,7 @@
 #include <set>
 #include <stdexcept>
 
+#include "freeway/core/options.hpp"
 #include "freeway/scenarios/generators.hpp"
 #include "json_issues.hpp"
 
@@ -364,6 +365,13 @@ void read_generators(Issues& issues, const json& list, const std::string& base_d
   }
 }
 
+/// Whether planner option `key` is a string that a sweep entry may give as an array of
+/// strings (the exec planner's `command`).
+bool string_list_option(const std::string& key) {
+  const opts::OptionSpec* o = opts::find_option(opts::Block::planner, key);
+  return o != nullptr && o->kind == opts::Kind::string;
+}
+
 std::string default_label(const SweepPlanner& p) {
   if (p.options.empty()) return p.method;
   std::string out = p.method + "(";
@@ -401,6 +409,18 @@ void read_planners(Issues& issues, const json& list, SweepSpec& spec, const Plan
         } else {
           p.options[key] = *s;
         }
+      } else if (string_list_option(key) && value.is_array()) {
+        // An argument vector (the exec planner's command): kept as its JSON text, which
+        // is what the option's string holds wherever it is written.
+        bool strings = !value.empty();
+        for (std::size_t k = 0; k < value.size(); ++k) {
+          if (!value[k].is_string()) {
+            issues.add(child(kp, k), "expected a string, got " + describe(value[k]));
+            strings = false;
+          }
+        }
+        if (value.empty()) issues.add(kp, "expected the program and its arguments, got an empty array");
+        if (strings) p.options[key] = value.dump();
       } else {
         issues.add(kp, "expected a number, string or boolean, got " + describe(value));
       }

@@ -54,6 +54,12 @@ struct PlannerInfo {
 const std::vector<PlannerInfo>& registry();
 /// The planner with that name, or nullptr.
 const PlannerInfo* find_planner(const std::string& name);
+/// Adds a planner to the registry, after the built-in ones (the harness's `exec` planner,
+/// plugins). The resource limits are declared for it as for every planner. Call it before
+/// any worker thread starts: it invalidates the pointers find_planner returned. Throws
+/// std::invalid_argument when the name is taken or the factory is missing, and
+/// std::logic_error when the option table does not give it `time_limit` and `node_budget`.
+void add_planner(PlannerInfo info);
 
 /// Runs one request of `info`'s planner under the resource limits in `options`
 /// (`time_limit` seconds and `node_budget`, declared for every planner; 0 means none):
