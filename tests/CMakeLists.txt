@@ -32,6 +32,10 @@ freeway_module_test(sim freeway_sim freeway_scenarios freeway_core)
 freeway_module_test(render freeway_render freeway_core)
 freeway_module_test(harness freeway_harness freeway_planner freeway_sim freeway_scenarios freeway_core)
 freeway_module_test(cli freeway_scenarios freeway_core)
+# External planners (docs/external-planners.md): Python 3 programs run from the checkout.
+freeway_module_test(external freeway_scenarios freeway_core)
+target_compile_definitions(test_external PRIVATE FREEWAY_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+add_dependencies(test_external freeway)
 
 # The planner's sub-modules include only what planner/CMakeLists.txt's table allows, and
 # the table has no cycle.

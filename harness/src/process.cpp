@@ -268,6 +268,7 @@ ProcessResult run_process(const ProcessSpec& spec) {
       const double left_ms = (*spec.time_limit - seconds()) * 1000.0;
       if (left_ms <= 0) {
         stopped = ProcessResult::End::timed_out;
+        drain(err[0], false);  // what it said before, for the message
         break;
       }
       wait_ms = static_cast<int>(std::ceil(std::min(left_ms, 50.0)));
