@@ -88,6 +88,7 @@ add_subdirectory(render)
 add_subdirectory(scenarios)
 add_subdirectory(harness)
 add_subdirectory(apps)
+include(cmake/install.cmake)
 
 if(FREEWAY_BUILD_TESTS)
   enable_testing()

@@ -10,6 +10,7 @@
 #include "freeway/core/options.hpp"
 #include "freeway/harness/commands.hpp"
 #include "freeway/harness/movingai.hpp"
+#include "freeway/harness/plugins.hpp"
 #include "freeway/harness/report.hpp"
 #include "freeway/harness/run.hpp"
 #include "freeway/harness/sweep.hpp"
@@ -163,6 +164,11 @@ int main(int argc, char** argv) {
   app.require_subcommand(0, 1);
   bool version = false;
   app.add_flag("--version", version, "Print the version and exit");
+  std::vector<std::string> plugins;
+  app.add_option("--plugin", plugins,
+                 "Load a planner plugin (a shared library built against freeway::plugin) before the command; may be "
+                 "repeated")
+      ->type_name("FILE");
 
   std::vector<std::string> validate_files;
   auto* validate = app.add_subcommand("validate", "Check scenario files and summarise them");
@@ -245,6 +251,13 @@ int main(int argc, char** argv) {
   if (version) {
     std::cout << "freeway " << FREEWAY_VERSION << "\n";
     return 0;
+  }
+  for (const std::string& file : plugins) {
+    const std::string error = harness::load_plugin(file);
+    if (!error.empty()) {
+      std::cerr << "freeway: --plugin " << error << "\n";
+      return harness::exit_bad_input;
+    }
   }
   if (*validate) return harness::validate(validate_files, std::cout, std::cerr);
   if (*plan || *run) {

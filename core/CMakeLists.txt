@@ -10,4 +10,5 @@ add_library(freeway_core
   src/pieces.cpp
   src/clearance.cpp
   src/options.cpp)
-target_include_directories(freeway_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(freeway_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                               $<INSTALL_INTERFACE:include>)

@@ -13,8 +13,12 @@ add_library(freeway_harness
   src/ompl_log.cpp
   src/movingai.cpp
   src/exec_planner.cpp
+  src/plugins.cpp
   src/process.cpp)
-target_include_directories(freeway_harness PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(freeway_harness PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                                  $<INSTALL_INTERFACE:include>)
 target_link_libraries(freeway_harness
   PUBLIC freeway_core freeway_scenarios
   PRIVATE freeway_planner freeway_sim freeway_render)
+# dlopen, for planner plugins (plugins.cpp).
+target_link_libraries(freeway_harness PRIVATE ${CMAKE_DL_LIBS})

@@ -35,14 +35,16 @@ function(freeway_planner_module name)
     endif()
   endforeach()
   add_library(freeway_planner_${name} STATIC ${ARGN})
-  target_include_directories(freeway_planner_${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/${name}/include)
+  target_include_directories(freeway_planner_${name} PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/${name}/include>
+                                                           $<INSTALL_INTERFACE:include>)
   foreach(dep IN LISTS row)
     target_link_libraries(freeway_planner_${name} PUBLIC freeway_planner_${dep})
   endforeach()
 endfunction()
 
 add_library(freeway_planner_base STATIC src/budget.cpp src/params.cpp)
-target_include_directories(freeway_planner_base PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(freeway_planner_base PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                                       $<INSTALL_INTERFACE:include>)
 target_link_libraries(freeway_planner_base PUBLIC freeway_core)
 
 freeway_planner_module(search search/src/search.cpp)

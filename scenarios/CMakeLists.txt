@@ -5,5 +5,6 @@ add_library(freeway_scenarios
   src/movingai.cpp
   src/sweep.cpp
   src/generators.cpp)
-target_include_directories(freeway_scenarios PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(freeway_scenarios PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                                    $<INSTALL_INTERFACE:include>)
 target_link_libraries(freeway_scenarios PUBLIC freeway_core nlohmann_json::nlohmann_json)

@@ -34,8 +34,23 @@ freeway_module_test(harness freeway_harness freeway_planner freeway_sim freeway_
 freeway_module_test(cli freeway_scenarios freeway_core)
 # External planners (docs/external-planners.md): Python 3 programs run from the checkout.
 freeway_module_test(external freeway_scenarios freeway_core)
-target_compile_definitions(test_external PRIVATE FREEWAY_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-add_dependencies(test_external freeway)
+target_compile_definitions(test_external PRIVATE FREEWAY_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+  FREEWAY_WRONG_VERSION_PLUGIN="$<TARGET_FILE:plugin_wrong_version>"
+  FREEWAY_NOT_A_PLUGIN="$<TARGET_FILE:not_a_plugin>")
+# Plugins freeway must refuse (tests/external/test_plugin.cpp).
+add_library(plugin_wrong_version MODULE external/plugins/wrong_version.cpp)
+target_link_libraries(plugin_wrong_version PRIVATE freeway_plugin)
+add_library(not_a_plugin MODULE external/plugins/not_a_plugin.cpp)
+add_dependencies(test_external freeway plugin_wrong_version not_a_plugin)
+# freeway installed into a temporary prefix and examples/plugin/ built against it: the
+# `install` label, which scripts/sanitize leaves out (the sanitizer build's libraries need
+# its flags in every program that links them; the test checks packaging, not memory).
+add_executable(test_install external/install/test_install.cpp)
+target_link_libraries(test_install PRIVATE nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main)
+target_compile_definitions(test_install PRIVATE FREEWAY_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+  FREEWAY_BUILD_DIR="${CMAKE_BINARY_DIR}" FREEWAY_CXX_COMPILER="${CMAKE_CXX_COMPILER}")
+add_dependencies(test_install freeway freeway_harness)
+gtest_discover_tests(test_install DISCOVERY_TIMEOUT 60 PROPERTIES LABELS install TIMEOUT 600)
 
 # The planner's sub-modules include only what planner/CMakeLists.txt's table allows, and
 # the table has no cycle.
