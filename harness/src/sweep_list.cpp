@@ -32,6 +32,20 @@ std::vector<std::pair<std::string, std::string>> check_planner_entry(const Sweep
     out.emplace_back(entry.pointer + "/method", msg);
     return out;
   }
+  if (entry.method == "exec") {
+    // The program is named when the file is read, not found missing in every run.
+    const auto command = entry.options.find("command");
+    if (command == entry.options.end()) {
+      out.emplace_back(entry.pointer,
+                       "missing required key \"command\" (the program and its arguments) for method exec");
+    } else if (const std::string* text = std::get_if<std::string>(&command->second)) {
+      try {
+        detail::parse_command(*text);
+      } catch (const std::invalid_argument& e) {
+        out.emplace_back(entry.pointer + "/command", e.what());
+      }
+    }
+  }
   for (const auto& [key, value] : entry.options) {
     try {
       planner::resolve_options(*info, {}, {{key, value}});

@@ -54,8 +54,16 @@ std::vector<PlannerInfo> with_resource_limits(std::vector<PlannerInfo> r) {
 }  // namespace detail
 
 namespace {
+/// Room for planners added later (exec, plugins): reserved up front, so adding one never
+/// moves the others and the pointers find_planner returned stay valid.
+constexpr std::size_t kAddedPlanners = 64;
+
 std::vector<PlannerInfo>& the_registry() {
-  static std::vector<PlannerInfo> r = detail::with_resource_limits(detail::make_registry());
+  static std::vector<PlannerInfo> r = [] {
+    std::vector<PlannerInfo> built = detail::with_resource_limits(detail::make_registry());
+    built.reserve(built.size() + kAddedPlanners);
+    return built;
+  }();
   return r;
 }
 }  // namespace
@@ -68,6 +76,10 @@ void add_planner(PlannerInfo info) {
   if (info.name.empty() || !info.make) throw std::invalid_argument("a planner needs a name and a factory");
   if (find_planner(info.name))
     throw std::invalid_argument("a planner named \"" + info.name + "\" is registered already");
+  if (the_registry().size() == the_registry().capacity()) {
+    throw std::invalid_argument("no room for planner \"" + info.name + "\": " + std::to_string(kAddedPlanners) +
+                                " planners are added at most");
+  }
   std::vector<PlannerInfo> one;
   one.push_back(std::move(info));
   the_registry().push_back(std::move(detail::with_resource_limits(std::move(one)).front()));

@@ -56,9 +56,10 @@ const std::vector<PlannerInfo>& registry();
 const PlannerInfo* find_planner(const std::string& name);
 /// Adds a planner to the registry, after the built-in ones (the harness's `exec` planner,
 /// plugins). The resource limits are declared for it as for every planner. Call it before
-/// any worker thread starts: it invalidates the pointers find_planner returned. Throws
-/// std::invalid_argument when the name is taken or the factory is missing, and
-/// std::logic_error when the option table does not give it `time_limit` and `node_budget`.
+/// any worker thread starts; the pointers find_planner returned stay valid. Throws
+/// std::invalid_argument when the name is taken, the factory is missing or 64 planners
+/// were added already, and std::logic_error when the option table does not give it
+/// `time_limit` and `node_budget`.
 void add_planner(PlannerInfo info);
 
 /// Runs one request of `info`'s planner under the resource limits in `options`
