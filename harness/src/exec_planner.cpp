@@ -96,7 +96,12 @@ class ExecPlanner : public planner::Planner {
  public:
   Plan plan(const Scenario& s, const ParamMap& options) override {
     ProcessSpec spec;
-    spec.argv = parse_command(param_string(options, "command", ""));
+    try {
+      spec.argv = parse_command(param_string(options, "command", ""));
+    } catch (const std::invalid_argument& e) {
+      // A well-formed request the planner cannot serve: like a program that cannot start.
+      throw ExternalPlannerError(e.what());
+    }
     spec.env = minimal_environment();
     spec.input = planner_request(s, options).dump() + "\n";
     const double limit = param_number(options, "time_limit", 0.0);
