@@ -2,6 +2,7 @@
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <iostream>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
@@ -9,6 +10,7 @@
 #include "freeway/core/options.hpp"
 #include "freeway/harness/commands.hpp"
 #include "freeway/harness/movingai.hpp"
+#include "freeway/harness/plugins.hpp"
 #include "freeway/harness/report.hpp"
 #include "freeway/harness/run.hpp"
 #include "freeway/harness/slurm.hpp"
@@ -132,14 +134,42 @@ struct RenderFlags : OptionFlags {
   }
 };
 
+/// `plan|run ... --command PROGRAM [ARG ...]`: the rest of the line is the exec planner's
+/// argument vector (its arguments may look like flags). It becomes the one value
+/// `--command=["PROGRAM", "ARG", ...]` (JSON text, the option's form everywhere), which the
+/// flag generated from the option table then reads and checks like any other.
+std::vector<std::string> command_rest(int argc, char** argv) {
+  std::vector<std::string> args(argv, argv + argc);
+  const auto subcommand = std::find_if(args.begin() + std::min<std::ptrdiff_t>(1, argc), args.end(),
+                                       [](const std::string& a) { return a == "plan" || a == "run"; });
+  const auto at = std::find(subcommand, args.end(), std::string("--command"));
+  if (subcommand == args.end() || at == args.end() || at + 1 == args.end()) return args;
+  nlohmann::json vector = nlohmann::json::array();
+  for (auto it = at + 1; it != args.end(); ++it) vector.push_back(*it);
+  args.erase(at, args.end());
+  args.push_back("--command=" + vector.dump());
+  return args;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   using namespace freeway;
+  std::vector<std::string> args = command_rest(argc, argv);
+  std::vector<char*> arg_pointers;
+  for (std::string& a : args) arg_pointers.push_back(a.data());
+  argc = static_cast<int>(arg_pointers.size());
+  arg_pointers.push_back(nullptr);
+  argv = arg_pointers.data();
   CLI::App app{"freeway: plan paths for polygon robots in 2D worlds and verify them in Box2D"};
   app.require_subcommand(0, 1);
   bool version = false;
   app.add_flag("--version", version, "Print the version and exit");
+  std::vector<std::string> plugins;
+  app.add_option("--plugin", plugins,
+                 "Load a planner plugin (a shared library built against freeway::plugin) before the command; may be "
+                 "repeated")
+      ->type_name("FILE");
 
   std::vector<std::string> validate_files;
   auto* validate = app.add_subcommand("validate", "Check scenario files and summarise them");
@@ -249,6 +279,13 @@ int main(int argc, char** argv) {
   if (version) {
     std::cout << "freeway " << FREEWAY_VERSION << "\n";
     return 0;
+  }
+  for (const std::string& file : plugins) {
+    const std::string error = harness::load_plugin(file);
+    if (!error.empty()) {
+      std::cerr << "freeway: --plugin " << error << "\n";
+      return harness::exit_bad_input;
+    }
   }
   if (*validate) return harness::validate(validate_files, std::cout, std::cerr);
   if (*plan || *run) {

@@ -4,6 +4,7 @@
 #include <map>
 #include <stdexcept>
 
+#include "external.hpp"
 #include "freeway/harness/sweep.hpp"
 #include "freeway/planner/planner.hpp"
 #include "freeway/scenarios/generators.hpp"
@@ -17,6 +18,7 @@ using scenarios::SweepSpec;
 
 std::vector<std::pair<std::string, std::string>> check_planner_entry(const SweepPlanner& entry) {
   std::vector<std::pair<std::string, std::string>> out;
+  detail::register_planners();
   const planner::PlannerInfo* info = planner::find_planner(entry.method);
   if (!info) {
     std::vector<std::string> names;
@@ -29,6 +31,20 @@ std::vector<std::pair<std::string, std::string>> check_planner_entry(const Sweep
     msg += ")";
     out.emplace_back(entry.pointer + "/method", msg);
     return out;
+  }
+  if (entry.method == "exec") {
+    // The program is named when the file is read, not found missing in every run.
+    const auto command = entry.options.find("command");
+    if (command == entry.options.end()) {
+      out.emplace_back(entry.pointer,
+                       "missing required key \"command\" (the program and its arguments) for method exec");
+    } else if (const std::string* text = std::get_if<std::string>(&command->second)) {
+      try {
+        detail::parse_command(*text);
+      } catch (const std::invalid_argument& e) {
+        out.emplace_back(entry.pointer + "/command", e.what());
+      }
+    }
   }
   for (const auto& [key, value] : entry.options) {
     try {
@@ -69,7 +85,7 @@ std::vector<SweepRun> list_runs(const SweepSpec& spec) {
 }
 
 Sweep load_sweep(const std::string& path) {
-  planner::registry();  // built here, before any worker thread or child process exists
+  detail::register_planners();  // the registry is complete here, before any worker thread or child process exists
   Sweep sw;
   sw.spec = scenarios::load_sweep(path, check_planner_entry);
   sw.runs = list_runs(sw.spec);
