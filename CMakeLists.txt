@@ -51,7 +51,6 @@ find_package(Boost 1.74 REQUIRED)
 find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(POLYCLIPPING REQUIRED IMPORTED_TARGET polyclipping)
-pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 
 # OMPL baselines (planner/ompl/src/ompl_planners.cpp). Debian's libompl-dev has no imported
 # target, and its omplConfig.cmake and ompl.pc name a hard-coded libboost_filesystem.so

@@ -121,11 +121,17 @@ struct RenderFlags : OptionFlags {
     const std::optional<ParamMap> m = overrides(error);
     if (!m) return false;
     for (const auto& [name, value] : *m) {
-      const double x = std::get<double>(value);
-      if (name == "width") v.width = static_cast<int>(x);
-      if (name == "height") v.height = static_cast<int>(x);
-      if (name == "fps") v.fps = x;
-      if (name == "every") v.every = static_cast<int>(x);
+      const double* x = std::get_if<double>(&value);
+      if (name == "width")
+        v.width = static_cast<int>(*x);
+      else if (name == "height")
+        v.height = static_cast<int>(*x);
+      else if (name == "fps")
+        v.fps = *x;
+      else if (name == "every")
+        v.every = static_cast<int>(*x);
+      else
+        v.render[name] = value;
     }
     return true;
   }

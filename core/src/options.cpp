@@ -200,7 +200,24 @@ std::vector<OptionSpec> make_table() {
                     "video frames per simulated second", in_scenario | as_flag | in_sweep));
   t.push_back(other(render, "every", K::integer, ParamValue{1.0}, "", at_least(1), at_most(kLargestInt), "",
                     "keep every n-th frame only", in_scenario | as_flag));
-  t.push_back(other(render, "names", K::boolean, ParamValue{true}, "", {}, {}, "", "label obstacles with their names"));
+  t.push_back(other(render, "names", K::boolean, std::nullopt,
+                    "auto: the names the scenario gives its obstacles, where they fit", {}, {}, "",
+                    "label obstacles with their names (true: every obstacle's, generated ones too, where it fits; "
+                    "false: none)",
+                    in_scenario | as_flag));
+  t.push_back(other(render, "view", K::choice, ParamValue{std::string("whole")}, "", {}, {}, "",
+                    "video frames: the whole world, or a camera following the robot (about 40 px across) with the "
+                    "world as an inset map",
+                    in_scenario | as_flag, {"whole", "follow"}));
+  t.push_back(other(render, "layers", K::string, ParamValue{std::string("auto")}, "", {}, {}, "",
+                    "the layers drawn, a comma-separated list; auto: every layer the pictures have, the roadmap "
+                    "faded or left out where it is dense",
+                    in_scenario | as_flag,
+                    {"auto", "obstacles", "cso", "roadmap", "alternatives", "path", "endpoints", "trail", "robot",
+                     "clearance", "overlay", "scale", "legend", "inset"}));
+  t.push_back(other(render, "speed", K::number, std::nullopt, "auto: 1, or faster so that a video lasts at most 20 s",
+                    above(0), at_most(1e6), "", "video speed-up: simulated seconds per second of video",
+                    in_scenario | as_flag));
   return t;
 }
 
@@ -375,9 +392,26 @@ std::string check_option(const OptionSpec& spec, ParamValue& value) {
     case Kind::boolean:
       if (!std::holds_alternative<bool>(value)) return wrong_kind(spec, kind_name(value));
       return "";
-    case Kind::string:
-      if (!std::holds_alternative<std::string>(value)) return wrong_kind(spec, kind_name(value));
+    case Kind::string: {
+      const std::string* s = std::get_if<std::string>(&value);
+      if (s == nullptr) return wrong_kind(spec, kind_name(value));
+      if (spec.choices.empty()) return "";
+      // A comma-separated list of choices: each item checked like a choice.
+      for (std::size_t begin = 0; begin <= s->size();) {
+        const std::size_t end = std::min(s->find(',', begin), s->size());
+        const std::string item = s->substr(begin, end - begin);
+        if (std::find(spec.choices.begin(), spec.choices.end(), item) == spec.choices.end()) {
+          std::string message =
+              "invalid item " + quoted(item) + " in " + quoted(*s) + "; expected a comma-separated list of ";
+          for (std::size_t i = 0; i < spec.choices.size(); ++i) message += (i ? ", " : "") + quoted(spec.choices[i]);
+          const std::string near = nearest_name(item, spec.choices);
+          if (!near.empty()) message += "; did you mean " + quoted(near) + "?";
+          return message;
+        }
+        begin = end + 1;
+      }
       return "";
+    }
     case Kind::choice: {
       const std::string* s = std::get_if<std::string>(&value);
       if (s == nullptr) return wrong_kind(spec, kind_name(value));

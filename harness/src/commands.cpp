@@ -495,7 +495,14 @@ nlohmann::ordered_json block_schema(opts::Block block) {
   for (const opts::OptionSpec* o : opts::block_options(block)) {
     nlohmann::ordered_json p;
     p["type"] = std::string(opts::json_type(o->kind));
-    if (!o->choices.empty()) p["enum"] = o->choices;
+    if (!o->choices.empty() && o->kind == opts::Kind::string) {
+      // A comma-separated list of the choices.
+      std::string item;
+      for (const std::string& c : o->choices) item += (item.empty() ? "" : "|") + c;
+      p["pattern"] = "^(" + item + ")(,(" + item + "))*$";
+    } else if (!o->choices.empty()) {
+      p["enum"] = o->choices;
+    }
     if (o->min) p[o->min->inclusive ? "minimum" : "exclusiveMinimum"] = number_json(o->min->value);
     if (o->max) p[o->max->inclusive ? "maximum" : "exclusiveMaximum"] = number_json(o->max->value);
     if (o->default_value && o->default_text.empty() && o->method_defaults.empty()) {

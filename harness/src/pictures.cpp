@@ -2,6 +2,7 @@
 // the video and the PNG frames.
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <limits>
 #include <ostream>
@@ -60,6 +61,14 @@ render::FrameLayers plan_layers(const Scenario& s, const Plan& plan) {
   return layers;
 }
 
+/// A render option from the command line, else from the scenario's render block; null
+/// when neither gives it.
+const ParamValue* render_option(const Scenario& s, const VisualOutputs& v, const std::string& name) {
+  if (const auto it = v.render.find(name); it != v.render.end()) return &it->second;
+  if (const auto it = s.render.find(name); it != s.render.end()) return &it->second;
+  return nullptr;
+}
+
 render::RenderOptions render_options(const Scenario& s, const VisualOutputs& v) {
   render::RenderOptions o;
   using opts::Block;
@@ -69,8 +78,30 @@ render::RenderOptions render_options(const Scenario& s, const VisualOutputs& v) 
   o.height = v.height > 0
                  ? v.height
                  : static_cast<int>(param_number(s.render, "height", opts::default_number(Block::render, "height")));
-  o.names = param_bool(s.render, "names", opts::default_bool(Block::render, "names"));
+  const ParamValue* names = render_option(s, v, "names");
+  o.names = !names                   ? render::NameMode::automatic
+            : std::get<bool>(*names) ? render::NameMode::all
+                                     : render::NameMode::none;
+  const ParamValue* layers = render_option(s, v, "layers");
+  // The loader and the flags checked the list against the same names.
+  o.layers =
+      render::parse_layers(layers ? std::get<std::string>(*layers) : opts::default_string(Block::render, "layers"))
+          .value_or(render::layer_auto);
   return o;
+}
+
+/// Whether video frames follow the robot (render.view "follow").
+bool follow_view(const Scenario& s, const VisualOutputs& v) {
+  const ParamValue* view = render_option(s, v, "view");
+  return (view ? std::get<std::string>(*view) : opts::default_string(opts::Block::render, "view")) == "follow";
+}
+
+/// Simulated seconds per second of video: render.speed, else 1 or, for runs that would
+/// make a video of more than 20 s, the whole number that brings it to 20 s or less.
+double video_speed(const Scenario& s, const VisualOutputs& v, double duration) {
+  if (const ParamValue* speed = render_option(s, v, "speed")) return std::get<double>(*speed);
+  constexpr double kLongest = 20.0;
+  return duration > kLongest ? std::ceil(duration / kLongest - 1e-9) : 1.0;
 }
 
 /// Video frames per simulated second: the command's, else the scenario's render.fps, else the declared default.
@@ -145,7 +176,10 @@ void draw_pictures(const Scenario& s, const Plan& plan, const sim::Execution* e,
     }
   }
   if (!video && v.frames_dir.empty()) return;
-  const auto schedule = render::frame_schedule(e->trajectory.size(), e->dt, frames_per_second(s, v));
+  const double duration = e->trajectory.empty() ? 0.0 : double(e->trajectory.size() - 1) * e->dt;
+  const double speed = video_speed(s, v, duration);
+  const bool follow = follow_view(s, v);
+  const auto schedule = render::frame_schedule(e->trajectory.size(), e->dt, frames_per_second(s, v) / speed);
   const int every = png_every(s, v);
   render::Image image;
   std::size_t written = 0;
@@ -160,8 +194,9 @@ void draw_pictures(const Scenario& s, const Plan& plan, const sim::Execution* e,
     layers.clearance = sample.clearance;
     if (e->first_contact && e->first_contact->t <= fs.time) layers.contacts.push_back(e->first_contact->point);
     const bool last = fs.frame + 1 == schedule.size();
-    layers.overlay_lines =
-        render::overlay_lines({s.name, label, fs.time, sample.clearance, last ? e->verdict : std::string("running")});
+    layers.follow = follow;
+    layers.overlay_lines = render::overlay_lines(
+        {s.name, label, fs.time, sample.clearance, last ? e->verdict : std::string("running"), speed});
     renderer->render_into(layers, image);
     if (want_png) {
       try {
@@ -197,6 +232,7 @@ bool render_plan_still(const Scenario& s, const Plan& plan, const VisualOutputs&
   still_only.still = v.still;
   still_only.width = v.width;
   still_only.height = v.height;
+  still_only.render = v.render;
   detail::draw_pictures(s, plan, nullptr, detail::planner_label(plan), still_only,
                         [&](detail::PictureProblem, const std::string& what) {
                           err << "freeway: still image not written: " << what << "\n";

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 namespace freeway::render::detail {
@@ -30,8 +31,29 @@ struct Ctx {
   Canvas& c;
   double u;           ///< pixels per width unit (1 at 720 lines)
   double text_scale;  ///< stb_easy_font scale
+  unsigned layers;    ///< Layer bits drawn (layer_auto: density rules apply)
+  const std::vector<std::vector<Vec2>>& outlines;
+  Box visible;  ///< the world area on screen
 
   Vec2 px(Vec2 w) const { return cam.to_pixel(w); }
+  bool on(Layer l) const { return (layers & l) != 0; }
+  bool automatic() const { return (layers & layer_auto) != 0; }
+
+  /// Whether a world box meets the screen.
+  bool shown(double x0, double y0, double x1, double y1) const {
+    return x1 >= visible.min.x && x0 <= visible.max.x && y1 >= visible.min.y && y0 <= visible.max.y;
+  }
+  bool shown(const std::vector<Vec2>& pts) const {
+    if (pts.empty()) return false;
+    double x0 = pts[0].x, y0 = pts[0].y, x1 = x0, y1 = y0;
+    for (Vec2 p : pts) {
+      x0 = std::min(x0, p.x);
+      x1 = std::max(x1, p.x);
+      y0 = std::min(y0, p.y);
+      y1 = std::max(y1, p.y);
+    }
+    return shown(x0, y0, x1, y1);
+  }
 
   std::vector<Vec2> pixels(const std::vector<Vec2>& pts) const {
     std::vector<Vec2> out;
@@ -90,14 +112,18 @@ void draw_bounds(Ctx& x, const Box& view) {
   x.c.polyline({{a.x, a.y}, {b.x, a.y}, {b.x, b.y}, {a.x, b.y}}, 2.0 * x.u, x.pal.bounds, true, true);
 }
 
+/// Obstacles filled piece by piece, outlined as their union: map cells and touching
+/// obstacles read as one wall. Only what meets the screen is drawn.
 void draw_obstacles(Ctx& x) {
   if (!x.f.scenario) return;
   const Pose identity{};
   for (const Obstacle& ob : x.f.scenario->obstacles) {
+    if (!x.shown(ob.polygon.vertices)) continue;
     x.fill(ob.polygon, ob.pieces, identity, x.pal.obstacle);
   }
-  for (const Obstacle& ob : x.f.scenario->obstacles) {
-    x.c.polyline(x.placed(ob.polygon, identity), 1.5 * x.u, x.pal.obstacle_edge, true, true);
+  for (const auto& ring : x.outlines) {
+    if (!x.shown(ring)) continue;
+    x.c.polyline(x.pixels(ring), 1.5 * x.u, x.pal.obstacle_edge, true, true);
   }
 }
 
@@ -158,10 +184,12 @@ Vec2 label_point(const Polygon& p) {
 }
 
 void draw_names(Ctx& x) {
-  if (!x.f.scenario || !x.o.names) return;
+  if (!x.f.scenario || x.o.names == NameMode::none || !x.on(layer_obstacles)) return;
   const double scale = std::max(1.0, x.text_scale - 1.0);
   for (const Obstacle& ob : x.f.scenario->obstacles) {
     if (ob.name.empty() || ob.polygon.size() < 3) continue;
+    if (ob.generated_name && x.o.names != NameMode::all) continue;
+    if (!x.shown(ob.polygon.vertices)) continue;
     // Label the largest convex piece (inside the obstacle even when it is not convex).
     const Polygon* host = &ob.polygon;
     double best = -1.0;
@@ -195,9 +223,28 @@ void draw_footprint(Ctx& x, const Pose& pose, Rgba col) {
   x.c.disc(p, 3.0 * x.u, col);
 }
 
+/// Robots smaller than this many pixels across (at 720 lines) get the heading marker.
+constexpr double kMarkerBelowPx = 8.0;
+
+/// A fixed-size arrow along the heading, for a robot too small to see.
+void draw_marker(Ctx& x, const Pose& pose, Rgba fill, Rgba edge, bool solid) {
+  const Vec2 p = x.px(pose.position());
+  const Vec2 d{std::cos(pose.theta), -std::sin(pose.theta)};  // pixel rows go down
+  const Vec2 n = perp(d);
+  const double u = x.u;
+  const std::vector<Vec2> tri = {p + d * (10.0 * u), p - d * (6.0 * u) + n * (6.5 * u),
+                                 p - d * (6.0 * u) - n * (6.5 * u)};
+  x.c.convex(tri, fill);
+  x.c.polyline(tri, (solid ? 1.5 : 1.0) * u, edge, true, false);
+}
+
 void draw_robot(Ctx& x, const Pose& pose, Rgba fill, Rgba edge, bool solid) {
   const Vec2 p = x.px(pose.position());
   const Robot* robot = x.f.scenario ? &x.f.scenario->robot : nullptr;
+  if (robot && !robot->is_point() && 2.0 * robot->radius() * x.cam.scale < kMarkerBelowPx * x.u) {
+    draw_marker(x, pose, fill, edge, solid);
+    return;
+  }
   if (!robot || robot->is_point()) {
     x.c.disc(p, 5.0 * x.u, fill);
     if (solid) x.c.circle(p, 5.0 * x.u, 1.5 * x.u, edge);
@@ -226,23 +273,34 @@ struct Entry {
   Rgba color;
 };
 
-void draw_legend(Ctx& x) {
+/// How the roadmap was drawn: left out (none), faded by density, or in full.
+enum class RoadmapDrawn { none, faded, full };
+
+void draw_legend(Ctx& x, RoadmapDrawn roadmap) {
   const FrameLayers& f = x.f;
   const Palette& p = x.pal;
   std::vector<Entry> entries;
-  if (f.scenario && !f.scenario->obstacles.empty()) entries.push_back({"obstacle", Swatch::fill, p.obstacle});
-  if (!f.cso_rings.empty()) entries.push_back({"C-obstacle", Swatch::fill, p.cso});
-  if (!f.roadmap.empty()) entries.push_back({"roadmap", Swatch::line, p.roadmap});
-  if (!f.alternatives.empty()) entries.push_back({"alternative", Swatch::line, p.alternative});
-  if (!f.path.empty()) entries.push_back({"path", Swatch::line, p.path});
-  if (!f.trail.empty()) entries.push_back({"trail", Swatch::line, p.trail});
-  if (f.robot_pose || !f.ghost_poses.empty()) entries.push_back({"robot", Swatch::fill, p.robot});
-  if (f.scenario) {
+  if (x.on(layer_obstacles) && f.scenario && !f.scenario->obstacles.empty()) {
+    entries.push_back({"obstacle", Swatch::fill, p.obstacle});
+  }
+  if (x.on(layer_cso) && !f.cso_rings.empty()) entries.push_back({"C-obstacle", Swatch::fill, p.cso});
+  if (roadmap == RoadmapDrawn::full) entries.push_back({"roadmap", Swatch::line, p.roadmap});
+  if (roadmap == RoadmapDrawn::faded) entries.push_back({"roadmap (faded)", Swatch::line, p.roadmap});
+  if (x.on(layer_alternatives) && !f.alternatives.empty()) {
+    entries.push_back({"alternative", Swatch::line, p.alternative});
+  }
+  if (x.on(layer_path) && !f.path.empty()) entries.push_back({"path", Swatch::line, p.path});
+  if (x.on(layer_trail) && !f.trail.empty()) entries.push_back({"trail", Swatch::line, p.trail});
+  if (x.on(layer_robot) && (f.robot_pose || !f.ghost_poses.empty())) {
+    entries.push_back({"robot", Swatch::fill, p.robot});
+  }
+  if (x.on(layer_endpoints) && f.scenario) {
     entries.push_back({"start", Swatch::dot, p.start});
     entries.push_back({"goal", Swatch::dot, p.goal});
   }
-  if (f.clearance_witness) entries.push_back({"clearance", Swatch::gradient, p.clearance_high});
-  if (!f.contacts.empty()) entries.push_back({"contact", Swatch::dot, p.contact});
+  if (x.on(layer_clearance) && f.clearance_witness)
+    entries.push_back({"clearance", Swatch::gradient, p.clearance_high});
+  if (x.on(layer_clearance) && !f.contacts.empty()) entries.push_back({"contact", Swatch::dot, p.contact});
   if (entries.empty()) return;
 
   const double s = x.text_scale, u = x.u, pad = 6.0 * u;
@@ -282,6 +340,122 @@ void draw_legend(Ctx& x) {
   }
 }
 
+/// Roadmap edges per screen area at which the roadmap starts to fade, and past which it
+/// is left out (layers auto): total pixel length of the visible edges over the pixel area
+/// of the world on screen. 0.08 is a line every 12 px on average; 0.6 nearly solid.
+constexpr double kRoadmapFade = 0.08, kRoadmapOmit = 0.6;
+
+RoadmapDrawn draw_roadmap(Ctx& x, const Box& view) {
+  const FrameLayers& f = x.f;
+  if (!x.on(layer_roadmap) || f.roadmap.empty()) return RoadmapDrawn::none;
+  const double W = x.cam.width, H = x.cam.height;
+  std::vector<std::pair<Vec2, Vec2>> edges;
+  edges.reserve(f.roadmap.size());
+  double length = 0.0;
+  for (const auto& [wa, wb] : f.roadmap) {
+    const Vec2 a = x.px(wa), b = x.px(wb);
+    if ((a.x < 0 && b.x < 0) || (a.y < 0 && b.y < 0) || (a.x > W && b.x > W) || (a.y > H && b.y > H)) continue;
+    edges.emplace_back(a, b);
+    length += distance(a, b);
+  }
+  if (edges.empty()) return RoadmapDrawn::none;
+  Rgba col = x.pal.roadmap;
+  RoadmapDrawn drawn = RoadmapDrawn::full;
+  if (x.automatic() && !(x.o.layers & layer_roadmap)) {  // "auto,roadmap": in full
+    const Vec2 lo = x.px(view.min), hi = x.px(view.max);
+    const double area = std::max(1.0, (std::clamp(hi.x, 0.0, W) - std::clamp(lo.x, 0.0, W)) *
+                                          (std::clamp(lo.y, 0.0, H) - std::clamp(hi.y, 0.0, H)));
+    const double density = length / area;
+    if (density > kRoadmapOmit) return RoadmapDrawn::none;
+    if (density > kRoadmapFade) {
+      // Opaque and mixed toward the background: fading without blending thousands of lines.
+      const Rgba opaque = opaque_over(col, x.pal.background);
+      col = lerp(x.pal.background, opaque, std::max(0.3, kRoadmapFade / density));
+      drawn = RoadmapDrawn::faded;
+    }
+  }
+  for (const auto& [a, b] : edges) x.c.hairline(a, b, col);
+  return drawn;
+}
+
+/// A bar of 1, 2 or 5 x 10^k metres, bottom left, with its length.
+void draw_scale_bar(Ctx& x) {
+  const double u = x.u, s = x.text_scale;
+  const double metres = scale_bar_length(x.cam.scale, 120.0 * u);
+  const double len = metres * x.cam.scale;
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g m", metres);
+  const double pad = 6.0 * u, tw = Canvas::text_width(buf, s);
+  const double left = 8.0 * u, bottom = x.cam.height - 8.0 * u;
+  const double w = pad + std::max(len, 0.0) + 8.0 * u + tw + pad, h = 2 * pad + Canvas::kCapHeight * s + 2.0 * u;
+  x.c.rect(left, bottom - h, left + w, bottom, x.pal.panel);
+  const double y = bottom - pad - 0.5 * Canvas::kCapHeight * s - 1.0 * u;
+  const double x0 = left + pad, x1 = x0 + len;
+  x.c.line({x0, y}, {x1, y}, 2.0 * u, x.pal.text);
+  x.c.line({x0, y - 4.0 * u}, {x0, y + 4.0 * u}, 1.5 * u, x.pal.text);
+  x.c.line({x1, y - 4.0 * u}, {x1, y + 4.0 * u}, 1.5 * u, x.pal.text);
+  x.c.text(x1 + 8.0 * u, y - 0.5 * Canvas::kCapHeight * s, buf, s, x.pal.text);
+}
+
+/// The whole view as a small map in the top right corner: obstacles, path, trail, the
+/// robot and the rectangle the camera shows.
+void draw_inset(Ctx& x, const Box& view) {
+  const double u = x.u, W = x.cam.width, H = x.cam.height;
+  const double vw = std::max(view.width(), 1e-9), vh = std::max(view.height(), 1e-9);
+  double iw = 0.26 * W, ih = iw * vh / vw;
+  if (ih > 0.34 * H) {
+    ih = 0.34 * H;
+    iw = ih * vw / vh;
+  }
+  const double right = W - 8.0 * u, top = 8.0 * u, border = 3.0 * u;
+  Camera m;
+  m.width = int(iw);
+  m.height = int(ih);
+  m.scale = std::min(iw / vw, ih / vh);
+  m.world_origin = (view.min + view.max) * 0.5;
+  m.pixel_origin = {right - border - 0.5 * iw, top + border + 0.5 * ih};
+  const Palette& p = x.pal;
+  x.c.rect(right - iw - 2 * border, top, right, top + ih + 2 * border, p.panel);
+  const Vec2 a = m.to_pixel(view.min), b = m.to_pixel(view.max);
+  x.c.rect(a.x, b.y, b.x, a.y, p.background);
+  auto pts = [&m](const std::vector<Vec2>& w) {
+    std::vector<Vec2> out;
+    out.reserve(w.size());
+    for (Vec2 q : w) out.push_back(m.to_pixel(q));
+    return out;
+  };
+  if (x.f.scenario && x.on(layer_obstacles)) {
+    for (const Obstacle& ob : x.f.scenario->obstacles) {
+      if (!ob.pieces.empty()) {
+        for (const Polygon& piece : ob.pieces) x.c.convex(pts(piece.vertices), p.obstacle);
+      } else if (ob.polygon.size() >= 3) {
+        x.c.even_odd({pts(ob.polygon.vertices)}, p.obstacle);
+      }
+    }
+  }
+  auto route = [&](const std::vector<Pose>& poses, double width, Rgba col) {
+    std::vector<Vec2> out;
+    out.reserve(poses.size());
+    for (const Pose& q : poses) {
+      const Vec2 v = m.to_pixel(q.position());
+      if (!out.empty() && out.size() + 1 < poses.size() && norm2(v - out.back()) < 1.0) continue;
+      out.push_back(v);
+    }
+    x.c.polyline(out, width, col, false, false);
+  };
+  if (x.on(layer_path) && !x.f.path.empty()) route(x.f.path, 1.5 * u, p.path_edge);
+  if (x.on(layer_trail) && !x.f.trail.empty()) route(x.f.trail, 1.5 * u, p.trail);
+  // The camera's rectangle, clipped to the inset.
+  const Vec2 c0 = m.to_pixel(x.visible.min), c1 = m.to_pixel(x.visible.max);
+  const double l = std::max(c0.x, a.x), r = std::min(c1.x, b.x), t = std::max(c1.y, b.y), bt = std::min(c0.y, a.y);
+  if (l < r && t < bt) x.c.polyline({{l, t}, {r, t}, {r, bt}, {l, bt}}, 1.5 * u, p.contact, true, false);
+  if (x.f.robot_pose) {
+    const Vec2 q = m.to_pixel(x.f.robot_pose->position());
+    x.c.disc(q, 3.5 * u, p.robot_edge);
+    x.c.disc(q, 2.5 * u, {255, 255, 255, 255});
+  }
+}
+
 }  // namespace
 
 Rgba clearance_color(const Palette& p, double clearance, double reference) {
@@ -292,39 +466,47 @@ Rgba clearance_color(const Palette& p, double clearance, double reference) {
                  : lerp(p.clearance_mid, p.clearance_high, 2.0 * t - 1.0);
 }
 
-void compose(const FrameLayers& f, const RenderOptions& o, const Camera& cam, Canvas& c) {
+void compose(const FrameLayers& f, const RenderOptions& o, const Camera& cam,
+             const std::vector<std::vector<Vec2>>& outlines, Canvas& c) {
   const double u = std::max(0.5, std::min(cam.width, cam.height) / 720.0);
   const double ts = std::max(1.0, std::round(std::min(cam.width, cam.height) / 360.0));
-  Ctx x{f, o, o.palette, cam, c, u, ts};
+  constexpr unsigned kAll = (layer_inset << 1) - 1;
+  const unsigned layers = (o.layers & layer_auto) ? (o.layers | kAll) : o.layers;
+  const Vec2 corner0 = cam.to_world({0.0, double(cam.height)}), corner1 = cam.to_world({double(cam.width), 0.0});
+  Ctx x{f, o, o.palette, cam, c, u, ts, layers, outlines, Box{corner0, corner1}};
   const Palette& p = o.palette;
   const Box view = frame_view(f);
 
   c.clear(p.background);
 
   // C-obstacles under the obstacles they grow from.
-  if (!f.cso_rings.empty()) {
+  if (x.on(layer_cso) && !f.cso_rings.empty()) {
     std::vector<std::vector<Vec2>> rings;
     rings.reserve(f.cso_rings.size());
-    for (const auto& ring : f.cso_rings) rings.push_back(x.pixels(ring));
+    for (const auto& ring : f.cso_rings) {
+      if (x.shown(ring)) rings.push_back(x.pixels(ring));
+    }
     // The first layer over the uniform background: blend once here, draw opaque.
     c.even_odd(rings, opaque_over(p.cso, p.background));
   }
-  draw_obstacles(x);
+  if (x.on(layer_obstacles)) draw_obstacles(x);
   // The letterbox hides what the C-obstacles and obstacles have outside the view (the
   // planner's ring around the world bounds, for one).
   draw_letterbox(x, view);
-  draw_bounds(x, view);
+  if (x.on(layer_obstacles)) draw_bounds(x, view);
 
   // Hairlines at every resolution: the roadmap can have thousands of edges.
-  for (const auto& [a, b] : f.roadmap) c.hairline(x.px(a), x.px(b), p.roadmap);
-  for (const auto& alt : f.alternatives) {
-    c.polyline(x.pixels(alt, 0.5), 1.5 * u, p.alternative, false, false);
+  const RoadmapDrawn roadmap = draw_roadmap(x, view);
+  if (x.on(layer_alternatives)) {
+    for (const auto& alt : f.alternatives) {
+      c.polyline(x.pixels(alt, 0.5), 1.5 * u, p.alternative, false, false);
+    }
   }
-  if (f.scenario) {
+  if (f.scenario && x.on(layer_endpoints)) {
     draw_footprint(x, f.scenario->start, p.start);
     draw_footprint(x, f.scenario->goal, p.goal);
   }
-  if (!f.path.empty()) {
+  if (!f.path.empty() && x.on(layer_path)) {
     const auto pts = x.pixels(f.path, 0.5);
     c.polyline(pts, 6.5 * u, p.path_edge, false, true);
     c.polyline(pts, 4.0 * u, p.path, false, true);
@@ -334,11 +516,13 @@ void compose(const FrameLayers& f, const RenderOptions& o, const Camera& cam, Ca
   // its pixels and redraws only what follows when it is unchanged.
   c.end_static();
 
-  for (const Pose& g : f.ghost_poses) draw_robot(x, g, p.ghost, {p.ghost.r, p.ghost.g, p.ghost.b, 110}, false);
-  if (!f.trail.empty()) c.polyline(x.pixels(f.trail, 1.0), 2.0 * u, p.trail, false, true);
-  if (f.robot_pose) draw_robot(x, *f.robot_pose, p.robot, p.robot_edge, true);
+  if (x.on(layer_robot)) {
+    for (const Pose& g : f.ghost_poses) draw_robot(x, g, p.ghost, {p.ghost.r, p.ghost.g, p.ghost.b, 110}, false);
+  }
+  if (!f.trail.empty() && x.on(layer_trail)) c.polyline(x.pixels(f.trail, 1.0), 2.0 * u, p.trail, false, true);
+  if (f.robot_pose && x.on(layer_robot)) draw_robot(x, *f.robot_pose, p.robot, p.robot_edge, true);
 
-  if (f.clearance_witness) {
+  if (f.clearance_witness && x.on(layer_clearance)) {
     const auto [a, b] = *f.clearance_witness;
     const double d = f.clearance.value_or(distance(a, b));
     const Rgba col = clearance_color(p, d, o.clearance_reference);
@@ -346,13 +530,17 @@ void compose(const FrameLayers& f, const RenderOptions& o, const Camera& cam, Ca
     c.disc(x.px(a), 3.0 * u, col);
     c.disc(x.px(b), 3.0 * u, col);
   }
-  for (Vec2 q : f.contacts) {
-    c.disc(x.px(q), 5.5 * u, {255, 255, 255, 220});
-    c.disc(x.px(q), 4.5 * u, p.contact);
+  if (x.on(layer_clearance)) {
+    for (Vec2 q : f.contacts) {
+      c.disc(x.px(q), 5.5 * u, {255, 255, 255, 220});
+      c.disc(x.px(q), 4.5 * u, p.contact);
+    }
   }
 
-  if (!f.overlay_lines.empty()) draw_panel_text(x, 8.0 * u, 8.0 * u, f.overlay_lines);
-  if (o.legend) draw_legend(x);
+  if (f.follow && x.on(layer_inset)) draw_inset(x, view);
+  if (!f.overlay_lines.empty() && x.on(layer_overlay)) draw_panel_text(x, 8.0 * u, 8.0 * u, f.overlay_lines);
+  if (x.on(layer_scale)) draw_scale_bar(x);
+  if (o.legend && x.on(layer_legend)) draw_legend(x, roadmap);
 }
 
 }  // namespace freeway::render::detail

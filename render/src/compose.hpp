@@ -9,7 +9,9 @@ namespace freeway::render::detail {
 
 /// Clears `c` and fills it with every layer of `f`, bottom to top. The frame starts
 /// as the palette's background (free space); the letterbox is drawn around the view.
-void compose(const FrameLayers& f, const RenderOptions& o, const Camera& cam, Canvas& c);
+/// `outlines`: the outlines of the union of f.scenario's obstacles (obstacle_outlines).
+void compose(const FrameLayers& f, const RenderOptions& o, const Camera& cam,
+             const std::vector<std::vector<Vec2>>& outlines, Canvas& c);
 
 /// The witness colour for a clearance: low at 0, mid at reference/2, high from reference.
 Rgba clearance_color(const Palette& p, double clearance, double reference);

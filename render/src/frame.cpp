@@ -34,7 +34,14 @@ std::vector<std::string> overlay_lines(const OverlayInfo& info) {
   std::vector<std::string> lines;
   if (!info.scenario.empty()) lines.push_back("scenario: " + info.scenario);
   if (!info.planner.empty()) lines.push_back("planner: " + info.planner);
-  if (info.time) lines.push_back("time: " + fixed(*info.time, 2) + " s");
+  if (info.time) {
+    std::string t = "time: " + fixed(*info.time, 2) + " s";
+    if (info.speed && *info.speed != 1.0) {
+      const double sp = *info.speed;
+      t += " (" + (sp == std::round(sp) ? fixed(sp, 0) : fixed(sp, 2)) + "x)";
+    }
+    lines.push_back(t);
+  }
   if (info.clearance) lines.push_back("clearance: " + fixed(*info.clearance, 3) + " m");
   if (!info.verdict.empty()) lines.push_back("verdict: " + info.verdict);
   return lines;
@@ -55,6 +62,27 @@ Camera fit_camera(const Box& view, int width, int height, double margin_px) {
   cam.world_origin = centre;
   cam.pixel_origin = {0.5 * width, 0.5 * height};
   return cam;
+}
+
+Camera follow_camera(const Camera& whole, Vec2 centre, double robot_size, double robot_px) {
+  Camera cam = whole;
+  const double span = std::min(whole.width, whole.height) / whole.scale;  // metres across the whole view
+  const double size = robot_size > 0.0 ? robot_size : span / 8.0;
+  cam.scale = std::max(whole.scale, robot_px / size);
+  cam.world_origin = centre;
+  cam.pixel_origin = {0.5 * whole.width, 0.5 * whole.height};
+  return cam;
+}
+
+double scale_bar_length(double scale, double target_px) {
+  if (!(scale > 0.0) || !(target_px > 0.0)) return 1.0;
+  const double metres = target_px / scale;
+  double p = std::pow(10.0, std::floor(std::log10(metres)));
+  double best = p;
+  for (double m : {1.0, 2.0, 5.0, 10.0}) {
+    if (m * p <= metres * (1.0 + 1e-9)) best = m * p;
+  }
+  return best;
 }
 
 Box frame_view(const FrameLayers& f) {

@@ -26,7 +26,20 @@ class GlBackend {
 };
 
 /// OSMesa: software rendering (Mesa llvmpipe). Tries a core 3.3 profile, then a
-/// compatibility profile, then a plain context.
+/// compatibility profile, then a plain context. Built when libosmesa6-dev is present.
 std::unique_ptr<GlBackend> make_osmesa_backend();
+
+/// EGL without a window system: Mesa's software device (llvmpipe) or its surfaceless
+/// platform, with the same profiles as OSMesa. Built when libegl-dev is present.
+std::unique_ptr<GlBackend> make_egl_backend();
+
+/// The backends this build has, in the order "auto" tries them: "osmesa", "egl".
+const char* const* built_backends();
+
+/// A backend whose context is current at width x height: `choice` "osmesa" or "egl" (that
+/// one only), or "" / "auto" (the environment variable FREEWAY_GL when set, else OSMesa
+/// where it is built and works, else EGL). Throws std::runtime_error with the reason when
+/// the choice is unknown or not built, or no backend can make a context.
+std::unique_ptr<GlBackend> open_backend(const std::string& choice, int width, int height);
 
 }  // namespace freeway::render::detail

@@ -12,6 +12,7 @@
 #include "compose.hpp"
 #include "gl_api.hpp"
 #include "gl_backend.hpp"
+#include "outlines.hpp"
 
 namespace freeway::render {
 
@@ -73,14 +74,31 @@ struct Renderer::Impl {
   bool first_frame = true;
   std::string description;
   Canvas canvas;
+  // The outlines of the last scenario's obstacle union, and what they were made from.
+  std::vector<std::vector<Vec2>> outlines;
+  std::uint64_t outlines_of = 0;
+  bool outlines_valid = false;
+
+  const std::vector<std::vector<Vec2>>& outlines_for(const Scenario* s) {
+    static const std::vector<std::vector<Vec2>> none;
+    if (!s) return none;
+    const std::uint64_t key = detail::obstacles_fingerprint(*s);
+    if (!outlines_valid || key != outlines_of) {
+      outlines = detail::obstacle_outlines(*s);
+      outlines_of = key;
+      outlines_valid = true;
+    }
+    return outlines;
+  }
 
   explicit Impl(const RenderOptions& o) : opt(o) {
     if (opt.width < 1 || opt.height < 1) {
       throw RenderError("invalid image size " + std::to_string(opt.width) + "x" + std::to_string(opt.height));
     }
-    backend = detail::make_osmesa_backend();
-    if (!backend->make_current(opt.width, opt.height)) {
-      throw RenderError("cannot create an OpenGL context (" + backend->name() + "): " + backend->error());
+    try {
+      backend = detail::open_backend(opt.gl, opt.width, opt.height);
+    } catch (const std::exception& e) {
+      throw RenderError(e.what());
     }
     if (const std::string missing = gl.load(*backend); !missing.empty()) {
       throw RenderError("OpenGL entry points missing: " + missing);
@@ -496,6 +514,38 @@ Renderer::Renderer(int width, int height)
         return o;
       }()) {}
 
+const std::vector<std::string>& layer_names() {
+  static const std::vector<std::string> names = {"obstacles", "cso",    "roadmap", "alternatives", "path",
+                                                 "endpoints", "trail",  "robot",   "clearance",    "overlay",
+                                                 "scale",     "legend", "inset"};
+  return names;
+}
+
+std::optional<unsigned> parse_layers(std::string_view list) {
+  if (list.empty()) return std::nullopt;
+  unsigned bits = 0;
+  for (std::size_t begin = 0; begin <= list.size();) {
+    const std::size_t end = std::min(list.find(',', begin), list.size());
+    const std::string_view item = list.substr(begin, end - begin);
+    begin = end + 1;
+    if (item == "auto") {
+      bits |= layer_auto;
+      continue;
+    }
+    const auto& names = layer_names();
+    const auto it = std::find(names.begin(), names.end(), item);
+    if (it == names.end()) return std::nullopt;
+    bits |= 1u << unsigned(it - names.begin());
+  }
+  return bits;
+}
+
+std::vector<std::string> gl_backends() {
+  std::vector<std::string> out;
+  for (const char* const* b = detail::built_backends(); *b; ++b) out.emplace_back(*b);
+  return out;
+}
+
 Renderer::Renderer(const RenderOptions& options) : impl_(std::make_unique<Impl>(options)) {}
 Renderer::~Renderer() = default;
 Renderer::Renderer(Renderer&&) noexcept = default;
@@ -509,7 +559,7 @@ Image Renderer::render(const FrameLayers& layers) {
 
 void Renderer::render_into(const FrameLayers& layers, Image& out) {
   Canvas& c = impl_->canvas;
-  detail::compose(layers, impl_->opt, camera(layers), c);
+  detail::compose(layers, impl_->opt, camera(layers), impl_->outlines_for(layers.scenario), c);
   impl_->draw(c, out);
 }
 
@@ -527,7 +577,12 @@ const RenderOptions& Renderer::options() const {
 }
 
 Camera Renderer::camera(const FrameLayers& layers) const {
-  return fit_camera(frame_view(layers), impl_->opt.width, impl_->opt.height, impl_->opt.margin_px);
+  const RenderOptions& o = impl_->opt;
+  const Camera whole = fit_camera(frame_view(layers), o.width, o.height, o.margin_px);
+  if (!layers.follow || !layers.robot_pose) return whole;
+  const double u = std::max(0.5, std::min(o.width, o.height) / 720.0);
+  const double size = layers.scenario ? 2.0 * layers.scenario->robot.radius() : 0.0;
+  return follow_camera(whole, layers.robot_pose->position(), size, o.follow_px * u);
 }
 
 std::string Renderer::info() const {

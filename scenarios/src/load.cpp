@@ -718,6 +718,7 @@ std::vector<Obstacle> read_obstacles(Issues& issues, const json& j, const std::s
       }
     } else {
       ob.name = "obstacle-" + std::to_string(i);
+      ob.generated_name = true;
     }
     if (ok) {
       auto [it, inserted] = seen.emplace(ob.name, name_pointer);
@@ -858,7 +859,7 @@ Scenario parse_scenario(std::string_view text, const std::string& file, const st
     const GridMap grid = read_movingai_map(s.map->path);
     std::size_t i = 0;
     for (Polygon& cells : blocked_cells_as_polygons(grid, s.map->cell)) {
-      s.obstacles.push_back({"map-" + std::to_string(i++), std::move(cells), {}});
+      s.obstacles.push_back({"map-" + std::to_string(i++), std::move(cells), {}, true});
     }
   }
   finalize(s);

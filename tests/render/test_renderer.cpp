@@ -111,6 +111,7 @@ TEST(Renderer, MsaaGivesIntermediateColoursOnDiagonalEdges) {
     RenderOptions o = small_options();
     o.samples = samples;
     o.legend = false;
+    o.layers = layer_obstacles | layer_path;  // no scale bar: its backdrop is translucent
     Renderer r(o);
     const Image img = r.render(f);
     const Palette& p = o.palette;

@@ -20,7 +20,8 @@ enum class Block { planner, sim, render };
 std::string_view to_string(Block b);
 
 /// integer: a whole number (stored as a double); choice: one of `choices` (a string);
-/// string: any string. The planner option `method` is a choice of every planner name.
+/// string: any string, or, when `choices` is not empty, a comma-separated list of them
+/// ("obstacles,path"). The planner option `method` is a choice of every planner name.
 enum class Kind { number, integer, boolean, choice, string };
 /// "number", "integer", "boolean", "string" (choice and string), as in JSON Schema.
 std::string_view json_type(Kind k);

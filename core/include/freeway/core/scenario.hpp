@@ -32,6 +32,8 @@ struct Obstacle {
   std::string name;
   Polygon polygon;
   std::vector<Polygon> pieces;
+  /// The loader made the name up ("obstacle-3", "map-12"): pictures leave it out.
+  bool generated_name = false;
 };
 
 /// The robot: a simple polygon in its own frame at theta = 0 with the reference point at

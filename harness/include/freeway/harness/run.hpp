@@ -22,6 +22,9 @@ struct VisualOutputs {
   std::string still;       ///< one PNG with every layer and the whole trajectory
   int width = 0;           ///< pixels; 0: the scenario's render.width, else 1280
   int height = 0;          ///< pixels; 0: the scenario's render.height, else 720
+  /// Further render options given on the command line (names, view, layers, speed, checked
+  /// against the option table); they win over the scenario's render block.
+  ParamMap render;
 };
 
 struct RunCommand {

@@ -22,6 +22,10 @@ struct FrameLayers {
   const Scenario* scenario = nullptr;
   /// The area to show; default: the scenario's bounds (or the layers' extent).
   std::optional<Box> view;
+  /// Follow view: the camera centred on `robot_pose`, zoomed so the robot is
+  /// RenderOptions::follow_px across (never zoomed out past the
+  /// whole view), with the whole view as an inset map in the top right corner.
+  bool follow = false;
   /// C-obstacle rings, filled translucent with the even-odd rule over all rings
   /// together: give outer boundaries and their holes as they come from a polygon union
   /// (any orientation, non-convex allowed); a region covered by two rings counts as a hole.
@@ -51,11 +55,12 @@ struct FrameLayers {
 
 /// Facts for the standard text overlay; empty/absent fields are left out.
 struct OverlayInfo {
-  std::string scenario;             ///< scenario name
-  std::string planner;              ///< method (and search) name
-  std::optional<double> time;       ///< simulated time, seconds
-  std::optional<double> clearance;  ///< current or minimum clearance, metres
-  std::string verdict;              ///< e.g. "pass", "fail: collision", "running"
+  std::string scenario;                        ///< scenario name
+  std::string planner;                         ///< method (and search) name
+  std::optional<double> time;                  ///< simulated time, seconds
+  std::optional<double> clearance;             ///< current or minimum clearance, metres
+  std::string verdict;                         ///< e.g. "pass", "fail: collision", "running"
+  std::optional<double> speed = std::nullopt;  ///< video speed-up, shown after the time when not 1
 };
 
 /// The overlay lines for `info`, e.g. "scenario: maze", "time: 3.20 s".
@@ -85,6 +90,14 @@ struct Camera {
 /// `margin_px` on every side, centred, keeping the aspect ratio (letterbox). A view of
 /// zero width or height is widened to a square around its centre.
 Camera fit_camera(const Box& view, int width, int height, double margin_px);
+
+/// The follow-view camera: centred on `centre`, `robot_px` pixels per `robot_size` metres
+/// (a point robot: 1/8 of the whole view across), but never zoomed out past `whole`.
+Camera follow_camera(const Camera& whole, Vec2 centre, double robot_size, double robot_px);
+
+/// A scale bar length for `scale` pixels per metre: the 1, 2 or 5 x 10^k metres closest
+/// to `target_px` pixels without exceeding it (at least the smallest such length).
+double scale_bar_length(double scale, double target_px);
 
 /// The area a frame shows: `layers.view`, else the scenario's bounds, else the extent
 /// of all layers (a unit box around the origin when there is nothing).
