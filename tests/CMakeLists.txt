@@ -8,6 +8,8 @@ function(freeway_module_test module)
   if(NOT FREEWAY_WITH_OMPL)
     list(FILTER sources EXCLUDE REGEX "/test_ompl[^/]*\\.cpp$")
   endif()
+  # End-to-end picture tests: their own executable, labelled so the sanitizer run skips them.
+  list(FILTER sources EXCLUDE REGEX "/test_pictures\\.cpp$")
   if(NOT sources)
     return()
   endif()
@@ -30,6 +32,19 @@ freeway_module_test(scenarios freeway_scenarios freeway_core)
 freeway_module_test(planner freeway_planner freeway_scenarios freeway_core)
 freeway_module_test(sim freeway_sim freeway_scenarios freeway_core)
 freeway_module_test(render freeway_render freeway_core)
+# Golden images and videos through the freeway binary (tests/render/test_pictures.cpp):
+# about 40 s of planning, simulation and drawing that the sanitizers would make several
+# times slower without covering code the other tests do not; label "pictures".
+add_executable(test_render_pictures ${CMAKE_CURRENT_SOURCE_DIR}/render/test_pictures.cpp)
+target_link_libraries(test_render_pictures PRIVATE freeway_render freeway_core GTest::gtest GTest::gtest_main)
+target_compile_definitions(test_render_pictures PRIVATE
+  FREEWAY_SCENARIO_DIR="${FREEWAY_SCENARIO_DIR}"
+  FREEWAY_FIXTURE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/fixtures"
+  FREEWAY_MOVINGAI_DIR="${FREEWAY_MOVINGAI_DIR}"
+  FREEWAY_BINARY="$<TARGET_FILE:freeway>")
+add_dependencies(test_render_pictures freeway)
+gtest_discover_tests(test_render_pictures DISCOVERY_TIMEOUT 60
+  PROPERTIES LABELS pictures ENVIRONMENT "FREEWAY_MOVINGAI_DIR=${FREEWAY_MOVINGAI_DIR}")
 freeway_module_test(harness freeway_harness freeway_planner freeway_sim freeway_scenarios freeway_core)
 freeway_module_test(cli freeway_scenarios freeway_core)
 

@@ -232,8 +232,9 @@ void draw_marker(Ctx& x, const Pose& pose, Rgba fill, Rgba edge, bool solid) {
   const Vec2 d{std::cos(pose.theta), -std::sin(pose.theta)};  // pixel rows go down
   const Vec2 n = perp(d);
   const double u = x.u;
-  const std::vector<Vec2> tri = {p + d * (10.0 * u), p - d * (6.0 * u) + n * (6.5 * u),
-                                 p - d * (6.0 * u) - n * (6.5 * u)};
+  // 16 px long, 13 px wide at 720 lines; the robot's point a quarter from the back.
+  const std::vector<Vec2> tri = {p + d * (12.0 * u), p - d * (4.0 * u) + n * (6.5 * u),
+                                 p - d * (4.0 * u) - n * (6.5 * u)};
   x.c.convex(tri, fill);
   x.c.polyline(tri, (solid ? 1.5 : 1.0) * u, edge, true, false);
 }
