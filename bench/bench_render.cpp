@@ -1,6 +1,7 @@
-// Frames per second of the renderer at 1280x720: render only (with and without 4x MSAA),
-// encode only, and render + encode through the ffmpeg pipe, on a scene like the bundled
-// ones (20 obstacles, C-obstacles, a roadmap, alternatives, a path, a moving robot).
+// Frames per second of the renderer at 1280x720: render only (with and without 4x MSAA,
+// whole and follow view), encode only, and render + encode through the ffmpeg pipe, on a
+// scene like the bundled ones (20 obstacles, C-obstacles, a roadmap, alternatives, a path,
+// a moving robot).
 
 #include <benchmark/benchmark.h>
 #include <sys/resource.h>
@@ -147,6 +148,26 @@ BENCHMARK(BM_Render)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
     ->MeasureProcessCPUTime();
+
+// Frames of the same run in the follow view: the camera moves with the robot, so every
+// layer is redrawn each frame (no static cache), plus the inset map of the whole world.
+void BM_RenderFollow(benchmark::State& state) {
+  RenderOptions o;
+  o.width = kWidth;
+  o.height = kHeight;
+  Renderer r(o);
+  Image img;
+  int k = 0;
+  for (auto _ : state) {
+    FrameLayers f = scene().frame(k++);
+    f.follow = true;
+    r.render_into(f, img);
+    benchmark::DoNotOptimize(img.pixels.data());
+  }
+  state.SetItemsProcessed(state.iterations());
+  state.SetLabel(r.info());
+}
+BENCHMARK(BM_RenderFollow)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
 
 // One iteration: a 150-frame clip piped to ffmpeg, including waiting for the file.
 void BM_EncodeOnly(benchmark::State& state) {

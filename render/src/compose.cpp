@@ -513,6 +513,9 @@ void compose(const FrameLayers& f, const RenderOptions& o, const Camera& cam,
     c.polyline(pts, 4.0 * u, p.path, false, true);
   }
   draw_names(x);
+  // The scale bar changes only with the camera: with the static layers (under the robot)
+  // in the whole view, on top in the follow view, whose every layer moves anyway.
+  if (!f.follow && x.on(layer_scale)) draw_scale_bar(x);
   // Everything above changes rarely between the frames of a run; the renderer keeps
   // its pixels and redraws only what follows when it is unchanged.
   c.end_static();
@@ -540,7 +543,7 @@ void compose(const FrameLayers& f, const RenderOptions& o, const Camera& cam,
 
   if (f.follow && x.on(layer_inset)) draw_inset(x, view);
   if (!f.overlay_lines.empty() && x.on(layer_overlay)) draw_panel_text(x, 8.0 * u, 8.0 * u, f.overlay_lines);
-  if (x.on(layer_scale)) draw_scale_bar(x);
+  if (f.follow && x.on(layer_scale)) draw_scale_bar(x);
   if (o.legend && x.on(layer_legend)) draw_legend(x, roadmap);
 }
 
