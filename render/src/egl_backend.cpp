@@ -3,8 +3,8 @@
 
 #include <cstdio>
 #include <cstring>
-#include <map>
 #include <mutex>
+#include <set>
 #include <string>
 
 #include "gl_backend.hpp"
@@ -21,28 +21,20 @@ bool has_extension(const char* list, const char* name) {
   return false;
 }
 
-/// EGL keeps one display per platform and device in a process: every renderer's backend
-/// initialises it and the last one to finish terminates it (eglTerminate would release
-/// the other renderers' contexts too).
+/// EGL keeps one display per platform and device in a process, shared by every renderer's
+/// backend: it is initialised once and never terminated. eglTerminate would release the
+/// other renderers' contexts too, and it unloads Mesa's driver, which keeps 112 bytes from a
+/// context's first draw that leak checkers then report without a name to suppress.
 std::mutex display_mutex;
-std::map<EGLDisplay, int> display_users;
+std::set<EGLDisplay> initialised;
 
 bool acquire_display(EGLDisplay d) {
   std::lock_guard<std::mutex> lock(display_mutex);
+  if (initialised.count(d)) return true;
   EGLint major = 0, minor = 0;
-  if (display_users[d] == 0 && !eglInitialize(d, &major, &minor)) {
-    display_users.erase(d);
-    return false;
-  }
-  ++display_users[d];
+  if (!eglInitialize(d, &major, &minor)) return false;
+  initialised.insert(d);
   return true;
-}
-
-void release_display(EGLDisplay d) {
-  std::lock_guard<std::mutex> lock(display_mutex);
-  if (--display_users[d] > 0) return;
-  display_users.erase(d);
-  eglTerminate(d);
 }
 
 /// EGL without a window system: Mesa's software device (llvmpipe, the rasteriser OSMesa
@@ -56,7 +48,6 @@ class EglBackend final : public GlBackend {
     if (eglGetCurrentContext() == ctx_) eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
     if (ctx_ != EGL_NO_CONTEXT) eglDestroyContext(display_, ctx_);
     if (surface_ != EGL_NO_SURFACE) eglDestroySurface(display_, surface_);
-    release_display(display_);
     eglReleaseThread();
   }
 
