@@ -12,6 +12,7 @@ add_library(freeway_harness
   src/sweep_one.cpp
   src/sweep_progress.cpp
   src/report.cpp
+  src/report_html.cpp
   src/ompl_log.cpp
   src/movingai.cpp
   src/exec_planner.cpp
