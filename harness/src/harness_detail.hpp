@@ -31,6 +31,9 @@ inline constexpr double kGrazeTolerance = 1e-9;
 /// write never leaves half a file. Reports failure on `err`.
 bool write_file(const std::string& path, const std::string& text, std::ostream& err);
 
+/// The current time in UTC, ISO 8601 to the second ("2026-12-21T07:24:05Z").
+std::string iso_now();
+
 /// [x, y] and [x, y, theta], as the JSON outputs write points and poses.
 nlohmann::json vec_json(Vec2 v);
 nlohmann::json pose_json(const Pose& p);

@@ -163,15 +163,6 @@ std::string command_text(const std::vector<std::string>& argv) {
   return t;
 }
 
-std::string iso_now() {
-  const std::time_t t = std::time(nullptr);
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return buf;
-}
-
 std::string job_name(const std::string& sweep_name) {
   std::string n = "freeway-";
   for (char c : sweep_name) n += std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '.' ? c : '-';
@@ -358,7 +349,7 @@ int submit(SlurmJob& job, const std::string& dir, const std::vector<int>& tasks,
   if (array_job.empty()) return exit_bad_input;
   std::string after = array_job;
   for (const std::string& a : also_after) after += ":" + a;
-  SlurmJob::Submission s{array_job, tasks, "", iso_now()};
+  SlurmJob::Submission s{array_job, tasks, "", detail::iso_now()};
   const std::string merge_job = sbatch(merge_command(job, dir, after), err);
   s.merge_job = merge_job;
   job.submissions.push_back(s);
@@ -674,7 +665,7 @@ int slurm_resubmit(const std::string& dir_arg, bool dry_run, std::ostream& out, 
     }
     const std::string merge_job = sbatch(merge_cmd, err);
     if (merge_job.empty()) return exit_bad_input;
-    job->submissions.push_back({"", {}, merge_job, iso_now()});
+    job->submissions.push_back({"", {}, merge_job, detail::iso_now()});
     if (!write_job(dir, *job, err)) return exit_bad_input;
     out << "every shard is complete; submitted merge job " << merge_job << "\n";
     return exit_ok;

@@ -36,15 +36,6 @@ using scenarios::SweepSpec;
 
 namespace {
 
-std::string iso_now() {
-  const std::time_t t = std::time(nullptr);
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return buf;
-}
-
 json make_manifest(const Sweep& sw, const SweepCommand& cmd, std::size_t selected, const json& previous,
                    std::optional<double> timeout) {
   const SweepSpec& spec = sw.spec;
@@ -57,7 +48,7 @@ json make_manifest(const Sweep& sw, const SweepCommand& cmd, std::size_t selecte
   m["runs"] = sw.runs.size();
   m["shard"] = std::to_string(cmd.shard_index) + "/" + std::to_string(cmd.shard_count);
   m["selected"] = selected;
-  m["started"] = previous.contains("started") ? previous["started"] : json(iso_now());
+  m["started"] = previous.contains("started") ? previous["started"] : json(detail::iso_now());
   m["timeout"] = timeout ? json(*timeout) : json(nullptr);
   m["video"] = scenarios::to_string(spec.video);
   m["stills"] = scenarios::to_string(spec.stills);
