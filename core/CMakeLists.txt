@@ -5,6 +5,7 @@ add_library(freeway_core
   src/decomposition.cpp
   src/distance.cpp
   src/scenario.cpp
+  src/moving.cpp
   src/plan.cpp
   src/motion_check.cpp
   src/pieces.cpp

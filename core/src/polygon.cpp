@@ -111,6 +111,27 @@ double signed_area(const Polygon& p) {
   return 0.5 * sum;
 }
 
+Vec2 centroid(const Polygon& p) {
+  const std::size_t n = p.size();
+  if (n == 0) return {};
+  // Relative to the first vertex for accuracy; the weights are normalised before use so
+  // that tiny shapes do not underflow.
+  const Vec2 o = p[0];
+  double a2 = 0.0;
+  for (std::size_t i = 1; i + 1 < n; ++i) a2 += cross(p[i] - o, p[i + 1] - o);
+  if (a2 == 0.0) {
+    Vec2 mean;
+    for (const Vec2& v : p.vertices) mean += v;
+    return mean / static_cast<double>(n);
+  }
+  Vec2 c;
+  for (std::size_t i = 1; i + 1 < n; ++i) {
+    const Vec2 u = p[i] - o, v = p[i + 1] - o;
+    c += (u + v) * (cross(u, v) / a2);
+  }
+  return o + c / 3.0;
+}
+
 Box bounding_box(const Polygon& p) {
   if (p.vertices.empty()) return {};
   Box b{p[0], p[0]};

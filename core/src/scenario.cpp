@@ -39,6 +39,34 @@ const Expectation& Expectation::for_method(const std::string& method) const {
   return it == methods.end() ? *this : it->second;
 }
 
+std::vector<Polygon> Obstacle::pieces_at(double t) const {
+  if (!motion) return pieces;
+  std::vector<Polygon> out;
+  out.reserve(pieces.size());
+  for (const Polygon& p : pieces) out.push_back(motion->polygon_at(p, t));
+  return out;
+}
+
+bool Scenario::has_moving_obstacles() const {
+  return std::any_of(obstacles.begin(), obstacles.end(), [](const Obstacle& o) { return o.moves(); });
+}
+
+double robot_scale(const Robot& robot) {
+  const double r = std::max(robot.is_point() ? 0.0 : robot.radius(), 0.1);
+  return std::min(r / 0.3, 3.0);
+}
+
+MotionLimits motion_limits(const ParamMap& sim, const Robot& robot) {
+  const double r = std::max(robot.is_point() ? 0.0 : robot.radius(), 0.1);
+  const double k = robot_scale(robot);
+  MotionLimits l;
+  l.max_speed = param_number(sim, "max_speed", 1.0 * k);
+  l.max_accel = param_number(sim, "max_accel", 2.0 * k);
+  l.max_turn_rate = param_number(sim, "max_turn_rate", 0.5 * l.max_speed / r);
+  l.max_turn_accel = param_number(sim, "max_turn_accel", 2.0 * l.max_turn_rate);
+  return l;
+}
+
 std::size_t Scenario::vertex_count() const {
   std::size_t n = robot.polygon.size();
   for (const Obstacle& o : obstacles) n += o.polygon.size();

@@ -133,22 +133,6 @@ double abs_area(const Polygon& p) {
   return 0.5 * std::abs(a);
 }
 
-/// Area centroid of a polygon (vertex mean when degenerate).
-Vec2 centroid(const Polygon& p) {
-  double a = 0.0;
-  Vec2 c{};
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    const Vec2 v = p[i], w = p.at_cyclic(i + 1);
-    const double k = cross(v, w);
-    a += k;
-    c += (v + w) * k;
-  }
-  if (std::abs(a) > 1e-300) return c / (3.0 * a);
-  Vec2 m{};
-  for (Vec2 v : p.vertices) m += v;
-  return p.size() ? m / double(p.size()) : m;
-}
-
 /// Even-odd point-in-polygon test (labels only; exactness does not matter here).
 bool inside(const Polygon& p, Vec2 q) {
   bool in = false;

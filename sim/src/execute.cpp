@@ -350,15 +350,11 @@ std::string to_string(DisturbanceKind d) {
 
 SimOptions SimOptions::from_params(const ParamMap& m, const Scenario& s) {
   SimOptions o;
-  const double r = std::max(s.robot.is_point() ? 0.0 : s.robot.radius(), 0.1);
-  const double k = std::min(r / 0.3, 3.0);
+  const double k = robot_scale(s.robot);
   using opts::Block;
   o.dt = param_number(m, "dt", opts::default_number(Block::sim, "dt"));
   o.control = parse_control(param_string(m, "control", opts::default_string(Block::sim, "control")));
-  o.limits.max_speed = param_number(m, "max_speed", 1.0 * k);
-  o.limits.max_accel = param_number(m, "max_accel", 2.0 * k);
-  o.limits.max_turn_rate = param_number(m, "max_turn_rate", 0.5 * o.limits.max_speed / r);
-  o.limits.max_turn_accel = param_number(m, "max_turn_accel", 2.0 * o.limits.max_turn_rate);
+  o.limits = motion_limits(m, s.robot);
   o.density = param_number(m, "density", opts::default_number(Block::sim, "density"));
   o.friction = param_number(m, "friction", opts::default_number(Block::sim, "friction"));
   if (m.count("time_limit")) o.time_limit = param_number(m, "time_limit", 0.0);

@@ -11,20 +11,6 @@
 namespace freeway {
 namespace {
 
-Vec2 centroid(const Polygon& p) {
-  // Area centroid, relative to the first vertex for accuracy.
-  // Weights are normalised before use so that tiny shapes do not underflow.
-  const Vec2 o = p[0];
-  double a2 = 0;
-  for (std::size_t i = 1; i + 1 < p.size(); ++i) a2 += cross(p[i] - o, p[i + 1] - o);
-  Vec2 c{0, 0};
-  for (std::size_t i = 1; i + 1 < p.size(); ++i) {
-    const Vec2 u = p[i] - o, v = p[i + 1] - o;
-    c += (u + v) * (cross(u, v) / a2);
-  }
-  return o + c / 3.0;
-}
-
 bool lex_less(Vec2 a, Vec2 b) {
   return a.x < b.x || (a.x == b.x && a.y < b.y);
 }

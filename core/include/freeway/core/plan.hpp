@@ -54,7 +54,12 @@ struct Plan {
   std::string message;  ///< human-readable detail for a non-found status
   double length = 0.0;  ///< translation length (+ weighted rotation), metres
   std::vector<Pose> waypoints;
-  std::vector<Motion> motions;          ///< motions[i] goes from waypoints[i] to waypoints[i+1]
+  std::vector<Motion> motions;  ///< motions[i] goes from waypoints[i] to waypoints[i+1]
+  /// A timed plan's schedule: times[i] (s from the start, non-decreasing) is when the robot
+  /// is at waypoints[i]; between two waypoints it moves at constant velocity (and turn
+  /// rate). A repeated pose at a later time is a wait. Empty: untimed (the executor picks
+  /// the timing).
+  std::vector<double> times;
   double margin = 0.0;                  ///< safety margin the plan was made with, metres
   std::optional<double> min_clearance;  ///< smallest robot–obstacle distance along the path
   PlanStats stats;
@@ -67,6 +72,7 @@ struct Plan {
   std::optional<std::size_t> cells;  ///< pixel (cell) count of a grid path
 
   bool found() const { return status == PlanStatus::found; }
+  bool timed() const { return !times.empty(); }
 };
 
 /// Sum of the Euclidean lengths of the translations of a waypoint list, metres.

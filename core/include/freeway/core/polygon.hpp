@@ -27,6 +27,8 @@ inline double area(const Polygon& p) {
   double a = signed_area(p);
   return a < 0 ? -a : a;
 }
+/// Area centroid of a simple polygon (the vertex mean when its area is zero).
+Vec2 centroid(const Polygon& p);
 Box bounding_box(const Polygon& p);
 Box bounding_box(const std::vector<Polygon>& ps);
 /// Bounding box of a point set (an inverted infinite box when it is empty).

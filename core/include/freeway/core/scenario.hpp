@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "freeway/core/geometry.hpp"
+#include "freeway/core/moving.hpp"
 #include "freeway/core/polygon.hpp"
 
 namespace freeway {
@@ -34,6 +35,14 @@ struct Obstacle {
   std::vector<Polygon> pieces;
   /// The loader made the name up ("obstacle-3", "map-12"): pictures leave it out.
   bool generated_name = false;
+  /// Set for a moving obstacle; `polygon` and `pieces` are then its file pose.
+  std::optional<ObstacleMotion> motion = std::nullopt;
+
+  bool moves() const { return motion.has_value() && !motion->is_static(); }
+  /// The polygon at time t (the file polygon for a static obstacle).
+  Polygon polygon_at(double t) const { return motion ? motion->polygon_at(polygon, t) : polygon; }
+  /// The convex pieces at time t.
+  std::vector<Polygon> pieces_at(double t) const;
 };
 
 /// The robot: a simple polygon in its own frame at theta = 0 with the reference point at
@@ -82,7 +91,18 @@ struct Scenario {
   Expectation expect;
 
   std::size_t vertex_count() const;
+  /// Whether any obstacle moves.
+  bool has_moving_obstacles() const;
 };
+
+/// The robot's size factor k = min(max(r, 0.1 m) / 0.3 m, 3) for its radius r (0 for a
+/// point): the unset kinematic limits and tolerances scale with it.
+double robot_scale(const Robot& robot);
+
+/// The robot's kinematic limits from a sim block (max_speed, max_accel, max_turn_rate,
+/// max_turn_accel), the unset ones scaled by robot_scale(): planners time their plans
+/// within them and the simulator drives the robot within them.
+MotionLimits motion_limits(const ParamMap& sim, const Robot& robot);
 
 /// Fills `pieces` of the robot and every obstacle from their polygons (normalising
 /// them). Call after building a Scenario by hand; the loader does it itself.

@@ -5,18 +5,13 @@
 #include <vector>
 
 #include "freeway/core/geometry.hpp"
+#include "freeway/core/moving.hpp"
 #include "freeway/core/plan.hpp"
 
 namespace freeway::sim {
 
-/// Kinematic limits of the reference.
-struct MotionLimits {
-  double max_speed = 1.0;       ///< m/s
-  double max_accel = 2.0;       ///< m/s^2
-  double max_turn_rate = 1.5;   ///< rad/s
-  double max_turn_accel = 3.0;  ///< rad/s^2
-  bool operator==(const MotionLimits&) const = default;
-};
+/// Kinematic limits of the reference (the core's, shared with the planners' timing).
+using freeway::MotionLimits;
 
 /// A rest-to-rest trapezoidal (or, when too short to reach the peak rate, triangular)
 /// profile over a distance: accelerate at `accel`, cruise at `peak_rate`, decelerate.
