@@ -251,6 +251,76 @@ class ClearanceProbe : public b2QueryCallback {
   double diagonal_ = 0.0;
 };
 
+/// Exact clearance against the moving obstacles at their poses at one instant: every
+/// piece placed as Obstacle::pieces_at(t) places it, and measured as ClearanceProbe
+/// measures a static piece. Keeps each obstacle's closest approach.
+class MovingProbe {
+ public:
+  MovingProbe(const detail::Scene& scene, const Robot& robot)
+      : scene_(scene), local_(robot.pieces), world_(robot.pieces), world_axes_(robot.pieces.size()) {
+    for (const detail::MovingBody& m : scene.moving) {
+      closest.push_back({scene.names[m.name], kInf, 0.0});
+      for (const Polygon& p : m.pieces) placed_.push_back(p);
+    }
+    placed_axes_.resize(placed_.size());
+  }
+
+  std::vector<ClosestApproach> closest;
+
+  bool empty() const { return scene_.moving.empty(); }
+
+  /// The nearest moving obstacle to the robot at `pose` at time t.
+  Nearest at(const Pose& pose, double t) {
+    const double c = std::cos(pose.theta), s = std::sin(pose.theta);
+    const Vec2 point = pose.position();
+    for (std::size_t k = 0; k < local_.size(); ++k) {
+      for (std::size_t i = 0; i < local_[k].size(); ++i) {
+        const Vec2 v = local_[k][i];
+        world_[k].vertices[i] = {c * v.x - s * v.y + pose.x, s * v.x + c * v.y + pose.y};
+      }
+      world_axes_[k].assign(world_[k]);
+    }
+    Nearest best;
+    std::size_t idx = 0;
+    for (std::size_t o = 0; o < scene_.moving.size(); ++o) {
+      const detail::MovingBody& m = scene_.moving[o];
+      const Displacement d = m.motion->at(t);
+      Nearest near;
+      for (const Polygon& file : m.pieces) {
+        Polygon& piece = placed_[idx];
+        Axes& axes = placed_axes_[idx++];
+        // As ObstacleMotion::polygon_at places the piece.
+        for (std::size_t i = 0; i < file.size(); ++i) {
+          piece.vertices[i] = d.dtheta == 0.0 ? file[i] + Vec2{d.dx, d.dy} : m.motion->apply(d, file[i]);
+        }
+        if (local_.empty()) {
+          const DistanceResult r = point_polygon_distance(point, piece);
+          if (r.distance < near.distance) near = {r.distance, r.a, r.b, m.name};
+          continue;
+        }
+        axes.assign(piece);
+        for (std::size_t k = 0; k < local_.size(); ++k) {
+          const double lb = separation_bound(world_[k], world_axes_[k], piece, axes);
+          if (lb > near.distance) continue;
+          const DistanceResult r = lb > 0.0 ? separated_distance(world_[k], piece) : convex_distance(world_[k], piece);
+          if (r.distance < near.distance) near = {r.distance, r.a, r.b, m.name};
+        }
+      }
+      if (near.distance < closest[o].distance) closest[o] = {closest[o].obstacle, near.distance, t};
+      if (near.distance < best.distance) best = near;
+    }
+    return best;
+  }
+
+ private:
+  const detail::Scene& scene_;
+  std::vector<Polygon> local_;
+  std::vector<Polygon> world_;
+  std::vector<Axes> world_axes_;
+  std::vector<Polygon> placed_;
+  std::vector<Axes> placed_axes_;
+};
+
 /// Records every touching contact of the robot.
 class ContactLog : public b2ContactListener {
  public:
@@ -377,8 +447,10 @@ Execution execute(const Scenario& s, const Plan& plan, const SimOptions& opt) {
   if (opt.velocity_iterations < 1 || opt.position_iterations < 0) {
     throw std::invalid_argument("Box2D iteration counts must be positive");
   }
-  const Reference ref(plan.waypoints, plan.motions, opt.limits, s.start.theta);
+  const Reference ref(plan.waypoints, plan.motions, plan.times, opt.limits, s.start.theta);
   detail::Scene scene(s, {opt.density, opt.friction, opt.point_robot_radius});
+  // Runs among moving obstacles and timed plans report their timing.
+  const bool timing = !scene.moving.empty() || plan.timed();
   b2Body* body = scene.robot;
   const bool point = scene.point_robot;
 
@@ -405,6 +477,7 @@ Execution execute(const Scenario& s, const Plan& plan, const SimOptions& opt) {
   const double radius = point ? opt.point_robot_radius : s.robot.radius();
   double narrowest = kInf;
   for (const detail::StaticPiece& p : scene.pieces) narrowest = std::min(narrowest, p.width);
+  for (const detail::MovingBody& m : scene.moving) narrowest = std::min(narrowest, m.width);
   for (const Polygon& p : s.robot.pieces) narrowest = std::min(narrowest, detail::convex_width(p));
   ex.continuity_bound = std::min(ex.skin, 0.5 * narrowest);
 
@@ -412,6 +485,7 @@ Execution execute(const Scenario& s, const Plan& plan, const SimOptions& opt) {
   log.dt = opt.dt;
   if (opt.validate) scene.world.SetContactListener(&log);
   ClearanceProbe probe(scene, s.robot);
+  MovingProbe moving(scene, s.robot);
 
   const Vec2 local_centre = detail::to_vec(body->GetLocalCenter());
   const double mass = static_cast<double>(body->GetMass());
@@ -433,6 +507,10 @@ Execution execute(const Scenario& s, const Plan& plan, const SimOptions& opt) {
   double clearance_hint = 0.05;
   auto note_clearance = [&](const Pose& p, double t, double hint) {
     Nearest n = probe.at(p, hint);
+    if (!moving.empty()) {
+      const Nearest m = moving.at(p, t);
+      if (m.distance < n.distance) n = m;
+    }
     if (n.distance < ex.min_clearance) {
       ex.min_clearance = n.distance;
       ex.min_clearance_at = {t, n.robot_point, n.obstacle_point, scene.names[n.name]};
@@ -458,6 +536,18 @@ Execution execute(const Scenario& s, const Plan& plan, const SimOptions& opt) {
     return std::pair{distance(p.position(), s.goal.position()),
                      check_angle ? std::abs(wrap_angle(p.theta - s.goal.theta)) : 0.0};
   };
+
+  // Start of the stretch within the goal tolerances that lasts to the end (< 0: outside).
+  double at_goal_since = -1.0;
+  auto note_goal = [&](const Pose& p, double t) {
+    const auto [pe, ae] = goal_errors(p);
+    if (pe > opt.position_tolerance || ae > opt.angle_tolerance) {
+      at_goal_since = -1.0;
+    } else if (at_goal_since < 0.0) {
+      at_goal_since = t;
+    }
+  };
+  if (timing) note_goal(pose, 0.0);
 
   std::size_t k = 0;
   while (k < max_steps) {
@@ -509,32 +599,42 @@ Execution execute(const Scenario& s, const Plan& plan, const SimOptions& opt) {
     log.a0 = pose.theta;
     log.da = w_cmd * opt.dt;
     log.touched = false;
+    // Largest displacement of a moving obstacle's point over the step.
+    const double moving_disp = scene.moving.empty() ? 0.0 : scene.drive_moving(t, t1);
 
     scene.world.Step(static_cast<float>(opt.dt), opt.velocity_iterations, opt.position_iterations);
     ++k;
 
     const Pose prev = pose;
     pose = body_pose();
+    if (timing) note_goal(pose, t1);
+    if (opt.record_obstacle_poses) {
+      for (const detail::MovingBody& m : scene.moving) {
+        ex.obstacle_poses.push_back({t1, scene.names[m.name], m.commanded, scene.box2d_pose(m)});
+      }
+    }
 
     if (opt.validate) {
       // Continuity: the largest displacement of any robot point over the step.
       const double disp = distance(pose.position(), prev.position()) + radius * std::abs(pose.theta - prev.theta);
       ex.max_step_displacement = std::max(ex.max_step_displacement, disp);
-      // Clearance at the new pose; sub-sampled at interpolated poses when the step is
-      // long enough to pass through something between samples.
-      if (disp > ex.continuity_bound) {
+      // Clearance at the new pose; sub-sampled at interpolated poses (and the moving
+      // obstacles at the times between) when the step, the robot's and a moving
+      // obstacle's together, is long enough to pass through something between samples.
+      const double rel = disp + moving_disp;
+      if (rel > ex.continuity_bound) {
         ++ex.substepped_steps;
-        const int n = static_cast<int>(std::min(64.0, std::ceil(disp / ex.continuity_bound)));
+        const int n = static_cast<int>(std::min(64.0, std::ceil(rel / ex.continuity_bound)));
         double h = clearance_hint;
         for (int j = 1; j < n; ++j) {
           const double u = static_cast<double>(j) / n;
           const Pose q{prev.x + (pose.x - prev.x) * u, prev.y + (pose.y - prev.y) * u,
                        prev.theta + (pose.theta - prev.theta) * u};
-          h = note_clearance(q, t + u * opt.dt, h + disp / n);
+          h = note_clearance(q, t + u * opt.dt, h + rel / n);
         }
         clearance_hint = h;
       }
-      const double clearance = note_clearance(pose, t1, clearance_hint + disp);
+      const double clearance = note_clearance(pose, t1, clearance_hint + rel);
       clearance_hint = clearance;
       if (log.touched) ++ex.contact_steps;
       // Tracking.
@@ -575,6 +675,11 @@ Execution execute(const Scenario& s, const Plan& plan, const SimOptions& opt) {
     return ex;
   }
   ex.rms_tracking_error = k > 0 ? std::sqrt(tracking_sq / static_cast<double>(k)) : 0.0;
+  if (timing) {
+    ex.waiting_time = ref.waiting_time();
+    if (ex.reached_goal && at_goal_since >= 0.0) ex.time_to_goal = at_goal_since;
+    ex.closest_approach = moving.closest;
+  }
   ex.contacts = log.begins;
   ex.contacts_by_obstacle = log.by_obstacle;
   ex.first_contact = log.first;

@@ -84,6 +84,46 @@ Reference::Reference(const std::vector<Pose>& waypoints, const std::vector<Motio
   duration_ = t;
 }
 
+Reference::Reference(const std::vector<Pose>& waypoints, const std::vector<Motion>& motions,
+                     const std::vector<double>& times, const MotionLimits& limits, double start_theta)
+    : Reference(waypoints, motions, limits, start_theta) {
+  if (times.empty()) return;
+  if (times.size() != waypoints.size()) {
+    throw std::invalid_argument("the plan has " + std::to_string(waypoints.size()) + " waypoints but " +
+                                std::to_string(times.size()) + " times (expected one time per waypoint)");
+  }
+  if (times[0] != 0.0) throw std::invalid_argument("the plan's first time must be 0");
+  double t = 0.0;
+  for (std::size_t i = 0; i < segments_.size(); ++i) {
+    ReferenceSegment& seg = segments_[i];
+    const double span = times[i + 1] - times[i];
+    if (!std::isfinite(times[i + 1]) || !(span >= 0.0)) {
+      throw std::invalid_argument("the plan's times must be finite and non-decreasing (times[" + std::to_string(i + 1) +
+                                  "])");
+    }
+    if (span == 0.0 && !seg.at_rest()) {
+      throw std::invalid_argument("the plan's waypoints " + std::to_string(i) + " and " + std::to_string(i + 1) +
+                                  " are different poses at the same time");
+    }
+    seg.timed = true;
+    seg.span = span;
+    seg.profile = {};
+    seg.turn_profile = false;
+    seg.t0 = t;
+    t = times[i + 1];
+  }
+  duration_ = t;
+}
+
+double Reference::waiting_time() const {
+  std::size_t last = segments_.size();
+  while (last > 0 && (segments_[last - 1].at_rest() || segments_[last - 1].duration() <= 0.0)) --last;
+  double w = 0.0;
+  for (std::size_t i = 0; i < last; ++i)
+    if (segments_[i].at_rest()) w += segments_[i].duration();
+  return w;
+}
+
 Pose Reference::pose_at(double t) const {
   if (segments_.empty() || t >= duration_) return final_;
   if (t <= 0.0) return segments_.front().from;
@@ -91,6 +131,13 @@ Pose Reference::pose_at(double t) const {
   auto it = std::upper_bound(segments_.begin(), segments_.end(), t,
                              [](double v, const ReferenceSegment& s) { return v < s.t0; });
   const ReferenceSegment& s = *(it - 1);
+  if (s.timed) {
+    if (!(s.span > 0.0)) return s.to;
+    const double u = (t - s.t0) / s.span;
+    if (u >= 1.0) return s.to;
+    return {s.from.x + (s.to.x - s.from.x) * u, s.from.y + (s.to.y - s.from.y) * u,
+            s.from.theta + (s.to.theta - s.from.theta) * u};
+  }
   if (s.profile.length <= 0.0) return s.to;
   const double u = s.profile.position(t - s.t0) / s.profile.length;
   if (u >= 1.0) return s.to;

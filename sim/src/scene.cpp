@@ -144,10 +144,89 @@ void Scene::add_static(const std::vector<Polygon>& parts, const std::string& nam
   }
 }
 
+void Scene::add_moving(const Obstacle& o) {
+  names.push_back(o.name);
+  const ObstacleMotion& motion = *o.motion;
+  MovingBody m;
+  m.motion = &motion;
+  m.pieces = o.pieces;
+  m.name = names.size() - 1;
+  m.width = std::numeric_limits<double>::infinity();
+  m.commanded = motion.at(0.0);
+  b2BodyDef def;
+  def.type = b2_kinematicBody;
+  def.allowSleep = false;
+  def.userData.pointer = names.size();
+  def.position = to_b2(motion.pivot + Vec2{m.commanded.dx, m.commanded.dy});
+  def.angle = static_cast<float>(m.commanded.dtheta);
+  m.body = world.CreateBody(&def);
+  for (std::size_t k = 0; k < o.pieces.size(); ++k) {
+    const Polygon& piece = o.pieces[k];
+    if (piece.size() < 3) {
+      throw std::invalid_argument("obstacle \"" + o.name + "\" piece " + std::to_string(k) +
+                                  " cannot be simulated: fewer than 3 vertices");
+    }
+    std::vector<b2Vec2> local = local_vertices(piece, motion.pivot);
+    std::string problem = box2d_problem(local);
+    if (!problem.empty()) {
+      throw std::invalid_argument("obstacle \"" + o.name + "\" piece " + std::to_string(k) +
+                                  " cannot be simulated: " + problem);
+    }
+    b2PolygonShape shape;
+    shape.Set(local.data(), static_cast<int32>(local.size()));
+    b2FixtureDef fd;
+    fd.shape = &shape;
+    m.body->CreateFixture(&fd);
+    m.width = std::min(m.width, convex_width(piece));
+    for (const Vec2& v : piece.vertices) m.reach = std::max(m.reach, distance(v, motion.pivot));
+  }
+  moving.push_back(std::move(m));
+}
+
+double Scene::drive_moving(double t0, double t1) {
+  const double h = t1 - t0;
+  double largest = 0.0;
+  for (MovingBody& m : moving) {
+    // The displacement over [t0, t1]: constant rates between breakpoints, each piece's
+    // rate taken in its middle (a breakpoint's own time may round to the piece before).
+    Displacement step;
+    double a = t0;
+    auto add = [&](double b) {
+      if (!(b > a)) return;
+      const Displacement r = m.motion->rate_at(0.5 * (a + b));
+      step.dx += r.dx * (b - a);
+      step.dy += r.dy * (b - a);
+      step.dtheta += r.dtheta * (b - a);
+      a = b;
+    };
+    for (double b : m.motion->breakpoints(t0, t1)) add(b);
+    add(t1);
+    // Box2D's pose now, and where the body must be at t1.
+    const Displacement now = box2d_pose(m);
+    m.commanded = {m.commanded.dx + step.dx, m.commanded.dy + step.dy, m.commanded.dtheta + step.dtheta};
+    m.body->SetLinearVelocity(to_b2({(m.commanded.dx - now.dx) / h, (m.commanded.dy - now.dy) / h}));
+    m.body->SetAngularVelocity(static_cast<float>((m.commanded.dtheta - now.dtheta) / h));
+    largest = std::max(largest, std::hypot(step.dx, step.dy) + m.reach * std::abs(step.dtheta));
+  }
+  return largest;
+}
+
+Displacement Scene::box2d_pose(const MovingBody& m) const {
+  const b2Vec2 p = m.body->GetPosition();
+  return {static_cast<double>(p.x) - m.motion->pivot.x, static_cast<double>(p.y) - m.motion->pivot.y,
+          static_cast<double>(m.body->GetAngle())};
+}
+
 Scene::Scene(const Scenario& s, const SceneOptions& options) {
   world.SetAllowSleeping(false);
   world.SetContinuousPhysics(true);
-  for (const Obstacle& o : s.obstacles) add_static(o.pieces, o.name);
+  for (const Obstacle& o : s.obstacles) {
+    if (o.moves()) {
+      add_moving(o);
+    } else {
+      add_static(o.motion ? o.pieces_at(0.0) : o.pieces, o.name);
+    }
+  }
   // Walls: four slabs outside the bounds, as thick as the world is wide or high.
   const Box& b = s.bounds;
   std::array<Polygon, 4> walls = world_walls(b, std::max(b.width(), b.height()));

@@ -42,17 +42,32 @@ struct SceneOptions {
   double point_radius = 1e-3;  // m, the disk that stands in for a point robot
 };
 
-/// A zero-gravity b2World: one static body per convex obstacle piece (positioned at the
-/// piece's vertex mean, local vertices), four static walls outside the bounds and the
-/// robot as a dynamic bullet body at the scenario's start pose.
+/// A moving obstacle as a kinematic body: its pieces in the file pose, the body's origin
+/// at the motion's pivot (so that Box2D's rotation is about the pivot), and the pose that
+/// the velocities commanded so far lead to, integrated in double precision.
+struct MovingBody {
+  b2Body* body = nullptr;
+  const ObstacleMotion* motion = nullptr;
+  std::vector<Polygon> pieces;  // file pose
+  double reach = 0.0;           // m, largest distance of a vertex from the pivot
+  double width = 0.0;           // m, smallest convex_width of its pieces
+  std::size_t name = 0;
+  Displacement commanded;  // where the commanded velocities put the body (heading unwrapped)
+};
+
+/// A zero-gravity b2World: one static body per convex piece of every obstacle that does
+/// not move (positioned at the piece's vertex mean, local vertices), one kinematic body
+/// per moving obstacle (`MovingBody`), four static walls outside the bounds and the robot
+/// as a dynamic bullet body at the scenario's start pose.
 ///
-/// User data: a static body's pointer is its name index + 1; a static fixture's pointer
-/// is its piece index + 1; robot fixtures carry 0.
+/// User data: a static or kinematic body's pointer is its name index + 1; a static
+/// fixture's pointer is its piece index + 1; robot and kinematic fixtures carry 0.
 struct Scene {
   b2World world{b2Vec2(0.0f, 0.0f)};
   b2Body* robot = nullptr;
   std::vector<std::string> names;
   std::vector<StaticPiece> pieces;
+  std::vector<MovingBody> moving;
   std::size_t static_bodies = 0;
   std::size_t robot_fixtures = 0;
   bool point_robot = false;
@@ -61,7 +76,17 @@ struct Scene {
   Scene(const Scene&) = delete;
   Scene& operator=(const Scene&) = delete;
 
-  /// The static piece behind a fixture, or nullptr for a robot fixture.
+  /// Sets every kinematic body's velocities for the step from t0 to t1 so that its pose
+  /// after the step is its keyframed pose at t1: the displacement over the step is the
+  /// motion's rate integrated piece by piece between its breakpoints, and the gap
+  /// between Box2D's single-precision pose and the commanded one is closed in the same
+  /// step. Updates `commanded`; returns the largest displacement of a moving obstacle's
+  /// point over the step, m (|translation| + reach |turn|).
+  double drive_moving(double t0, double t1);
+  /// A kinematic body's pose as Box2D holds it, as a displacement from the file pose.
+  Displacement box2d_pose(const MovingBody& m) const;
+
+  /// The static piece behind a fixture, or nullptr for a robot or kinematic fixture.
   const StaticPiece* piece_of(const b2Fixture* f) const {
     // Box2D 2.4's user-data accessors are not const.
     const auto p = const_cast<b2Fixture*>(f)->GetUserData().pointer;
@@ -72,6 +97,7 @@ struct Scene {
 
  private:
   void add_static(const std::vector<Polygon>& parts, const std::string& name);
+  void add_moving(const Obstacle& o);
 };
 
 /// Box2D's rejection reason for a piece given in body coordinates, "" when accepted.

@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <stdexcept>
+#include <vector>
 
 #include "freeway/sim/reference.hpp"
 
@@ -59,4 +61,51 @@ TEST(Reference, WrapAngle) {
   EXPECT_NEAR(wrap_angle(1.5 * M_PI), -0.5 * M_PI, 1e-15);
   EXPECT_NEAR(wrap_angle(-M_PI), M_PI, 1e-15);
   EXPECT_NEAR(wrap_angle(0.25), 0.25, 1e-15);
+}
+
+TEST(TimedReference, IsLinearInTimeBetweenWaypointsAndWaitsWhereThePoseRepeats) {
+  const std::vector<Pose> w = {{0, 0, 0}, {2, 0, 0}, {2, 0, 0}, {2, 3, 3.0}};
+  const std::vector<Motion> m(3, Motion::translate);
+  const MotionLimits limits{1.0, 2.0, 1.5, 3.0};
+  const Reference ref(w, m, {0, 4, 5.5, 8}, limits, 0.0);
+  EXPECT_DOUBLE_EQ(ref.duration(), 8.0);
+  EXPECT_DOUBLE_EQ(ref.pose_at(1.0).x, 0.5);
+  EXPECT_DOUBLE_EQ(ref.pose_at(3.0).x, 1.5);
+  EXPECT_EQ(ref.pose_at(5.0), (Pose{2, 0, 0}));
+  const Pose p = ref.pose_at(6.75);
+  EXPECT_DOUBLE_EQ(p.y, 1.5);
+  EXPECT_DOUBLE_EQ(p.theta, 1.5);  // the heading at a constant rate, the shortest turn
+  EXPECT_EQ(ref.pose_at(9.0), ref.final_pose());
+  EXPECT_DOUBLE_EQ(ref.waiting_time(), 1.5);
+  // Without times: the rest-to-rest reference, which never waits.
+  const Reference untimed(w, m, {}, limits, 0.0);
+  const Reference plain(w, m, limits, 0.0);
+  EXPECT_EQ(untimed.duration(), plain.duration());
+  EXPECT_EQ(untimed.pose_at(1.234), plain.pose_at(1.234));
+  EXPECT_EQ(untimed.waiting_time(), 0.0);
+}
+
+TEST(TimedReference, TurnsByTheShortestSignedAngle) {
+  const Reference ref({{0, 0, 3.0}, {0, 0, -3.0}}, {Motion::rotate}, {0, 2}, {1.0, 2.0, 1.5, 3.0}, 3.0);
+  // From 3 rad to -3 rad the short way: through pi, +0.283 rad.
+  EXPECT_NEAR(ref.pose_at(1.0).theta, 3.0 + 0.5 * (2 * M_PI - 6.0), 1e-12);
+}
+
+TEST(TimedReference, AWaitAtTheGoalIsNotWaiting) {
+  const Reference ref({{0, 0, 0}, {1, 0, 0}, {1, 0, 0}}, {Motion::translate, Motion::translate}, {0, 1, 3},
+                      {1.0, 2.0, 1.5, 3.0}, 0.0);
+  EXPECT_DOUBLE_EQ(ref.duration(), 3.0);
+  EXPECT_DOUBLE_EQ(ref.waiting_time(), 0.0);
+}
+
+TEST(TimedReference, RejectsTimesThatAreNotASchedule) {
+  const std::vector<Pose> w = {{0, 0, 0}, {1, 0, 0}};
+  const std::vector<Motion> m = {Motion::translate};
+  const MotionLimits l;
+  EXPECT_THROW(Reference(w, m, {0}, l, 0.0), std::invalid_argument);
+  EXPECT_THROW(Reference(w, m, {1, 2}, l, 0.0), std::invalid_argument);
+  EXPECT_THROW(Reference(w, m, {0, -1}, l, 0.0), std::invalid_argument);
+  EXPECT_THROW(Reference(w, m, {0, 0}, l, 0.0), std::invalid_argument);
+  EXPECT_THROW(Reference(w, m, {0, std::nan("")}, l, 0.0), std::invalid_argument);
+  EXPECT_NO_THROW(Reference({{0, 0, 0}, {0, 0, 0}}, m, {0, 0}, l, 0.0));
 }

@@ -66,6 +66,8 @@ struct SimOptions {
   /// clearance, continuity, tracking) and record no trajectory; for measuring overhead.
   bool validate = true;
   bool record_trajectory = true;  ///< keep one TrajectorySample per step
+  /// Keep every moving obstacle's pose after every step (Execution::obstacle_poses).
+  bool record_obstacle_poses = false;
 
   /// Options from a `sim` parameter block (names as in the scenario format: dt, control,
   /// max_speed, max_accel, max_turn_rate, max_turn_accel, density, friction,
@@ -114,6 +116,25 @@ struct ClearanceWitness {
   bool operator==(const ClearanceWitness&) const = default;
 };
 
+/// The closest the robot came to one moving obstacle.
+struct ClosestApproach {
+  std::string obstacle;
+  double distance = 0.0;  ///< m, exact, robot against the obstacle at its pose at `t`
+  double t = 0.0;         ///< s
+  bool operator==(const ClosestApproach&) const = default;
+};
+
+/// A moving obstacle's pose after a step, as displacements from its file pose: the one
+/// the commanded velocities lead to (integrated in double precision) and the kinematic
+/// body's in Box2D (single precision).
+struct ObstaclePose {
+  double t = 0.0;  ///< s
+  std::string obstacle;
+  Displacement commanded;
+  Displacement box2d;
+  bool operator==(const ObstaclePose&) const = default;
+};
+
 /// The record of one execution.
 struct Execution {
   std::vector<TrajectorySample> trajectory;  ///< t = 0 and every step after it
@@ -154,6 +175,15 @@ struct Execution {
   double goal_position_error = 0.0;  ///< m
   double goal_angle_error = 0.0;     ///< rad, wrapped (0 for a point robot)
 
+  /// Set for a run among moving obstacles or of a timed plan (unset otherwise, and the
+  /// run record then has none of the three keys below).
+  std::optional<double> waiting_time;  ///< s the reference stands still before the goal
+  /// s, the first time after which the robot stays within the goal tolerances to the end
+  /// of the run; unset when it did not reach the goal (or `waiting_time` is unset).
+  std::optional<double> time_to_goal;
+  std::vector<ClosestApproach> closest_approach;  ///< one per moving obstacle, in file order
+  std::vector<ObstaclePose> obstacle_poses;       ///< with SimOptions::record_obstacle_poses
+
   bool pass = false;
   std::string verdict;               ///< "pass" or "fail"
   std::vector<std::string> reasons;  ///< why it failed, human-readable; empty on a pass
@@ -162,7 +192,10 @@ struct Execution {
 };
 
 /// Runs the plan's waypoints and motions in Box2D and validates every step (the plan's
-/// status is not consulted; its margin sets the default required clearance).
+/// status is not consulted; its margin sets the default required clearance). A timed plan
+/// runs on its schedule (Reference's timed constructor). Moving obstacles are kinematic
+/// bodies that follow their keyframes; contacts with them are reported like any other and
+/// the clearance is measured against them at their pose at each instant.
 /// Deterministic: the same inputs give the same record. Throws std::invalid_argument
 /// when the plan has no waypoints, when motions and waypoints do not match, when the
 /// options are out of range (dt, limits), or when the scenario cannot be simulated (a

@@ -1,6 +1,7 @@
 #pragma once
-/// The time-parameterised reference motion of a plan: trapezoidal velocity profiles per
-/// segment, stopping at every waypoint.
+/// The time-parameterised reference motion of a plan: for an untimed plan trapezoidal
+/// velocity profiles per segment, stopping at every waypoint; for a timed plan its own
+/// schedule, the pose linear in time between waypoints.
 
 #include <vector>
 
@@ -45,7 +46,13 @@ struct ReferenceSegment {
   Pose to;                    ///< heading = from.theta + the shortest signed turn
   Trapezoid profile;          ///< over the distance (m) or the turn (rad), see above
   bool turn_profile = false;  ///< true when `profile` is over the turn
-  double duration() const { return profile.duration(); }
+  /// A timed plan's segment: the pose moves linearly in time over `span` seconds (no
+  /// profile).
+  bool timed = false;
+  double span = 0.0;  ///< s, for a timed segment
+  double duration() const { return timed ? span : profile.duration(); }
+  /// Whether the reference stands still on this segment (a timed plan's wait).
+  bool at_rest() const { return from == to; }
 };
 
 /// The reference motion for a plan's waypoints and motions: rest to rest on every
@@ -59,6 +66,14 @@ class Reference {
   /// waypoint list is empty.
   Reference(const std::vector<Pose>& waypoints, const std::vector<Motion>& motions, const MotionLimits& limits,
             double start_theta);
+  /// A timed plan's reference (`times` not empty): the robot is at waypoints[i] at
+  /// times[i] and moves between them at constant velocity and turn rate (the shortest
+  /// signed turn), whatever the motion says; the limits are not consulted. Empty `times`:
+  /// the rest-to-rest reference above. Throws std::invalid_argument also when times and
+  /// waypoints differ in number, times[0] is not 0, a time is not finite or decreases, or
+  /// two different poses have the same time.
+  Reference(const std::vector<Pose>& waypoints, const std::vector<Motion>& motions, const std::vector<double>& times,
+            const MotionLimits& limits, double start_theta);
 
   /// s.
   double duration() const { return duration_; }
@@ -67,6 +82,9 @@ class Reference {
   const std::vector<ReferenceSegment>& segments() const { return segments_; }
   /// The final pose (heading unwrapped).
   Pose final_pose() const { return final_; }
+  /// s the reference stands still before its last motion ends: a timed plan's waits
+  /// (0 for a rest-to-rest reference, which stops only for an instant).
+  double waiting_time() const;
 
  private:
   std::vector<ReferenceSegment> segments_;
