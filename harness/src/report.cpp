@@ -74,10 +74,10 @@ json stats_of(const std::vector<double>& v) {
           {"max", *std::max_element(v.begin(), v.end())}};
 }
 
-json aggregate(const std::vector<const RunRecord*>& rs) {
+json aggregate(const std::vector<const RunRecord*>& rs, bool moving) {
   std::size_t ok = 0, error = 0, timeout = 0, crashed = 0, nfound = 0, npass = 0, nsim = 0, nfree = 0, checked = 0,
               met = 0;
-  std::vector<double> len, pc, sc, pm, sm;
+  std::vector<double> len, pc, sc, pm, sm, ttg, wait;
   for (const RunRecord* r : rs) {
     const std::string& st = r->status;
     if (st == "ok")
@@ -103,33 +103,42 @@ json aggregate(const std::vector<const RunRecord*>& rs) {
     if (auto v = sim_clearance(*r)) sc.push_back(*v);
     if (auto v = plan_ms(*r)) pm.push_back(*v);
     if (auto v = sim_ms(*r)) sm.push_back(*v);
+    if (auto v = time_to_goal(*r)) ttg.push_back(*v);
+    if (auto v = waiting_time(*r)) wait.push_back(*v);
   }
   const double n = static_cast<double>(rs.size());
   auto rate = [](std::size_t a, double b) { return b > 0 ? json(static_cast<double>(a) / b) : json(nullptr); };
-  return {{"runs", rs.size()},
-          {"status", {{"ok", ok}, {"error", error}, {"timeout", timeout}, {"crashed", crashed}}},
-          {"found", nfound},
-          {"success_rate", rate(nfound, n)},
-          {"pass", npass},
-          {"pass_rate", rate(npass, n)},
-          {"simulated", nsim},
-          {"collision_free", nfree},
-          {"collision_free_rate", rate(nfree, static_cast<double>(nsim))},
-          {"expectations", {{"checked", checked}, {"met", met}}},
-          {"length", stats_of(len)},
-          {"planned_clearance", stats_of(pc)},
-          {"sim_clearance", stats_of(sc)},
-          {"plan_ms", stats_of(pm)},
-          {"sim_ms", stats_of(sm)}};
+  json a = {{"runs", rs.size()},
+            {"status", {{"ok", ok}, {"error", error}, {"timeout", timeout}, {"crashed", crashed}}},
+            {"found", nfound},
+            {"success_rate", rate(nfound, n)},
+            {"pass", npass},
+            {"pass_rate", rate(npass, n)},
+            {"simulated", nsim},
+            {"collision_free", nfree},
+            {"collision_free_rate", rate(nfree, static_cast<double>(nsim))},
+            {"expectations", {{"checked", checked}, {"met", met}}},
+            {"length", stats_of(len)},
+            {"planned_clearance", stats_of(pc)},
+            {"sim_clearance", stats_of(sc)},
+            {"plan_ms", stats_of(pm)},
+            {"sim_ms", stats_of(sm)}};
+  if (moving) {
+    a["time_to_goal"] = stats_of(ttg);
+    a["waiting_time"] = stats_of(wait);
+  }
+  return a;
 }
 
 }  // namespace
 
 std::string summary_csv(const std::vector<RunRecord>& records) {
+  const bool moving = has_moving_runs(records);
   std::ostringstream o;
   o << "index,id,scenario,family,planner,method,seed,repeat,status,plan_status,verdict,expect,length,"
-       "planned_clearance,sim_clearance,contacts,reached_goal,max_tracking_error,plan_ms,sim_ms,total_ms,obstacles,"
-       "obstacle_vertices,nodes,edges,still,video,message\n";
+       "planned_clearance,sim_clearance,contacts,reached_goal,max_tracking_error,"
+    << (moving ? "time_to_goal,waiting_time," : "")
+    << "plan_ms,sim_ms,total_ms,obstacles,obstacle_vertices,nodes,edges,still,video,message\n";
   for (const RunRecord& r : records) {
     const std::optional<PlanRecord>& plan = r.plan;
     const std::optional<SimRecord>& sim = r.sim;
@@ -164,6 +173,7 @@ std::string summary_csv(const std::vector<RunRecord>& records) {
         cell(r.pictures.video),
         cell(r.message),
     };
+    if (moving) cells.insert(cells.begin() + 18, {cell(time_to_goal(r)), cell(waiting_time(r))});
     for (std::size_t i = 0; i < cells.size(); ++i) o << (i ? "," : "") << csv_cell(cells[i]);
     o << "\n";
   }
@@ -173,13 +183,14 @@ std::string summary_csv(const std::vector<RunRecord>& records) {
 json summary_json(const std::vector<RunRecord>& records, const json& manifest) {
   std::vector<const RunRecord*> all;
   for (const RunRecord& r : records) all.push_back(&r);
+  const bool moving = has_moving_runs(records);
   json s;
   s["format"] = "freeway/sweep-summary@1";
   s["sweep"] = manifest.value("name", "");
   s["runs"] = records.size();
   s["expected_runs"] = manifest.contains("selected") ? manifest["selected"] : json(records.size());
   s["quantiles"] = "linear interpolation between closest ranks (position q (n - 1) of the sorted values)";
-  s["overall"] = aggregate(all);
+  s["overall"] = aggregate(all, moving);
   const auto planners = ordered(records, planner_of);
   const auto families = ordered(records, family_of);
   json by_planner = json::array(), by_family = json::array(), by_both = json::array();
@@ -188,7 +199,7 @@ json summary_json(const std::vector<RunRecord>& records, const json& manifest) {
     for (const RunRecord& r : records) {
       if (r.run.planner == p) rs.push_back(&r);
     }
-    json a = aggregate(rs);
+    json a = aggregate(rs, moving);
     a["planner"] = p;
     by_planner.push_back(a);
   }
@@ -197,7 +208,7 @@ json summary_json(const std::vector<RunRecord>& records, const json& manifest) {
     for (const RunRecord& r : records) {
       if (r.run.family == f) rs.push_back(&r);
     }
-    json a = aggregate(rs);
+    json a = aggregate(rs, moving);
     a["family"] = f;
     by_family.push_back(a);
   }
@@ -208,7 +219,7 @@ json summary_json(const std::vector<RunRecord>& records, const json& manifest) {
         if (r.run.planner == p && r.run.family == f) rs.push_back(&r);
       }
       if (rs.empty()) continue;
-      json a = aggregate(rs);
+      json a = aggregate(rs, moving);
       a["planner"] = p;
       a["family"] = f;
       by_both.push_back(a);

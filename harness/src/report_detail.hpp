@@ -44,6 +44,23 @@ inline std::string contacts_text(const RunRecord& r) {
   return r.sim && r.sim->contacts ? std::to_string(*r.sim->contacts) : std::string();
 }
 
+inline std::optional<double> time_to_goal(const RunRecord& r) {
+  return r.sim ? r.sim->time_to_goal : std::nullopt;
+}
+inline std::optional<double> waiting_time(const RunRecord& r) {
+  return r.sim ? r.sim->waiting_time : std::nullopt;
+}
+/// A run among moving obstacles: the reports' time-to-goal and waiting columns and
+/// charts are there only when a sweep has one.
+inline bool moving_run(const RunRecord& r) {
+  return r.world.moving_obstacles > 0 || waiting_time(r).has_value();
+}
+inline bool has_moving_runs(const std::vector<RunRecord>& records) {
+  for (const RunRecord& r : records)
+    if (moving_run(r)) return true;
+  return false;
+}
+
 /// Planner labels, or families, in order of first appearance.
 template <typename Key>
 std::vector<std::string> ordered(const std::vector<RunRecord>& records, Key key) {

@@ -291,13 +291,15 @@ std::string scatter(const std::vector<RunRecord>& records, const std::vector<std
   return o.str();
 }
 
-std::string aggregate_table(const std::string& key_title, const json& rows, const char* key) {
+/// The aggregate table; with `moving`, the time-to-goal and waiting columns of a sweep
+/// with moving-obstacle runs.
+std::string aggregate_table(const std::string& key_title, const json& rows, const char* key, bool moving) {
   std::ostringstream o;
   o << "<table><thead><tr><th>" << esc(key_title)
     << "</th><th>runs</th><th>found</th><th>pass</th><th>collision-free</th><th>errors</th>"
        "<th>length median</th><th>length p95</th><th>planned clearance median</th><th>simulated clearance median</th>"
        "<th>simulated clearance p95</th><th>planning ms median</th><th>planning ms p95</th><th>sim ms median</th>"
-       "</tr></thead><tbody>\n";
+    << (moving ? "<th>time to goal median, s</th><th>waiting median, s</th>" : "") << "</tr></thead><tbody>\n";
   for (const json& row : rows) {
     const json& st = row["status"];
     const std::size_t errors = st.value("error", 0) + st.value("timeout", 0) + st.value("crashed", 0);
@@ -307,8 +309,12 @@ std::string aggregate_table(const std::string& key_title, const json& rows, cons
       << fmt_json(row["length"]["median"], 4) << "</td><td>" << fmt_json(row["length"]["p95"], 4) << "</td><td>"
       << fmt_json(row["planned_clearance"]["median"]) << "</td><td>" << fmt_json(row["sim_clearance"]["median"])
       << "</td><td>" << fmt_json(row["sim_clearance"]["p95"]) << "</td><td>" << fmt_json(row["plan_ms"]["median"])
-      << "</td><td>" << fmt_json(row["plan_ms"]["p95"]) << "</td><td>" << fmt_json(row["sim_ms"]["median"])
-      << "</td></tr>\n";
+      << "</td><td>" << fmt_json(row["plan_ms"]["p95"]) << "</td><td>" << fmt_json(row["sim_ms"]["median"]);
+    if (moving) {
+      o << "</td><td>" << fmt_json(row["time_to_goal"]["median"], 4) << "</td><td>"
+        << fmt_json(row["waiting_time"]["median"], 4);
+    }
+    o << "</td></tr>\n";
   }
   o << "</tbody></table>\n";
   return o.str();
@@ -319,6 +325,7 @@ std::string report_html(const std::vector<RunRecord>& records, const json& summa
   const auto planners = ordered(records, planner_of);
   const auto families = ordered(records, family_of);
   const json& overall = summary["overall"];
+  const bool moving = has_moving_runs(records);
   std::ostringstream o;
   const std::string name = manifest.value("name", summary.value("sweep", "sweep"));
   o << "<!DOCTYPE html>\n<html lang='en'><head><meta charset='utf-8'><title>freeway sweep " << esc(name)
@@ -355,8 +362,8 @@ std::string report_html(const std::vector<RunRecord>& records, const json& summa
   o << "<p>Files: <a href='summary.csv'>summary.csv</a> &middot; <a href='summary.json'>summary.json</a> &middot; "
        "<a href='results.jsonl'>results.jsonl</a> &middot; OMPL benchmark logs in <a href='ompl/'>ompl/</a>.</p>\n";
 
-  o << "<h2>By planner</h2>\n" << aggregate_table("planner", summary["by_planner"], "planner");
-  o << "<h2>By scenario family</h2>\n" << aggregate_table("family", summary["by_family"], "family");
+  o << "<h2>By planner</h2>\n" << aggregate_table("planner", summary["by_planner"], "planner", moving);
+  o << "<h2>By scenario family</h2>\n" << aggregate_table("family", summary["by_family"], "family", moving);
 
   std::map<std::pair<std::string, std::string>, std::pair<std::size_t, std::size_t>> cells;
   for (const RunRecord& r : records) {
@@ -393,6 +400,25 @@ std::string report_html(const std::vector<RunRecord>& records, const json& summa
   o << box_plot("Simulated minimum clearance per planner", planners, clearances, false, "clearance, m");
   o << pass_rate_bars(families, planners, cells);
   o << scatter(records, planners);
+  if (moving) {
+    // Per planner: the time to goal of its runs among moving obstacles, per family.
+    std::vector<std::string> moving_families;
+    for (const auto& f : families) {
+      if (std::any_of(records.begin(), records.end(),
+                      [&](const RunRecord& r) { return r.run.family == f && moving_run(r); }))
+        moving_families.push_back(f);
+    }
+    for (const auto& p : planners) {
+      std::vector<std::vector<double>> arrival(moving_families.size());
+      for (const RunRecord& r : records) {
+        if (r.run.planner != p || !moving_run(r)) continue;
+        const auto f = static_cast<std::size_t>(
+            std::find(moving_families.begin(), moving_families.end(), r.run.family) - moving_families.begin());
+        if (auto t = time_to_goal(r)) arrival[f].push_back(*t);
+      }
+      o << box_plot("Time to goal: " + p, moving_families, arrival, false, "time to goal, s");
+    }
+  }
   o << "</div>\n";
 
   std::vector<const RunRecord*> failures;
@@ -440,19 +466,26 @@ std::string report_html(const std::vector<RunRecord>& records, const json& summa
   o << "<h2>Every run</h2>\n<details><summary>" << records.size()
     << " runs in run order</summary>\n<table><thead><tr><th>run</th><th>scenario</th><th>family</th><th>planner</th>"
        "<th>seed</th><th>status</th><th>plan</th><th>verdict</th><th>length</th><th>planned clearance</th>"
-       "<th>simulated clearance</th><th>contacts</th><th>planning ms</th><th>sim ms</th></tr></thead><tbody>\n";
+       "<th>simulated clearance</th><th>contacts</th><th>planning ms</th><th>sim ms</th>"
+    << (moving ? "<th>time to goal, s</th><th>waiting, s</th>" : "") << "</tr></thead><tbody>\n";
   for (const RunRecord& r : records) {
     o << "<tr><td>" << r.run.index << "</td><td>" << esc(r.run.scenario) << "</td><td>" << esc(r.run.family)
       << "</td><td>" << esc(r.run.planner) << "</td><td>" << r.run.seed << "</td><td>" << esc(r.status) << "</td><td>"
       << esc(plan_status(r)) << "</td><td class='" << (r.passed() ? "ok" : "bad") << "'>" << esc(r.verdict)
       << "</td><td>" << fmt(length_of(r), 5) << "</td><td>" << fmt(planned_clearance(r)) << "</td><td>"
       << fmt(sim_clearance(r)) << "</td><td>" << esc(contacts_text(r)) << "</td><td>" << fmt(plan_ms(r)) << "</td><td>"
-      << fmt(sim_ms(r)) << "</td></tr>\n";
+      << fmt(sim_ms(r));
+    if (moving) o << "</td><td>" << fmt(time_to_goal(r), 4) << "</td><td>" << fmt(waiting_time(r), 4);
+    o << "</td></tr>\n";
   }
   o << "</tbody></table></details>\n";
   o << "<p style='font-size:12px;color:#666'>Medians and 95th percentiles interpolate linearly between closest ranks. "
        "Found: the planner returned a path. Pass: the path was executed in Box2D without contact, within the required "
-       "clearance, and reached the goal. Collision-free: share of simulated runs without any contact.</p>\n";
+       "clearance, and reached the goal. Collision-free: share of simulated runs without any contact."
+    << (moving ? " Time to goal: when the simulated robot came to stay within the goal tolerances; waiting: the time "
+                 "the plan's schedule stands still before the goal (runs among moving obstacles)."
+               : "")
+    << "</p>\n";
   o << "</body></html>\n";
   return o.str();
 }

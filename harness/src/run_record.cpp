@@ -68,6 +68,15 @@ json execution_json(const sim::Execution& e) {
   j["final_pose"] = pose_json(e.final_pose);
   j["goal_position_error"] = e.goal_position_error;
   j["goal_angle_error"] = e.goal_angle_error;
+  if (e.waiting_time) {
+    j["time_to_goal"] = e.time_to_goal ? json(*e.time_to_goal) : json(nullptr);
+    j["waiting_time"] = *e.waiting_time;
+    json approach = json::array();
+    for (const sim::ClosestApproach& a : e.closest_approach) {
+      approach.push_back({{"name", a.obstacle}, {"distance", a.distance}, {"t", a.t}});
+    }
+    j["closest_approach"] = std::move(approach);
+  }
   if (!e.notes.empty()) j["notes"] = e.notes;
   return j;
 }
@@ -112,6 +121,16 @@ SimRecord sim_summary(json document) {
   s.contacts = count(member(document, "contacts"));
   if (member(document, "reached_goal").is_boolean()) s.reached_goal = member(document, "reached_goal").get<bool>();
   s.max_tracking_error = number(member(document, "max_tracking_error"));
+  s.time_to_goal = number(member(document, "time_to_goal"));
+  s.waiting_time = number(member(document, "waiting_time"));
+  if (member(document, "closest_approach").is_array()) {
+    for (const json& a : member(document, "closest_approach")) {
+      const json& name = member(a, "name");
+      const auto d = number(member(a, "distance"));
+      const auto t = number(member(a, "t"));
+      if (name.is_string() && d && t) s.closest_approach.push_back({name.get<std::string>(), *d, *t});
+    }
+  }
   s.document = std::move(document);
   return s;
 }
@@ -286,6 +305,7 @@ void to_json(json& j, const RunRecord& r) {
                 {"obstacle_vertices", r.world.obstacle_vertices},
                 {"robot_vertices", r.world.robot_vertices},
                 {"robot_radius", r.world.robot_radius}};
+  if (r.world.moving_obstacles > 0) j["world"]["moving_obstacles"] = r.world.moving_obstacles;
   j["status"] = r.status;
   if (r.message) j["message"] = *r.message;
   j["expect"] = {{"checked", r.expect.checked}, {"met", r.expect.met}, {"failures", r.expect.failures}};
@@ -323,6 +343,7 @@ void from_json(const json& j, RunRecord& r) {
     w.read("obstacle_vertices", r.world.obstacle_vertices);
     w.read("robot_vertices", r.world.robot_vertices);
     w.read("robot_radius", r.world.robot_radius);
+    w.read("moving_obstacles", r.world.moving_obstacles);
   }
   in.read("status", r.status);
   in.read("message", r.message);

@@ -1,6 +1,7 @@
 // One run of a sweep: planned, executed, checked against the scenario's expectations,
 // pictured, and recorded.
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <iomanip>
@@ -46,6 +47,8 @@ RunRecord base_record(const SweepSpec& spec, const SweepRun& run) {
   r.world.obstacle_vertices = sc.obstacle_vertices;
   r.world.robot_vertices = s.robot.polygon.size();
   r.world.robot_radius = s.robot.radius();
+  r.world.moving_obstacles = static_cast<std::size_t>(
+      std::count_if(s.obstacles.begin(), s.obstacles.end(), [](const Obstacle& o) { return o.moves(); }));
   return r;
 }
 

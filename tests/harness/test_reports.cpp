@@ -9,6 +9,7 @@
 #include "freeway/harness/ompl_log.hpp"
 #include "freeway/harness/report.hpp"
 #include "freeway/harness/sweep.hpp"
+#include "freeway/sim/execute.hpp"
 #include "support_sweep.hpp"
 
 namespace {
@@ -190,4 +191,89 @@ TEST(Reports, OmplLogsLoadWithOmplBenchmarkStatistics) {
   EXPECT_EQ(read_file(out),
             "cso(margin=0.05)=10\ncso-dijkstra=10\nexperiments=5\nsolved=16\npasses=16\nexact=16\n"
             "lengths=16\n");
+}
+
+namespace {
+
+/// A sweep's record in memory: a found plan executed, among `moving` moving obstacles.
+harness::RunRecord made_record(std::size_t index, const std::string& family, const std::string& planner,
+                               std::size_t moving, std::optional<double> time_to_goal, double waiting) {
+  harness::RunRecord r;
+  r.sweep = true;
+  r.run.index = index;
+  r.run.id = "000000000000000" + std::to_string(index);
+  r.run.scenario = family + "-scenario";
+  r.run.family = family;
+  r.run.planner = planner;
+  r.run.method = planner;
+  r.world = {1, 4, 4, 0.3, moving};
+  Plan plan;
+  plan.status = PlanStatus::found;
+  plan.length = 8.0;
+  plan.waypoints = {{0, 0, 0}, {8, 0, 0}};
+  plan.motions = {Motion::translate};
+  r.plan = harness::PlanRecord::of(plan);
+  sim::Execution e;
+  e.verdict = "pass";
+  e.reached_goal = true;
+  if (moving > 0) {
+    e.waiting_time = waiting;
+    e.time_to_goal = time_to_goal;
+    e.closest_approach = {{"door", 0.25, 4.0}};
+  }
+  r.sim = harness::SimRecord::of(e);
+  r.verdict = "pass";
+  return r;
+}
+
+}  // namespace
+
+TEST(Reports, TimeToGoalAndWaitingAppearOnlyWithMovingObstacleRuns) {
+  const std::vector<harness::RunRecord> still = {made_record(0, "static", "cso", 0, std::nullopt, 0),
+                                                 made_record(1, "static", "grid", 0, std::nullopt, 0)};
+  std::vector<harness::RunRecord> mixed = still;
+  mixed.push_back(made_record(2, "doors", "cso", 1, 11.025, 1.5));
+  mixed.push_back(made_record(3, "doors", "grid", 1, 12.5, 0.0));
+  mixed.push_back(made_record(4, "doors", "grid", 1, std::nullopt, 2.0));  // did not arrive
+
+  // Without moving runs: none of the columns, keys or charts.
+  const std::string csv_still = harness::summary_csv(still);
+  EXPECT_THAT(csv_still, Not(HasSubstr("time_to_goal")));
+  EXPECT_THAT(csv_still, HasSubstr("reached_goal,max_tracking_error,plan_ms,sim_ms"));
+  const json sum_still = harness::summary_json(still, json::object());
+  EXPECT_FALSE(sum_still["overall"].contains("time_to_goal"));
+  EXPECT_FALSE(sum_still["overall"].contains("waiting_time"));
+  const std::string html_still = harness::report_html(still, sum_still, json::object());
+  EXPECT_THAT(html_still, Not(HasSubstr("Time to goal")));
+  EXPECT_THAT(html_still, Not(HasSubstr("time to goal")));
+  EXPECT_THAT(html_still, Not(HasSubstr("waiting")));
+
+  // With them: the columns after max_tracking_error, empty where a run has no value.
+  const std::string csv = harness::summary_csv(mixed);
+  std::istringstream in(csv);
+  std::string header, row;
+  std::getline(in, header);
+  EXPECT_THAT(header, HasSubstr("reached_goal,max_tracking_error,time_to_goal,waiting_time,plan_ms,sim_ms"));
+  std::vector<std::string> rows;
+  while (std::getline(in, row)) rows.push_back(row);
+  ASSERT_EQ(rows.size(), 5u);
+  // reached_goal, max_tracking_error, time_to_goal, waiting_time, plan_ms, sim_ms
+  EXPECT_THAT(rows[0], HasSubstr(",true,0.0,,,,,"));  // a static run: both empty
+  EXPECT_THAT(rows[2], HasSubstr(",true,0.0,11.025,1.5,,,"));
+  EXPECT_THAT(rows[4], HasSubstr(",true,0.0,,2.0,,,"));
+  const json sum = harness::summary_json(mixed, json::object());
+  EXPECT_EQ(sum["overall"]["time_to_goal"]["n"], 2);
+  EXPECT_DOUBLE_EQ(sum["overall"]["time_to_goal"]["min"].get<double>(), 11.025);
+  EXPECT_DOUBLE_EQ(sum["overall"]["time_to_goal"]["max"].get<double>(), 12.5);
+  EXPECT_EQ(sum["overall"]["waiting_time"]["n"], 3);
+  EXPECT_DOUBLE_EQ(sum["by_planner"][0]["time_to_goal"]["median"].get<double>(), 11.025);
+  const std::string html = harness::report_html(mixed, sum, json::object());
+  EXPECT_THAT(html, HasSubstr("<th>time to goal median, s</th><th>waiting median, s</th>"));
+  EXPECT_THAT(html, HasSubstr("<th>time to goal, s</th><th>waiting, s</th>"));
+  // A chart per planner, over the families with moving runs.
+  EXPECT_THAT(html, HasSubstr(">Time to goal: cso</text>"));
+  EXPECT_THAT(html, HasSubstr(">Time to goal: grid</text>"));
+  const std::string charts = html.substr(html.find(">Time to goal: cso</text>"));
+  EXPECT_THAT(charts, HasSubstr(">doors</tspan>"));
+  EXPECT_THAT(charts.substr(0, charts.find("</figure>")), Not(HasSubstr(">static</tspan>")));
 }

@@ -351,3 +351,40 @@ TEST(RunRecord, ResumeAfterATornLastLineRunsThatRunAgainAndLosesNone) {
   EXPECT_EQ(lines.back()["id"], torn_id);
   EXPECT_EQ(by_id(dir), by_id(reference));
 }
+
+TEST(RunRecord, MovingObstacleRunsCarryTimeToGoalWaitingAndClosestApproach) {
+  RunRecord r = every_field();
+  r.world.moving_obstacles = 2;
+  sim::Execution e;
+  e.verdict = "pass";
+  e.waiting_time = 1.5;
+  e.time_to_goal = 11.025;
+  e.closest_approach = {{"door", 0.3, 4.625}, {"bar", 1.25, 0.5}};
+  r.sim = harness::SimRecord::of(e);
+  const nlohmann::json j = r;
+  EXPECT_EQ(j["world"]["moving_obstacles"], 2);
+  EXPECT_EQ(j["sim"]["time_to_goal"], 11.025);
+  EXPECT_EQ(j["sim"]["waiting_time"], 1.5);
+  EXPECT_EQ(j["sim"]["closest_approach"].dump(),
+            R"([{"distance":0.3,"name":"door","t":4.625},{"distance":1.25,"name":"bar","t":0.5}])");
+  const RunRecord back = j.get<RunRecord>();
+  EXPECT_EQ(back.world.moving_obstacles, 2u);
+  ASSERT_TRUE(back.sim);
+  EXPECT_EQ(back.sim->time_to_goal, 11.025);
+  EXPECT_EQ(back.sim->waiting_time, 1.5);
+  EXPECT_EQ(back.sim->closest_approach,
+            (std::vector<harness::ApproachRecord>{{"door", 0.3, 4.625}, {"bar", 1.25, 0.5}}));
+  EXPECT_EQ(nlohmann::json(back).dump(), j.dump());
+
+  // A run that did not get there: time_to_goal is null, the rest stays.
+  e.time_to_goal.reset();
+  const nlohmann::json late = harness::SimRecord::of(e).document;
+  EXPECT_TRUE(late.contains("time_to_goal") && late["time_to_goal"].is_null());
+  EXPECT_FALSE(harness::SimRecord{}.time_to_goal);
+  // A run in a static world of an untimed plan has none of the keys, nor the world's count.
+  const nlohmann::json plain = every_field();
+  for (const char* key : {"time_to_goal", "waiting_time", "closest_approach"}) {
+    EXPECT_FALSE(plain["sim"].contains(key)) << key;
+  }
+  EXPECT_FALSE(plain["world"].contains("moving_obstacles"));
+}

@@ -42,6 +42,7 @@ struct WorldSize {
   std::size_t obstacle_vertices = 0;
   std::size_t robot_vertices = 0;
   double robot_radius = 0.0;
+  std::size_t moving_obstacles = 0;  ///< obstacles that move (written only when some do)
 };
 
 /// The plan: its JSON as scenarios::plan_to_json writes it (format freeway/plan@1; the
@@ -60,12 +61,26 @@ struct PlanRecord {
 
 /// The execution: its JSON (the `sim` object, written from sim::Execution here) and the
 /// values the reports read from it.
+/// The closest the robot came to one moving obstacle in a run.
+struct ApproachRecord {
+  std::string name;
+  double distance = 0.0;  ///< m
+  double t = 0.0;         ///< s
+  bool operator==(const ApproachRecord&) const = default;
+};
+
 struct SimRecord {
   nlohmann::json document;
   std::optional<double> min_clearance;
   std::optional<std::uint64_t> contacts;
   std::optional<bool> reached_goal;
   std::optional<double> max_tracking_error;
+  /// A run among moving obstacles or of a timed plan: s to the goal (none when it did
+  /// not get there), s waiting before it, and the closest approach to each moving
+  /// obstacle.
+  std::optional<double> time_to_goal;
+  std::optional<double> waiting_time;
+  std::vector<ApproachRecord> closest_approach;
 
   static SimRecord of(const sim::Execution& e);
 };
