@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <limits>
 #include <ostream>
@@ -19,9 +20,10 @@ namespace freeway::harness {
 
 namespace {
 
-/// Closest robot/obstacle points at a pose, over all pieces (frames only: the sim
-/// measured the run's minimum with its own witness).
-std::optional<std::pair<Vec2, Vec2>> witness_at(const Scenario& s, const Pose& pose) {
+/// Closest robot/obstacle points at a pose at time t (the moving obstacles where they are
+/// then), over all pieces (frames only: the sim measured the run's minimum with its own
+/// witness).
+std::optional<std::pair<Vec2, Vec2>> witness_at(const Scenario& s, const Pose& pose, double t) {
   double best = std::numeric_limits<double>::infinity();
   std::optional<std::pair<Vec2, Vec2>> w;
   std::vector<Polygon> robot;
@@ -31,7 +33,7 @@ std::optional<std::pair<Vec2, Vec2>> witness_at(const Scenario& s, const Pose& p
     for (const Polygon& p : s.robot.pieces) robot.push_back(transformed(p, pose));
   }
   for (const Obstacle& o : s.obstacles) {
-    for (const Polygon& piece : o.pieces) {
+    for (const Polygon& piece : o.moves() ? o.pieces_at(t) : o.pieces) {
       for (const Polygon& r : robot) {
         DistanceResult d = convex_distance(r, piece);
         if (d.distance < best) {
@@ -157,8 +159,19 @@ void draw_pictures(const Scenario& s, const Plan& plan, const sim::Execution* e,
     layers.clearance = e->min_clearance;
     if (e->first_contact) layers.contacts.push_back(e->first_contact->point);
     layers.overlay_lines = render::overlay_lines({s.name, label, e->sim_time, e->min_clearance, e->verdict});
+    render::FrameLayers still = render::still_frame(layers, poses);
+    if (s.has_moving_obstacles() && !e->trajectory.empty()) {
+      // The moving obstacles where they were at the least clearance, and the robot then.
+      still.time = e->min_clearance_at.t;
+      const auto at = std::lower_bound(e->trajectory.begin(), e->trajectory.end(), still.time,
+                                       [](const sim::TrajectorySample& a, double t) { return a.t < t; });
+      still.ghost_poses.push_back(at == e->trajectory.end() ? e->trajectory.back().pose : at->pose);
+      char when[48];
+      std::snprintf(when, sizeof when, "obstacles at: %.2f s", still.time);
+      still.overlay_lines.push_back(when);
+    }
     try {
-      render::write_png(v.still, renderer->render(render::still_frame(layers, poses)));
+      render::write_png(v.still, renderer->render(still));
     } catch (const std::exception& ex) {
       problem(PictureProblem::still, ex.what());
     }
@@ -190,7 +203,8 @@ void draw_pictures(const Scenario& s, const Plan& plan, const sim::Execution* e,
     render::FrameLayers layers = base;
     layers.trail.assign(poses.begin(), poses.begin() + static_cast<std::ptrdiff_t>(fs.sample) + 1);
     layers.robot_pose = sample.pose;
-    layers.clearance_witness = witness_at(s, sample.pose);
+    layers.time = sample.t;
+    layers.clearance_witness = witness_at(s, sample.pose, sample.t);
     layers.clearance = sample.clearance;
     if (e->first_contact && e->first_contact->t <= fs.time) layers.contacts.push_back(e->first_contact->point);
     const bool last = fs.frame + 1 == schedule.size();

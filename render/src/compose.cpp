@@ -118,7 +118,7 @@ void draw_obstacles(Ctx& x) {
   if (!x.f.scenario) return;
   const Pose identity{};
   for (const Obstacle& ob : x.f.scenario->obstacles) {
-    if (!x.shown(ob.polygon.vertices)) continue;
+    if (ob.moves() || !x.shown(ob.polygon.vertices)) continue;
     x.fill(ob.polygon, ob.pieces, identity, x.pal.obstacle);
   }
   for (const auto& ring : x.outlines) {
@@ -167,32 +167,70 @@ Vec2 label_point(const Polygon& p) {
   return best;
 }
 
-void draw_names(Ctx& x) {
-  if (!x.f.scenario || x.o.names == NameMode::none || !x.on(layer_obstacles)) return;
+/// The obstacle's name inside it (polygon and pieces where it is drawn), when it fits.
+void draw_name(Ctx& x, const Obstacle& ob, const Polygon& polygon, const std::vector<Polygon>& pieces) {
+  if (ob.name.empty() || polygon.size() < 3) return;
+  if (ob.generated_name && x.o.names != NameMode::all) return;
+  if (!x.shown(polygon.vertices)) return;
   const double scale = std::max(1.0, x.text_scale - 1.0);
+  // Label the largest convex piece (inside the obstacle even when it is not convex).
+  const Polygon* host = &polygon;
+  double best = -1.0;
+  for (const Polygon& piece : pieces) {
+    const double a = abs_area(piece);
+    if (a > best) {
+      best = a;
+      host = &piece;
+    }
+  }
+  double x0 = 1e300, x1 = -1e300;
+  for (Vec2 v : host->vertices) {
+    x0 = std::min(x0, x.px(v).x);
+    x1 = std::max(x1, x.px(v).x);
+  }
+  const double w = Canvas::text_width(ob.name, scale);
+  if (w + 4.0 * x.u > x1 - x0) return;  // does not fit: leave it out
+  const Vec2 at = x.px(label_point(*host));
+  x.c.text(at.x - 0.5 * w, at.y - 0.5 * Canvas::kCapHeight * scale, ob.name, scale, x.pal.obstacle_label);
+}
+
+bool names_on(const Ctx& x) {
+  return x.f.scenario && x.o.names != NameMode::none && x.on(layer_obstacles);
+}
+
+void draw_names(Ctx& x) {
+  if (!names_on(x)) return;
   for (const Obstacle& ob : x.f.scenario->obstacles) {
-    if (ob.name.empty() || ob.polygon.size() < 3) continue;
-    if (ob.generated_name && x.o.names != NameMode::all) continue;
-    if (!x.shown(ob.polygon.vertices)) continue;
-    // Label the largest convex piece (inside the obstacle even when it is not convex).
-    const Polygon* host = &ob.polygon;
-    double best = -1.0;
-    for (const Polygon& piece : ob.pieces) {
-      const double a = abs_area(piece);
-      if (a > best) {
-        best = a;
-        host = &piece;
+    if (!ob.moves()) draw_name(x, ob, ob.polygon, ob.pieces);
+  }
+}
+
+/// The moving obstacles at the frame's time, each over a faint trace of where it goes
+/// next: its outline every half second and the path of its pivot over the next
+/// RenderOptions::trace_seconds. Drawn per frame, over the static layers.
+void draw_moving(Ctx& x) {
+  if (!x.f.scenario || !x.on(layer_obstacles)) return;
+  const double t = x.f.time;
+  const double ahead = std::max(0.0, x.o.trace_seconds);
+  for (const Obstacle& ob : x.f.scenario->obstacles) {
+    if (!ob.moves()) continue;
+    const ObstacleMotion& m = *ob.motion;
+    if (ahead > 0.0) {
+      constexpr double kOutlineEvery = 0.5, kPivotEvery = 0.05;
+      for (double dt = kOutlineEvery; dt <= ahead + 1e-9; dt += kOutlineEvery) {
+        const Polygon later = ob.polygon_at(t + dt);
+        if (x.shown(later.vertices)) x.c.polyline(x.pixels(later.vertices), 1.0 * x.u, x.pal.moving_trace, true, false);
       }
+      std::vector<Vec2> pivot;
+      for (double dt = 0.0; dt <= ahead + 1e-9; dt += kPivotEvery) pivot.push_back(m.apply(m.at(t + dt), m.pivot));
+      x.c.polyline(x.pixels(pivot), 1.5 * x.u, x.pal.moving_trace, false, false);
     }
-    double x0 = 1e300, x1 = -1e300;
-    for (Vec2 v : host->vertices) {
-      x0 = std::min(x0, x.px(v).x);
-      x1 = std::max(x1, x.px(v).x);
-    }
-    const double w = Canvas::text_width(ob.name, scale);
-    if (w + 4.0 * x.u > x1 - x0) continue;  // does not fit: leave it out
-    const Vec2 at = x.px(label_point(*host));
-    x.c.text(at.x - 0.5 * w, at.y - 0.5 * Canvas::kCapHeight * scale, ob.name, scale, x.pal.obstacle_label);
+    const Polygon now = ob.polygon_at(t);
+    if (!x.shown(now.vertices)) continue;
+    const std::vector<Polygon> pieces = ob.pieces_at(t);
+    x.fill(now, pieces, Pose{}, x.pal.moving);
+    x.c.polyline(x.pixels(now.vertices), 1.5 * x.u, x.pal.moving_edge, true, true);
+    if (names_on(x)) draw_name(x, ob, now, pieces);
   }
 }
 
@@ -266,7 +304,11 @@ void draw_legend(Ctx& x, RoadmapDrawn roadmap) {
   const Palette& p = x.pal;
   std::vector<Entry> entries;
   if (x.on(layer_obstacles) && f.scenario && !f.scenario->obstacles.empty()) {
-    entries.push_back({"obstacle", Swatch::fill, p.obstacle});
+    const auto& obs = f.scenario->obstacles;
+    if (std::any_of(obs.begin(), obs.end(), [](const Obstacle& o) { return !o.moves(); })) {
+      entries.push_back({"obstacle", Swatch::fill, p.obstacle});
+    }
+    if (f.scenario->has_moving_obstacles()) entries.push_back({"moving obstacle", Swatch::fill, p.moving});
   }
   if (x.on(layer_cso) && !f.cso_rings.empty()) entries.push_back({"C-obstacle", Swatch::fill, p.cso});
   if (roadmap == RoadmapDrawn::full) entries.push_back({"roadmap", Swatch::line, p.roadmap});
@@ -411,7 +453,9 @@ void draw_inset(Ctx& x, const Box& view) {
   };
   if (x.f.scenario && x.on(layer_obstacles)) {
     for (const Obstacle& ob : x.f.scenario->obstacles) {
-      if (!ob.pieces.empty()) {
+      if (ob.moves()) {
+        for (const Polygon& piece : ob.pieces_at(x.f.time)) x.c.convex(pts(piece.vertices), p.moving);
+      } else if (!ob.pieces.empty()) {
         for (const Polygon& piece : ob.pieces) x.c.convex(pts(piece.vertices), p.obstacle);
       } else if (ob.polygon.size() >= 3) {
         x.c.even_odd({pts(ob.polygon.vertices)}, p.obstacle);
@@ -504,6 +548,7 @@ void compose(const FrameLayers& f, const RenderOptions& o, const Camera& cam,
   // its pixels and redraws only what follows when it is unchanged.
   c.end_static();
 
+  draw_moving(x);
   if (x.on(layer_robot)) {
     for (const Pose& g : f.ghost_poses) draw_robot(x, g, p.ghost, {p.ghost.r, p.ghost.g, p.ghost.b, 110}, false);
   }

@@ -15,7 +15,7 @@ std::vector<std::vector<Vec2>> obstacle_outlines(const Scenario& s) {
   ClipperLib::Paths in;
   in.reserve(s.obstacles.size());
   for (const Obstacle& ob : s.obstacles) {
-    if (ob.polygon.size() < 3) continue;
+    if (ob.polygon.size() < 3 || ob.moves()) continue;  // moving ones are drawn per frame
     ClipperLib::Path p;
     p.reserve(ob.polygon.size());
     for (Vec2 v : ob.polygon.vertices) {

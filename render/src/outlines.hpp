@@ -11,7 +11,8 @@
 
 namespace freeway::render::detail {
 
-/// Outer boundaries and holes of the union of every obstacle polygon, world coordinates
+/// Outer boundaries and holes of the union of every obstacle polygon that does not move
+/// (moving ones are drawn per frame at their pose), world coordinates
 /// (rounded to 1e-6 m). Empty when there are no obstacles.
 std::vector<std::vector<Vec2>> obstacle_outlines(const Scenario& s);
 

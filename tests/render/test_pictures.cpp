@@ -196,3 +196,61 @@ TEST(Pictures, MapRunStillAndFollowVideoShowTheRobot) {
   EXPECT_LE(double(frames), 20.0 * fps + 1.0) << "the video is not sped up";
   fs::remove_all(dir);
 }
+
+// A frame among moving obstacles (built in memory): a door sliding open, a bar revolving
+// about its hinge and a block crossing the corridor, each at its pose at t = 5 s with the
+// trace of where it goes next, over the static walls; the same pixels from both backends.
+TEST(Pictures, MovingObstaclesFrameMatchesItsGoldenImage) {
+  ASSERT_TRUE(built("egl")) << "the EGL backend is not built (libegl-dev)";
+  ASSERT_TRUE(built("osmesa")) << "the OSMesa backend is not built (libosmesa6-dev)";
+  using freeway::Keyframe;
+  using freeway::Obstacle;
+  using freeway::ObstacleMotion;
+  using freeway::Repeat;
+  using freeway::Scenario;
+  auto moving = [](const std::string& name, const freeway::Polygon& p, std::vector<Keyframe> keys, Repeat repeat,
+                   freeway::Vec2 pivot) {
+    Obstacle o{name, p, {p}};
+    o.motion = ObstacleMotion{std::move(keys), repeat, pivot};
+    return o;
+  };
+  Scenario s;
+  s.name = "moving-obstacles";
+  s.bounds = {{0, 0}, {16, 6}};
+  s.robot.polygon = scenes::rect(-0.2, -0.2, 0.2, 0.2);
+  s.robot.pieces = {s.robot.polygon};
+  s.start = {1, 1.5, 0};
+  s.goal = {15, 1.5, 0};
+  s.obstacles.push_back({"wall", scenes::rect(0, 3, 4.5, 3.4), {scenes::rect(0, 3, 4.5, 3.4)}});
+  s.obstacles.push_back({"wall-2", scenes::rect(5.5, 3, 16, 3.4), {scenes::rect(5.5, 3, 16, 3.4)}});
+  s.obstacles.push_back(moving("door", scenes::rect(4.5, 0, 5.5, 3), {{0, 0, 0, 0}, {4, 0, 0, 0}, {7, 0, 2.6, 0}},
+                               Repeat::once, {5, 1.5}));
+  s.obstacles.push_back(moving("bar", scenes::rect(9, 1.4, 11, 1.6), {{0, 0, 0, 0}, {8, 0, 0, 6.283185307179586}},
+                               Repeat::loop, {10, 1.5}));
+  s.obstacles.push_back(moving("block", scenes::rect(12.5, 3.8, 13.3, 4.6),
+                               {{0, 0, 0, 0}, {3, 1.5, 0, 0.6}, {6, 2.5, 0.8, 0}}, Repeat::ping_pong, {12.9, 4.2}));
+  FrameLayers f;
+  f.scenario = &s;
+  f.path = {{1, 1.5, 0}, {4, 1.5, 0}, {4, 1.5, 0}, {15, 1.5, 0}};
+  f.trail = {{1, 1.5, 0}, {2.5, 1.5, 0}, {4, 1.5, 0}};
+  f.robot_pose = freeway::Pose{4, 1.5, 0};
+  f.time = 5.0;
+  f.overlay_lines = overlay_lines({s.name, "hand", 5.0, 0.5, "running"});
+  const fs::path dir = temp_dir("moving");
+  fs::path out[2];
+  int k = 0;
+  for (const char* gl : {"osmesa", "egl"}) {
+    RenderOptions o;
+    o.width = 480;
+    o.height = 270;
+    o.gl = gl;
+    Renderer r(o);
+    out[k] = dir / (std::string("moving-") + gl + ".png");
+    write_png(out[k].string(), r.render(f));
+    ++k;
+  }
+  const Image a = read_png(out[0].string()), b = read_png(out[1].string());
+  EXPECT_TRUE(a.pixels == b.pixels) << "EGL and OSMesa differ";
+  expect_golden(out[0], "moving-obstacles");
+  fs::remove_all(dir);
+}

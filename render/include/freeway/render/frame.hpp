@@ -51,6 +51,11 @@ struct FrameLayers {
   std::vector<Vec2> contacts;
   /// Text lines shown top left (scenario, planner, time, clearance, verdict ...).
   std::vector<std::string> overlay_lines;
+  /// s: the scenario's moving obstacles are drawn at their pose at this time, over the
+  /// static layers (never cached with them), each with a faint trace of where it goes
+  /// over the next RenderOptions::trace_seconds: its outline at later times and the
+  /// path of its pivot. Obstacles that do not move do not depend on it.
+  double time = 0.0;
 };
 
 /// Facts for the standard text overlay; empty/absent fields are left out.

@@ -19,6 +19,9 @@ struct Palette {
   Rgba obstacle{84, 94, 116};          ///< obstacle fill
   Rgba obstacle_edge{40, 45, 60};      ///< obstacle outline
   Rgba obstacle_label{236, 238, 244};  ///< obstacle names
+  Rgba moving{150, 72, 64};            ///< moving obstacle fill, at the frame's time
+  Rgba moving_edge{74, 30, 26};        ///< moving obstacle outline
+  Rgba moving_trace{150, 72, 64, 70};  ///< where a moving obstacle goes next (thin lines)
   /// C-obstacles, translucent over the background (blended once on the CPU: they are
   /// the first layer over the uniform background, so they are drawn opaque).
   Rgba cso{236, 132, 52, 90};

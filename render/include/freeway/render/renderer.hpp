@@ -67,6 +67,7 @@ struct RenderOptions {
   double follow_px = 40.0;
   double margin_px = 16.0;           ///< free border around the world bounds, pixels
   double clearance_reference = 0.5;  ///< clearance (m) at which the witness turns green
+  double trace_seconds = 3.0;        ///< s ahead that a moving obstacle's trace shows
   /// Keep the pixels of the layers that rarely change (world, C-obstacles, obstacles,
   /// roadmap, alternatives, path, names) and redraw only the rest while their geometry
   /// stays identical to the previous frame's. The image is the same either way.
