@@ -9,6 +9,7 @@
 
 #include "freeway/core/distance.hpp"
 #include "freeway/sim/execute.hpp"
+#include "freeway/sim/world.hpp"
 
 using namespace freeway;
 using namespace freeway::sim;
@@ -231,4 +232,13 @@ TEST(MovingObstacles, AQuarterTurnOfARevolvingBarIsAboutItsPivot) {
   EXPECT_NEAR(last.box2d.dtheta, kPi / 2, 2e-6);
   EXPECT_NEAR(last.box2d.dx, 0.0, 2e-6);
   EXPECT_NEAR(last.box2d.dy, 0.0, 2e-6);
+}
+
+TEST(KinematicBodies, AreOneBodyPerObstacleNotStaticOnesAndKeepTheirNames) {
+  const Scenario s = corridor({opening_door(), {"post", rectangle(7, 3, 0.3, 0.3), {}}});
+  const World w(s);
+  EXPECT_EQ(w.static_body_count(), 1u + 4u);  // the post and the four walls
+  EXPECT_EQ(w.static_fixture_count(), 1u + 4u);
+  // At the file pose the door closes the corridor.
+  EXPECT_EQ(w.overlapping_obstacles({5.2, 1.5, 0}), std::vector<std::string>{"door"});
 }

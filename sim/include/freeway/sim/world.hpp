@@ -23,9 +23,11 @@ std::size_t max_polygon_vertices();
 /// and hull steps in single precision, so a piece that passes never aborts the process.
 std::string piece_problem(const Polygon& piece);
 
-/// A zero-gravity Box2D world built from a scenario: every convex obstacle piece as its
-/// own static body (placed at the piece's vertex mean, so float coordinates stay accurate
-/// far from the origin), four static walls just outside the bounds ("wall-south",
+/// A zero-gravity Box2D world built from a scenario: every convex piece of an obstacle that
+/// does not move as its own static body (placed at the piece's vertex mean, so float
+/// coordinates stay accurate far from the origin), every moving obstacle as one kinematic
+/// body of its pieces at its file pose with the body's origin at the motion's pivot
+/// (execute() drives it along its keyframes), four static walls just outside the bounds ("wall-south",
 /// "wall-north", "wall-west", "wall-east"), and the robot as a dynamic bullet body made
 /// of its convex pieces at the start pose (a point robot is a disk of radius 1e-3 m).
 /// Density (kg/m^2) and friction come from the scenario's `sim` block.
@@ -38,9 +40,9 @@ class World {
   World(const World&) = delete;
   World& operator=(const World&) = delete;
 
-  /// Static bodies: one per obstacle piece and one per wall.
+  /// Static bodies: one per piece of an obstacle that does not move and one per wall.
   std::size_t static_body_count() const;
-  /// Static fixtures: one per obstacle piece and one per wall.
+  /// Static fixtures: one per piece of an obstacle that does not move and one per wall.
   std::size_t static_fixture_count() const;
   /// Robot fixtures: one per convex piece (1 for a point robot's disk).
   std::size_t robot_fixture_count() const;
