@@ -252,8 +252,8 @@ class ClearanceProbe : public b2QueryCallback {
 };
 
 /// Exact clearance against the moving obstacles at their poses at one instant: every
-/// piece placed as Obstacle::pieces_at(t) places it, and measured as ClearanceProbe
-/// measures a static piece. Keeps each obstacle's closest approach.
+/// piece placed as Obstacle::pieces_at(t) places it, pruned by the separation bound and
+/// measured exactly (convex_distance). Keeps each obstacle's closest approach.
 class MovingProbe {
  public:
   MovingProbe(const detail::Scene& scene, const Robot& robot)
@@ -269,6 +269,15 @@ class MovingProbe {
 
   bool empty() const { return scene_.moving.empty(); }
 
+  /// Replaces `n` by the nearest moving obstacle to the robot at `pose` at time t when
+  /// that is nearer. Out of line: the clearance step that calls it stays small enough to
+  /// be inlined in the loop.
+  [[gnu::noinline]] void closer(const Pose& pose, double t, Nearest& n) {
+    const Nearest m = at(pose, t);
+    if (m.distance < n.distance) n = m;
+  }
+
+ private:
   /// The nearest moving obstacle to the robot at `pose` at time t.
   Nearest at(const Pose& pose, double t) {
     const double c = std::cos(pose.theta), s = std::sin(pose.theta);
@@ -302,7 +311,9 @@ class MovingProbe {
         for (std::size_t k = 0; k < local_.size(); ++k) {
           const double lb = separation_bound(world_[k], world_axes_[k], piece, axes);
           if (lb > near.distance) continue;
-          const DistanceResult r = lb > 0.0 ? separated_distance(world_[k], piece) : convex_distance(world_[k], piece);
+          // convex_distance, not separated_distance: a second caller would keep the
+          // compiler from inlining that into ClearanceProbe::at, the hot loop.
+          const DistanceResult r = convex_distance(world_[k], piece);
           if (r.distance < near.distance) near = {r.distance, r.a, r.b, m.name};
         }
       }
@@ -312,7 +323,6 @@ class MovingProbe {
     return best;
   }
 
- private:
   const detail::Scene& scene_;
   std::vector<Polygon> local_;
   std::vector<Polygon> world_;
@@ -505,12 +515,10 @@ Execution execute(const Scenario& s, const Plan& plan, const SimOptions& opt) {
 
   Pose pose = body_pose();
   double clearance_hint = 0.05;
-  auto note_clearance = [&](const Pose& p, double t, double hint) {
+  // Inlined as before moving obstacles were measured: the added branch is what kept it out.
+  auto note_clearance = [&](const Pose& p, double t, double hint) __attribute__((always_inline)) {
     Nearest n = probe.at(p, hint);
-    if (!moving.empty()) {
-      const Nearest m = moving.at(p, t);
-      if (m.distance < n.distance) n = m;
-    }
+    if (!moving.empty()) moving.closer(p, t, n);
     if (n.distance < ex.min_clearance) {
       ex.min_clearance = n.distance;
       ex.min_clearance_at = {t, n.robot_point, n.obstacle_point, scene.names[n.name]};

@@ -105,10 +105,15 @@ Reference::Reference(const std::vector<Pose>& waypoints, const std::vector<Motio
       throw std::invalid_argument("the plan's waypoints " + std::to_string(i) + " and " + std::to_string(i + 1) +
                                   " are different poses at the same time");
     }
-    seg.timed = true;
-    seg.span = span;
+    // One constant rate over the span, over the distance or, for a turn in place, the
+    // turn: pose_at() then moves the pose linearly in time.
+    const double dist = distance(seg.from.position(), seg.to.position());
+    const double turn = std::abs(seg.to.theta - seg.from.theta);
+    seg.turn_profile = !(dist > 0.0);
     seg.profile = {};
-    seg.turn_profile = false;
+    seg.profile.length = seg.turn_profile ? turn : dist;
+    seg.profile.t_cruise = span;
+    if (span > 0.0) seg.profile.peak_rate = seg.profile.length / span;
     seg.t0 = t;
     t = times[i + 1];
   }
@@ -131,13 +136,6 @@ Pose Reference::pose_at(double t) const {
   auto it = std::upper_bound(segments_.begin(), segments_.end(), t,
                              [](double v, const ReferenceSegment& s) { return v < s.t0; });
   const ReferenceSegment& s = *(it - 1);
-  if (s.timed) {
-    if (!(s.span > 0.0)) return s.to;
-    const double u = (t - s.t0) / s.span;
-    if (u >= 1.0) return s.to;
-    return {s.from.x + (s.to.x - s.from.x) * u, s.from.y + (s.to.y - s.from.y) * u,
-            s.from.theta + (s.to.theta - s.from.theta) * u};
-  }
   if (s.profile.length <= 0.0) return s.to;
   const double u = s.profile.position(t - s.t0) / s.profile.length;
   if (u >= 1.0) return s.to;

@@ -41,16 +41,15 @@ struct Trapezoid {
 /// pure translation that is the distance, for a rotation in place the turn.
 struct ReferenceSegment {
   Motion motion = Motion::translate;
-  double t0 = 0.0;            ///< s, start time
-  Pose from;                  ///< heading unwrapped: continuous along the reference
-  Pose to;                    ///< heading = from.theta + the shortest signed turn
-  Trapezoid profile;          ///< over the distance (m) or the turn (rad), see above
+  double t0 = 0.0;  ///< s, start time
+  Pose from;        ///< heading unwrapped: continuous along the reference
+  Pose to;          ///< heading = from.theta + the shortest signed turn
+  /// Over the distance (m) or the turn (rad), see above. A timed plan's segment has a
+  /// constant rate over its whole span instead (no ramps: `t_cruise` is the span), so its
+  /// pose moves linearly in time.
+  Trapezoid profile;
   bool turn_profile = false;  ///< true when `profile` is over the turn
-  /// A timed plan's segment: the pose moves linearly in time over `span` seconds (no
-  /// profile).
-  bool timed = false;
-  double span = 0.0;  ///< s, for a timed segment
-  double duration() const { return timed ? span : profile.duration(); }
+  double duration() const { return profile.duration(); }
   /// Whether the reference stands still on this segment (a timed plan's wait).
   bool at_rest() const { return from == to; }
 };
