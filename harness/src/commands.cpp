@@ -35,6 +35,17 @@ std::string pose_text(const Pose& p) {
   return s.str();
 }
 
+nlohmann::ordered_json number_json(double v) {
+  if (std::floor(v) == v && std::fabs(v) < 9e15) return static_cast<std::int64_t>(v);
+  return v;
+}
+
+nlohmann::ordered_json value_json(const ParamValue& v) {
+  if (const bool* b = std::get_if<bool>(&v)) return *b;
+  if (const double* d = std::get_if<double>(&v)) return number_json(*d);
+  return std::get<std::string>(v);
+}
+
 }  // namespace
 
 namespace detail {
@@ -104,6 +115,10 @@ std::optional<Plan> make_plan(const Scenario& s, const std::optional<std::string
   }
 }
 
+std::string plan_text(const Plan& p) {
+  return scenarios::plan_to_json(p).dump(2) + "\n";
+}
+
 }  // namespace detail
 
 std::string summary_line(const Scenario& s) {
@@ -155,7 +170,7 @@ int plan(const PlanCommand& cmd, std::ostream& out, std::ostream& err) {
     err << cmd.scenario_path << ": " << (external_failure ? "error: " : "") << error << "\n";
     return external_failure ? exit_negative : exit_bad_input;
   }
-  const std::string text = scenarios::plan_to_json(*p).dump(2) + "\n";
+  const std::string text = detail::plan_text(*p);
   if (cmd.output.empty()) {
     out << text;
   } else if (!detail::write_file(cmd.output, text, err)) {
@@ -169,6 +184,43 @@ int plan(const PlanCommand& cmd, std::ostream& out, std::ostream& err) {
     return exit_negative;
   }
   return exit_ok;
+}
+
+namespace {
+
+nlohmann::ordered_json bound_json(const std::optional<opts::Bound>& b) {
+  if (!b) return nullptr;
+  return {{"value", b->value}, {"inclusive", b->inclusive}};
+}
+
+}  // namespace
+
+nlohmann::ordered_json methods_json() {
+  detail::register_planners();
+  nlohmann::ordered_json planners = nlohmann::ordered_json::array();
+  for (const auto& info : planner::registry()) {
+    nlohmann::ordered_json params = nlohmann::ordered_json::array();
+    for (const auto& spec : info.params) {
+      const opts::OptionSpec& o = *spec.option;
+      nlohmann::ordered_json p;
+      p["name"] = o.name;
+      p["kind"] = o.kind == opts::Kind::choice    ? "choice"
+                  : o.kind == opts::Kind::integer ? "integer"
+                                                  : std::string(opts::json_type(o.kind));
+      const std::optional<ParamValue> def = opts::default_for(o, info.name);
+      p["default"] = def ? value_json(*def) : nlohmann::ordered_json(nullptr);
+      p["default_words"] = opts::default_words(o, info.name);
+      p["min"] = bound_json(o.min);
+      p["max"] = bound_json(o.max);
+      p["choices"] = o.choices;
+      p["unit"] = o.unit;
+      p["doc"] = o.doc;
+      p["flag"] = o.flag();
+      params.push_back(std::move(p));
+    }
+    planners.push_back({{"name", info.name}, {"summary", info.summary}, {"params", std::move(params)}});
+  }
+  return {{"format", "freeway/methods@1"}, {"planners", std::move(planners)}};
 }
 
 int list_methods(std::ostream& out) {
@@ -459,17 +511,6 @@ constexpr std::string_view kScenarioSchemaFrame = R"json({
     "expectOverride": null
   }
 })json";
-
-nlohmann::ordered_json number_json(double v) {
-  if (std::floor(v) == v && std::fabs(v) < 9e15) return static_cast<std::int64_t>(v);
-  return v;
-}
-
-nlohmann::ordered_json value_json(const ParamValue& v) {
-  if (const bool* b = std::get_if<bool>(&v)) return *b;
-  if (const double* d = std::get_if<double>(&v)) return number_json(*d);
-  return std::get<std::string>(v);
-}
 
 /// The JSON Schema of one option block, from the option table.
 nlohmann::ordered_json block_schema(opts::Block block) {

@@ -10,6 +10,7 @@
 #include "freeway/core/plan.hpp"
 #include "freeway/core/scenario.hpp"
 #include "freeway/harness/run.hpp"
+#include "freeway/harness/run_record.hpp"
 #include "freeway/sim/execute.hpp"
 
 namespace freeway::harness::detail {
@@ -21,6 +22,32 @@ namespace freeway::harness::detail {
 /// `*external_failure` (when given).
 std::optional<Plan> make_plan(const Scenario& s, const std::optional<std::string>& method, ParamMap overrides,
                               bool with_geometry, std::string& error, bool* external_failure = nullptr);
+
+/// The plan JSON text of `freeway plan` (and of `POST /api/plan`).
+std::string plan_text(const Plan& p);
+
+/// A plan executed in Box2D and judged: the run record of `freeway run` and the
+/// execution (none when the plan found no path).
+struct RunResult {
+  RunRecord record;
+  std::optional<sim::Execution> execution;
+  int code = 1;  ///< exit code: 0 pass, 1 fail or no plan
+};
+
+/// Executes a found plan with the scenario's sim options and judges it (an external
+/// planner's plan is also checked exactly). Throws std::invalid_argument when the
+/// scenario cannot be executed.
+RunResult execute_run(const Scenario& s, const Plan& plan);
+
+/// The run JSON text of `freeway run` (and of `POST /api/run`, which adds the trajectory).
+std::string run_text(const RunRecord& record);
+
+/// The columns of a trajectory, as the CSV of `freeway run --trajectory` heads them.
+inline constexpr const char* kTrajectoryColumns[] = {"t", "x", "y", "theta", "clearance", "contacts"};
+
+/// The trajectory as JSON: {"columns": kTrajectoryColumns, "rows": [[t, x, y, theta,
+/// clearance, contacts], ...]}, one row per step.
+nlohmann::json trajectory_json(const sim::Execution& e);
 
 /// m: how deep a motion may overlap an obstacle and still count as touching it. A plan
 /// that touches an obstacle exactly overlaps it by rounding (~1e-15 m) once its waypoints

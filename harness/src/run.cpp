@@ -4,6 +4,7 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <utility>
 
 #include "external.hpp"
 #include "freeway/core/motion_check.hpp"
@@ -29,7 +30,9 @@ bool write_trajectory_csv(const std::string& path, const sim::Execution& e, std:
     err << "freeway: cannot write " << path << "\n";
     return false;
   }
-  f << "t,x,y,theta,clearance,contacts\n" << std::setprecision(10);
+  const char* sep = "";
+  for (const char* c : detail::kTrajectoryColumns) f << std::exchange(sep, ",") << c;
+  f << '\n' << std::setprecision(10);
   for (const auto& s : e.trajectory) {
     f << s.t << ',' << s.pose.x << ',' << s.pose.y << ',' << s.pose.theta << ',' << s.clearance << ',' << s.contacts
       << '\n';
@@ -69,6 +72,50 @@ void render_run(const Scenario& s, const Plan& plan, const sim::Execution& e, co
 
 }  // namespace
 
+namespace detail {
+
+RunResult execute_run(const Scenario& s, const Plan& plan) {
+  RunResult result;
+  RunRecord& record = result.record;
+  record.run.scenario = s.name;
+  record.plan = PlanRecord::of(plan);
+  result.code = exit_negative;
+  if (!plan.found()) {
+    record.verdict = "fail";
+    record.reasons = {"no plan: " + std::string(to_string(plan.status))};
+    return result;
+  }
+  sim::SimOptions options = sim::SimOptions::from_params(s.sim, s);
+  sim::Execution e = sim::execute(s, plan, options);
+  record.sim = SimRecord::of(e);
+  record.verdict = e.verdict;
+  record.reasons = e.reasons;
+  result.code = e.pass ? exit_ok : exit_negative;
+  if (external_method(plan.method)) {
+    if (const auto collision = external_collision(s, plan)) {
+      record.verdict = "fail";
+      record.reasons.push_back(*collision);
+      result.code = exit_negative;
+    }
+  }
+  result.execution = std::move(e);
+  return result;
+}
+
+std::string run_text(const RunRecord& record) {
+  return json(record).dump(2) + "\n";
+}
+
+nlohmann::json trajectory_json(const sim::Execution& e) {
+  json rows = json::array();
+  for (const auto& s : e.trajectory) {
+    rows.push_back({s.t, s.pose.x, s.pose.y, s.pose.theta, s.clearance, s.contacts});
+  }
+  return {{"columns", kTrajectoryColumns}, {"rows", std::move(rows)}};
+}
+
+}  // namespace detail
+
 int run(const RunCommand& cmd, std::ostream& out, std::ostream& err) {
   Scenario s;
   Plan plan;
@@ -92,38 +139,22 @@ int run(const RunCommand& cmd, std::ostream& out, std::ostream& err) {
     plan = std::move(*planned);
   }
 
-  RunRecord record;
-  record.run.scenario = s.name;
-  record.plan = PlanRecord::of(plan);
-  int code = exit_negative;
-  if (!plan.found()) {
-    record.verdict = "fail";
-    record.reasons = {"no plan: " + std::string(to_string(plan.status))};
-  } else {
-    try {
-      sim::SimOptions options = sim::SimOptions::from_params(s.sim, s);
-      sim::Execution e = sim::execute(s, plan, options);
-      record.sim = SimRecord::of(e);
-      record.verdict = e.verdict;
-      record.reasons = e.reasons;
-      code = e.pass ? exit_ok : exit_negative;
-      if (detail::external_method(plan.method)) {
-        if (const auto collision = detail::external_collision(s, plan)) {
-          record.verdict = "fail";
-          record.reasons.push_back(*collision);
-          code = exit_negative;
-        }
+  detail::RunResult result;
+  try {
+    result = detail::execute_run(s, plan);
+    if (result.execution) {
+      if (!cmd.trajectory_csv.empty() && !write_trajectory_csv(cmd.trajectory_csv, *result.execution, err)) {
+        result.code = exit_bad_input;
       }
-      if (!cmd.trajectory_csv.empty() && !write_trajectory_csv(cmd.trajectory_csv, e, err)) {
-        code = exit_bad_input;
-      }
-      render_run(s, plan, e, cmd.visuals, err);
-    } catch (const std::invalid_argument& ex) {
-      err << cmd.scenario_path << ": cannot execute: " << ex.what() << "\n";
-      return exit_bad_input;
+      render_run(s, plan, *result.execution, cmd.visuals, err);
     }
+  } catch (const std::invalid_argument& ex) {
+    err << cmd.scenario_path << ": cannot execute: " << ex.what() << "\n";
+    return exit_bad_input;
   }
-  const std::string text = json(record).dump(2) + "\n";
+  const RunRecord& record = result.record;
+  const int code = result.code;
+  const std::string text = detail::run_text(record);
   if (cmd.output.empty()) {
     out << text;
   } else if (!detail::write_file(cmd.output, text, err)) {

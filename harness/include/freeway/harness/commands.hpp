@@ -4,6 +4,7 @@
 /// never throws for bad input.
 
 #include <iosfwd>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
@@ -37,6 +38,11 @@ int plan(const PlanCommand& cmd, std::ostream& out, std::ostream& err);
 /// `freeway methods`: the registered planners with their declared parameters (kind,
 /// range, unit, default and doc from the option table).
 int list_methods(std::ostream& out);
+
+/// What `freeway methods` lists, as JSON (format "freeway/methods@1"): each registered
+/// planner with its summary and declared parameters (name, kind, the planner's default,
+/// range, choices, unit, doc and flag, all from the option table). `GET /api/methods`.
+nlohmann::ordered_json methods_json();
 
 /// The scenario file's JSON Schema: the structure (robot, obstacles, bounds, map, expect)
 /// and the planner, sim and render blocks generated from the option table.
