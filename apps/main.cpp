@@ -13,6 +13,7 @@
 #include "freeway/harness/plugins.hpp"
 #include "freeway/harness/report.hpp"
 #include "freeway/harness/run.hpp"
+#include "freeway/harness/serve.hpp"
 #include "freeway/harness/slurm.hpp"
 #include "freeway/harness/sweep.hpp"
 
@@ -276,6 +277,19 @@ int main(int argc, char** argv) {
   auto* report = app.add_subcommand("report", "Rebuild the reports of a sweep folder from its results.jsonl");
   report->add_option("dir", report_dir, "Sweep folder")->required();
 
+  harness::ServeCommand serve_cmd;
+  auto* serve = app.add_subcommand(
+      "serve", "Serve the interactive page (editor, live planning, Box2D replay, sweep browser) and its JSON API");
+  serve->add_option("paths", serve_cmd.paths, "Scenario JSON files to open and sweep output folders to browse");
+  serve->add_option("--host", serve_cmd.host, "Address to listen on (default 127.0.0.1: this machine only)");
+  serve->add_option("--port", serve_cmd.port, "Port (default 8080; 0: a free one)")->check(CLI::Range(0, 65535));
+  serve->add_option("--jobs", serve_cmd.jobs, "Plan, run and picture requests served at once; more answer 503")
+      ->check(CLI::PositiveNumber);
+  serve
+      ->add_option("--time-limit", serve_cmd.time_limit,
+                   "Seconds of planning for a request that sets no shorter time_limit (default 10)")
+      ->check(CLI::PositiveNumber);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -353,6 +367,7 @@ int main(int argc, char** argv) {
     return harness::slurm_submit(slurm_cmd, std::cout, std::cerr);
   }
   if (*report) return harness::report(report_dir, std::cout, std::cerr);
+  if (*serve) return harness::serve(serve_cmd, std::cout, std::cerr);
   std::cout << app.help();
   return harness::exit_bad_input;
 }
