@@ -76,3 +76,8 @@ add_test(NAME PlannerModules.Includes
 
 # freeway slurm on a real single-node Slurm cluster (tests/slurm/).
 add_subdirectory(slurm)
+
+# freeway serve: its JSON API against the running server (tests/serve/, label "serve") and
+# its page in Debian's chromium (tests/browser/, label "browser").
+add_subdirectory(serve)
+add_subdirectory(browser)

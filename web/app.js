@@ -359,11 +359,11 @@
         class: 'robot ' + which + (problemAt('/' + which) ? ' problem' : '') });
       body.addEventListener('pointerdown', (ev) => startDrag(ev, { kind: which }));
       const r = state.unit;
-      const c = el(g, 'circle', { cx: pose[0], cy: pose[1], r: 1.2 * r, class: 'handle ' + which, id: which + '-handle' });
-      c.addEventListener('pointerdown', (ev) => startDrag(ev, { kind: which }));
       const reach = Math.max(robotRadius(robot) * 1.5, 4 * r), th = pose[2] || 0;
       el(g, 'line', { x1: pose[0], y1: pose[1], x2: pose[0] + reach * Math.cos(th), y2: pose[1] + reach * Math.sin(th),
-        stroke: which === 'start' ? '#137333' : '#b42318', 'vector-effect': 'non-scaling-stroke' });
+        class: 'heading-line ' + which });
+      const c = el(g, 'circle', { cx: pose[0], cy: pose[1], r: 1.2 * r, class: 'handle ' + which, id: which + '-handle' });
+      c.addEventListener('pointerdown', (ev) => startDrag(ev, { kind: which }));
       const hd = el(g, 'circle', { cx: pose[0] + reach * Math.cos(th), cy: pose[1] + reach * Math.sin(th), r: r,
         class: 'handle heading', id: which + '-heading' });
       hd.addEventListener('pointerdown', (ev) => startDrag(ev, { kind: which + '-heading' }));
