@@ -7,6 +7,7 @@
 #include <httplib.h>
 #include <pthread.h>
 #include <signal.h>
+#include <unistd.h>
 
 #include <atomic>
 #include <chrono>
@@ -90,11 +91,20 @@ json body_json(const httplib::Request& req) {
   }
 }
 
+/// A scenario in a request may not name a file for the server to read (`map`): the server
+/// reads only the files and folders it was given.
+void refuse_map(const json& doc, const std::string& prefix) {
+  if (doc.is_object() && doc.contains("map")) {
+    throw refusal(400, "a scenario sent to the server cannot name a map file; give the file to freeway serve instead",
+                  {{"pointer", prefix + "/map"}});
+  }
+}
+
 /// Reads a scenario given as JSON; the loader's issues, their pointers under `prefix`
-/// ("/scenario" in a plan request), are a 400. Relative `map` paths are refused (the
-/// server reads only what it was given).
+/// ("/scenario" in a plan request), are a 400.
 Scenario scenario_of(const json& doc, const std::string& prefix) {
   if (!doc.is_object()) throw refusal(400, "the scenario must be a JSON object", {{"pointer", prefix}});
+  refuse_map(doc, prefix);
   try {
     return scenarios::parse_scenario(doc.dump(), "request", "");
   } catch (const scenarios::InputError& e) {
@@ -369,7 +379,7 @@ void Server::scenario(const std::string& id, httplib::Response& res) const {
 }
 
 void Server::validate(const httplib::Request& req, httplib::Response& res) const {
-  body_json(req);  // malformed JSON is a 400; anything else is the loader's to judge
+  refuse_map(body_json(req), "");  // malformed JSON is a 400; anything else is the loader's to judge
   try {
     // The body as sent, so that the loader sees every value as written (1e999 too).
     const Scenario s = scenarios::parse_scenario(req.body, "request", "");
@@ -422,6 +432,7 @@ void Server::picture(const std::string& id, const std::string& file, httplib::Re
   if (!run)
     throw refusal(404,
                   "no run \"" + id + "\" (the server keeps the last " + std::to_string(RunStore::kKept) + " runs)");
+  std::string body;
   {
     JobSlots::Slot slot(slots_);
     static std::mutex render_mutex;  // one renderer at a time: OpenGL contexts are not free
@@ -430,10 +441,14 @@ void Server::picture(const std::string& id, const std::string& file, httplib::Re
       const fs::path dir = fs::temp_directory_path() / ("freeway-serve-" + std::to_string(::getpid()));
       fs::create_directories(dir);
       const fs::path path = dir / (id + "-" + file);
+      // The still at the page's size; the video smaller and at 15 frames per simulated
+      // second, so that it is made in a few seconds.
       VisualOutputs v;
-      v.width = 960;
-      v.height = 540;
-      (file == "still.png" ? v.still : v.video) = path.string();
+      const bool still = file == "still.png";
+      v.width = still ? 960 : 640;
+      v.height = still ? 540 : 360;
+      if (!still) v.fps = 15;
+      (still ? v.still : v.video) = path.string();
       std::string problems;
       detail::draw_pictures(run->scenario, run->plan, &run->execution, detail::planner_label(run->plan), v,
                             [&](detail::PictureProblem, const std::string& what) { problems += what + "; "; });
@@ -445,9 +460,10 @@ void Server::picture(const std::string& id, const std::string& file, httplib::Re
       if (!in || bytes.str().empty()) throw refusal(500, "the picture could not be made: " + problems);
       run->pictures[file] = bytes.str();
     }
+    body = run->pictures[file];
   }
   res.status = 200;
-  res.set_content(run->pictures[file], detail::content_type(file));
+  res.set_content(body, detail::content_type(file));
 }
 
 const ServedSweep& Server::sweep(const std::string& name) const {
