@@ -9,6 +9,8 @@
 #   search    Dijkstra, A*, BFS, best-first, Yen's k shortest paths
 #   cspace    Minkowski sums, C-obstacle regions and unions, the Voronoi diagram of free
 #             space, clearance measures, the cache of preprocessed spaces
+#   timing    planning in time: forbidden regions of moving obstacles on a path's
+#             (progress, time) plane and the fastest schedule past them
 #   cso       visibility roadmap, CSO spaces and planner, rotation slices (SE(2) mode)
 #   ep        EP spaces and planner
 #   grid      occupancy grids, grid graph and planner
@@ -18,11 +20,12 @@ set(FREEWAY_PLANNER_MODULE_TABLE
   "base="
   "search=base"
   "cspace=base,search"
-  "cso=base,search,cspace"
-  "ep=base,search,cspace"
-  "grid=base,search,cspace"
-  "ompl=base"
-  "registry=base,search,cspace,cso,ep,grid,ompl")
+  "timing=base,search"
+  "cso=base,search,cspace,timing"
+  "ep=base,search,cspace,timing"
+  "grid=base,search,cspace,timing"
+  "ompl=base,timing"
+  "registry=base,search,cspace,timing,cso,ep,grid,ompl")
 set(FREEWAY_PLANNER_MODULE_TABLE ${FREEWAY_PLANNER_MODULE_TABLE} PARENT_SCOPE)
 
 # freeway_planner_module(NAME SOURCES...): the target freeway_planner_NAME, linking the
@@ -55,6 +58,7 @@ freeway_planner_module(cspace
   cspace/src/voronoi_sites.cpp
   cspace/src/clearance.cpp)
 target_link_libraries(freeway_planner_cspace PRIVATE PkgConfig::POLYCLIPPING Boost::headers)
+freeway_planner_module(timing timing/src/regions.cpp timing/src/schedule.cpp timing/src/plan_in_time.cpp)
 freeway_planner_module(cso
   cso/src/roadmap.cpp
   cso/src/roadmap_build.cpp
@@ -64,7 +68,7 @@ freeway_planner_module(cso
   cso/src/cso_planner.cpp)
 freeway_planner_module(ep ep/src/ep_space.cpp ep/src/ep_query.cpp ep/src/ep_planner.cpp)
 target_link_libraries(freeway_planner_ep PRIVATE PkgConfig::POLYCLIPPING Boost::headers)
-freeway_planner_module(grid grid/src/grid.cpp)
+freeway_planner_module(grid grid/src/grid.cpp grid/src/spacetime.cpp)
 
 set(registry_links freeway_planner_cso freeway_planner_ep freeway_planner_grid)
 if(FREEWAY_WITH_OMPL)

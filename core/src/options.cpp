@@ -128,6 +128,14 @@ std::vector<OptionSpec> make_table() {
                       "grid cell size; 0: automatic (L/200 for the larger bounds side L, at most half the robot "
                       "radius, the map cell and a quarter of the narrowest free gap, at least L/2000)",
                       {"grid"}));
+  t.push_back(planner("moving", K::choice, ParamValue{std::string("plan")}, {}, {}, "",
+                      "moving obstacles: plan the path among the static obstacles and time it past the moving ones "
+                      "(waiting where it must), or ignore the motion (plan in the world frozen at t = 0, untimed)",
+                      kGraphPlanners, {"plan", "ignore"}));
+  t.push_back(planner("timing", K::choice, ParamValue{std::string("decomposition")}, {}, {}, "",
+                      "how the grid plans in time (moving plan): time the static grid path exactly "
+                      "(path-velocity decomposition), or search space-time cells with waiting (space-time A*)",
+                      {"grid"}, {"decomposition", "spacetime"}));
   {
     OptionSpec s = planner("time_limit", K::number, ParamValue{0.0}, above(0), at_most(1e9), "s",
                            "seconds of wall-clock planning before giving up with status timeout (sampling planners "

@@ -315,7 +315,7 @@ TEST(EpPlanner, GeometryAndOptions) {
   std::vector<std::string> names;
   for (const ParamSpec& ps : info.params) names.push_back(ps.name);
   EXPECT_EQ(names, (std::vector<std::string>{"objective", "search", "margin", "clearance_weight", "arc_tolerance",
-                                             "mode", "rotation_weight", "geometry"}));
+                                             "mode", "rotation_weight", "geometry", "moving"}));
   const ParamMap resolved = resolve_options(info, {}, {{"objective", std::string("max-clearance")}});
   EXPECT_EQ(param_string(resolved, "objective", ""), "max-clearance");
   EXPECT_EQ(param_string(resolved, "mode", ""), "rotate-anywhere");

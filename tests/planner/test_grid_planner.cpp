@@ -211,11 +211,13 @@ TEST(GridPlanner, OptionsAndRegistryInterface) {
   EXPECT_EQ(d.search, SearchAlgorithm::astar);
   EXPECT_EQ(d.resolution, 0.0);
   const auto specs = grid_param_specs();
-  ASSERT_EQ(specs.size(), 4u);
+  ASSERT_EQ(specs.size(), 6u);
   EXPECT_EQ(specs[0].name, "resolution");
   EXPECT_EQ(specs[1].name, "search");
   EXPECT_EQ(specs[2].name, "margin");
   EXPECT_EQ(specs[3].name, "geometry");
+  EXPECT_EQ(specs[4].name, "moving");
+  EXPECT_EQ(specs[5].name, "timing");
 
   const PlannerInfo info = grid_planner_info();
   EXPECT_EQ(info.name, "grid");

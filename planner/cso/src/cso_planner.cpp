@@ -10,6 +10,7 @@
 #include "freeway/planner/cso/cso.hpp"
 #include "freeway/planner/cso/rotation_slices.hpp"
 #include "freeway/planner/cspace/space_cache.hpp"
+#include "freeway/planner/timing/timing.hpp"
 
 namespace freeway::planner {
 namespace detail {
@@ -46,6 +47,9 @@ inline double ms_since(Clock::time_point t0) {
 }  // namespace detail
 
 Plan CsoPlanner::plan(const Scenario& s, const ParamMap& options) {
+  if (s.has_moving_obstacles()) {
+    return plan_in_time(s, options, [this](const Scenario& w, const ParamMap& o) { return plan(w, o); });
+  }
   Plan plan;
   plan.scenario = s.name;
   plan.method = "cso";
@@ -139,8 +143,8 @@ PlannerInfo cso_planner_info() {
   info.summary =
       "C-obstacles (Minkowski sums with the reflected robot) and exact shortest paths on the "
       "reduced visibility graph; with rotation, K orientation slices joined by checked rotations in place";
-  info.params = declared_params(
-      info.name, {"search", "margin", "alternatives", "geometry", "rotation", "theta_slices", "rotation_weight"});
+  info.params = declared_params(info.name, {"search", "margin", "alternatives", "geometry", "rotation", "theta_slices",
+                                            "rotation_weight", "moving"});
   info.make = [] { return std::make_unique<CsoPlanner>(); };
   return info;
 }

@@ -12,6 +12,7 @@
 #include "freeway/planner/cspace/clearance.hpp"
 #include "freeway/planner/cspace/space_cache.hpp"
 #include "freeway/planner/ep/ep.hpp"
+#include "freeway/planner/timing/timing.hpp"
 
 namespace freeway::planner {
 namespace detail {
@@ -58,6 +59,9 @@ EpObjective parse_objective(const std::string& s) {
 }  // namespace detail
 
 Plan EpPlanner::plan(const Scenario& s, const ParamMap& options) {
+  if (s.has_moving_obstacles()) {
+    return plan_in_time(s, options, [this](const Scenario& w, const ParamMap& o) { return plan(w, o); });
+  }
   Plan plan;
   plan.scenario = s.name;
   plan.method = "ep";
@@ -145,7 +149,7 @@ PlannerInfo ep_planner_info() {
       "pruned below robot radius + margin so the robot may turn anywhere on it; shortest, max-clearance or "
       "clearance-weighted";
   info.params = declared_params(info.name, {"objective", "search", "margin", "clearance_weight", "arc_tolerance",
-                                            "mode", "rotation_weight", "geometry"});
+                                            "mode", "rotation_weight", "geometry", "moving"});
   info.make = [] { return std::make_unique<EpPlanner>(); };
   return info;
 }

@@ -13,6 +13,7 @@
 #include "freeway/core/predicates.hpp"
 #include "freeway/planner/budget.hpp"
 #include "freeway/planner/cspace/cspace.hpp"
+#include "freeway/planner/timing/timing.hpp"
 
 namespace freeway::planner {
 
@@ -355,7 +356,7 @@ GridPath find_grid_path(const GridGraph& graph, std::pair<int, int> start, std::
 // Options
 
 std::vector<ParamSpec> grid_param_specs() {
-  return declared_params("grid", {"resolution", "search", "margin", "geometry"});
+  return declared_params("grid", {"resolution", "search", "margin", "geometry", "moving", "timing"});
 }
 
 PlannerInfo grid_planner_info() {
@@ -572,6 +573,14 @@ GridPlanResult plan_grid(const Scenario& scenario, const GridPlanOptions& option
 }
 
 Plan GridPlanner::plan(const Scenario& scenario, const ParamMap& options) {
+  if (scenario.has_moving_obstacles()) {
+    if (param_string(options, "moving", "plan") == "plan" &&
+        param_string(options, "timing", "decomposition") == "spacetime") {
+      last_ = plan_spacetime(scenario, grid_options(options));
+      return last_.plan;
+    }
+    return plan_in_time(scenario, options, [this](const Scenario& w, const ParamMap& o) { return plan(w, o); });
+  }
   last_ = plan_grid(scenario, grid_options(options));
   return last_.plan;
 }

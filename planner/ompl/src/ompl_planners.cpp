@@ -41,6 +41,7 @@
 #include "freeway/core/pieces.hpp"
 #include "freeway/core/polygon.hpp"
 #include "freeway/core/predicates.hpp"
+#include "freeway/planner/timing/timing.hpp"
 
 namespace freeway::planner {
 namespace {
@@ -455,6 +456,8 @@ class OmplPlanner : public Planner {
 };
 
 Plan OmplPlanner::plan(const Scenario& s, const ParamMap& options) {
+  // The sampling planners ignore motion: they plan in the world frozen at t = 0, untimed.
+  if (s.has_moving_obstacles()) return plan(world_at(s, 0.0), options);
   const auto t0 = Clock::now();
   Plan plan;
   plan.scenario = s.name;
@@ -627,7 +630,7 @@ Plan OmplPlanner::plan(const Scenario& s, const ParamMap& options) {
 PlannerInfo info_for(const std::string& which, const std::string& summary, bool optimizing) {
   PlannerInfo info;
   info.name = "ompl-" + which;
-  info.summary = summary;
+  info.summary = summary + "; ignores moving obstacles (plans in the world frozen at t = 0, untimed)";
   std::vector<std::string> names = {"time_limit", "seed",       "margin",      "rotation_weight",
                                     "simplify",   "iterations", "node_budget", "geometry"};
   if (which == "rrtconnect" || which == "rrtstar") names.push_back("range");

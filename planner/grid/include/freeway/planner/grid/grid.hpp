@@ -247,6 +247,17 @@ struct GridPlanResult {
 /// free cells and diagonal moves pass corners shared by four free cells.
 GridPlanResult plan_grid(const Scenario& scenario, const GridPlanOptions& options);
 
+/// The space-time grid A* (option `timing` spacetime, for a scenario with moving obstacles):
+/// the grid of plan_grid() over the static obstacles, states (cell, time step) with a step
+/// of half a cell at full speed (a straight move takes 2 steps, a diagonal one 3, a wait 1),
+/// every moving obstacle's C-obstacle (its region swept over the step, grown by the margin)
+/// rasterised per step, and A* on the arrival step. The plan is timed (waypoints at the cell
+/// centres with their times, a wait a repeated pose) and checked against the exact model of
+/// the path-velocity decomposition (forbidden_regions()); a plan that fails it, or none within
+/// the horizon (default_horizon()), is no_path. An obstacle over the start at t = 0:
+/// invalid_start.
+GridPlanResult plan_spacetime(const Scenario& scenario, const GridPlanOptions& options);
+
 /// The grid planner behind the registry's "grid" entry.
 class GridPlanner : public Planner {
  public:
