@@ -93,8 +93,8 @@ std::vector<HalfPlane> grown_half_planes(const std::vector<Vec2>& hull, double m
   const std::size_t n = hull.size();
   if (n < 3) return out;
   // Tangent directions at most `step` apart: the circumscribed polygon's corners then lie
-  // margin * (1 / cos(step / 2) - 1) <= 1e-3 * margin beyond the rounded set.
-  const double step = 2.0 * std::acos(1.0 / (1.0 + 1e-3));
+  // margin * (1 / cos(step / 2) - 1) <= kMarginExcess * margin beyond the rounded set.
+  const double step = 2.0 * std::acos(1.0 / (1.0 + kMarginExcess));
   for (std::size_t i = 0; i < n; ++i) {
     const Vec2 a = hull[i], b = hull[(i + 1) % n];
     const Vec2 e = b - a;
@@ -310,7 +310,7 @@ std::vector<ForbiddenRegion> forbidden_regions(const Scenario& scenario, const s
     for (const detail::Sweep& o : obstacle) {
       for (const detail::Sweep& r : robot) {
         if (o.t1 < r.t0) continue;  // the robot is at progress tau no earlier than t = tau
-        if (box_gap(r.box, o.box) > options.margin * (1.0 + 1e-3) + 1e-9) continue;
+        if (box_gap(r.box, o.box) > options.margin * (1.0 + detail::kMarginExcess) + 1e-9) continue;
         if (auto poly = detail::region_of(r, o, options.margin)) {
           ForbiddenRegion reg;
           reg.box = bounding_box(*poly);

@@ -98,6 +98,30 @@ class RegionIndex {
   std::uint32_t generation_ = 0;
 };
 
+/// Whether the direction at angle x lies on the arc from a1 counter-clockwise by sweep.
+bool on_arc(double x, double a1, double sweep) {
+  double d = std::fmod(x - a1, 2.0 * M_PI);
+  if (d < 0) d += 2.0 * M_PI;
+  return d <= sweep + 1e-12 || d >= 2.0 * M_PI - 1e-12;
+}
+
+/// Whether a schedule may bend at vertex k of the convex region: a taut schedule bends
+/// around a region only where a line in the cone of directions (between a wait, (0, 1),
+/// and full speed, (1, 1)) supports it, so the vertex's normal cone must meet the normals
+/// of such lines: angles [3 pi / 4, pi] (the region below and to the right) or
+/// [-pi / 4, 0] (above and to the left).
+bool may_bend_at(const std::vector<Vec2>& poly, std::size_t k) {
+  const std::size_t n = poly.size();
+  const Vec2 e1 = poly[k] - poly[(k + n - 1) % n], e2 = poly[(k + 1) % n] - poly[k];
+  const double a1 = std::atan2(-e1.x, e1.y);  // outward normal (e.y, -e.x) of a ccw edge
+  double sweep = std::atan2(-e2.x, e2.y) - a1;
+  while (sweep < 0) sweep += 2.0 * M_PI;
+  for (const auto& [r0, r1] : {std::pair{0.75 * M_PI, M_PI}, std::pair{-0.25 * M_PI, 0.0}}) {
+    if (on_arc(r0, a1, sweep) || on_arc(a1, r0, r1 - r0)) return true;
+  }
+  return false;
+}
+
 bool in_cone(Vec2 from, Vec2 to) {
   const double dt = to.y - from.y, dtau = to.x - from.x;
   return dt >= 0.0 && dtau >= -kSlope * std::max(1.0, std::abs(to.x)) && dtau <= dt * (1.0 + kSlope) + 1e-15;
@@ -113,8 +137,10 @@ Schedule fastest_schedule(const std::vector<ForbiddenRegion>& regions, double le
   // Nodes: the start and every region vertex inside the plane and outside every region.
   std::vector<Vec2> nodes{{0.0, 0.0}};
   for (const ForbiddenRegion& r : regions) {
-    for (const Vec2& v : r.vertices) {
+    for (std::size_t k = 0; k < r.vertices.size(); ++k) {
+      const Vec2 v = r.vertices[k];
       if (v.x < 0.0 || v.x > length || v.y < 0.0 || v.y > horizon || v.y < v.x) continue;
+      if (!may_bend_at(r.vertices, k)) continue;
       if (index.blocking(v, v)) continue;
       nodes.push_back(v);
     }

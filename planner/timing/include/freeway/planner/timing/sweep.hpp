@@ -14,6 +14,10 @@ namespace freeway::planner::detail {
 /// How much larger than the exact preimage a region is made on every side, s.
 inline constexpr double kRegionGrowth = 1e-9;
 
+/// How far (a fraction of the margin) the grown C-obstacles' polygonal corners may reach
+/// beyond the exact rounded ones: 1 % (a quarter turn of corner takes 6 sides).
+inline constexpr double kMarginExcess = 1e-2;
+
 /// The closed half-plane n·x <= c.
 struct HalfPlane {
   Vec2 n;
@@ -39,7 +43,7 @@ double max_sub_turn(double radius, double arc_tolerance);
 void append_arc_bound(Vec2 va, Vec2 vb, double half, Vec2 apex, Vec2 pa, Vec2 pb, bool with_apex,
                       std::vector<Vec2>& out);
 /// The half-planes of the counter-clockwise convex hull grown by `margin` (the rounded
-/// corners replaced by circumscribed polygons reaching at most 1e-3 * margin beyond them);
+/// corners replaced by circumscribed polygons reaching at most kMarginExcess * margin beyond them);
 /// none for fewer than 3 points.
 std::vector<HalfPlane> grown_half_planes(const std::vector<Vec2>& hull, double margin);
 /// The convex polygon clipped to a x + b y <= e.

@@ -14,7 +14,7 @@
 /// piece on one constant-velocity interval of its motion, the offset robot - obstacle is
 /// affine in (tau, t), so the region is the affine preimage of the convex C-obstacle piece
 /// (obstacle piece ⊕ -robot piece, grown by the margin through a circumscribed polygon whose
-/// corners reach at most 1e-3 * margin beyond the exact rounded set): a convex polygon,
+/// corners reach at most 1 % of the margin beyond the exact rounded set): a convex polygon,
 /// exact but for that growth. A rotating robot (a turn split into sub-turns) or a rotating
 /// obstacle (its interval split into sub-intervals) is replaced on each sub-interval by a
 /// convex hull that contains what it sweeps (the piece at both ends and the tangent apexes
