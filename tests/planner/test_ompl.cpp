@@ -214,3 +214,38 @@ TEST(OmplPlanners, ExplicitRotationWeightIsTheCostOfATurn) {
   const fw::Plan p = plan_with("ompl-rrtconnect", s, {{"rotation_weight", 2.0}, {"time_limit", 10.0}});
   expect_sound(p, s, 2.0, "piano-mover at 2 m/rad");
 }
+
+// The sampling planners ignore motion: they plan in the world frozen at t = 0 and return
+// untimed plans. A door below the corridor at t = 0 slides into it between t = 4 and 6: the
+// plans go straight through where it will be; with the door in the corridor at t = 0 and
+// sliding out later, there is no way through (the planners say so by not finding one).
+TEST(OmplPlanners, IgnoreMovingObstacles) {
+  auto corridor = [](double door_y, std::vector<fw::Keyframe> keys) {
+    fw::Scenario s;
+    s.name = "door";
+    s.bounds = {{0, 0}, {10, 2}};
+    s.robot.polygon = fw::rectangle(-0.1, -0.1, 0.2, 0.2);
+    fw::Obstacle door;
+    door.name = "door";
+    door.polygon = fw::rectangle(5, door_y, 0.4, 2);
+    door.motion = fw::ObstacleMotion{std::move(keys), fw::Repeat::once, {5.2, door_y + 1}};
+    s.obstacles.push_back(std::move(door));
+    s.start = {1, 1, 0};
+    s.goal = {9, 1, 0};
+    fw::finalize(s);
+    return s;
+  };
+  const fw::Scenario closing = corridor(-3.5, {{0, 0, 0, 0}, {4, 0, 0, 0}, {6, 0, 3.5, 0}});
+  const fw::Scenario opening = corridor(0.0, {{0, 0, 0, 0}, {4, 0, 0, 0}, {6, 0, 3.5, 0}});
+  ASSERT_TRUE(closing.has_moving_obstacles());
+  for (const std::string method : {"ompl-rrtconnect", "ompl-prmstar"}) {
+    fw::ParamMap o = quick(method);
+    const fw::Plan p = plan_with(method, closing, o);
+    ASSERT_TRUE(p.found()) << method << ": " << p.message;
+    EXPECT_FALSE(p.timed()) << method;
+    // Through the door's place at x in [5, 5.4], which it closes from t = 4 on.
+    EXPECT_TRUE(std::any_of(p.waypoints.begin(), p.waypoints.end(), [](const fw::Pose& w) { return w.x > 5.4; }));
+    o["time_limit"] = 0.3;
+    EXPECT_FALSE(plan_with(method, opening, o).found()) << method;
+  }
+}
