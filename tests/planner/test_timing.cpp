@@ -111,6 +111,10 @@ double sampled_clearance(const fw::Scenario& s, const fw::Plan& p, double step =
   return best;
 }
 
+fw::Scenario static_world_of(const fw::Scenario& s) {
+  return fp::static_world(s);
+}
+
 bool waits(const fw::Plan& p) {
   for (std::size_t i = 0; i + 1 < p.waypoints.size(); ++i)
     if (p.waypoints[i] == p.waypoints[i + 1] && p.times[i + 1] > p.times[i]) return true;
@@ -407,4 +411,29 @@ TEST(Timing, RegionOfTheSlidingDoorIsItsAffinePreimage) {
     EXPECT_NEAR(r.box.max.y, 4.0 + 1.1 / 1.75, 1e-12);
   }
   EXPECT_TRUE(rising);
+}
+
+// Timing honours the resource limits: a node budget that the static plan fits in but the
+// regions, the schedule or the space-time search do not ends in status timeout.
+TEST(Timing, NodeBudgetEndsInTimeout) {
+  const fw::Scenario s = corridor(0.1, {obstacle("door", fw::rectangle(5, 0, 0.4, 2),
+                                                 motion({{0, 0, 0, 0}, {0.5, 0, 0.3, 0}}, fw::Repeat::ping_pong))});
+  for (const std::string method : {"cso", "grid"}) {
+    for (const std::string timing : {"decomposition", "spacetime"}) {
+      if (method == "cso" && timing == "spacetime") continue;
+      fw::ParamMap o{{"resolution", 0.1}, {"timing", timing}};
+      if (method == "cso") o = {};
+      // The smallest budget the static plan fits in (bisection), and a little more.
+      double lo = 0.0, hi = 1e6;
+      while (hi - lo > 1.0) {
+        const double mid = std::floor(0.5 * (lo + hi));
+        o["node_budget"] = mid;
+        (run(method, static_world_of(s), o).found() ? hi : lo) = mid;
+      }
+      o["node_budget"] = hi + 5.0;
+      ASSERT_TRUE(run(method, static_world_of(s), o).found());
+      const fw::Plan p = run(method, s, o);
+      EXPECT_EQ(p.status, fw::PlanStatus::timeout) << method << " " << timing << ": " << p.message;
+    }
+  }
 }

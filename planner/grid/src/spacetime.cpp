@@ -50,6 +50,7 @@ class MovingOccupancy {
   }
 
   void fill(std::size_t k, std::vector<std::uint64_t>& bits) {
+    check_budget();
     bits.assign(words_ + 1, 0);  // one word more than needed: never empty once filled
     const double ta = static_cast<double>(k) * dt_, tb = static_cast<double>(k + 1) * dt_;
     std::vector<Vec2> pts, diff;

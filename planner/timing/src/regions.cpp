@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "freeway/core/pieces.hpp"
+#include "freeway/planner/budget.hpp"
 #include "freeway/planner/timing/sweep.hpp"
 #include "freeway/planner/timing/timing.hpp"
 
@@ -311,6 +312,7 @@ std::vector<ForbiddenRegion> forbidden_regions(const Scenario& scenario, const s
       for (const detail::Sweep& r : robot) {
         if (o.t1 < r.t0) continue;  // the robot is at progress tau no earlier than t = tau
         if (box_gap(r.box, o.box) > options.margin * (1.0 + detail::kMarginExcess) + 1e-9) continue;
+        check_budget();  // a fast repeating motion over a long horizon casts many regions
         if (auto poly = detail::region_of(r, o, options.margin)) {
           ForbiddenRegion reg;
           reg.box = bounding_box(*poly);
