@@ -183,7 +183,7 @@ TEST(Timing, DoorThatNeverOpensIsNoPathWithAReason) {
            {"cso", {}},
            {"ep", {}},
            {"grid", {}},
-           {"grid", {{"timing", std::string("spacetime")}, {"resolution", 0.1}}}}) {
+           {"grid", {{"timing", std::string("spacetime")}, {"resolution", 0.2}}}}) {
     const fw::Plan p = run(method, s, overrides);
     EXPECT_EQ(p.status, fw::PlanStatus::no_path) << method;
     EXPECT_FALSE(p.timed());
