@@ -79,6 +79,11 @@ Displacement ObstacleMotion::rate_at(double t) const {
   if (t < 0) t = 0;
   if (!std::isfinite(p) && t >= d) return {};
   double u = std::isfinite(p) ? std::fmod(t, p) : t;
+  // A breakpoint k p + x may come back from fmod as x less a rounding error (or as p less
+  // one for x = 0): snap it to the keyframe time, so that the rate is the next piece's.
+  const double eps = 1e-12 * std::max(1.0, t);
+  if (std::isfinite(p) && p - u <= eps) u = 0.0;
+  if (std::abs(u - d) <= eps) u = d;
   double sign = 1.0;
   if (repeat == Repeat::ping_pong && u >= d) {
     // Playing backwards: local time p - u decreases; the piece to the right of t is the
@@ -86,6 +91,8 @@ Displacement ObstacleMotion::rate_at(double t) const {
     u = p - u;
     sign = -1.0;
   }
+  for (const Keyframe& k : keyframes)
+    if (std::abs(u - k.t) <= eps) u = k.t;
   std::size_t i;
   if (sign > 0) {
     i = interval_of(keyframes, u);
@@ -119,7 +126,8 @@ std::vector<double> ObstacleMotion::breakpoints(double t0, double t1) const {
   for (double k = first; k * p < t1; k += 1.0)
     for (double x : local) {
       const double w = k * p + x;
-      if (w > t0 && w < t1 && (out.empty() || w > out.back())) out.push_back(w);
+      // k p + p and (k + 1) p + 0 are one instant, whatever the rounding says.
+      if (w > t0 && w < t1 && (out.empty() || w > out.back() + 1e-12 * std::max(1.0, w))) out.push_back(w);
     }
   return out;
 }
