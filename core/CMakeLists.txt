@@ -8,6 +8,7 @@ add_library(freeway_core
   src/moving.cpp
   src/plan.cpp
   src/motion_check.cpp
+  src/moving_check.cpp
   src/pieces.cpp
   src/clearance.cpp
   src/options.cpp)
