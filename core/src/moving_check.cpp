@@ -58,6 +58,13 @@ double max_sub_turn(double r, double tol) {
   return m;
 }
 
+/// The number of sub-turns of at most `sub` rad for a turn of `turn` rad, at most 4096 (larger
+/// turns per piece are bounded by the disk they turn in).
+int sub_pieces(double turn, double sub) {
+  const double n = std::ceil(std::abs(turn) / sub);
+  return n > 1.0 ? static_cast<int>(std::min(n, 4096.0)) : 1;
+}
+
 /// Appends points whose hull contains the motion's points over [ds0, ds1] (a turn of at most
 /// max_sub_turn()): both end poses and, when turning, the tangent apexes of the arcs, each at
 /// both end positions.
@@ -69,6 +76,17 @@ void append_swept_points(const RigidMotion& m, double ds0, double ds1, std::vect
       const Vec2 r = rotate(v, ta);
       out.push_back(pa + r);
       if (pb != pa) out.push_back(pb + r);
+    }
+    return;
+  }
+  if (!(std::abs(tb - ta) <= M_PI / 4)) {
+    // A turn too large for tangent apexes: the disk the points turn in, as a circumscribed
+    // octagon at both ends.
+    const double r = m.radius / std::cos(M_PI / 8);
+    for (int k = 0; k < 8; ++k) {
+      const Vec2 v = rotate(Vec2{r, 0.0}, k * M_PI / 4);
+      out.push_back(pa + v);
+      out.push_back(pb + v);
     }
     return;
   }
@@ -187,8 +205,11 @@ void check_rotations(const RigidMotion& r, const RigidMotion& o, double a, doubl
   const double sub = std::min(max_sub_turn(r.radius, tol), max_sub_turn(o.radius, tol));
   const double turn_rate = std::max(std::abs(r.omega), std::abs(o.omega));
   const double dt = b - a;
-  const int n = turn_rate > 0.0 ? std::max(1, static_cast<int>(std::ceil(turn_rate * dt / sub))) : 1;
+  const int n = sub_pieces(turn_rate * dt, sub);
   constexpr int kMaxDepth = 40;
+  // Pieces examined at most; past it every piece counts as fine (its bound stands as it is,
+  // an overlap of its hulls as a contact): the answer stays conservative.
+  std::size_t budget = 1u << 18;
   // Depth-first in time order, so the first contact found is the earliest.
   struct Piece {
     double s0, s1;
@@ -225,9 +246,10 @@ void check_rotations(const RigidMotion& r, const RigidMotion& o, double a, doubl
   while (!stack.empty()) {
     const Piece pc = stack.back();
     stack.pop_back();
+    if (budget > 0) --budget;
     const std::vector<Vec2> hr = swept_hull(r, pc.s0, pc.s1), ho = swept_hull(o, pc.s0, pc.s1);
     const DistanceResult d = hull_distance(hr, ho);
-    const bool fine = spread_rate * (pc.s1 - pc.s0) <= tol || pc.depth >= kMaxDepth;
+    const bool fine = spread_rate * (pc.s1 - pc.s0) <= tol || pc.depth >= kMaxDepth || budget == 0;
     const double mid = 0.5 * (pc.s0 + pc.s1);
     if (d.distance > 0.0 || !sets_overlap(hr, ho)) {
       // Pieces whose bound is at least the true distance at an instant cannot hold the
@@ -278,9 +300,16 @@ std::vector<Vec2> offsets_from(const Polygon& piece, Vec2 pivot) {
 }
 
 /// The constant-velocity sub-intervals of [t0, t1] for a motion (the whole interval without).
+/// Throws std::invalid_argument when the interval holds more than 1e6 of them (or lies beyond
+/// 1e12 periods).
 std::vector<double> cuts(const Obstacle& o, double t0, double t1) {
   std::vector<double> out{t0};
-  if (o.motion) {
+  if (o.motion && t1 > t0) {
+    const double p = o.motion->period();
+    if (std::isfinite(p) && ((t1 - t0) / p * static_cast<double>(o.motion->keyframes.size()) > 1e6 || t1 / p > 1e12)) {
+      throw std::invalid_argument("obstacle \"" + o.name + "\" repeats its motion more than 1e6 times between " +
+                                  std::to_string(t0) + " s and " + std::to_string(t1) + " s");
+    }
     for (double t : o.motion->breakpoints(t0, t1)) out.push_back(t);
   }
   out.push_back(t1);
@@ -342,7 +371,7 @@ std::vector<Polygon> swept_region(const Obstacle& obstacle, double t0, double t1
       const RigidMotion m = obstacle_motion(obstacle, offsets, c[k], c[k + 1]);
       const double dt = c[k + 1] - c[k];
       const double sub = max_sub_turn(m.radius, arc_tolerance);
-      const int n = m.omega != 0.0 ? std::max(1, static_cast<int>(std::ceil(std::abs(m.omega) * dt / sub))) : 1;
+      const int n = sub_pieces(m.omega * dt, sub);
       for (int j = 0; j < n; ++j) {
         const double s0 = dt * j / n, s1 = j + 1 == n ? dt : dt * (j + 1) / n;
         out.push_back(Polygon{swept_hull(m, s0, s1)});
