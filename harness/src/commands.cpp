@@ -369,6 +369,9 @@ constexpr std::string_view kScenarioSchemaFrame = R"json({
         },
         "rect": {
           "$ref": "#/$defs/rect"
+        },
+        "motion": {
+          "$ref": "#/$defs/motion"
         }
       },
       "oneOf": [
@@ -383,6 +386,59 @@ constexpr std::string_view kScenarioSchemaFrame = R"json({
           ]
         }
       ]
+    },
+    "motion": {
+      "description": "A keyframed rigid motion: at time t the obstacle is its polygon rotated by dtheta(t) about the pivot, then translated by (dx(t), dy(t)), each interpolated linearly between keyframes.",
+      "type": "object",
+      "additionalProperties": false,
+      "required": [
+        "keyframes"
+      ],
+      "properties": {
+        "keyframes": {
+          "description": "[t, dx, dy, dtheta] rows (s, m, m, rad), times strictly increasing (not expressible here; the loader checks it); [0, 0, 0, 0] is put first when the first time is later than 0.",
+          "type": "array",
+          "minItems": 1,
+          "items": {
+            "$ref": "#/$defs/keyframe"
+          }
+        },
+        "repeat": {
+          "description": "After the last keyframe: hold it (once), jump back to the first (loop: the first and last poses must be equal) or play backwards and forwards (ping-pong).",
+          "type": "string",
+          "enum": [
+            "once",
+            "loop",
+            "ping-pong"
+          ],
+          "default": "once"
+        },
+        "pivot": {
+          "$ref": "#/$defs/point",
+          "description": "Centre of the rotation, world coordinates; default: the polygon's area centroid."
+        }
+      }
+    },
+    "keyframe": {
+      "type": "array",
+      "prefixItems": [
+        {
+          "type": "number",
+          "minimum": 0,
+          "maximum": 1000000.0
+        },
+        {
+          "$ref": "#/$defs/coordinate"
+        },
+        {
+          "$ref": "#/$defs/coordinate"
+        },
+        {
+          "type": "number"
+        }
+      ],
+      "items": false,
+      "minItems": 4
     },
     "map": {
       "type": "object",
@@ -430,7 +486,7 @@ constexpr std::string_view kScenarioSchemaFrame = R"json({
         "tol": {
           "type": "number",
           "exclusiveMinimum": 0,
-          "description": "Absolute tolerance on length, metres (default 1e-6)."
+          "description": "Absolute tolerance on length (metres) and arrival_time (s), default 1e-6."
         },
         "min_clearance": {
           "type": "number",
@@ -443,6 +499,11 @@ constexpr std::string_view kScenarioSchemaFrame = R"json({
             "pass",
             "fail"
           ]
+        },
+        "arrival_time": {
+          "type": "number",
+          "minimum": 0,
+          "description": "Expected arrival time of the timed plan at the goal (its last time), s."
         },
         "methods": {
           "type": "object",

@@ -100,6 +100,9 @@ PlanRecord plan_summary(json document) {
   p.length = number(member(document, "length"));
   p.min_clearance = number(member(document, "min_clearance"));
   if (member(document, "waypoints").is_array()) p.waypoints = member(document, "waypoints").size();
+  if (const json& times = member(document, "times"); times.is_array() && !times.empty()) {
+    p.arrival_time = number(times.back());
+  }
   p.nodes = count(member(member(document, "stats"), "nodes"));
   p.edges = count(member(member(document, "stats"), "edges"));
   p.document = std::move(document);

@@ -54,7 +54,7 @@ ExpectationCheck check_expectations(const Scenario& s, const std::string& method
   const Expectation& e = s.expect.for_method(method);
   ExpectationCheck out;
   out.met = true;
-  if (!e.status && !e.length && !e.min_clearance && !e.verdict) return out;
+  if (!e.status && !e.length && !e.min_clearance && !e.verdict && !e.arrival_time) return out;
   out.checked = true;
   auto fail = [&](const std::string& why) {
     out.met = false;
@@ -67,6 +67,17 @@ ExpectationCheck check_expectations(const Scenario& s, const std::string& method
     if (std::fabs(length - *e.length) > e.tol) {
       std::ostringstream m;
       m << std::setprecision(10) << "length " << length << ", expected " << *e.length << " +- " << e.tol;
+      fail(m.str());
+    }
+  }
+  if (e.arrival_time && rec.plan && status == "found") {
+    std::ostringstream m;
+    m << std::setprecision(10);
+    if (!rec.plan->arrival_time) {
+      m << "untimed plan, expected arrival at " << *e.arrival_time << " s";
+      fail(m.str());
+    } else if (std::fabs(*rec.plan->arrival_time - *e.arrival_time) > e.tol) {
+      m << "arrival at " << *rec.plan->arrival_time << " s, expected " << *e.arrival_time << " +- " << e.tol;
       fail(m.str());
     }
   }

@@ -176,6 +176,7 @@ const std::vector<KeyRule>& key_rules() {
       {"expect", "tol", Kind::number, Lower::above, 0},
       {"expect", "min_clearance", Kind::number},
       {"expect", "verdict", Kind::string, Lower::none, 0, {"pass", "fail"}},
+      {"expect", "arrival_time", Kind::number, Lower::at_least, 0},
   };
   return rules;
 }
@@ -323,6 +324,7 @@ void apply_expectation(const ParamMap& values, Expectation& e) {
     e.min_clearance = std::get<double>(it->second);
   }
   if (auto it = values.find("verdict"); it != values.end()) e.verdict = std::get<std::string>(it->second);
+  if (auto it = values.find("arrival_time"); it != values.end()) e.arrival_time = std::get<double>(it->second);
 }
 
 Expectation read_expectation(Issues& issues, const json& j, const std::string& pointer) {
@@ -412,6 +414,108 @@ std::optional<Polygon> read_rect(Issues& issues, const json& j, const std::strin
   return rectangle(x, y, w, h);
 }
 
+// ---------------------------------------------------------------------------------------
+// An obstacle's motion (the optional key "motion")
+
+constexpr double kTimeLimit = 1e6;  // s, the largest keyframe time
+
+/// One keyframe row [t, dx, dy, dtheta] of four finite numbers, t in [0, 1e6] s, dx and dy
+/// within ±1e6 m.
+std::optional<Keyframe> read_keyframe(Issues& issues, const json& row, const std::string& pointer) {
+  if (!row.is_array() || row.size() != 4) {
+    issues.add(pointer, "expected a keyframe [t, dx, dy, dtheta], got " + describe(row));
+    return std::nullopt;
+  }
+  const std::optional<double> t = issues.number(row[0], child(pointer, 0));
+  bool ok = t.has_value();
+  const double time = t.value_or(0.0);
+  if (ok && !(time >= 0)) {
+    issues.add(child(pointer, 0), "keyframe time must be >= 0, got " + format_number(time));
+    ok = false;
+  } else if (ok && time > kTimeLimit) {
+    issues.add(child(pointer, 0), "keyframe time " + format_number(time) + " s is beyond 1e6 s");
+    ok = false;
+  }
+  const auto dx = issues.coordinate(row[1], child(pointer, 1));
+  const auto dy = issues.coordinate(row[2], child(pointer, 2));
+  const auto dtheta = issues.number(row[3], child(pointer, 3));
+  if (!ok || !dx || !dy || !dtheta) return std::nullopt;
+  return Keyframe{time, *dx, *dy, *dtheta};
+}
+
+/// Whether two keyframes put the obstacle in the same pose (headings equal up to whole turns).
+bool same_pose(const Keyframe& a, const Keyframe& b) {
+  return a.dx == b.dx && a.dy == b.dy && std::fabs(wrap_angle(a.dtheta - b.dtheta)) <= 1e-9;
+}
+
+/// The value of "motion" of an obstacle whose file polygon is `shape`: keyframes (a
+/// [0, 0, 0, 0] row first when the file's first time is later), repeat, pivot (default: the
+/// polygon's area centroid).
+std::optional<ObstacleMotion> read_motion(Issues& issues, const json& j, const std::string& pointer,
+                                          const std::optional<Polygon>& shape) {
+  if (!issues.object(j, pointer)) return std::nullopt;
+  issues.keys(j, pointer, {"keyframes", "repeat", "pivot"});
+  const std::size_t before = issues.count();
+  ObstacleMotion m;
+  if (const json* k = issues.required(j, pointer, "keyframes")) {
+    const std::string kp = child(pointer, "keyframes");
+    if (!k->is_array()) {
+      issues.add(kp, "expected an array of keyframes [t, dx, dy, dtheta], got " + describe(*k));
+    } else if (k->empty()) {
+      issues.add(kp, "a motion needs at least one keyframe");
+    } else {
+      bool have_last = false;  // whether the previous row was read (its time is the last one)
+      for (std::size_t i = 0; i < k->size(); ++i) {
+        const std::string rp = child(kp, i);
+        const std::optional<Keyframe> f = read_keyframe(issues, (*k)[i], rp);
+        if (!f) {
+          have_last = false;
+          continue;
+        }
+        if (have_last && !(f->t > m.keyframes.back().t)) {
+          issues.add(child(rp, 0), "keyframe times must be strictly increasing: " + format_number(f->t) +
+                                       " s follows " + format_number(m.keyframes.back().t) + " s");
+        }
+        have_last = true;
+        m.keyframes.push_back(*f);
+      }
+    }
+  }
+  if (const json* r = Issues::optional(j, "repeat")) {
+    const std::string rp = child(pointer, "repeat");
+    if (auto s = issues.string(*r, rp)) {
+      if (auto repeat = parse_repeat(*s)) {
+        m.repeat = *repeat;
+      } else {
+        std::vector<std::string> names;
+        for (Repeat x : {Repeat::once, Repeat::loop, Repeat::ping_pong}) names.emplace_back(to_string(x));
+        std::string message = "invalid value " + in_quotes(*s) + "; expected one of " + detail::join_quoted(names);
+        const std::string near = nearest_name(*s, names);
+        if (!near.empty()) message += "; did you mean " + in_quotes(near) + "?";
+        issues.add(rp, std::move(message));
+      }
+    }
+  }
+  std::optional<Vec2> pivot;
+  if (const json* p = Issues::optional(j, "pivot")) {
+    pivot = issues.point(*p, child(pointer, "pivot"));
+    if (!pivot) return std::nullopt;
+  }
+  if (issues.count() != before || !shape) return std::nullopt;
+  if (m.keyframes.front().t > 0) m.keyframes.insert(m.keyframes.begin(), Keyframe{});
+  if (m.repeat == Repeat::loop && !same_pose(m.keyframes.front(), m.keyframes.back())) {
+    const Keyframe& a = m.keyframes.front();
+    const Keyframe& b = m.keyframes.back();
+    issues.add(child(pointer, "keyframes"),
+               "a \"loop\" motion must end where it starts: the first pose [" + format_number(a.dx) + ", " +
+                   format_number(a.dy) + ", " + format_number(a.dtheta) + "] differs from the last [" +
+                   format_number(b.dx) + ", " + format_number(b.dy) + ", " + format_number(b.dtheta) + "]");
+    return std::nullopt;
+  }
+  m.pivot = pivot ? *pivot : centroid(*shape);
+  return m;
+}
+
 std::vector<Obstacle> read_obstacles(Issues& issues, const json& j, const std::string& pointer) {
   std::vector<Obstacle> out;
   if (!j.is_array()) {
@@ -423,7 +527,7 @@ std::vector<Obstacle> read_obstacles(Issues& issues, const json& j, const std::s
     const json& o = j[i];
     const std::string op = child(pointer, i);
     if (!issues.object(o, op)) continue;
-    issues.keys(o, op, {"name", "polygon", "rect"});
+    issues.keys(o, op, {"name", "polygon", "rect", "motion"});
 
     Obstacle ob;
     std::string name_pointer = op;
@@ -462,6 +566,15 @@ std::vector<Obstacle> read_obstacles(Issues& issues, const json& j, const std::s
       shape = read_rect(issues, *rect, child(op, "rect"));
     } else {
       issues.add(op, "missing required key \"polygon\" or \"rect\"");
+    }
+    if (const json* motion = Issues::optional(o, "motion")) {
+      ob.motion = read_motion(issues, *motion, child(op, "motion"), shape);
+      if (ob.motion && ob.motion->is_static()) {
+        // A motion that never leaves its first pose is a static obstacle at that pose.
+        const Keyframe& k = ob.motion->keyframes.front();
+        if (k.dx != 0.0 || k.dy != 0.0 || k.dtheta != 0.0) shape = ob.motion->polygon_at(*shape, 0.0);
+        ob.motion.reset();
+      }
     }
     if (shape) {
       ob.polygon = std::move(*shape);

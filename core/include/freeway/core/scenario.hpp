@@ -60,9 +60,11 @@ struct Robot {
 struct Expectation {
   std::optional<std::string> status;    ///< planner status, e.g. "found" or "no_path"
   std::optional<double> length;         ///< path length, metres
-  double tol = 1e-6;                    ///< absolute tolerance on `length`, metres
+  double tol = 1e-6;                    ///< absolute tolerance on `length` (metres) and `arrival_time` (s)
   std::optional<double> min_clearance;  ///< expected lower bound of the path clearance
   std::optional<std::string> verdict;   ///< execution verdict, "pass" or "fail"
+  /// Arrival time of a timed plan at the goal (plan.times.back()), s.
+  std::optional<double> arrival_time;
   /// Per-method overrides, e.g. {"grid": {...}}: one level deep.
   std::map<std::string, Expectation> methods;
 

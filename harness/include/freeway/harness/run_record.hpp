@@ -52,6 +52,7 @@ struct PlanRecord {
   std::optional<double> length;               ///< when a number
   std::optional<double> min_clearance;        ///< when a number
   std::optional<std::size_t> waypoints;       ///< number of waypoints, when an array
+  std::optional<double> arrival_time;         ///< s, the last of a timed plan's times
   std::optional<std::uint64_t> nodes, edges;  ///< stats, when numbers
 
   bool found() const { return status == "found"; }
