@@ -49,6 +49,7 @@ json plan_to_json(const Plan& plan) {
   json motions = json::array();
   for (Motion m : plan.motions) motions.push_back(std::string(to_string(m)));
   j["motions"] = std::move(motions);
+  if (plan.timed()) j["times"] = plan.times;
   j["margin"] = plan.margin;
   j["min_clearance"] = plan.min_clearance ? json(*plan.min_clearance) : json(nullptr);
   j["stats"] = {{"preprocess_ms", plan.stats.preprocess_ms},
@@ -190,13 +191,51 @@ class PlanReader : public detail::JsonIssues {
     }
   }
 
+  /// The schedule of a timed plan: one finite time >= 0 per waypoint, the first 0,
+  /// non-decreasing, equal consecutive times only at equal poses.
+  void read_times(const json& v, Plan& plan, bool waypoints_ok) {
+    const std::string p = "/times";
+    if (!v.is_array()) {
+      add(p, "expected an array of times (s, one per waypoint), got " + describe(v));
+      return;
+    }
+    const std::size_t before = JsonIssues::count();
+    std::vector<double> times;
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      const std::string tp = child(p, i);
+      auto t = non_negative(v[i], tp);
+      if (!t) continue;
+      if (i == 0 && *t != 0.0) add(tp, "a timed plan starts at time 0, got " + v[i].dump());
+      if (!times.empty() && times.size() == i && *t < times.back()) {
+        add(tp, "times must not decrease: " + v[i].dump() + " follows " + json(times.back()).dump());
+      }
+      times.push_back(*t);
+    }
+    if (JsonIssues::count() != before) return;
+    if (waypoints_ok && times.size() != plan.waypoints.size()) {
+      add(p, "expected " + std::to_string(plan.waypoints.size()) + " times (one per waypoint), got " +
+                 std::to_string(times.size()));
+      return;
+    }
+    if (!waypoints_ok) return;
+    for (std::size_t i = 1; i < times.size(); ++i) {
+      const Pose& a = plan.waypoints[i - 1];
+      const Pose& b = plan.waypoints[i];
+      if (times[i] == times[i - 1] && (a.x != b.x || a.y != b.y || a.theta != b.theta)) {
+        add(child(p, i), "the robot cannot move in no time: waypoints " + std::to_string(i - 1) + " and " +
+                             std::to_string(i) + " differ but both have time " + json(times[i]).dump());
+      }
+    }
+    if (JsonIssues::count() == before) plan.times = std::move(times);
+  }
+
   Plan read(const json& j) {
     Plan plan;
     const std::string root;
     if (!object(j, root)) return plan;
     keys(j, root,
-         {"format", "scenario", "method", "search", "status", "message", "length", "waypoints", "motions", "margin",
-          "min_clearance", "stats", "alternatives", "geometry", "clearance_profile", "chain_code", "cells"});
+         {"format", "scenario", "method", "search", "status", "message", "length", "waypoints", "motions", "times",
+          "margin", "min_clearance", "stats", "alternatives", "geometry", "clearance_profile", "chain_code", "cells"});
 
     if (const json* f = required(j, root, "format")) {
       if (auto v = string(*f, "/format"); v && *v != kPlanFormat) {
@@ -265,6 +304,8 @@ class PlanReader : public detail::JsonIssues {
     } else {
       plan.motions.assign(segments, Motion::translate);
     }
+
+    if (const json* v = optional(j, "times")) read_times(*v, plan, waypoints_ok);
 
     if (const json* v = optional(j, "stats"); v != nullptr && object(*v, "/stats")) {
       keys(*v, "/stats", {"preprocess_ms", "query_ms", "nodes", "edges", "expanded"});
