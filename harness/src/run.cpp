@@ -7,6 +7,7 @@
 
 #include "external.hpp"
 #include "freeway/core/motion_check.hpp"
+#include "freeway/core/moving_check.hpp"
 #include "freeway/harness/commands.hpp"
 #include "freeway/harness/run_record.hpp"
 #include "freeway/planner/planner.hpp"
@@ -149,10 +150,54 @@ int check(const std::string& scenario_path, const std::string& plan_path, std::o
     err << plan_path << ": the plan has no waypoints to check (status " << to_string(plan.status) << ")\n";
     return exit_negative;
   }
-  MotionCheck c = check_motion(s, plan.waypoints, plan.motions);
+  // In a moving world a timed plan is checked in space-time: the static obstacles and the
+  // bounds as ever, each moving obstacle over each interval. An untimed plan has no times to
+  // place the moving obstacles by: it is checked against the obstacles at t = 0.
+  const bool moving = s.has_moving_obstacles();
+  if (plan.timed() && plan.times.size() != plan.waypoints.size()) {
+    err << plan_path << ": /times: expected " << plan.waypoints.size() << " times (one per waypoint), got "
+        << plan.times.size() << "\n";
+    return exit_bad_input;
+  }
+  const Scenario world = !moving ? s : plan.timed() ? without_moving_obstacles(s) : frozen_at(s, 0.0);
+  MotionCheck c = check_motion(world, plan.waypoints, plan.motions);
   // Grazes (rounding overlaps of a touching plan) count as touching, which is allowed.
   constexpr double graze = detail::kGrazeTolerance;
-  const bool free = c.collision_free || c.penetration <= graze;
+  bool free = c.collision_free || c.penetration <= graze;
+  std::optional<TimedMotionCheck> timed;
+  std::optional<ScheduleCheck> schedule;
+  if (plan.timed()) {
+    schedule = check_schedule(plan.waypoints, plan.times, motion_limits(s.sim, s.robot));
+    try {
+      if (moving) timed = check_timed_motion(s, plan.waypoints, plan.times);
+    } catch (const std::invalid_argument& e) {
+      err << plan_path << ": /times: cannot check this schedule: " << e.what() << "\n";
+      return exit_bad_input;
+    }
+  }
+  std::vector<std::string> warnings;
+  if (moving && !plan.timed()) {
+    std::string names;
+    for (const Obstacle& o : s.obstacles) {
+      if (o.moves()) names += (names.empty() ? "\"" : ", \"") + o.name + "\"";
+    }
+    warnings.push_back("the plan is untimed: checked against the obstacles at t = 0 only, not against the motion of " +
+                       names);
+  }
+  // The closest approach over static and moving obstacles.
+  if (timed) {
+    for (const ClosestApproach& a : timed->closest) {
+      if (a.distance < c.min_clearance) {
+        c.min_clearance = a.distance;
+        c.exact = a.exact;
+        c.segment = a.segment;
+        c.robot_point = a.robot_point;
+        c.obstacle_point = a.obstacle_point;
+        c.obstacle = a.obstacle;
+      }
+    }
+    if (!timed->collision_free && timed->penetration > graze) free = false;
+  }
   json j;
   j["format"] = "freeway/check@1";
   j["scenario"] = s.name;
@@ -164,7 +209,7 @@ int check(const std::string& scenario_path, const std::string& plan_path, std::o
   j["robot_point"] = vec_json(c.robot_point);
   j["obstacle_point"] = vec_json(c.obstacle_point);
   j["obstacle"] = c.obstacle;
-  j["penetration"] = c.penetration;
+  j["penetration"] = timed ? std::max(c.penetration, timed->penetration) : c.penetration;
   if (c.collision_segment) {
     j["collision"] = {{"segment", *c.collision_segment}, {"obstacle", c.collision_obstacle}};
   }
@@ -172,12 +217,61 @@ int check(const std::string& scenario_path, const std::string& plan_path, std::o
     j["planner_min_clearance"] = *plan.min_clearance;
     j["agrees"] = std::abs(*plan.min_clearance - c.min_clearance) <= 1e-6;
   }
+  if (moving || plan.timed()) j["timed"] = plan.timed();
+  if (schedule) {
+    const MotionLimits limits = motion_limits(s.sim, s.robot);
+    j["schedule"] = {{"within_limits", schedule->within_limits},
+                     {"arrival_time", plan.times.back()},
+                     {"max_speed", schedule->max_speed},
+                     {"max_turn_rate", schedule->max_turn_rate},
+                     {"speed_limit", limits.max_speed},
+                     {"turn_rate_limit", limits.max_turn_rate},
+                     {"first_violation", schedule->first_violation ? json(*schedule->first_violation) : json(nullptr)}};
+  }
+  if (timed) {
+    json closest = json::array();
+    for (const ClosestApproach& a : timed->closest) {
+      closest.push_back({{"name", a.obstacle},
+                         {"distance", std::isfinite(a.distance) ? json(a.distance) : json(nullptr)},
+                         {"time", a.time},
+                         {"exact", a.exact},
+                         {"segment", a.segment},
+                         {"pose", detail::pose_json(a.robot)},
+                         {"robot_point", vec_json(a.robot_point)},
+                         {"obstacle_point", vec_json(a.obstacle_point)}});
+    }
+    j["moving"] = std::move(closest);
+    json contacts = json::array();
+    for (const Contact& k : timed->contacts) {
+      if (k.penetration <= graze) continue;
+      contacts.push_back({{"obstacle", k.obstacle},
+                          {"time", k.time},
+                          {"pose", detail::pose_json(k.robot)},
+                          {"segment", k.segment},
+                          {"penetration", k.penetration}});
+    }
+    j["first_contact"] = contacts.empty() ? json(nullptr) : contacts.front();
+    j["contacts"] = std::move(contacts);
+  }
+  if (!warnings.empty()) j["warnings"] = warnings;
   out << j.dump(2) << "\n";
-  if (!free) {
+  for (const std::string& w : warnings) err << s.name << ": warning: " << w << "\n";
+  if (!c.collision_free && c.penetration > graze) {
     err << s.name << ": collision on segment " << c.collision_segment.value_or(0) << " with \"" << c.collision_obstacle
         << "\" (penetration " << c.penetration << " m)\n";
   }
-  return free ? exit_ok : exit_negative;
+  if (timed && j["first_contact"].is_object()) {
+    const json& k = j["first_contact"];
+    err << s.name << ": contact with moving obstacle \"" << k["obstacle"].get<std::string>()
+        << "\" at t = " << k["time"].get<double>() << " s on segment " << k["segment"].get<std::size_t>()
+        << " (penetration " << k["penetration"].get<double>() << " m)\n";
+  }
+  if (schedule && !schedule->within_limits) {
+    err << s.name << ": the schedule is beyond the robot's limits from segment " << *schedule->first_violation
+        << " (max speed " << schedule->max_speed << " m/s, max turn rate " << schedule->max_turn_rate << " rad/s)\n";
+  }
+  const bool ok = free && (!schedule || schedule->within_limits);
+  return ok ? exit_ok : exit_negative;
 }
 
 }  // namespace freeway::harness
