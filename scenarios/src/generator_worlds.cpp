@@ -308,4 +308,63 @@ void make_movingai(Builder& b, const GeneratorInfo& info, const ParamMap& p, Rng
   b.s.goal = centre(goal);
 }
 
+void make_traffic(Builder& b, const GeneratorInfo& info, const ParamMap& p, Rng& rng) {
+  const double W = num(p, info, "width"), H = num(p, info, "height"), size = num(p, info, "size");
+  const double vmin = num(p, info, "speed_min"), vmax = num(p, info, "speed_max");
+  const int n = static_cast<int>(num(p, info, "obstacles"));
+  b.s.bounds = Box{{0, 0}, {W, H}};
+  // One lane per obstacle across [3, W - 3]; each block goes up and down its lane (a loop
+  // from its file pose: to one end, to the other, back), at a random speed, from a random
+  // height, first up or first down.
+  const double lane = (W - 6) / std::max(n, 1), top = H - size;
+  for (int i = 0; i < n; ++i) {
+    const double x = 3 + i * lane + rng.uniform(0, lane - size);
+    const double y0 = rng.uniform(0.1 * top, 0.9 * top);
+    const double v = rng.uniform(vmin, vmax);
+    const double first = rng.chance(0.5) ? top - y0 : -y0;  // the first leg's dy
+    const double second = first > 0 ? -y0 : top - y0;
+    const double t1 = std::abs(first) / v, t2 = t1 + top / v, t3 = t2 + std::abs(second) / v;
+    b.add_moving("car", rectangle(x, y0, size, size),
+                 {{0, 0, 0, 0}, {t1, 0, first, 0}, {t2, 0, second, 0}, {t3, 0, 0, 0}}, Repeat::loop);
+  }
+  b.s.start = Pose{1.5, H / 2, 0};
+  b.s.goal = Pose{W - 1.5, H / 2, 0};
+}
+
+void make_doors(Builder& b, const GeneratorInfo& info, const ParamMap& p, Rng& rng) {
+  const double W = num(p, info, "width"), H = num(p, info, "height"), wall = num(p, info, "wall");
+  const double door = num(p, info, "door"), pmin = num(p, info, "period_min"), pmax = num(p, info, "period_max");
+  const double open = num(p, info, "open");
+  const int n = static_cast<int>(num(p, info, "doors"));
+  b.s.bounds = Box{{0, 0}, {W, H}};
+  // A wall across the middle with n openings, one centred in each n-th of the height; each
+  // opening's door slides up by its width to open and back to close, over a loop of a random
+  // period: closed, sliding (a tenth of the period, at most 1 s), open (`open` of the period),
+  // sliding back, closed, the closed time split at random between the loop's ends.
+  const double x = W / 2 - wall / 2, seg = H / n;
+  double below = 0;
+  std::vector<std::pair<double, double>> openings;
+  for (int k = 0; k < n; ++k) {
+    const double yc = (k + 0.5) * seg;
+    openings.emplace_back(yc - door / 2, yc + door / 2);
+  }
+  for (const auto& [y0, y1] : openings) {
+    if (y0 - below > 1e-6) b.add("wall", rectangle(x, below, wall, y0 - below));
+    below = y1;
+  }
+  if (H - below > 1e-6) b.add("wall", rectangle(x, below, wall, H - below));
+  for (const auto& [y0, y1] : openings) {
+    const double period = rng.uniform(pmin, pmax);
+    const double slide = std::min(1.0, period / 10), shown = open * period;
+    const double closed = period - 2 * slide - shown, c1 = closed * rng.uniform(0.05, 0.95);
+    const double t1 = c1, t2 = t1 + slide, t3 = t2 + shown, t4 = t3 + slide;
+    b.add_moving("door", rectangle(x, y0, wall, y1 - y0),
+                 {{0, 0, 0, 0}, {t1, 0, 0, 0}, {t2, 0, door, 0}, {t3, 0, door, 0}, {t4, 0, 0, 0}, {period, 0, 0, 0}},
+                 Repeat::loop);
+  }
+  const double clear = std::max(b.s.robot.radius() + 0.3, 1.0);
+  b.s.start = Pose{clear, H / 2, 0};
+  b.s.goal = Pose{W - clear, H / 2, 0};
+}
+
 }  // namespace freeway::scenarios::gen

@@ -79,10 +79,25 @@ inline std::optional<Polygon> clipped_rect(double x0, double y0, double x1, doub
   return rectangle(x0, y0, x1 - x0, y1 - y0);
 }
 
+/// A keyframe with its numbers rounded like coordinates.
+inline Keyframe tidy(const Keyframe& k) {
+  return Keyframe{tidy(k.t), tidy(k.dx), tidy(k.dy), tidy(k.dtheta)};
+}
+
 struct Builder {
   Scenario s;
   void add(const std::string& prefix, const Polygon& p) {
     s.obstacles.push_back(Obstacle{prefix + "-" + std::to_string(s.obstacles.size()), tidy(p), {}});
+  }
+  /// A moving obstacle: keyframes (times at least 1 ms apart, so they stay increasing once
+  /// rounded) and repeat; the pivot is the polygon's area centroid.
+  void add_moving(const std::string& prefix, const Polygon& p, const std::vector<Keyframe>& keyframes, Repeat repeat) {
+    add(prefix, p);
+    ObstacleMotion m;
+    for (const Keyframe& k : keyframes) m.keyframes.push_back(tidy(k));
+    m.repeat = repeat;
+    m.pivot = centroid(s.obstacles.back().polygon);
+    s.obstacles.back().motion = std::move(m);
   }
 };
 
@@ -99,5 +114,7 @@ void make_maze(Builder& b, const GeneratorInfo& info, const ParamMap& p, Rng& rn
 void make_corridor(Builder& b, const GeneratorInfo& info, const ParamMap& p, Rng& rng);
 void make_bugtrap(Builder& b, const GeneratorInfo& info, const ParamMap& p, Rng& rng);
 void make_movingai(Builder& b, const GeneratorInfo& info, const ParamMap& p, Rng& rng, const std::string& base_dir);
+void make_traffic(Builder& b, const GeneratorInfo& info, const ParamMap& p, Rng& rng);
+void make_doors(Builder& b, const GeneratorInfo& info, const ParamMap& p, Rng& rng);
 
 }  // namespace freeway::scenarios::gen

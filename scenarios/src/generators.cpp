@@ -134,6 +134,30 @@ std::vector<GeneratorInfo> make_generators() {
                    number("cell", 1.0, 0.01, 100, "side of one grid cell, metres"),
                    number("min_distance", 0.25, 0, 1, "least start-goal distance, as a fraction of the map's diagonal"),
                })});
+  g.push_back({"traffic",
+               "square blocks crossing the way from start (left) to goal (right), each up and down its own lane at a "
+               "random speed (moving obstacles)",
+               with_robot({
+                   number("width", 20, 8, 1e4, "world width, metres"),
+                   number("height", 8, 2, 1e4, "world height, metres"),
+                   integer("obstacles", 6, 1, 1000, "number of moving blocks (one lane each)"),
+                   number("size", 0.6, 0.05, 100, "side of a block, metres"),
+                   number("speed_min", 0.3, 0.01, 100, "slowest block speed, m/s"),
+                   number("speed_max", 1.5, 0.01, 100, "fastest block speed, m/s"),
+               })});
+  g.push_back({"doors",
+               "a wall across the world with sliding doors that open and close, each on its own period (moving "
+               "obstacles)",
+               with_robot({
+                   number("width", 16, 4, 1e4, "world width, metres"),
+                   number("height", 8, 2, 1e4, "world height, metres"),
+                   integer("doors", 3, 1, 100, "number of doors, one centred in each equal part of the height"),
+                   number("door", 1.2, 0.1, 100, "door width (the opening), metres"),
+                   number("wall", 0.3, 0.01, 10, "wall and door thickness, metres"),
+                   number("period_min", 4, 0.5, 1e4, "shortest open-and-close period of a door, s"),
+                   number("period_max", 10, 0.5, 1e4, "longest open-and-close period of a door, s"),
+                   number("open", 0.4, 0.05, 0.75, "fraction of its period a door stays fully open"),
+               })});
   return g;
 }
 
@@ -261,6 +285,37 @@ std::vector<std::pair<std::string, std::string>> check_generator_params(const Ge
     if (0.5 * v("width") + reach + robot + 0.3 > v("width")) {
       out.emplace_back("size", "a cup of size " + fmt(s) + " leaves no room for the goal in width " + fmt(v("width")));
     }
+  } else if (info.name == "traffic") {
+    if (v("speed_min") > v("speed_max")) {
+      out.emplace_back("speed_min",
+                       "speed_min " + fmt(v("speed_min")) + " must be <= speed_max " + fmt(v("speed_max")));
+    }
+    if (v("obstacles") * v("size") > v("width") - 6) {
+      out.emplace_back("obstacles", fmt(v("obstacles")) + " lanes of size " + fmt(v("size")) +
+                                        " do not fit in width - 6 (" + fmt(v("width") - 6) + ")");
+    }
+    if (v("size") + 0.2 > v("height")) {
+      out.emplace_back("size", "size " + fmt(v("size")) + " plus 0.2 m must fit in height " + fmt(v("height")));
+    }
+    if (4 * robot >= v("height")) {
+      out.emplace_back("robot_size", "robot_size " + fmt(robot) + " is too large for height " + fmt(v("height")));
+    }
+  } else if (info.name == "doors") {
+    if (v("period_min") > v("period_max")) {
+      out.emplace_back("period_min",
+                       "period_min " + fmt(v("period_min")) + " must be <= period_max " + fmt(v("period_max")));
+    }
+    if (v("door") + 0.2 > v("height") / v("doors")) {
+      out.emplace_back("door", "door " + fmt(v("door")) + " plus 0.2 m must fit in height / doors (" +
+                                   fmt(v("height") / v("doors")) + ")");
+    }
+    if (2 * robot + 0.1 > v("door")) {
+      out.emplace_back("robot_size", "robot_size " + fmt(robot) + " does not pass a door of " + fmt(v("door")) +
+                                         " (needs 2 robot_size + 0.1)");
+    }
+    if (4 * robot + v("wall") >= v("width") / 2) {
+      out.emplace_back("robot_size", "robot_size " + fmt(robot) + " is too large for width " + fmt(v("width")));
+    }
   }
   return out;
 }
@@ -306,6 +361,14 @@ json polygon_json(const Polygon& p) {
   return out;
 }
 
+json motion_json(const ObstacleMotion& m) {
+  json keyframes = json::array();
+  for (const Keyframe& k : m.keyframes) keyframes.push_back(json::array({k.t, k.dx, k.dy, k.dtheta}));
+  return {{"keyframes", std::move(keyframes)},
+          {"repeat", std::string(to_string(m.repeat))},
+          {"pivot", json::array({m.pivot.x, m.pivot.y})}};
+}
+
 json expectation_json(const Expectation& e, const Expectation* base) {
   json j = json::object();
   auto differs = [&](auto member) { return base == nullptr || e.*member != base->*member; };
@@ -314,6 +377,7 @@ json expectation_json(const Expectation& e, const Expectation* base) {
   if (e.tol != 1e-6 && differs(&Expectation::tol)) j["tol"] = e.tol;
   if (e.min_clearance && differs(&Expectation::min_clearance)) j["min_clearance"] = *e.min_clearance;
   if (e.verdict && differs(&Expectation::verdict)) j["verdict"] = *e.verdict;
+  if (e.arrival_time && differs(&Expectation::arrival_time)) j["arrival_time"] = *e.arrival_time;
   if (base == nullptr && !e.methods.empty()) {
     json methods = json::object();
     for (const auto& [name, m] : e.methods) methods[name] = expectation_json(m, &e);
@@ -331,7 +395,11 @@ json scenario_to_json(const Scenario& s) {
   j["bounds"] = json::array({s.bounds.min.x, s.bounds.min.y, s.bounds.max.x, s.bounds.max.y});
   if (!s.robot.is_point()) j["robot"] = {{"polygon", polygon_json(s.robot.polygon)}};
   json obstacles = json::array();
-  for (const Obstacle& o : s.obstacles) obstacles.push_back({{"name", o.name}, {"polygon", polygon_json(o.polygon)}});
+  for (const Obstacle& o : s.obstacles) {
+    json ob = {{"name", o.name}, {"polygon", polygon_json(o.polygon)}};
+    if (o.motion) ob["motion"] = motion_json(*o.motion);
+    obstacles.push_back(std::move(ob));
+  }
   j["obstacles"] = obstacles;
   j["start"] = json::array({s.start.x, s.start.y, s.start.theta});
   j["goal"] = json::array({s.goal.x, s.goal.y, s.goal.theta});
@@ -403,6 +471,10 @@ GeneratedScenario generate(const std::string& generator, const ParamMap& params,
     gen::make_corridor(b, *info, params, rng);
   else if (info->name == "bugtrap")
     gen::make_bugtrap(b, *info, params, rng);
+  else if (info->name == "traffic")
+    gen::make_traffic(b, *info, params, rng);
+  else if (info->name == "doors")
+    gen::make_doors(b, *info, params, rng);
   else
     gen::make_movingai(b, *info, params, rng, base_dir);
   b.s.start = tidy(b.s.start);

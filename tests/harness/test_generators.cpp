@@ -45,7 +45,8 @@ Plan plan_cso(const Scenario& s, double margin = 0.05) {
 TEST(Generators, RegistryListsEveryFamilyInOrder) {
   std::vector<std::string> names;
   for (const auto& g : scenarios::generators()) names.push_back(g.name);
-  EXPECT_THAT(names, ::testing::ElementsAre("field", "rooms", "maze", "corridor", "bugtrap", "movingai"));
+  EXPECT_THAT(names,
+              ::testing::ElementsAre("field", "rooms", "maze", "corridor", "bugtrap", "movingai", "traffic", "doors"));
   for (const auto& g : scenarios::generators()) {
     EXPECT_FALSE(g.summary.empty()) << g.name;
     for (const auto& p : g.params) EXPECT_FALSE(p.help.empty()) << g.name << "." << p.name;
