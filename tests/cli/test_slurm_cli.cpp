@@ -67,7 +67,7 @@ TEST(SlurmCli, DryRunWritesReadableScriptsAndSubmitsNothing) {
                      " --tasks 4 --time 00:10:00 --partition debug --mem 2G --cpus-per-task 2"
                      " --sbatch-arg=--account=proj --sbatch-arg=--qos=short --dry-run");
   ASSERT_EQ(r.code, 0) << r.out;
-  EXPECT_THAT(r.out, HasSubstr("sweep demo: 80 runs in 4 array tasks"));
+  EXPECT_THAT(r.out, HasSubstr("sweep demo: 92 runs in 4 array tasks"));
   EXPECT_THAT(r.out, HasSubstr("would submit the array (tasks 0-3), then the merge after it:\n  sbatch --parsable "
                                "--account=proj --qos=short " +
                                dir +
@@ -106,7 +106,7 @@ TEST(SlurmCli, DryRunWritesReadableScriptsAndSubmitsNothing) {
 
   const auto status = run("slurm --status " + dir);
   EXPECT_EQ(status.code, 1) << status.out;
-  EXPECT_THAT(status.out, HasSubstr("80 runs in 4 shards; not submitted yet"));
+  EXPECT_THAT(status.out, HasSubstr("92 runs in 4 shards; not submitted yet"));
   EXPECT_THAT(status.out, HasSubstr("task 1 (shard 2/4): 0/20 runs recorded, incomplete; not submitted"));
   EXPECT_THAT(status.out, HasSubstr("unfinished tasks: 0-3\n"));
   // --resubmit of a folder never submitted submits every task.

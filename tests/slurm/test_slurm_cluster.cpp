@@ -132,8 +132,8 @@ TEST(SlurmCluster, DemoSweepAsAFourTaskArrayMergesToTheLocalResults) {
   expect_same_results(dir, local);
   // The merge job's log ends with the status: every shard complete.
   const std::string log = read_file(dir + "/logs/merge-" + ids.merge_job + ".out");
-  EXPECT_THAT(log, HasSubstr("merged 4 folders: 80 runs of 80"));
-  EXPECT_THAT(log, HasSubstr("4 of 4 shards complete, 80 of 80 runs recorded"));
+  EXPECT_THAT(log, HasSubstr("merged 4 folders: 92 runs of 92"));
+  EXPECT_THAT(log, HasSubstr("4 of 4 shards complete, 92 of 92 runs recorded"));
   const auto status = run_cli("slurm --status " + dir);
   EXPECT_EQ(status.code, 0) << status.out;
   EXPECT_THAT(status.out,
