@@ -56,8 +56,28 @@ inline void check_pieces(const Polygon& p, const std::vector<Polygon>& pieces, c
 }
 
 /// Every obstacle and the robot of a loaded scenario, and its start and goal.
+/// A loaded motion: keyframes from t = 0, strictly increasing, finite; a loop that closes;
+/// never a motion that does not move (the loader makes those static).
+inline void check_motion_of(const Obstacle& o) {
+  if (!o.motion) return;
+  const ObstacleMotion& m = *o.motion;
+  if (m.keyframes.empty() || m.keyframes.front().t != 0.0) fail("obstacle " + o.name + ": keyframes not from t = 0");
+  for (std::size_t i = 0; i < m.keyframes.size(); ++i) {
+    const Keyframe& k = m.keyframes[i];
+    if (!std::isfinite(k.t) || !std::isfinite(k.dx) || !std::isfinite(k.dy) || !std::isfinite(k.dtheta))
+      fail("obstacle " + o.name + ": a keyframe that is not finite");
+    if (i > 0 && !(k.t > m.keyframes[i - 1].t)) fail("obstacle " + o.name + ": keyframe times not increasing");
+  }
+  if (!std::isfinite(m.pivot.x) || !std::isfinite(m.pivot.y)) fail("obstacle " + o.name + ": pivot not finite");
+  if (m.is_static()) fail("obstacle " + o.name + ": a motion that never moves was kept");
+  if (m.repeat == Repeat::loop &&
+      (m.keyframes.front().dx != m.keyframes.back().dx || m.keyframes.front().dy != m.keyframes.back().dy))
+    fail("obstacle " + o.name + ": a loop that does not close");
+}
+
 inline void check_scenario(const Scenario& s) {
   for (const Obstacle& o : s.obstacles) check_pieces(o.polygon, o.pieces, "obstacle " + o.name);
+  for (const Obstacle& o : s.obstacles) check_motion_of(o);
   if (!s.robot.is_point()) check_pieces(s.robot.polygon, s.robot.pieces, "robot");
   if (!(s.bounds.min.x < s.bounds.max.x && s.bounds.min.y < s.bounds.max.y)) fail("empty bounds accepted");
   if (!s.bounds.contains(s.start.position()) || !s.bounds.contains(s.goal.position()))
