@@ -68,6 +68,7 @@ struct IntervalCheck {
 
 /// The robot (its convex pieces; a point robot is its reference point) moving on `segment`
 /// against `obstacle` moving by its motion (static without one) over the same interval.
+/// Throws std::invalid_argument as check_timed_motion() does.
 IntervalCheck check_interval(const Robot& robot, const TimedSegment& segment, const Obstacle& obstacle,
                              double arc_tolerance = 1e-3);
 
@@ -106,7 +107,8 @@ struct TimedMotionCheck {
 /// Checks the timed plan (waypoints at times, the timed-plan semantics of plan.hpp) against
 /// every obstacle that moves() over [times.front(), times.back()]. Static obstacles and the
 /// world bounds are check_motion()'s (on without_moving_obstacles()). Throws
-/// std::invalid_argument as timed_segments() does.
+/// std::invalid_argument as timed_segments() does, and when an obstacle's motion repeats more
+/// than 1e6 times within one segment (or the plan lies beyond 1e12 of its periods).
 TimedMotionCheck check_timed_motion(const Scenario& scenario, const std::vector<Pose>& waypoints,
                                     const std::vector<double>& times, double arc_tolerance = 1e-3);
 
