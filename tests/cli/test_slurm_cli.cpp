@@ -99,7 +99,7 @@ TEST(SlurmCli, DryRunWritesReadableScriptsAndSubmitsNothing) {
   EXPECT_TRUE(fs::is_directory(dir + "/logs"));
   const nlohmann::json job = nlohmann::json::parse(read(dir + "/slurm.json"));
   EXPECT_EQ(job["format"], "freeway/slurm@1");
-  EXPECT_EQ(job["runs"], 80);
+  EXPECT_EQ(job["runs"], 92);
   EXPECT_EQ(job["tasks"], 4);
   EXPECT_EQ(job["sbatch_args"], nlohmann::json::array({"--account=proj", "--qos=short"}));
   EXPECT_EQ(job["submissions"], nlohmann::json::array());
@@ -107,7 +107,7 @@ TEST(SlurmCli, DryRunWritesReadableScriptsAndSubmitsNothing) {
   const auto status = run("slurm --status " + dir);
   EXPECT_EQ(status.code, 1) << status.out;
   EXPECT_THAT(status.out, HasSubstr("92 runs in 4 shards; not submitted yet"));
-  EXPECT_THAT(status.out, HasSubstr("task 1 (shard 2/4): 0/20 runs recorded, incomplete; not submitted"));
+  EXPECT_THAT(status.out, HasSubstr("task 1 (shard 2/4): 0/23 runs recorded, incomplete; not submitted"));
   EXPECT_THAT(status.out, HasSubstr("unfinished tasks: 0-3\n"));
   // --resubmit of a folder never submitted submits every task.
   const auto again = run("slurm --resubmit " + dir + " --dry-run");

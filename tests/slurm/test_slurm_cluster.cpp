@@ -137,7 +137,7 @@ TEST(SlurmCluster, DemoSweepAsAFourTaskArrayMergesToTheLocalResults) {
   const auto status = run_cli("slurm --status " + dir);
   EXPECT_EQ(status.code, 0) << status.out;
   EXPECT_THAT(status.out,
-              HasSubstr("task 3 (shard 4/4): 20/20 runs recorded, complete; job " + ids.array_job + "_3 COMPLETED"));
+              HasSubstr("task 3 (shard 4/4): 23/23 runs recorded, complete; job " + ids.array_job + "_3 COMPLETED"));
   EXPECT_THAT(status.out, Not(HasSubstr("unfinished")));
   if (!HasFailure()) {
     fs::remove_all(dir);
