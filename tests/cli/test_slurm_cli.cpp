@@ -67,7 +67,7 @@ TEST(SlurmCli, DryRunWritesReadableScriptsAndSubmitsNothing) {
                      " --tasks 4 --time 00:10:00 --partition debug --mem 2G --cpus-per-task 2"
                      " --sbatch-arg=--account=proj --sbatch-arg=--qos=short --dry-run");
   ASSERT_EQ(r.code, 0) << r.out;
-  EXPECT_THAT(r.out, HasSubstr("sweep demo: 80 runs in 4 array tasks"));
+  EXPECT_THAT(r.out, HasSubstr("sweep demo: 92 runs in 4 array tasks"));
   EXPECT_THAT(r.out, HasSubstr("would submit the array (tasks 0-3), then the merge after it:\n  sbatch --parsable "
                                "--account=proj --qos=short " +
                                dir +
@@ -99,15 +99,15 @@ TEST(SlurmCli, DryRunWritesReadableScriptsAndSubmitsNothing) {
   EXPECT_TRUE(fs::is_directory(dir + "/logs"));
   const nlohmann::json job = nlohmann::json::parse(read(dir + "/slurm.json"));
   EXPECT_EQ(job["format"], "freeway/slurm@1");
-  EXPECT_EQ(job["runs"], 80);
+  EXPECT_EQ(job["runs"], 92);
   EXPECT_EQ(job["tasks"], 4);
   EXPECT_EQ(job["sbatch_args"], nlohmann::json::array({"--account=proj", "--qos=short"}));
   EXPECT_EQ(job["submissions"], nlohmann::json::array());
 
   const auto status = run("slurm --status " + dir);
   EXPECT_EQ(status.code, 1) << status.out;
-  EXPECT_THAT(status.out, HasSubstr("80 runs in 4 shards; not submitted yet"));
-  EXPECT_THAT(status.out, HasSubstr("task 1 (shard 2/4): 0/20 runs recorded, incomplete; not submitted"));
+  EXPECT_THAT(status.out, HasSubstr("92 runs in 4 shards; not submitted yet"));
+  EXPECT_THAT(status.out, HasSubstr("task 1 (shard 2/4): 0/23 runs recorded, incomplete; not submitted"));
   EXPECT_THAT(status.out, HasSubstr("unfinished tasks: 0-3\n"));
   // --resubmit of a folder never submitted submits every task.
   const auto again = run("slurm --resubmit " + dir + " --dry-run");
