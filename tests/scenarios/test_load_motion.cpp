@@ -185,17 +185,29 @@ TEST(BundledMoving, EveryFileLoadsWithAMovingObstacle) {
 TEST(BundledMoving, SlidingDoorJudgesTheAnalyticScheduleAndAnEarlyStart) {
   const Scenario s = load_scenario(moving_file("sliding-door"));
   const Plan p = timed_plan();
-  // The file's expectation is the schedule's arrival: go at max_speed, wait at the margin.
+  // The file's arrival is the tangent schedule's (its description derives it): waiting at
+  // x = 4.75 until t_s = arrival - 4.25 and then going at max_speed, the robot keeps exactly
+  // the margin where its upper corner passes the door's rising lower corner.
   const Expectation& e = s.expect.for_method("cso");
   ASSERT_TRUE(e.arrival_time.has_value());
-  EXPECT_NEAR(p.times.back(), *e.arrival_time, 1e-12);
+  Plan tangent = p;
+  tangent.times = {0, 3.75, *e.arrival_time - 4.25, *e.arrival_time};
   EXPECT_EQ(motion_limits(s.sim, s.robot).max_speed, 1.0);
-  EXPECT_TRUE(check_schedule(p.waypoints, p.times, motion_limits(s.sim, s.robot)).within_limits);
-  const TimedMotionCheck c = check_timed_motion(s, p.waypoints, p.times);
+  EXPECT_TRUE(check_schedule(tangent.waypoints, tangent.times, motion_limits(s.sim, s.robot)).within_limits);
+  const TimedMotionCheck c = check_timed_motion(s, tangent.waypoints, tangent.times);
   EXPECT_TRUE(c.collision_free);
   ASSERT_EQ(c.closest.size(), 1u);
   EXPECT_EQ(c.closest[0].obstacle, "door");
-  EXPECT_NEAR(c.closest[0].distance, 0.05, 1e-9);  // the planner's margin, kept while waiting
+  EXPECT_NEAR(c.closest[0].distance, 0.05, 1e-9);  // the planner's margin, kept to the end
+  // Leaving a millisecond earlier comes closer than the margin.
+  Plan sooner = tangent;
+  sooner.times[2] -= 1e-3;
+  sooner.times[3] -= 1e-3;
+  EXPECT_LT(check_timed_motion(s, sooner.waypoints, sooner.times).closest[0].distance, 0.05 - 1e-5);
+  // The schedule of square corners (waiting until the door's bottom is m above the robot's
+  // top) is later and keeps more than the margin.
+  EXPECT_GT(p.times.back(), *e.arrival_time + 0.02);
+  EXPECT_TRUE(check_timed_motion(s, p.waypoints, p.times).collision_free);
   // Leaving at t = 4.5 s instead, the robot's front (4.95 at the wait) meets the door's face
   // x = 5 at t = 4.55 s, when the door's lower edge (1.75 (t - 4) = 0.9625 m) is below the
   // robot's top (2.2 m).
@@ -210,14 +222,15 @@ TEST(BundledMoving, SlidingDoorJudgesTheAnalyticScheduleAndAnEarlyStart) {
 }
 
 TEST(BundledMoving, CrossingAndRevolvingDoorJudgeHandWrittenPlans) {
-  // Crossing: straight on at 1 m/s from t = 0 the robot (rows [2.3, 2.7]) enters the "slow"
-  // block's column (x in [3.5, 4.3]) at t = 2.3 s, when the block (rising at 0.6 m/s from
-  // y in [1, 1.8]) covers [2.38, 3.18]: the faces meet then.
+  // Crossing: straight on at 1 m/s from t = 0 the robot (rows [2.3, 2.7]) is in the "slow"
+  // block's column (x in [3.5, 4.3]) from t = 2.3 s; the block rises at 0.3 m/s from y in
+  // [1, 1.6], so its top 1.6 + 0.3 t meets the robot's bottom 2.3 at t = 7/3 s (x = 10/3).
   const Scenario crossing = load_scenario(moving_file("crossing"));
   const TimedMotionCheck rush = check_timed_motion(crossing, {{1, 2.5, 0}, {13, 2.5, 0}}, {0, 12});
   ASSERT_TRUE(rush.first_contact.has_value());
   EXPECT_EQ(rush.first_contact->obstacle, "slow");
-  EXPECT_NEAR(rush.first_contact->time, 2.3, 1e-9);
+  EXPECT_NEAR(rush.first_contact->time, 7.0 / 3.0, 1e-9);
+  EXPECT_NEAR(rush.first_contact->robot.x, 10.0 / 3.0, 1e-9);
   // Revolving door: the bar turns at pi / 4 rad/s from 3 pi / 8. Straight on at 1 m/s the
   // robot meets it below the pivot (at about t = 4.9 s); reaching x = 4.3 at t = 3.3 s and
   // waiting there until t = 4 s, it passes behind the bar's lower half.

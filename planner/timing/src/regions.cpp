@@ -217,12 +217,11 @@ std::vector<Sweep> obstacle_sweeps(const Obstacle& o, double horizon, double arc
   for (std::size_t k = 0; k + 1 < times.size(); ++k) {
     const double ta = times[k], tb = times[k + 1];
     if (!(tb > ta)) continue;
-    // The displacement is linear on the interval (and continuous), so its rate is the
-    // difference of the ends: more robust at breakpoints than the right derivative, whose
-    // interval lookup a rounded time can put on the neighbouring piece.
-    const Displacement da = m.at(ta), db = m.at(tb);
-    const Displacement rate{(db.dx - da.dx) / (tb - ta), (db.dy - da.dy) / (tb - ta),
-                            (db.dtheta - da.dtheta) / (tb - ta)};
+    // The displacement is linear on the interval, at the rate of its middle (not the
+    // difference of the ends: at the end of a loop that turns by whole turns, at(tb) is the
+    // first keyframe's pose, whose dtheta is a whole turn less).
+    const Displacement da = m.at(ta);
+    const Displacement rate = m.rate_at(0.5 * (ta + tb));
     if (rate.dtheta == 0.0) {
       for (const Polygon& piece : o.pieces) {
         Sweep s;
