@@ -32,7 +32,8 @@ target_link_libraries(freeway_harness PRIVATE ${CMAKE_DL_LIBS})
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 file(GLOB freeway_web_files CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/web/*.html ${CMAKE_SOURCE_DIR}/web/*.js
      ${CMAKE_SOURCE_DIR}/web/*.css)
-file(GLOB freeway_bundled_scenarios CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/scenarios/data/*.json)
+file(GLOB freeway_bundled_scenarios CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/scenarios/data/*.json
+     ${CMAKE_SOURCE_DIR}/scenarios/data/moving/*.json)
 list(FILTER freeway_bundled_scenarios EXCLUDE REGEX "\\.schema\\.json$")
 set(freeway_embedded "")
 foreach(f IN LISTS freeway_web_files)

@@ -20,7 +20,8 @@ from serve_support import Server, strip_times  # noqa: E402
 
 FREEWAY, SCENARIOS, FIXTURES, SWEEP, WORK = sys.argv[1:6]
 del sys.argv[1:6]
-BUNDLED = sorted(p for p in glob.glob(os.path.join(SCENARIOS, "*.json")) if not p.endswith(".schema.json"))
+BUNDLED = sorted(p for p in glob.glob(os.path.join(SCENARIOS, "*.json")) + glob.glob(os.path.join(SCENARIOS, "moving", "*.json"))
+                 if not p.endswith(".schema.json"))
 SERVER = None
 SWEEP_NAME = os.path.basename(os.path.normpath(SWEEP))
 
