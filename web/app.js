@@ -220,6 +220,10 @@
     $('plan-length').textContent = p && typeof p.length === 'number' ? fmt(p.length) + ' m' : '-';
     $('plan-clearance').textContent = p && typeof p.min_clearance === 'number' ? fmt(p.min_clearance) + ' m' : '-';
     $('plan-routes').textContent = p && p.waypoints ? String(1 + (p.alternatives || []).length) : '-';
+    const timed = p && Array.isArray(p.times) && p.times.length > 0;
+    const untimed = p && p.waypoints ? 'untimed' : '-';
+    $('plan-arrival').textContent = timed ? fmt(p.times[p.times.length - 1]) + ' s' : untimed;
+    $('plan-waiting').textContent = timed ? fmt(waitingTime(p)) + ' s' : '-';
     $('plan-times').textContent = p && p.stats
       ? 'preprocess ' + fmt(p.stats.preprocess_ms, 1) + ' ms, query ' + fmt(p.stats.query_ms, 1) + ' ms' : '-';
     const list = $('issues');
@@ -230,6 +234,16 @@
       list.appendChild(li);
     }
     clearancePlot();
+  }
+
+  /// A timed plan's time spent waiting: the time between repeated poses (plan.hpp's times).
+  function waitingTime(p) {
+    let w = 0;
+    for (let i = 0; i + 1 < p.times.length && i + 1 < p.waypoints.length; i++) {
+      const a = p.waypoints[i], b = p.waypoints[i + 1];
+      if (a[0] === b[0] && a[1] === b[1] && (a[2] || 0) === (b[2] || 0)) w += p.times[i + 1] - p.times[i];
+    }
+    return w;
   }
 
   /// The clearance along the route: the planner's profile when it gives one (EP), else the
