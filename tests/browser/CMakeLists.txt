@@ -9,5 +9,5 @@ set_tests_properties(Browser.Geometry PROPERTIES LABELS browser ENVIRONMENT "FRE
 # Screenshots of each step: build/tests/browser/artifacts/.
 add_test(NAME Browser.Page
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run ${CMAKE_CURRENT_SOURCE_DIR}/test_page.mjs $<TARGET_FILE:freeway>
-          ${FREEWAY_SERVE_SWEEP} ${CMAKE_CURRENT_BINARY_DIR}/artifacts)
+          ${FREEWAY_SERVE_SWEEP} ${CMAKE_CURRENT_BINARY_DIR}/artifacts ${FREEWAY_SCENARIO_DIR})
 set_tests_properties(Browser.Page PROPERTIES FIXTURES_REQUIRED serve_sweep LABELS browser TIMEOUT 300)

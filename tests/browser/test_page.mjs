@@ -2,9 +2,11 @@
 // open a bundled scenario, drag the goal and check the length shown against `freeway plan`
 // on the edited scenario, add an obstacle across the route and see the route change, run
 // Box2D and check the verdict against `freeway run`, open the sweep folder and sort its
-// runs by clearance, open a run of it. A screenshot of each step goes to ARTIFACTS_DIR.
+// runs by clearance, open a run of it; open the bundled sliding door, check its plan's
+// arrival time against `freeway plan` and see the replay draw the door closed at 1 s and
+// open at 8 s. A screenshot of each step goes to ARTIFACTS_DIR.
 //
-// Usage: run test_page.mjs FREEWAY SWEEP_DIR ARTIFACTS_DIR
+// Usage: run test_page.mjs FREEWAY SWEEP_DIR ARTIFACTS_DIR SCENARIO_DIR
 import { spawn, execFileSync } from 'node:child_process';
 import { mkdirSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
@@ -12,7 +14,7 @@ import { createInterface } from 'node:readline';
 import assert from 'node:assert/strict';
 import { chromium } from 'playwright-core';
 
-const [freeway, sweepDir, artifacts] = process.argv.slice(2);
+const [freeway, sweepDir, artifacts, scenarioDir] = process.argv.slice(2);
 rmSync(artifacts, { recursive: true, force: true });
 mkdirSync(artifacts, { recursive: true });
 let step = 0;
@@ -203,6 +205,51 @@ try {
   await page.fill('#replay-time', String(Number(end2) * 0.6));
   await page.dispatchEvent('#replay-time', 'input');
   await shot('bug-trap-run');
+
+  // 9. A bundled moving scenario: the plan is timed (its arrival and waiting are freeway
+  // plan's), and the replay draws the door where it is at the replay's time.
+  const door = JSON.parse(readFileSync(join(scenarioDir, 'moving', 'sliding-door.json'), 'utf8')).obstacles[0];
+  assert.deepEqual(door.rect, [5, 0, 0.4, 4]);
+  await page.selectOption('#scenario-select', 'bundled/sliding-door');
+  await page.waitForFunction(() => window.freeway.state.scenario.name === 'sliding-door');
+  await settled();
+  const doorPlan = JSON.parse(cli('plan', join(scenarioDir, 'moving', 'sliding-door.json')));
+  assert.equal(doorPlan.status, 'found');
+  const arrival = doorPlan.times[doorPlan.times.length - 1];
+  let waiting = 0;
+  for (let i = 0; i + 1 < doorPlan.times.length; i++) {
+    const [a, b] = [doorPlan.waypoints[i], doorPlan.waypoints[i + 1]];
+    if (a.every((v, k) => v === b[k])) waiting += doorPlan.times[i + 1] - doorPlan.times[i];
+  }
+  log(`arrival shown ${await page.textContent('#plan-arrival')}, freeway plan ${arrival}`);
+  assert.equal(await page.textContent('#plan-arrival'), arrival.toFixed(6) + ' s');
+  assert.ok(waiting > 1, 'freeway plan waits for the door: ' + waiting);
+  assert.equal(await page.textContent('#plan-waiting'), waiting.toFixed(6) + ' s');
+  const runs3 = await state(() => window.freeway.state.runSeq);
+  await page.click('#run-button');
+  await page.waitForFunction((n) => window.freeway.state.runSeq > n && document.body.dataset.runState === 'ready',
+    runs3, { timeout: 60000 });
+  assert.ok(Number(await page.getAttribute('#replay-time', 'max')) > 8, 'the run lasts beyond 8 s');
+  // The door's outline at t, from the scenario file: the rect, translated by (0, dy(t)) with
+  // dy going linearly from 0 at 4 s to 3.5 m at 6 s, held after.
+  const doorAt = (t) => {
+    const [x, y, w, h] = door.rect;
+    const dy = 3.5 * Math.min(1, Math.max(0, (t - 4) / 2));
+    return [[x, y + dy], [x + w, y + dy], [x + w, y + h + dy], [x, y + h + dy]];
+  };
+  assert.deepEqual(doorAt(8), [[5, 3.5], [5.4, 3.5], [5.4, 7.5], [5, 7.5]]);
+  for (const [t, name] of [[1, 'closed'], [8, 'open']]) {
+    await page.fill('#replay-time', String(t));
+    await page.dispatchEvent('#replay-time', 'input');
+    assert.equal(await page.textContent('#replay-clock'), t.toFixed(2) + ' s');
+    const drawn = (await page.getAttribute('#world polygon.obstacle[data-index="0"]', 'points'))
+      .split(' ').map((p) => p.split(',').map(Number));
+    log(`door at ${t} s: ${JSON.stringify(drawn)}`);
+    assert.equal(drawn.length, 4);
+    doorAt(t).forEach((v, k) => assert.ok(Math.hypot(drawn[k][0] - v[0], drawn[k][1] - v[1]) < 1e-9,
+      `door at ${t} s: vertex ${k} drawn at ${drawn[k]}, expected ${v}`));
+    await shot('sliding-door-' + name);
+  }
 
   assert.deepEqual(errors, [], 'errors in the page');
   log('all steps passed');
