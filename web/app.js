@@ -247,13 +247,16 @@
   }
 
   /// The clearance along the route: the planner's profile when it gives one (EP), else the
-  /// robot's distance to the obstacles sampled along the route.
+  /// robot's distance to the obstacles sampled along the route, for a timed plan with the
+  /// moving obstacles where they are when the robot gets there.
   function clearanceProfile() {
     const p = state.plan;
     if (!p || !p.waypoints || p.waypoints.length < 2) return [];
-    if (p.clearance_profile) return p.clearance_profile;
     const s = state.scenario, robot = robotPolygon(s);
-    const obstacles = (s.obstacles || []).map((o) => G.obstaclePolygon(o));
+    const timed = Array.isArray(p.times) && p.times.length === p.waypoints.length;
+    const moving = (s.obstacles || []).filter((o) => o.motion);
+    if (p.clearance_profile && !(timed && moving.length)) return p.clearance_profile;
+    const obstacles = (s.obstacles || []).filter((o) => !o.motion).map((o) => G.obstaclePolygon(o));
     const [x0, y0, x1, y1] = s.bounds;
     const out = [];
     let along = 0;
@@ -275,6 +278,8 @@
       let d = Infinity;
       for (const v of placed) d = Math.min(d, v[0] - x0, x1 - v[0], v[1] - y0, y1 - v[1]);
       for (const o of obstacles) d = Math.min(d, G.polygonDistance(placed, o));
+      const t = timed ? p.times[i] + f * (p.times[i + 1] - p.times[i]) : 0;
+      for (const o of moving) d = Math.min(d, G.polygonDistance(placed, G.obstaclePolygonAt(o, t)));
       out.push([target, Math.max(0, d)]);
     }
     return out;
