@@ -3,8 +3,10 @@
 #include <chrono>
 #include <cmath>
 #include <sstream>
+#include <stdexcept>
 
 #include "freeway/core/clearance.hpp"
+#include "freeway/core/moving_check.hpp"
 #include "freeway/planner/timing/timing.hpp"
 
 namespace freeway::planner {
@@ -109,6 +111,15 @@ Plan plan_in_time(const Scenario& scenario, const ParamMap& options, const Stati
       plan.waypoints = r.path.waypoints;
       plan.motions = r.path.motions;
       plan.times = r.path.times;
+      // The plan's clearance is the smaller of the static path's and the closest approach
+      // to each moving obstacle along the schedule (the space-time check's).
+      try {
+        const TimedMotionCheck c = check_timed_motion(scenario, plan.waypoints, plan.times);
+        for (const ClosestApproach& a : c.closest)
+          if (!plan.min_clearance || a.distance < *plan.min_clearance) plan.min_clearance = a.distance;
+      } catch (const std::invalid_argument&) {
+        // Motions too fine to check piece by piece: the static path's clearance stays.
+      }
       plan.stats.query_ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
       return plan;
     }
