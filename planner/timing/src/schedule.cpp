@@ -253,6 +253,17 @@ TimedPath apply_schedule(const std::vector<Pose>& waypoints, const std::vector<M
     }
   }
   samples.push_back(points.back());
+  // Progress values that differ by rounding alone are one place: a sample at a waypoint's
+  // progress up to rounding is at that waypoint, and one at the previous sample's is there
+  // too (a wait, or nothing), so that no segment joins two poses a rounding error apart.
+  for (Vec2& s : samples) {
+    const double eps = 1e-12 * std::max(1.0, std::abs(s.x));
+    const auto it = std::lower_bound(progress.begin(), progress.end(), s.x - eps);
+    if (it != progress.end() && std::abs(*it - s.x) <= eps) s.x = *it;
+  }
+  for (std::size_t j = 1; j < samples.size(); ++j)
+    if (samples[j].x - samples[j - 1].x <= 1e-12 * std::max(1.0, std::abs(samples[j].x)))
+      samples[j].x = samples[j - 1].x;
   auto pose_at = [&](double tau) {
     // At a waypoint's progress, the waypoint itself (the last of several at the same progress).
     const auto it = std::upper_bound(progress.begin(), progress.end(), tau);
