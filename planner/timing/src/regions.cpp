@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "freeway/core/moving_check.hpp"
 #include "freeway/core/pieces.hpp"
 #include "freeway/planner/budget.hpp"
 #include "freeway/planner/timing/sweep.hpp"
@@ -11,23 +12,13 @@
 
 namespace freeway::planner {
 
+// The core's space-time check owns these two worlds; the planners use the same ones.
 Scenario world_at(const Scenario& scenario, double t) {
-  Scenario out = scenario;
-  for (Obstacle& o : out.obstacles) {
-    if (!o.motion) continue;
-    o.pieces = o.pieces_at(t);
-    o.polygon = o.polygon_at(t);
-    o.motion.reset();
-  }
-  return out;
+  return frozen_at(scenario, t);
 }
 
 Scenario static_world(const Scenario& scenario) {
-  Scenario out = scenario;
-  out.obstacles.clear();
-  for (const Obstacle& o : scenario.obstacles)
-    if (!o.moves()) out.obstacles.push_back(o);
-  return out;
+  return without_moving_obstacles(scenario);
 }
 
 std::vector<double> path_progress(const std::vector<Pose>& waypoints, const std::vector<Motion>& motions,
