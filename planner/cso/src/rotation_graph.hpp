@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <functional>
 #include <limits>
 #include <memory>
 #include <queue>
@@ -225,8 +226,11 @@ class Se2Graph {
  public:
   Se2Graph(const Sweeper& sweeper, const Circle& circle, std::vector<std::shared_ptr<SliceData>> slices,
            std::vector<Vec2> points, std::size_t goal_point, double need, double weight, std::size_t neighbours,
-           std::size_t node_neighbours, const GoalDistance& to_go)
-      : sweeper_(sweeper),
+           std::size_t node_neighbours, const GoalDistance& to_go, bool lazy = true,
+           std::function<std::shared_ptr<SliceData>(std::size_t)> make_slice = {})
+      : lazy_(lazy),
+        make_slice_(std::move(make_slice)),
+        sweeper_(sweeper),
         circle_(circle),
         slices_(std::move(slices)),
         points_(std::move(points)),
@@ -238,11 +242,19 @@ class Se2Graph {
         to_go_(to_go) {
     // Each slice reserves as many ids as its region has vertices, more than its roadmap
     // can have nodes, so that roadmaps need not exist before the search reaches them.
+    // A slice not built yet (made by make_slice when the search reaches it) reserves
+    // twice as many ids as the largest region built, plus 64.
     const std::size_t S = slices_.size();
     roadmaps_.resize(S);
+    std::size_t most = 0;
+    for (const auto& slice : slices_) {
+      if (slice) most = std::max(most, slice->region.vertex_count());
+    }
+    reserved_.resize(S);
     for (std::size_t s = 0; s < S; ++s) {
       rbase_.push_back(total_);
-      total_ += slices_[s]->region.vertex_count();
+      reserved_[s] = slices_[s] ? slices_[s]->region.vertex_count() : 2 * most + 64;
+      total_ += reserved_[s];
     }
     cbase_ = total_;
     total_ += S * points_.size();
@@ -267,6 +279,14 @@ class Se2Graph {
         for (std::size_t j : found) near_[i].push_back(j + first);
       }
     }
+    if (lazy_) {
+      rev_near_.resize(points_.size());
+      for (std::size_t i = 0; i < points_.size(); ++i) {
+        for (std::size_t j : near_[i]) rev_near_[j].push_back(static_cast<std::uint32_t>(i));
+      }
+      lazy_slices_.resize(S);
+      done_.assign(total_, 0);
+    }
   }
 
   // The search family's graph interface.
@@ -274,7 +294,12 @@ class Se2Graph {
   template <class F>
   void for_each_neighbor(std::size_t u, F&& f) const {
     const std::size_t s = slice_of(u);
-    ensure(s);
+    if (lazy_) {
+      prepare(s);
+      edges_of(u, s);
+    } else {
+      ensure(s);
+    }
     // Nodes the lower bound separates from the goal lead nowhere and are left out.
     auto g = [&](std::size_t v, double w) {
       if (to_go(v) < kInf) f(v, w);
@@ -387,9 +412,10 @@ class Se2Graph {
   void ensure(std::size_t s) const {
     if (ready_[s]) return;
     ready_[s] = 1;
+    if (!slices_[s]) slices_[s] = make_slice_(s);
     roadmaps_[s] = roadmap_of(*slices_[s], roadmap_ms_);
-    if (roadmaps_[s]->node_count() > slices_[s]->region.vertex_count()) {
-      throw std::logic_error("SE(2) planner: a roadmap has more nodes than its region has vertices");
+    if (roadmaps_[s]->node_count() > reserved_[s]) {
+      throw std::logic_error("SE(2) planner: a roadmap has more nodes than its slice reserved ids");
     }
     const VisibilityRoadmap& roadmap = *roadmaps_[s];
     const CObstacleRegion& region = slices_[s]->region;
@@ -450,9 +476,146 @@ class Se2Graph {
     }
   }
 
+  // ---- Built on demand: the same graph as ensure() builds, one node's edges at a time. ----
+
+  struct LazySlice {
+    std::vector<std::int8_t> active;                        ///< per point: -1 not yet known, 0, 1
+    std::vector<std::vector<std::uint32_t>> chosen;         ///< per roadmap node: points choosing it
+    std::vector<std::vector<std::uint32_t>> nearest_nodes;  ///< per point: its nearest roadmap nodes
+    /// Per roadmap node: the start's and goal's tangent connections to it (point, length).
+    std::vector<std::vector<std::pair<std::size_t, double>>> tangent;
+    std::vector<std::vector<std::pair<std::size_t, double>>> special_links;  ///< per special: its connections
+  };
+
+  bool special(std::size_t i) const { return i == 0 || i == goal_point_; }
+
+  /// The roadmap of slice s, its free test, every point's nearest roadmap nodes and the
+  /// start's and goal's tangent connections.
+  void prepare(std::size_t s) const {
+    if (ready_[s]) return;
+    ready_[s] = 1;
+    if (!slices_[s]) slices_[s] = make_slice_(s);
+    roadmaps_[s] = roadmap_of(*slices_[s], roadmap_ms_);
+    if (roadmaps_[s]->node_count() > reserved_[s]) {
+      throw std::logic_error("SE(2) planner: a roadmap has more nodes than its slice reserved ids");
+    }
+    LazySlice& L = lazy_slices_[s];
+    L.active.assign(points_.size(), -1);
+    const AdjacencyGraph& rg = roadmaps_[s]->graph();
+    std::vector<Vec2> node_pos(rg.node_count());
+    for (std::size_t u = 0; u < rg.node_count(); ++u) node_pos[u] = rg.position(u);
+    const NearestGrid near_nodes(node_pos);
+    L.chosen.assign(rg.node_count(), {});
+    L.nearest_nodes.assign(points_.size(), {});
+    std::vector<std::size_t> found;
+    for (std::size_t i = 0; i < points_.size(); ++i) {
+      if (special(i)) continue;
+      near_nodes.nearest(points_[i], node_neighbours_, static_cast<std::size_t>(-1), found);
+      for (std::size_t u : found) {
+        L.nearest_nodes[i].push_back(static_cast<std::uint32_t>(u));
+        L.chosen[u].push_back(static_cast<std::uint32_t>(i));
+      }
+    }
+    L.tangent.assign(rg.node_count(), {});
+    L.special_links.assign(2, {});
+    for (std::size_t k = 0; k < 2; ++k) {
+      const std::size_t i = k == 0 ? 0 : goal_point_;
+      if ((k == 1 && goal_point_ == 0) || !active(i, s)) continue;
+      L.special_links[k] = roadmaps_[s]->connections(points_[i]);
+      for (const auto& [u, len] : L.special_links[k]) L.tangent[u].emplace_back(i, len);
+    }
+  }
+
+  /// Whether point i is a node of slice s: free there and able to rotate to a
+  /// neighbouring slice, or the start or goal in its own slice (as ensure()).
+  bool active(std::size_t i, std::size_t s) const {
+    std::int8_t& a = lazy_slices_[s].active[i];
+    if (a < 0) {
+      check_budget();  // a node of the combined graph examined
+      const std::size_t S = slices_.size();
+      a = 0;
+      if (roadmaps_[s]->is_free(points_[i])) {
+        const bool rotates = circle_.gaps() > 0 && (gap_free(i, (s + S - 1) % S) || gap_free(i, s));
+        a = rotates || home(i, s) ? 1 : 0;
+      }
+    }
+    return a != 0;
+  }
+
+  /// Whether plain point j takes point i among its first `neighbours` active candidates.
+  bool takes(std::size_t j, std::size_t i, std::size_t s) const {
+    std::size_t taken = 0;
+    for (std::size_t c : near_[j]) {
+      if (taken == neighbours_) return false;
+      if (!active(c, s)) continue;
+      if (c == i) return true;
+      ++taken;
+    }
+    return false;
+  }
+
+  /// Fills extra_[u] with u's edges other than the roadmap's, in the order ensure() adds
+  /// them: the start's and goal's tangent connections, then the other nodes by id.
+  void edges_of(std::size_t u, std::size_t s) const {
+    if (done_[u]) return;
+    done_[u] = 1;
+    const LazySlice& L = lazy_slices_[s];
+    std::vector<std::size_t> others;  // node ids joined to u by a straight segment where free
+    auto& out = extra_[u];
+    if (u < cbase_) {
+      const std::size_t ru = u - rbase_[s];
+      for (const auto& [i, len] : L.tangent[ru]) out.emplace_back(node(i, s), len);
+      for (std::uint32_t i : L.chosen[ru]) {
+        if (active(i, s)) others.push_back(node(i, s));
+      }
+    } else {
+      const std::size_t i = point_of(u);
+      if (special(i)) {
+        const auto& links = L.special_links[i == 0 ? 0 : 1];
+        for (const auto& [ru, len] : links) out.emplace_back(rbase_[s] + ru, len);
+        for (std::size_t b = 0; b < points_.size(); ++b) {
+          if (b != i && active(b, s)) others.push_back(node(b, s));
+        }
+      } else {
+        for (std::size_t k = 0; k < 2; ++k) {
+          const std::size_t sp = k == 0 ? 0 : goal_point_;
+          if ((k == 0 || goal_point_ != 0) && active(sp, s)) others.push_back(node(sp, s));
+        }
+        std::size_t taken = 0;
+        for (std::size_t j : near_[i]) {
+          if (taken == neighbours_) break;
+          if (!active(j, s)) continue;
+          ++taken;
+          others.push_back(node(j, s));
+        }
+        for (std::uint32_t j : rev_near_[i]) {
+          if (active(j, s) && takes(j, i, s)) others.push_back(node(j, s));
+        }
+        for (std::uint32_t ru : L.nearest_nodes[i]) others.push_back(rbase_[s] + ru);
+      }
+    }
+    std::sort(others.begin(), others.end());
+    others.erase(std::unique(others.begin(), others.end()), others.end());
+    const VisibilityRoadmap& roadmap = *roadmaps_[s];
+    for (std::size_t v : others) {
+      const std::size_t a = std::min(u, v), b = std::max(u, v);
+      const Vec2 p = position(a), q = position(b);
+      if (roadmap.segment_free(p, q)) {
+        out.emplace_back(v, distance(p, q));
+        ++added_edges_;
+      }
+    }
+  }
+
+  bool lazy_ = true;
+  std::function<std::shared_ptr<SliceData>(std::size_t)> make_slice_;
+  std::vector<std::size_t> reserved_;
+  mutable std::vector<LazySlice> lazy_slices_;
+  std::vector<std::vector<std::uint32_t>> rev_near_;
+  mutable std::vector<char> done_;
   const Sweeper& sweeper_;
   const Circle& circle_;
-  std::vector<std::shared_ptr<SliceData>> slices_;
+  mutable std::vector<std::shared_ptr<SliceData>> slices_;
   mutable std::vector<std::shared_ptr<const VisibilityRoadmap>> roadmaps_;
   mutable double roadmap_ms_ = 0;
   std::vector<Vec2> points_;

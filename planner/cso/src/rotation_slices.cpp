@@ -28,6 +28,7 @@
 #include "freeway/planner/cspace/space_cache.hpp"
 #include "freeway/planner/cspace/voronoi.hpp"
 #include "rotation_graph.hpp"
+#include "rotation_window.hpp"
 
 namespace freeway::planner {
 namespace {
@@ -168,8 +169,94 @@ double rotation_clearance(const Scenario& s, Vec2 p, double theta0, double turn,
   return sweeper.rotation(p, theta0, turn, max_step, nullptr, -kInf);
 }
 
+namespace {
+
+/// Guides of the last world: its start slice's space and its lower-bound roadmap.
+struct GuideKey {
+  WorldKey world;
+  double theta = 0;
+  bool operator==(const GuideKey&) const = default;
+};
+SpaceCache<GuideKey, const CsoSpace> guide_spaces;
+SpaceCache<WorldKey, const VisibilityRoadmap> guide_bounds;
+
+WorldKey world_key(const Scenario& s, double margin) {
+  WorldKey key{s.bounds, s.robot.polygon, {}, margin};
+  for (const Obstacle& ob : s.obstacles) key.obstacles.push_back(ob.polygon);
+  return key;
+}
+
+}  // namespace
+
 Plan plan_se2(const Scenario& s, const Se2Options& o) {
-  return plan_se2(s, o, Se2ExtraPoints{});
+  if (!o.window || s.robot.is_point() || o.theta_slices < 1) return plan_se2(s, o, Se2ExtraPoints{});
+  const auto t0 = Clock::now();
+  double guide_ms = 0;
+  auto timed = [&](auto make) {
+    const auto tb = Clock::now();
+    auto made = make();
+    guide_ms += ms_since(tb);
+    return made;
+  };
+  auto whole = [&] {
+    Plan p = plan_se2(s, o, Se2ExtraPoints{});
+    p.stats.preprocess_ms += guide_ms;
+    p.stats.query_ms = std::max(0.0, ms_since(t0) - p.stats.preprocess_ms);
+    return p;
+  };
+  // The guide: the translation at the start orientation, else the way round the
+  // obstacles grown by the disk inside the robot (the A* bound's roadmap).
+  const WorldKey key = world_key(s, o.margin);
+  const auto space = guide_spaces.get({key, s.start.theta}, [&] {
+    return timed([&] { return std::make_shared<const CsoSpace>(s, s.start.theta, o.margin); });
+  });
+  const Vec2 start = s.start.position(), goal = s.goal.position();
+  if (!space->region().is_free(start)) return whole();  // invalid_start, answered by the whole world's search
+  std::vector<Vec2> guide;
+  const CsoQueryResult q = space->query(start, goal, o.search, 0);
+  if (q.status == PlanStatus::found) {
+    guide = q.path;
+  } else if (inner_radius(s.robot) >= 0) {
+    const auto bound = guide_bounds.get(key, [&] { return timed([&] { return lower_bound_roadmap(s, o.margin); }); });
+    if (bound && bound->region().is_free(start) && bound->region().is_free(goal)) {
+      const RoadmapPath p = bound->shortest_path(start, goal);
+      if (p.found) guide = p.points;
+    }
+  }
+  if (guide.empty()) return whole();
+
+  const double r = s.robot.radius();
+  double reach = o.window_reach * r + o.margin;
+  for (int round = 0; round < 2; ++round, reach *= 4) {
+    const Window win = window_around(s, guide, reach, reach, 2 * r + o.margin + kRotationSlack);
+    if (win.covers) break;
+    Se2Options wo = o;
+    wo.alternatives = 0;
+    wo.geometry = false;
+    wo.cspace_gvd = false;
+    Plan p = plan_se2(win.world, wo, Se2ExtraPoints{{}, true});
+    if (p.status != PlanStatus::found) continue;  // a wider window, then the whole world
+    p.min_clearance = motion_clearance(s, p.waypoints, p.motions);
+    const bool turns = std::find(p.motions.begin(), p.motions.end(), Motion::rotate) != p.motions.end();
+    if (o.alternatives > 0 && !turns && wrap_angle(s.goal.theta - s.start.theta) == 0.0) {
+      const CsoQueryResult qa = space->query(start, goal, o.search, o.alternatives);
+      for (const auto& route : qa.alternatives) {
+        std::vector<Pose> poses;
+        for (const Vec2& v : route) poses.push_back({v.x, v.y, s.start.theta});
+        p.alternatives.push_back(std::move(poses));
+      }
+    }
+    if (o.geometry) {
+      PlanGeometry g;
+      g.cso = space->region().rings;
+      g.roadmap = space->roadmap().edge_segments();
+      p.geometry = std::move(g);
+    }
+    p.stats.preprocess_ms += guide_ms;
+    p.stats.query_ms = std::max(0.0, ms_since(t0) - p.stats.preprocess_ms);
+    return p;
+  }
+  return whole();
 }
 
 Plan plan_se2(const Scenario& s, const Se2Options& o, const Se2ExtraPoints& x) {
@@ -225,7 +312,10 @@ Plan plan_se2(const Scenario& s, const Se2Options& o, const Se2ExtraPoints& x) {
     return finish(std::move(plan));
   }
 
-  for (std::size_t k = 0; k < circle.slices(); ++k) {
+  // The regions of the other slices, now when the rotation points come from them, else
+  // when the search reaches them.
+  const bool regions_first = o.cspace_gvd || !x.push_distances.empty();
+  for (std::size_t k = 0; regions_first && k < circle.slices(); ++k) {
     check_budget();
     if (!slices[k]) slices[k] = slice_at(*world, s, circle.theta[circle.slice[k]], o.margin, built_ms);
   }
@@ -255,7 +345,7 @@ Plan plan_se2(const Scenario& s, const Se2Options& o, const Se2ExtraPoints& x) {
     return k + "|" + std::to_string(o.sample_min) + "," + std::to_string(o.sample_max) + "," +
            std::to_string(o.cspace_gvd) + "|" + std::to_string(o.snap) + "," + std::to_string(o.snap_max);
   }();
-  for (std::size_t k = 0; k < slices.size(); ++k) {
+  for (std::size_t k = 0; regions_first && k < slices.size(); ++k) {
     char key[64];
     std::snprintf(key, sizeof key, "slice %a ", slices[k]->theta);
     const auto pts = cached_points(*world, key + params, built_ms,
@@ -292,7 +382,11 @@ Plan plan_se2(const Scenario& s, const Se2Options& o, const Se2ExtraPoints& x) {
     });
   }
   const GoalDistance to_go(bound, s.goal.position());
-  const Se2Graph graph(sweeper, circle, slices, points, goal_point, need, w, o.neighbours, o.node_neighbours, to_go);
+  const Se2Graph graph(sweeper, circle, slices, points, goal_point, need, w, o.neighbours, o.node_neighbours, to_go,
+                       !x.eager_graph, [&](std::size_t k) {
+                         check_budget();
+                         return slice_at(*world, s, circle.theta[circle.slice[k]], o.margin, built_ms);
+                       });
   const std::size_t start_node = graph.node(0, 0), goal_node = graph.node(goal_point, circle.goal_slice);
   // Separated from the goal whatever the orientation: no search needed.
   const SearchResult res =

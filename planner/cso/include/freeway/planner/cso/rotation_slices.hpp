@@ -28,10 +28,23 @@
 /// goal round the obstacles grown by the largest disk about the reference point inside
 /// the robot plus the margin (a regular polygon inscribed in it), plus w times the angle
 /// still to turn; nodes that bound separates from the goal are left out of the search.
-/// Slices are connected lazily, when the search first reaches one of their nodes.
+/// A slice's roadmap is built when the search first reaches the slice, and a node's edges
+/// when the search first expands it (the same edges as joining the whole slice at once).
 ///
 /// Consecutive elementary turns of the found path are merged into one rotate motion as
 /// far as check_motion (default arc tolerance) accepts it with clearance >= margin.
+///
+/// In a large world the search is confined to a window: the square tiles (of the robot's
+/// radius) within window_reach robot radii (plus the margin) of a guide path, which is the
+/// translation at the start orientation or, without one, the shortest way round the
+/// obstacles grown by the disk inside the robot. The window is a world of its own: the
+/// bounding box of its tiles, the obstacles that come near them, and walls over the other
+/// tiles of that box. Its rotation points come from the Voronoi diagram of that world's
+/// obstacles (one diagram for every orientation), so a slice's C-obstacles are built only
+/// when the search reaches it. Its plans are valid in the whole world (their clearance is
+/// measured there); a window that finds none is widened four times, then the whole world is
+/// searched. Where the window would cover every tile, the whole world is searched at once,
+/// so small worlds plan exactly as without it.
 ///
 /// A point robot does not depend on its orientation: it translates at the start
 /// orientation and turns at the goal. Lengths are metres, angles radians.
@@ -78,6 +91,10 @@ struct Se2Options {
   std::size_t neighbours = 8;
   /// ... and to this many of the nearest roadmap nodes of its slice.
   std::size_t node_neighbours = 4;
+  /// Confine the search to a window (see plan_se2); false: always the whole world.
+  bool window = true;
+  /// The window's reach about its guide, in robot radii (plus the margin).
+  double window_reach = 3.0;
 };
 
 /// Plans in SE(2) as described above. Status invalid_start / invalid_goal when the

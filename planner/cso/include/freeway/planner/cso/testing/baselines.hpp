@@ -31,6 +31,9 @@ struct Se2ExtraPoints {
   std::vector<double> push_distances{};
   /// The Voronoi diagram of the workspace (the obstacles themselves).
   bool workspace_gvd = false;
+  /// Build all the edges of a slice when the search first reaches it (the graph as it
+  /// was built before edges came one node at a time; the same graph), for comparison.
+  bool eager_graph = false;
 };
 
 /// plan_se2 with the extra rotation points.
