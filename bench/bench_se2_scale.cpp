@@ -8,7 +8,7 @@
 //   ./build/bench/bench_se2_scale                          all (about a minute)
 //   ./build/bench/bench_se2_scale --benchmark_filter=window  without the slow baseline
 // Counters: plan_ms (wall), plan_cpu_ms, length_m, rotations, nodes; the table printed
-// at the end gives rotation on / rotation off per case.
+// at the end gives rotation on / rotation off per case, wall clock and CPU time.
 #include <benchmark/benchmark.h>
 
 #include <chrono>
@@ -125,6 +125,7 @@ void BM_Se2Map(benchmark::State& state, Case c, Mode mode) {
   state.counters["nodes"] = static_cast<double>(p.stats.nodes);
   state.counters["found"] = p.found() ? 1 : 0;
   mean_ms()[c.name][label(mode)] = ms_sum / runs;
+  mean_ms()[c.name][std::string(label(mode)) + " cpu"] = cpu_sum / runs;
 }
 
 const bool registered = [] {
@@ -146,11 +147,12 @@ int main(int argc, char** argv) {
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
-  std::printf("\n%-18s %14s %14s %14s %10s\n", "case", "rotation-off", "window", "whole-world", "on/off");
+  std::printf("\n%-18s %14s %14s %14s %10s %10s\n", "case", "rotation-off", "window", "whole-world", "on/off",
+              "cpu on/off");
   for (const auto& [name, m] : mean_ms()) {
     auto get = [&](const char* k) { return m.count(k) ? m.at(k) : NAN; };
-    std::printf("%-18s %11.1f ms %11.1f ms %11.1f ms %9.2fx\n", name.c_str(), get("rotation-off"), get("window"),
-                get("whole-world"), get("window") / get("rotation-off"));
+    std::printf("%-18s %11.1f ms %11.1f ms %11.1f ms %9.2fx %9.2fx\n", name.c_str(), get("rotation-off"), get("window"),
+                get("whole-world"), get("window") / get("rotation-off"), get("window cpu") / get("rotation-off cpu"));
   }
   return 0;
 }

@@ -94,7 +94,7 @@ struct Se2Options {
   /// Confine the search to a window (see plan_se2); false: always the whole world.
   bool window = true;
   /// The window's reach about its guide, in robot radii (plus the margin).
-  double window_reach = 3.0;
+  double window_reach = 4.0;
 };
 
 /// Plans in SE(2) as described above. Status invalid_start / invalid_goal when the
