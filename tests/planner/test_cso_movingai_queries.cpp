@@ -1,0 +1,69 @@
+// The CSO planner's point-to-point query (VisibilityRoadmap::shortest_path through
+// CsoSpace::query: bounded sweeps, connections tested when taken, landmark heuristic)
+// against the reference query (query_all_connections: every connection of the start and
+// of the goal from unbounded sweeps, each tested exactly, then the search family's A*) on
+// every query of the bundled MovingAI maps' .scen files (arena, AR0011SR, 16room_000;
+// corner points, a point robot, margin 0, as `freeway movingai --method cso`): the same
+// status and the same length to 1e-9, the returned path as long as the length it states
+// and each of its segments free. The maps are read from FREEWAY_MOVINGAI_DIR.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "freeway/core/geometry.hpp"
+#include "freeway/planner/cso/space.hpp"
+#include "freeway/planner/cso/testing/baselines.hpp"
+#include "freeway/scenarios/movingai.hpp"
+
+namespace fw = freeway;
+namespace fp = freeway::planner;
+namespace fs = freeway::scenarios;
+
+namespace {
+
+std::string data_dir() {
+  if (const char* env = std::getenv("FREEWAY_MOVINGAI_DIR"); env && *env) return env;
+  return FREEWAY_MOVINGAI_DIR;
+}
+
+class CsoMovingAiQueries : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(CsoMovingAiQueries, MatchTheReferenceQueryOnEveryScenLine) {
+  const std::string map_path = data_dir() + "/" + GetParam() + ".map";
+  if (!std::filesystem::exists(map_path) || !std::filesystem::exists(map_path + ".scen"))
+    GTEST_SKIP() << "MovingAI data not found in " << data_dir();
+  const fs::GridMap map = fs::read_movingai_map(map_path);
+  const std::vector<fs::MovingAIQuery> queries = fs::read_movingai_scen(map_path + ".scen");
+  ASSERT_FALSE(queries.empty());
+  const fp::CsoSpace space(fs::movingai_scenario(map, "movingai"), 0.0, 0.0);
+  std::size_t checked = 0;
+  for (const fs::MovingAIQuery& q : queries) {
+    const fw::Vec2 s{static_cast<double>(q.sx), static_cast<double>(q.sy)};
+    const fw::Vec2 g{static_cast<double>(q.gx), static_cast<double>(q.gy)};
+    const fp::CsoQueryResult fast = space.query(s, g, fp::SearchAlgorithm::astar);
+    const fp::CsoQueryResult ref = fp::query_all_connections(space, s, g, fp::SearchAlgorithm::astar);
+    ASSERT_EQ(fast.status, ref.status) << GetParam() << " line " << q.line;
+    if (ref.status != fw::PlanStatus::found) continue;
+    ASSERT_NEAR(fast.length, ref.length, 1e-9 * std::max(1.0, ref.length)) << GetParam() << " line " << q.line;
+    ASSERT_GE(fast.path.size(), 2u);
+    EXPECT_EQ(fast.path.front(), s);
+    EXPECT_EQ(fast.path.back(), g);
+    double L = 0;
+    for (std::size_t i = 0; i + 1 < fast.path.size(); ++i) {
+      L += fw::distance(fast.path[i], fast.path[i + 1]);
+      ASSERT_TRUE(space.roadmap().segment_free(fast.path[i], fast.path[i + 1]))
+          << GetParam() << " line " << q.line << " segment " << i;
+    }
+    EXPECT_NEAR(L, fast.length, 1e-9 * std::max(1.0, L)) << GetParam() << " line " << q.line;
+    ++checked;
+  }
+  EXPECT_GT(checked, queries.size() / 2);
+}
+
+INSTANTIATE_TEST_SUITE_P(MovingAI, CsoMovingAiQueries, ::testing::Values("arena", "AR0011SR", "16room_000"));
+
+}  // namespace
