@@ -59,6 +59,15 @@ struct Scratch {
   std::vector<std::uint32_t> bin_stamp;  // bin_edges[k] belongs to this sweep when == generation
   std::vector<std::uint32_t> wide;
   std::vector<double> edge_near2;  // per edge met: a lower bound of its squared distance from the centre
+  /// Bounded sweeps that may be resumed with a larger bound (for_each_candidate with
+  /// kDefer): the cells not entered and the nodes not offered only because they lie
+  /// outside the bound's ellipse, cells with their ring, in ring order.
+  struct FarCell {
+    int ring;
+    std::uint32_t cell;
+  };
+  std::vector<FarCell> far_cells, far_cells_next;
+  std::vector<std::uint32_t> far_nodes, far_nodes_next;
   Scratch(std::size_t edges, std::size_t cells)
       : stamp(edges, 0),
         cell_stamp(cells, 0),
@@ -181,9 +190,9 @@ class RoadmapIndex {
     return dx >= 0 ? (dy >= 0 ? t : 4.0 + t) : 2.0 - t;
   }
   static constexpr double kPer = static_cast<double>(kBins) / 4.0;  // bins per pseudo-angle unit
-  template <bool kFile = true, std::size_t kN = kBins, class F>
+  template <bool kFile = true, std::size_t kN = kBins, bool kDefer = false, class F>
   void for_each_candidate(Vec2 s, Scratch& sc, F&& f, std::uint32_t tangent_at = kNoVertex, Vec2 focus = {},
-                          double bound = kInf, bool right_half = false) const;
+                          double bound = kInf, bool right_half = false, bool resume = false) const;
   bool sweep_free(const Scratch& sc, Vec2 s, Vec2 q, bool ts, bool tq, std::uint32_t checked_s = kNoVertex,
                   std::uint32_t checked_q = kNoVertex) const;
 
@@ -202,7 +211,7 @@ class RoadmapIndex {
     std::vector<std::uint32_t> h_stamp;
   };
   QueryBuffers& buffers() const;
-  void shortest_round(Vec2 s, Vec2 g, bool astar, double bound, RoadmapPath& out) const;
+  void shortest_round(Vec2 s, Vec2 g, bool astar, double bound, bool resume, RoadmapPath& out) const;
   void shortest_path(Vec2 s, Vec2 g, bool astar, RoadmapPath& out) const;
   void connections(Vec2 p, double max_distance, std::vector<std::pair<std::size_t, double>>& out) const;
 };

@@ -223,7 +223,12 @@ struct RoundPolicy {
 /// candidate when it comes off the open list, a goal connection when the goal entry
 /// it made does. Entries are node ids below n + 1 (the goal is n), start candidates
 /// offset by n + 1, goal entries through node u by 2 (n + 1).
-inline void RoadmapIndex::shortest_round(Vec2 s, Vec2 g, bool astar, double bound, RoadmapPath& out) const {
+///
+/// With `resume`, the round after one with a smaller bound on the same s and g: the
+/// candidates of that round are kept and the sweeps carried on to the larger ellipse
+/// (for_each_candidate with kDefer), not made again.
+inline void RoadmapIndex::shortest_round(Vec2 s, Vec2 g, bool astar, double bound, bool resume,
+                                         RoadmapPath& out) const {
   QueryBuffers& b = buffers();
   const auto n = static_cast<std::uint32_t>(node_vertex.size());
   if (++b.stamp == 0) {
@@ -235,11 +240,16 @@ inline void RoadmapIndex::shortest_round(Vec2 s, Vec2 g, bool astar, double boun
   const std::uint32_t stamp = b.stamp;
   std::vector<std::uint32_t>& start_nodes = b.start_nodes;
   std::vector<std::uint32_t>& goal_nodes = b.goal_nodes;
-  start_nodes.clear();
-  goal_nodes.clear();
+  if (resume) {
+    for (const std::uint32_t w : start_nodes) b.start_stamp[w] = stamp;
+    for (const std::uint32_t w : goal_nodes) b.goal_stamp[w] = stamp;
+  } else {
+    start_nodes.clear();
+    goal_nodes.clear();
+  }
   auto collect = [&](Vec2 p, Vec2 other, Scratch& sc, std::vector<double>& len, std::vector<std::uint32_t>& stamps,
                      std::vector<std::uint32_t>* list) {
-    for_each_candidate<false>(
+    for_each_candidate<false, kBins, true>(
         p, sc,
         [&](std::uint32_t w) {
           const std::uint32_t vw = node_vertex[w];
@@ -249,7 +259,7 @@ inline void RoadmapIndex::shortest_round(Vec2 s, Vec2 g, bool astar, double boun
           stamps[w] = stamp;
           if (list) list->push_back(w);
         },
-        kNoVertex, other, bound);
+        kNoVertex, other, bound, false, resume);
   };
   collect(s, g, b.sweep, b.start_len, b.start_stamp, &start_nodes);
   collect(g, s, b.goal_sweep, b.goal_len, b.goal_stamp, &goal_nodes);
@@ -312,7 +322,7 @@ inline void RoadmapIndex::shortest_path(Vec2 s, Vec2 g, bool astar, RoadmapPath&
     out.found = false;
     out.points.clear();
     out.connections.clear();
-    shortest_round(s, g, astar, bound, out);
+    shortest_round(s, g, astar, bound, round > 1, out);
     if (!std::isfinite(bound) || (out.found && out.length <= bound)) return;
     bound = out.found && round < 2 ? out.length : kInf;
   }

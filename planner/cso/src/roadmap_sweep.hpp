@@ -122,17 +122,29 @@ inline int bin_ranges(long k0, long k1, std::size_t (&first)[2], std::size_t (&l
 ///
 /// kFile: file the edges met for sweep_free(); without it, candidates are tested with
 /// segment_free() (cheaper when few of them are).
-template <bool kFile, std::size_t kN, class F>
+///
+/// kDefer (bounded sweeps without kFile or tangent_at): the cells not entered and the
+/// nodes not offered only because they lie outside the ellipse are kept in `sc`, so that
+/// a later call with `resume`, the same s and focus and a larger bound carries the sweep
+/// on from where it stopped instead of starting again: it offers the nodes the sweep
+/// with the larger bound would offer and were not offered yet, and possibly a few that
+/// it would find hidden (by an edge it would meet first; every node offered lies in no
+/// region edge's shadow that the sweep has met when offering it). Occlusion does not
+/// depend on the order in which the edges are met, only the pruning does.
+template <bool kFile, std::size_t kN, bool kDefer, class F>
 inline void RoadmapIndex::for_each_candidate(Vec2 s, Scratch& sc, F&& f, std::uint32_t tangent_at, Vec2 focus,
-                                             double bound, bool right_half) const {
+                                             double bound, bool right_half, bool resume) const {
+  static_assert(!(kDefer && kFile), "deferred sweeps do not file edges");
   // Widened against rounding: cells more than nodes, so that the cells along a segment
   // to an offered node are entered.
   const double node_bound = bound * (1.0 + 1e-9), cell_bound = bound * (1.0 + 2e-9);
   static_assert(kN <= kBins && (!kFile || kN == kBins), "sweep_free reads kBins bins");
   constexpr double per = static_cast<double>(kN) / 4.0;  // bins per pseudo-angle unit
-  std::fill(sc.bins.begin(), sc.bins.begin() + kN, kInf);
-  sc.wide.clear();
-  sc.next();
+  if (!resume) {
+    std::fill(sc.bins.begin(), sc.bins.begin() + kN, kInf);
+    sc.wide.clear();
+    sc.next();
+  }
   const std::uint32_t gen = sc.generation;
   auto bin_of = [&](double a) { return static_cast<std::size_t>(floor_long(a * per) & static_cast<long>(kN - 1)); };
   auto block = [&](double lo, double hi, double D) {  // bins inside (lo, hi), lo < hi < lo + 4
@@ -163,7 +175,7 @@ inline void RoadmapIndex::for_each_candidate(Vec2 s, Scratch& sc, F&& f, std::ui
       }
     }
   };
-  if (tangent_at != kNoVertex) {
+  if (tangent_at != kNoVertex && !resume) {
     for (std::uint32_t k = occ_begin[tangent_at]; k < occ_begin[tangent_at + 1]; ++k) {
       const Occurrence& o = occs[k];
       if (orient2d_inline(o.prev, s, o.next) <= 0) continue;
@@ -213,9 +225,10 @@ inline void RoadmapIndex::for_each_candidate(Vec2 s, Scratch& sc, F&& f, std::ui
   // left of the column of s.x - 2 ex are not entered).
   const int min_col = right_half ? col(s.x - 2 * ex) : 0;
   auto ring_of = [&](int x, int y) { return std::max(std::abs(x - cx), std::abs(y - cy)); };
-  /// Some ray into the cell is not blocked before the cell.
+  /// Some ray into the cell is not blocked before the cell (1), every ray is (0), or the
+  /// cell lies outside the ellipse (-1).
   auto cell_visible = [&](int x, int y) {
-    if (ring_of(x, y) <= 1) return true;
+    if (ring_of(x, y) <= 1) return 1;
     const double x0 = g0.x + x * cw, x1 = x0 + cw, y0 = g0.y + y * ch, y1 = y0 + ch;
     const double dx = s.x < x0 ? x0 - s.x : (s.x > x1 ? s.x - x1 : 0.0);
     const double dy = s.y < y0 ? y0 - s.y : (s.y > y1 ? s.y - y1 : 0.0);
@@ -223,7 +236,7 @@ inline void RoadmapIndex::for_each_candidate(Vec2 s, Scratch& sc, F&& f, std::ui
     if (cell_bound < kInf) {
       const double fx = focus.x < x0 ? x0 - focus.x : (focus.x > x1 ? focus.x - x1 : 0.0);
       const double fy = focus.y < y0 ? y0 - focus.y : (focus.y > y1 ? focus.y - y1 : 0.0);
-      if (std::sqrt(near2) + std::sqrt(fx * fx + fy * fy) * (1.0 - 1e-12) > cell_bound) return false;
+      if (std::sqrt(near2) + std::sqrt(fx * fx + fy * fy) * (1.0 - 1e-12) > cell_bound) return -1;
     }
     // Angular span of the cell (it does not contain s, so it is below half a turn): it
     // runs counter-clockwise from corner A to corner B, which depend on where s lies
@@ -245,9 +258,9 @@ inline void RoadmapIndex::for_each_candidate(Vec2 s, Scratch& sc, F&& f, std::ui
     const int n = bin_ranges<kN>(k0, k1, first, last);
     const double* const bins = sc.bins.data();
     for (int r = 0; r < n; ++r) {
-      if (any_above(bins + first[r], last[r] + 1 - first[r], near2)) return true;
+      if (any_above(bins + first[r], last[r] + 1 - first[r], near2)) return 1;
     }
-    return false;
+    return 0;
   };
   std::vector<std::uint32_t>& current = sc.ring_a;
   std::vector<std::uint32_t>& next = sc.ring_b;
@@ -255,15 +268,53 @@ inline void RoadmapIndex::for_each_candidate(Vec2 s, Scratch& sc, F&& f, std::ui
   current.clear();
   next.clear();
   auto cell_id = [&](int x, int y) { return static_cast<std::uint32_t>(y * nx + x); };
-  current.push_back(cell_id(cx, cy));
-  sc.cell_stamp[cell_id(cx, cy)] = gen;
-  for (int r = 0; !current.empty(); ++r) {
+  // The nodes and cells left outside the ellipse by the sweep being resumed: the nodes
+  // offered now if inside (and not hidden by what the sweep has met since), the cells
+  // entered again in their rings.
+  std::size_t far_next = 0;
+  int first_ring = 0;
+  if constexpr (kDefer) {
+    sc.far_cells_next.clear();
+    sc.far_nodes_next.clear();
+    if (resume) {
+      for (const std::uint32_t u : sc.far_nodes) {
+        const Vec2 w = verts[node_vertex[u]];
+        const double d2 = norm2(w - s);
+        if (d2 > sc.bins[bin_of(pseudo(w.x - s.x, w.y - s.y))]) continue;
+        if (std::sqrt(d2) + std::sqrt(norm2(w - focus)) > node_bound) {
+          sc.far_nodes_next.push_back(u);
+          continue;
+        }
+        f(u);
+      }
+      if (!sc.far_cells.empty()) first_ring = sc.far_cells.front().ring;
+    } else {
+      sc.far_cells.clear();
+    }
+  }
+  if (!resume) {
+    current.push_back(cell_id(cx, cy));
+    sc.cell_stamp[cell_id(cx, cy)] = gen;
+  }
+  for (int r = first_ring;; ++r) {
+    if constexpr (kDefer) {
+      if (current.empty() && far_next < sc.far_cells.size()) r = std::max(r, sc.far_cells[far_next].ring);
+      for (; far_next < sc.far_cells.size() && sc.far_cells[far_next].ring == r; ++far_next)
+        current.push_back(sc.far_cells[far_next].cell);
+    }
+    if (current.empty()) break;
     seen.clear();
     for (std::size_t qi = 0; qi < current.size(); ++qi) {
       const std::uint32_t k = current[qi];
       const int x = static_cast<int>(k % static_cast<std::uint32_t>(nx)),
                 y = static_cast<int>(k / static_cast<std::uint32_t>(nx));
-      if (!cell_visible(x, y)) continue;
+      const int visible = cell_visible(x, y);
+      if (visible <= 0) {
+        if constexpr (kDefer) {
+          if (visible < 0) sc.far_cells_next.push_back({r, k});
+        }
+        continue;
+      }
       seen.push_back(k);
       for (std::uint32_t i = cell_edge_begin[k]; i < cell_edge_begin[k + 1]; ++i) {
         const std::uint32_t id = cell_edges[i];
@@ -291,12 +342,19 @@ inline void RoadmapIndex::for_each_candidate(Vec2 s, Scratch& sc, F&& f, std::ui
         const double d2 = norm2(w - s);
         if (d2 > 0 && d2 > sc.bins[bin_of(pseudo(w.x - s.x, w.y - s.y))]) continue;
         // sqrt of rounded squares: within ulps of the distances, far inside node_bound's margin.
-        if (node_bound < kInf && std::sqrt(d2) + std::sqrt(norm2(w - focus)) > node_bound) continue;
+        if (node_bound < kInf && std::sqrt(d2) + std::sqrt(norm2(w - focus)) > node_bound) {
+          if constexpr (kDefer) sc.far_nodes_next.push_back(u);
+          continue;
+        }
         f(u);
       }
     }
     std::swap(current, next);
     next.clear();
+  }
+  if constexpr (kDefer) {
+    std::swap(sc.far_cells, sc.far_cells_next);
+    std::swap(sc.far_nodes, sc.far_nodes_next);
   }
 }
 
