@@ -8,7 +8,9 @@
 // Counters, per query (microseconds): mean_us, p50_us, p99_us, max_us from this thread's
 // CPU time (robust to other load on the machine), wall_mean_us and wall_p99_us from the
 // wall clock; target_us, the issue's target for the mean (0: none); expanded nodes per
-// query. Preprocessing (milliseconds, CPU and wall) in the *_Preprocess benchmarks.
+// query; BM_CsoQuery also polyanya_us (the reference below, the middle of its range; 0:
+// none) and vs_polyanya, mean_us / polyanya_us. Preprocessing (milliseconds, CPU and wall)
+// in the *_Preprocess benchmarks.
 //
 // Baselines, measured in the same run:
 //   BM_GridAStarPlain_Baseline   plain A* of the search family over every grid cell (the
@@ -18,6 +20,14 @@
 //                                visibility sweeps, then A* of the search family over the
 //                                roadmap with the Euclidean heuristic
 //                                (query_all_connections); same roadmap
+//   BM_CsoQueryFreshRounds_Baseline  the query before a later round carried the earlier
+//                                round's bounded sweeps on (every round sweeps from
+//                                nothing: shortest_path_fresh_rounds), with the same
+//                                start and goal checks as CsoSpace::query; same roadmap,
+//                                same paths and expansions
+//
+// Reference (not run here): Polyanya (Cui, Harabor and Grastien, IJCAI 2017) answers the
+// AR0011SR queries in about 15-18 us on average on this kind of machine; kPolyanyaUs.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -55,6 +65,8 @@ const char* const kMaps[] = {"arena", "AR0011SR", "16room_000"};
 constexpr double kGridTargetUs[] = {0, 2000, 2000};
 constexpr double kCsoTargetUs[] = {0, 100, 200};
 constexpr double kCsoPreprocessTargetMs[] = {0, 200, 200};
+// Polyanya's published mean query time where the issue gives one, microseconds (0: none).
+constexpr double kPolyanyaUs[] = {0, 16.5, 0};
 
 struct MapData {
   fs::GridMap map;
@@ -184,6 +196,22 @@ void BM_CsoQuery(benchmark::State& state) {
     benchmark::DoNotOptimize(r.length);
     return r.expanded;
   });
+  state.counters["polyanya_us"] = kPolyanyaUs[state.range(0)];
+  if (kPolyanyaUs[state.range(0)] > 0)
+    state.counters["vs_polyanya"] = state.counters["mean_us"] / kPolyanyaUs[state.range(0)];
+}
+
+void BM_CsoQueryFreshRounds_Baseline(benchmark::State& state) {
+  MapData* d = require(state);
+  if (d == nullptr) return;
+  const fp::VisibilityRoadmap& roadmap = space_of(*d).roadmap();
+  time_queries(state, *d, kCsoTargetUs[state.range(0)], [&](const fs::MovingAIQuery& q) {
+    const fw::Vec2 s = corner(q.sx, q.sy), g = corner(q.gx, q.gy);
+    if (!roadmap.is_free(s) || !roadmap.is_free(g)) return std::size_t{0};
+    const fp::RoadmapPath p = fp::shortest_path_fresh_rounds(roadmap, s, g);
+    benchmark::DoNotOptimize(p.length);
+    return p.expanded;
+  });
 }
 
 void BM_CsoQueryFullSweep_Baseline(benchmark::State& state) {
@@ -222,6 +250,7 @@ void BM_CsoPreprocess(benchmark::State& state) {
 }
 
 BENCHMARK(BM_CsoQuery)->DenseRange(0, 2)->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_CsoQueryFreshRounds_Baseline)->DenseRange(0, 2)->Iterations(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_CsoQueryFullSweep_Baseline)->DenseRange(0, 2)->Iterations(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_CsoPreprocess)->DenseRange(0, 2)->Iterations(3)->Unit(benchmark::kMillisecond);
 

@@ -5,9 +5,13 @@
 // every query of the bundled MovingAI maps' .scen files (arena, AR0011SR, 16room_000;
 // corner points, a point robot, margin 0, as `freeway movingai --method cso`): the same
 // status and the same length to 1e-9, the returned path as long as the length it states
-// and each of its segments free. The maps are read from FREEWAY_MOVINGAI_DIR.
+// and each of its segments free; and the roadmap's query against the same query with every
+// round sweeping from nothing (shortest_path_fresh_rounds, the query before later rounds
+// resumed the earlier sweeps): the same points and the same expansion count. The maps are
+// read from FREEWAY_MOVINGAI_DIR.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -15,6 +19,7 @@
 #include <vector>
 
 #include "freeway/core/geometry.hpp"
+#include "freeway/planner/cso/roadmap.hpp"
 #include "freeway/planner/cso/space.hpp"
 #include "freeway/planner/cso/testing/baselines.hpp"
 #include "freeway/scenarios/movingai.hpp"
@@ -46,6 +51,13 @@ TEST_P(CsoMovingAiQueries, MatchTheReferenceQueryOnEveryScenLine) {
     const fw::Vec2 g{static_cast<double>(q.gx), static_cast<double>(q.gy)};
     const fp::CsoQueryResult fast = space.query(s, g, fp::SearchAlgorithm::astar);
     const fp::CsoQueryResult ref = fp::query_all_connections(space, s, g, fp::SearchAlgorithm::astar);
+    const fp::RoadmapPath resumed = space.roadmap().shortest_path(s, g);
+    const fp::RoadmapPath fresh = fp::shortest_path_fresh_rounds(space.roadmap(), s, g);
+    ASSERT_EQ(resumed.found, fresh.found) << GetParam() << " line " << q.line;
+    EXPECT_EQ(resumed.points, fresh.points) << GetParam() << " line " << q.line;
+    EXPECT_EQ(resumed.length, fresh.length) << GetParam() << " line " << q.line;
+    EXPECT_EQ(resumed.expanded, fresh.expanded) << GetParam() << " line " << q.line;
+    EXPECT_EQ(resumed.connections, fresh.connections) << GetParam() << " line " << q.line;
     ASSERT_EQ(fast.status, ref.status) << GetParam() << " line " << q.line;
     if (ref.status != fw::PlanStatus::found) continue;
     ASSERT_NEAR(fast.length, ref.length, 1e-9 * std::max(1.0, ref.length)) << GetParam() << " line " << q.line;

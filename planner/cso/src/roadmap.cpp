@@ -74,6 +74,17 @@ std::vector<std::pair<Vec2, Vec2>> VisibilityRoadmap::edge_segments() const {
   return out;
 }
 
+RoadmapPath shortest_path_fresh_rounds(const VisibilityRoadmap& roadmap, Vec2 start, Vec2 goal, bool heuristic) {
+  return detail::RoadmapTesting::shortest_path_fresh_rounds(roadmap, start, goal, heuristic);
+}
+
+RoadmapPath detail::RoadmapTesting::shortest_path_fresh_rounds(const VisibilityRoadmap& roadmap, Vec2 start, Vec2 goal,
+                                                               bool heuristic) {
+  RoadmapPath out;
+  roadmap.index_->shortest_path(start, goal, heuristic, out, false);
+  return out;
+}
+
 AdjacencyGraph naive_graph(const VisibilityRoadmap& roadmap) {
   return detail::RoadmapTesting::naive_graph(roadmap);
 }

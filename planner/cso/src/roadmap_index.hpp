@@ -212,7 +212,9 @@ class RoadmapIndex {
   };
   QueryBuffers& buffers() const;
   void shortest_round(Vec2 s, Vec2 g, bool astar, double bound, bool resume, RoadmapPath& out) const;
-  void shortest_path(Vec2 s, Vec2 g, bool astar, RoadmapPath& out) const;
+  /// resume: later rounds carry the earlier round's sweeps on (shortest_round); without
+  /// it every round sweeps from nothing (the baseline shortest_path_fresh_rounds).
+  void shortest_path(Vec2 s, Vec2 g, bool astar, RoadmapPath& out, bool resume = true) const;
   void connections(Vec2 p, double max_distance, std::vector<std::pair<std::size_t, double>>& out) const;
 };
 

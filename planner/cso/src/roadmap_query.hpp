@@ -302,7 +302,7 @@ inline void RoadmapIndex::shortest_round(Vec2 s, Vec2 g, bool astar, double boun
   out.expanded += 1 + run.expanded + (run.found ? 1 : 0);  // the start, the nodes, the goal
 }
 
-inline void RoadmapIndex::shortest_path(Vec2 s, Vec2 g, bool astar, RoadmapPath& out) const {
+inline void RoadmapIndex::shortest_path(Vec2 s, Vec2 g, bool astar, RoadmapPath& out, bool resume) const {
   out = RoadmapPath{};
   const double direct = distance(s, g);
   if (segment_free(s, g, false, false, buffers().segment)) {
@@ -322,7 +322,7 @@ inline void RoadmapIndex::shortest_path(Vec2 s, Vec2 g, bool astar, RoadmapPath&
     out.found = false;
     out.points.clear();
     out.connections.clear();
-    shortest_round(s, g, astar, bound, round > 1, out);
+    shortest_round(s, g, astar, bound, resume && round > 1, out);
     if (!std::isfinite(bound) || (out.found && out.length <= bound)) return;
     bound = out.found && round < 2 ? out.length : kInf;
   }

@@ -18,6 +18,11 @@ namespace freeway::planner {
 /// edge (O(n^3)); the result has the same edges as roadmap.graph().
 AdjacencyGraph naive_graph(const VisibilityRoadmap& roadmap);
 
+/// roadmap.shortest_path() as it was before a later round carried the earlier round's
+/// bounded sweeps on: every round sweeps the start's and the goal's visibility from
+/// nothing. The same paths and expansion counts; the baseline of the resumed rounds.
+RoadmapPath shortest_path_fresh_rounds(const VisibilityRoadmap& roadmap, Vec2 start, Vec2 goal, bool heuristic = true);
+
 /// space.query() without the point-to-point search, for every algorithm: the roadmap
 /// with every connection of the start and goal (unbounded sweeps, each tested exactly)
 /// and the direct segment. The reference and baseline of the shortest-path queries.
@@ -39,6 +44,8 @@ Plan plan_se2(const Scenario& scenario, const Se2Options& options, const Se2Extr
 namespace detail {
 struct RoadmapTesting {
   static AdjacencyGraph naive_graph(const VisibilityRoadmap& roadmap);
+  static RoadmapPath shortest_path_fresh_rounds(const VisibilityRoadmap& roadmap, Vec2 start, Vec2 goal,
+                                                bool heuristic);
 };
 struct CsoSpaceTesting {
   static CsoQueryResult query_all_connections(const CsoSpace& space, Vec2 start, Vec2 goal, SearchAlgorithm algorithm);
