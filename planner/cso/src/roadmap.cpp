@@ -57,6 +57,10 @@ void VisibilityRoadmap::connections(Vec2 p, double max_distance,
   index_->connections(p, max_distance, out);
 }
 
+void VisibilityRoadmap::prepare_shortest_paths() const {
+  index_->prepare_landmarks();
+}
+
 RoadmapPath VisibilityRoadmap::shortest_path(Vec2 start, Vec2 goal, bool heuristic) const {
   RoadmapPath out;
   index_->shortest_path(start, goal, heuristic, out);

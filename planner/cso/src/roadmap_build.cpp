@@ -47,7 +47,6 @@ RoadmapIndex::RoadmapIndex(CObstacleRegion r) : region(std::move(r)) {
   build_nodes();
   build_edges();
   build_arcs();
-  build_landmarks();
 }
 
 inline void RoadmapIndex::index_vertices() {

@@ -16,6 +16,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <mutex>
 #include <utility>
 #include <vector>
 
@@ -128,6 +129,11 @@ class RoadmapIndex {
   /// landmark_count).
   std::size_t landmark_count = 0;
   std::vector<double> landmark_dist;
+  /// The landmarks are built when the first A* query needs them (or prepare_landmarks).
+  mutable std::once_flag landmarks_built;
+  void prepare_landmarks() const {
+    std::call_once(landmarks_built, [this] { const_cast<RoadmapIndex*>(this)->build_landmarks(); });
+  }
 
   // Uniform grid over the free box.
   Vec2 g0{};

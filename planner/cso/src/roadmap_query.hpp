@@ -281,6 +281,7 @@ inline void RoadmapIndex::shortest_round(Vec2 s, Vec2 g, bool astar, double boun
   // -infinity.
   alignas(16) std::array<double, kLandmarks> to_goal;
   if (astar) {
+    prepare_landmarks();
     to_goal.fill(kInf);
     for (const std::uint32_t w : goal_nodes)
       min_plus(to_goal.data(), landmark_dist.data() + std::size_t{w} * kLandmarks, b.goal_len[w]);

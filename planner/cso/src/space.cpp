@@ -119,6 +119,7 @@ std::vector<Vec2> points_of(const QueryGraph& g, const std::vector<std::size_t>&
 VisibilityRoadmap timed_roadmap(const Scenario& s, double theta, double margin, double& ms) {
   const auto t0 = Clock::now();
   VisibilityRoadmap r(c_obstacle_region(s, theta, margin));
+  r.prepare_shortest_paths();  // part of a space's preprocessing: its queries use them
   ms = ms_since(t0);
   return r;
 }

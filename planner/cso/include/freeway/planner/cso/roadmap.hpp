@@ -92,6 +92,10 @@ class VisibilityRoadmap {
   /// path could cut them). Per-thread buffers; concurrent calls are fine.
   RoadmapPath shortest_path(Vec2 start, Vec2 goal, bool heuristic = true) const;
 
+  /// Builds the landmarks of shortest_path's A* heuristic now (otherwise its first call
+  /// with the heuristic builds them; searches over graph() never need them).
+  void prepare_shortest_paths() const;
+
   /// Every roadmap edge as its two end points.
   std::vector<std::pair<Vec2, Vec2>> edge_segments() const;
 
