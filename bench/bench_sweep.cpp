@@ -1,13 +1,18 @@
 // Sweep throughput: 1000 runs (plan + Box2D execution + one fsynced results line each,
 // then the reports) of demo-size scenarios without pictures, on 2 workers; each run in
 // its own child process (the default) and in the worker threads (--in-process).
+// BM_MapSweep: the same at map size, 3 MovingAI maps x 10 .scen queries x cso (rotation
+// on), ep and grid = 90 runs (the maps from $FREEWAY_MOVINGAI_DIR or the folder CMake was
+// given; the bundled triangle robot, margin 0.05, start and goal at the cells' centres).
 #include <benchmark/benchmark.h>
 #include <unistd.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "freeway/harness/sweep.hpp"
 
@@ -68,8 +73,87 @@ void BM_Sweep1000(benchmark::State& state) {
   fs::remove_all(dir);
 }
 
+fs::path movingai_dir() {
+  if (const char* env = std::getenv("FREEWAY_MOVINGAI_DIR"); env != nullptr && *env != '\0') return env;
+  return FREEWAY_MOVINGAI_DIR;
+}
+
+/// 10 queries (evenly spaced .scen lines) of each of the three maps as scenario files in
+/// `dir`, and a sweep over them with cso, ep and grid.
+std::string write_map_sweep(const fs::path& dir) {
+  std::ostringstream s;
+  s << R"({"format": "freeway/sweep@1", "name": "maps", "scenarios": [)";
+  bool first = true;
+  for (const char* map : {"arena", "AR0011SR", "16room_000"}) {
+    const fs::path file = movingai_dir() / (std::string(map) + ".map");
+    std::ifstream scen(file.string() + ".scen");
+    std::vector<std::string> lines;
+    std::string line;
+    std::getline(scen, line);  // version
+    while (std::getline(scen, line)) lines.push_back(line);
+    for (int q = 0; q < 10 && !lines.empty(); ++q) {
+      std::istringstream row(lines[(lines.size() * (2 * q + 1)) / 20]);
+      std::string bucket, name;
+      double w, h, sx, sy, gx, gy;
+      row >> bucket >> name >> w >> h >> sx >> sy >> gx >> gy;
+      const std::string id = std::string(map) + "-" + std::to_string(q);
+      std::ofstream(dir / (id + ".json"))
+          << R"({"format": "freeway/scenario@1", "name": ")" << id << R"(", "bounds": [0, 0, )" << w * 0.5 << ", "
+          << h * 0.5 << "],"
+          << R"( "robot": {"polygon": [[-0.3, -0.2], [0.3, -0.2], [0.0, 0.3]]},)"
+          << R"( "map": {"movingai": ")" << file.string() << R"(", "cell": 0.5}, "obstacles": [], "start": [)"
+          << (sx + 0.5) * 0.5 << ", " << (sy + 0.5) * 0.5 << R"(, 0], "goal": [)" << (gx + 0.5) * 0.5 << ", "
+          << (gy + 0.5) * 0.5 << R"(, 0], "planner": {"margin": 0.05}})";
+      s << (first ? "" : ", ") << '"' << (dir / (id + ".json")).string() << '"';
+      first = false;
+    }
+  }
+  s << R"(], "planners": [{"method": "cso", "margin": 0.05}, {"method": "ep", "margin": 0.05},
+    {"method": "grid", "margin": 0.05}], "seeds": {"count": 1}, "video": "none", "stills": "none"})";
+  const fs::path path = dir / "map-sweep.json";
+  std::ofstream(path) << s.str();
+  return path.string();
+}
+
+void BM_MapSweep(benchmark::State& state) {
+  const bool isolate = state.range(0) != 0;
+  if (!fs::exists(movingai_dir() / "AR0011SR.map")) {
+    state.SkipWithError(("MovingAI data not found in " + movingai_dir().string()).c_str());
+    return;
+  }
+  const fs::path dir = fs::temp_directory_path() / ("freeway-bench-maps-" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const std::string sweep = write_map_sweep(dir);
+  std::size_t runs = 0;
+  std::size_t passed = 0;
+  for (auto _ : state) {
+    const fs::path out = dir / "out";
+    state.PauseTiming();
+    fs::remove_all(out);
+    state.ResumeTiming();
+    freeway::harness::SweepCommand cmd;
+    cmd.sweep_path = sweep;
+    cmd.out_dir = out.string();
+    cmd.jobs = 2;
+    cmd.isolate = isolate;
+    cmd.progress = freeway::harness::SweepCommand::Progress::none;
+    std::ostringstream o, e;
+    const int code = freeway::harness::sweep(cmd, o, e);
+    if (code > 1) state.SkipWithError(e.str().c_str());
+    std::ostringstream ignored;
+    const auto records = freeway::harness::read_results(out.string(), ignored);
+    runs += records.size();
+    for (const auto& r : records) passed += r.passed();
+  }
+  state.counters["runs"] = static_cast<double>(runs) / static_cast<double>(state.iterations());
+  state.counters["passed"] = static_cast<double>(passed) / static_cast<double>(state.iterations());
+  state.counters["runs_per_s"] = benchmark::Counter(static_cast<double>(runs), benchmark::Counter::kIsRate);
+  fs::remove_all(dir);
+}
+
 }  // namespace
 
+BENCHMARK(BM_MapSweep)->ArgName("isolated")->Arg(1)->Arg(0)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
 BENCHMARK(BM_Sweep1000)->ArgName("isolated")->Arg(1)->Arg(0)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
 
 BENCHMARK_MAIN();
