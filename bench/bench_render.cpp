@@ -1,7 +1,12 @@
 // Frames per second of the renderer at 1280x720: render only (with and without 4x MSAA,
-// whole and follow view), encode only, and render + encode through the ffmpeg pipe, on a
-// scene like the bundled ones (20 obstacles, C-obstacles, a roadmap, alternatives, a path,
-// a moving robot).
+// whole and follow view), encode only, and render + encode through the ffmpeg pipe (whole
+// and follow view), on a scene like the bundled ones (20 obstacles, C-obstacles, a
+// roadmap, alternatives, a path, a moving robot).
+//
+// --frames=N (before Google Benchmark's own flags) runs each render-only benchmark for
+// exactly N frames: the instructions of one frame are the difference between two counts,
+//   LP_NUM_THREADS=0 valgrind --tool=callgrind build/bench/bench_render --frames=5 ...
+// and the same with --frames=15, divided by 10 (docs/performance.md, "Rendering").
 
 #include <benchmark/benchmark.h>
 #include <sys/resource.h>
@@ -9,6 +14,8 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <numbers>
 #include <string>
@@ -142,15 +149,9 @@ void BM_Render(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations());
   state.SetLabel(r.info());
 }
-BENCHMARK(BM_Render)
-    ->ArgNames({"samples", "cache"})
-    ->ArgsProduct({{1, 4}, {0, 1}})
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime()
-    ->MeasureProcessCPUTime();
 
-// Frames of the same run in the follow view: the camera moves with the robot, so every
-// layer is redrawn each frame (no static cache), plus the inset map of the whole world.
+// Frames of the same run in the follow view: the camera moves with the robot, with the
+// inset map of the whole world in the top right corner.
 void BM_RenderFollow(benchmark::State& state) {
   RenderOptions o;
   o.width = kWidth;
@@ -167,7 +168,6 @@ void BM_RenderFollow(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations());
   state.SetLabel(r.info());
 }
-BENCHMARK(BM_RenderFollow)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
 
 // One iteration: a 150-frame clip piped to ffmpeg, including waiting for the file.
 void BM_EncodeOnly(benchmark::State& state) {
@@ -184,18 +184,21 @@ void BM_EncodeOnly(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * kClipFrames);
   state.counters["ffmpeg_cpu_ms/frame"] = (children_cpu_ms() - c0) / double(state.iterations() * kClipFrames);
 }
-BENCHMARK(BM_EncodeOnly)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(2)->MeasureProcessCPUTime();
 
-// One iteration: 150 frames rendered with 4x MSAA and piped to ffmpeg, to a finished file.
+// One iteration: 150 frames rendered with 4x MSAA and piped to ffmpeg, to a finished file;
+// follow:1 in the follow view.
 void BM_RenderEncode(benchmark::State& state) {
   Renderer r(kWidth, kHeight);
+  const bool follow = state.range(0) != 0;
   Image img;
   const std::string out = clip_path();
   const double c0 = children_cpu_ms();
   for (auto _ : state) {
     VideoWriter video(out, kWidth, kHeight);
     for (int k = 0; k < kClipFrames; ++k) {
-      r.render_into(scene().frame(k), img);
+      FrameLayers f = scene().frame(k);
+      f.follow = follow;
+      r.render_into(f, img);
       video.write(img);
     }
     video.close();
@@ -205,8 +208,58 @@ void BM_RenderEncode(benchmark::State& state) {
   state.counters["ffmpeg_cpu_ms/frame"] = (children_cpu_ms() - c0) / double(state.iterations() * kClipFrames);
   state.SetLabel(r.info());
 }
-BENCHMARK(BM_RenderEncode)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3)->MeasureProcessCPUTime();
+/// Frames per render-only benchmark from --frames=N (0: Google Benchmark decides), removed
+/// from the arguments.
+int take_frames_flag(int& argc, char** argv) {
+  int frames = 0;
+  int out = 1;
+  for (int i = 1; i < argc; ++i) {
+    if (std::strncmp(argv[i], "--frames=", 9) == 0) {
+      char* end = nullptr;
+      const long n = std::strtol(argv[i] + 9, &end, 10);
+      if (*end != '\0' || n < 1 || n > 1000000) {
+        std::fprintf(stderr, "bench_render: --frames needs a whole number from 1 to 1000000, got \"%s\"\n",
+                     argv[i] + 9);
+        std::exit(2);
+      }
+      frames = int(n);
+    } else {
+      argv[out++] = argv[i];
+    }
+  }
+  argc = out;
+  argv[argc] = nullptr;
+  return frames;
+}
 
 }  // namespace
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  const int frames = take_frames_flag(argc, argv);
+  auto render_only = [frames](benchmark::internal::Benchmark* b) {
+    b->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
+    if (frames > 0) b->Iterations(frames);
+  };
+  render_only(benchmark::RegisterBenchmark("BM_Render", BM_Render)
+                  ->ArgNames({"samples", "cache"})
+                  ->ArgsProduct({{1, 4}, {0, 1}}));
+  render_only(benchmark::RegisterBenchmark("BM_RenderFollow", BM_RenderFollow));
+  benchmark::RegisterBenchmark("BM_EncodeOnly", BM_EncodeOnly)
+      ->Unit(benchmark::kMillisecond)
+      ->UseRealTime()
+      ->Iterations(2)
+      ->MeasureProcessCPUTime();
+  benchmark::RegisterBenchmark("BM_RenderEncode", BM_RenderEncode)
+      ->ArgName("follow")
+      ->Arg(0)
+      ->Arg(1)
+      ->Unit(benchmark::kMillisecond)
+      ->UseRealTime()
+      ->Iterations(3)
+      ->MeasureProcessCPUTime();
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
