@@ -64,7 +64,7 @@ struct Renderer::Impl {
   // from the cache and resolved; everywhere else the frame equals the static layers.
   static constexpr int kTile = 32;
   int tiles_x = 0, tiles_y = 0;
-  std::vector<char> dirty_prev, dirty_cur, dirty_both;
+  std::vector<char> dirty_prev, dirty_cur, dirty_both, done;
   std::vector<Vertex> cached_vertices;
   std::vector<DrawCmd> cached_commands;
   Rgba cached_background{};
@@ -266,12 +266,18 @@ struct Renderer::Impl {
     return true;
   }
 
-  /// Copies (or resolves) the marked tiles from one framebuffer to another: runs of
-  /// marked tiles along a row, merged with the rows below while they match.
-  void copy_tiles(GLuint from, GLuint to, const std::vector<char>& tiles) {
-    gl.glBindFramebuffer(GL_READ_FRAMEBUFFER, from);
-    gl.glBindFramebuffer(GL_DRAW_FRAMEBUFFER, to);
-    std::vector<char> done(tiles.size(), 0);
+  /// A rectangle of whole tiles in pixels, rows top to bottom: [x0, x1) x [top, bottom).
+  struct TileRect {
+    int x0, x1, top, bottom;
+  };
+
+  std::vector<TileRect> rects;
+
+  /// The marked tiles as rectangles: runs of marked tiles along a row, merged with the
+  /// rows below while they match; clipped to the image.
+  std::vector<TileRect>& tile_rects(const std::vector<char>& tiles) {
+    rects.clear();
+    done.assign(tiles.size(), 0);
     for (int ty = 0; ty < tiles_y; ++ty) {
       for (int tx = 0; tx < tiles_x; ++tx) {
         const std::size_t i = std::size_t(ty) * tiles_x + tx;
@@ -289,11 +295,20 @@ struct Renderer::Impl {
         while (ty1 + 1 < tiles_y && row_matches(ty1 + 1)) ++ty1;
         for (int y = ty; y <= ty1; ++y)
           for (int x = tx; x <= tx1; ++x) done[std::size_t(y) * tiles_x + x] = 1;
-        const int x0 = tx * kTile, x1 = std::min(opt.width, (tx1 + 1) * kTile);
-        const int top = ty * kTile, bottom = std::min(opt.height, (ty1 + 1) * kTile);
-        const int gy0 = opt.height - bottom, gy1 = opt.height - top;  // GL rows go up
-        gl.glBlitFramebuffer(x0, gy0, x1, gy1, x0, gy0, x1, gy1, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+        rects.push_back(
+            {tx * kTile, std::min(opt.width, (tx1 + 1) * kTile), ty * kTile, std::min(opt.height, (ty1 + 1) * kTile)});
       }
+    }
+    return rects;
+  }
+
+  /// Copies (or resolves) the marked tiles from one framebuffer to another.
+  void copy_tiles(GLuint from, GLuint to, const std::vector<char>& tiles) {
+    gl.glBindFramebuffer(GL_READ_FRAMEBUFFER, from);
+    gl.glBindFramebuffer(GL_DRAW_FRAMEBUFFER, to);
+    for (const TileRect& r : tile_rects(tiles)) {
+      const int gy0 = opt.height - r.bottom, gy1 = opt.height - r.top;  // GL rows go up
+      gl.glBlitFramebuffer(r.x0, gy0, r.x1, gy1, r.x0, gy0, r.x1, gy1, GL_COLOR_BUFFER_BIT, GL_NEAREST);
     }
   }
 
@@ -372,6 +387,8 @@ struct Renderer::Impl {
   bool blending = true;
   bool stencil_dirty = true;
   std::vector<std::uint8_t> readback;  // RGBA rows, bottom first
+  std::vector<std::uint8_t> frame;     // the last frame: RGB rows, top to bottom
+  bool frame_valid = false;
 
   /// Replays commands [from, to).
   void run(const Canvas& c, std::size_t from, std::size_t to) {
@@ -411,7 +428,10 @@ struct Renderer::Impl {
     return true;
   }
 
-  void draw(const Canvas& c, Image& out) {
+  /// Draws `c` and reads the frame into `out`. camera_moves: the static layers move with
+  /// the camera (follow view), so they are kept only once a frame repeats the previous
+  /// frame's (the robot waiting): copying them into the cache costs a full-frame blit.
+  void draw(const Canvas& c, Image& out, bool camera_moves) {
     if (!backend->make_current(opt.width, opt.height)) {
       throw RenderError("cannot make the OpenGL context current: " + backend->error());
     }
@@ -431,7 +451,8 @@ struct Renderer::Impl {
     blending = true;
 
     const std::size_t split = c.static_commands();
-    if (opt.cache_static && cache_valid && same_static(c)) {
+    const bool partial = opt.cache_static && cache_valid && same_static(c);
+    if (partial) {
       // The target holds the static layers plus last frame's dynamic ones, which lie
       // within dirty_prev: put the static pixels back there, draw, and resolve only
       // where something may have changed.
@@ -461,15 +482,18 @@ struct Renderer::Impl {
       stencil_dirty = false;
       run(c, 0, split);
       if (opt.cache_static) {
-        copy(target, cache_fbo);
-        gl.glBindFramebuffer(GL_FRAMEBUFFER, target);
+        // cached_*: the static part of the last frame drawn, in the cache or not.
+        cache_valid = !camera_moves || same_static(c);
+        if (cache_valid) {
+          copy(target, cache_fbo);
+          gl.glBindFramebuffer(GL_FRAMEBUFFER, target);
+          mark_dynamic(c, split);
+          std::swap(dirty_prev, dirty_cur);
+        }
         const std::size_t nv = c.static_vertices();
         cached_vertices.assign(v.begin(), v.begin() + nv);
         cached_commands.assign(c.commands().begin(), c.commands().begin() + split);
         cached_background = c.background();
-        cache_valid = true;
-        mark_dynamic(c, split);
-        std::swap(dirty_prev, dirty_cur);
       }
       run(c, split, c.commands().size());
       set_pass(Pass::color);
@@ -477,31 +501,44 @@ struct Renderer::Impl {
     }
     gl.glBindFramebuffer(GL_READ_FRAMEBUFFER, fbo);
     gl.glReadBuffer(GL_COLOR_ATTACHMENT0);
-    out.width = opt.width;
-    out.height = opt.height;
-    out.pixels.resize(std::size_t(opt.width) * opt.height * 3);
     gl.glPixelStorei(GL_PACK_ALIGNMENT, 1);
-    // RGBA matches the framebuffer's format, so the read is a plain copy; dropping alpha
-    // and reversing the rows (glReadPixels returns the bottom row first) is done here in
-    // one pass, which is several times cheaper than letting GL convert to RGB.
-    readback.resize(std::size_t(opt.width) * opt.height * 4);
-    gl.glReadPixels(0, 0, opt.width, opt.height, GL_RGBA, GL_UNSIGNED_BYTE, readback.data());
+    // Only the tiles that may have changed are read back into the last frame's pixels
+    // (the rest of the single-sample target is what it was).
+    if (partial && frame_valid) {
+      for (const TileRect& r : tile_rects(dirty_both)) read_back(r);
+    } else {
+      read_back({0, opt.width, 0, opt.height});
+    }
     if (GLenum err = gl.glGetError(); err != GL_NO_ERROR) {
       cache_valid = false;
+      frame_valid = false;
       stencil_dirty = true;
       throw RenderError("OpenGL error " + std::to_string(err) + " while rendering");
     }
-    const std::size_t w = std::size_t(opt.width);
-    for (int y = 0; y < opt.height; ++y) {
-      const std::uint8_t* src = readback.data() + std::size_t(opt.height - 1 - y) * w * 4;
-      std::uint8_t* dst = out.pixels.data() + std::size_t(y) * w * 3;
-      const bool last_row = y + 1 == opt.height;
+    frame_valid = true;
+    out.width = opt.width;
+    out.height = opt.height;
+    out.pixels = frame;
+  }
+
+  /// Reads the rectangle r of the single-sample target into `frame` (RGB rows top to bottom).
+  void read_back(const TileRect& r) {
+    const std::size_t w = std::size_t(r.x1 - r.x0), h = std::size_t(r.bottom - r.top);
+    if (w == 0 || h == 0) return;
+    frame.resize(std::size_t(opt.width) * opt.height * 3);
+    // RGBA matches the framebuffer's format, so the read is a plain copy; dropping alpha
+    // and reversing the rows (glReadPixels returns the bottom row first) is done here in
+    // one pass, which is several times cheaper than letting GL convert to RGB.
+    readback.resize(w * h * 4);
+    gl.glReadPixels(r.x0, opt.height - r.bottom, GLsizei(w), GLsizei(h), GL_RGBA, GL_UNSIGNED_BYTE, readback.data());
+    for (std::size_t y = 0; y < h; ++y) {
+      const std::uint8_t* src = readback.data() + (h - 1 - y) * w * 4;
+      std::uint8_t* dst = frame.data() + ((std::size_t(r.top) + y) * std::size_t(opt.width) + std::size_t(r.x0)) * 3;
       // Four bytes per pixel written three apart: each store's fourth byte is
-      // overwritten by the next pixel (or the next row); the very last pixel is
-      // copied exactly so nothing is written past the image.
-      const std::size_t n = last_row ? w - 1 : w;
-      for (std::size_t x = 0; x < n; ++x) std::memcpy(dst + 3 * x, src + 4 * x, 4);
-      if (last_row) std::memcpy(dst + 3 * (w - 1), src + 4 * (w - 1), 3);
+      // overwritten by the next pixel; the row's last pixel is copied exactly so nothing
+      // is written past the rectangle.
+      for (std::size_t x = 0; x + 1 < w; ++x) std::memcpy(dst + 3 * x, src + 4 * x, 4);
+      std::memcpy(dst + 3 * (w - 1), src + 4 * (w - 1), 3);
     }
   }
 };
@@ -560,7 +597,7 @@ Image Renderer::render(const FrameLayers& layers) {
 void Renderer::render_into(const FrameLayers& layers, Image& out) {
   Canvas& c = impl_->canvas;
   detail::compose(layers, impl_->opt, camera(layers), impl_->outlines_for(layers.scenario), c);
-  impl_->draw(c, out);
+  impl_->draw(c, out, layers.follow && layers.robot_pose);
 }
 
 int Renderer::width() const {

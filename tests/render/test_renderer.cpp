@@ -375,6 +375,40 @@ TEST_P(CacheTest, CachedStaticLayersGiveTheSameImage) {
   }
 }
 
+// The follow view: the static layers move with the camera while the robot moves, and
+// are kept while it waits (frames 3 to 6); the inset map and the read-back of only the
+// changed tiles (into an image reused from frame to frame) give the same pixels too.
+TEST_P(CacheTest, FollowViewFramesAreTheSameWithTheCache) {
+  const Scenario s = test_scenario();
+  RenderOptions cached = small_options(), uncached = small_options();
+  cached.samples = uncached.samples = GetParam();
+  cached.legend = uncached.legend = true;
+  uncached.cache_static = false;
+  Renderer a(cached), b(uncached);
+  FrameLayers f;
+  f.scenario = &s;
+  f.follow = true;
+  f.cso_rings = {{{0.5, 0.5}, {3.5, 0.5}, {3.5, 3.5}, {0.5, 3.5}}, u_shape(5.5, 0.5).vertices};
+  f.roadmap = {{{0.2, 5}, {19.8, 5}}, {{4.5, 0.2}, {4.5, 9.8}}};
+  f.path = {{1, 9, 0}, {10, 6, 0}, {19, 9, 0}};
+  Image x;
+  for (int k = 0; k < 10; ++k) {
+    const double t = k < 3 ? k : k < 7 ? 3 : k - 3;
+    f.robot_pose = Pose{2.0 + 1.3 * t, 8.5 - 0.4 * t, 0.2 * t};
+    f.trail = {{1, 9, 0}, {1.5, 8.8, 0}, *f.robot_pose};
+    f.overlay_lines = {"frame " + std::to_string(k)};
+    f.clearance_witness = std::pair{f.robot_pose->position(), Vec2{3, 3}};
+    a.render_into(f, x);
+    const Image y = b.render(f);
+    ASSERT_EQ(x.pixels.size(), y.pixels.size());
+    EXPECT_TRUE(x.pixels == y.pixels) << "frame " << k;
+  }
+  // Back to the whole view with the same renderer.
+  f.follow = false;
+  a.render_into(f, x);
+  EXPECT_TRUE(x.pixels == b.render(f).pixels);
+}
+
 INSTANTIATE_TEST_SUITE_P(Samples, CacheTest, ::testing::Values(1, 4));
 
 TEST(Renderer, ChangedStaticLayersAreRedrawn) {
