@@ -37,8 +37,8 @@ void Canvas::clear(Rgba background) {
   vertices_.clear();
   commands_.clear();
   background_ = background;
-  static_set_ = false;
-  static_vertices_ = static_commands_ = 0;
+  static_set_ = top_set_ = false;
+  static_vertices_ = static_commands_ = top_vertices_ = top_commands_ = 0;
 }
 
 void Canvas::end_static() {
@@ -47,9 +47,16 @@ void Canvas::end_static() {
   static_commands_ = commands_.size();
 }
 
+void Canvas::begin_static_top() {
+  top_set_ = true;
+  top_vertices_ = vertices_.size();
+  top_commands_ = commands_.size();
+}
+
 void Canvas::begin(Pass p, bool blend, bool lines) {
-  // A command never spans the static/dynamic boundary.
-  if (commands_.empty() || (static_set_ && commands_.size() == static_commands_) || commands_.back().pass != p ||
+  // A command never spans the boundary of the static part or of the static top.
+  if (commands_.empty() || (static_set_ && commands_.size() == static_commands_) ||
+      (top_set_ && commands_.size() == top_commands_) || commands_.back().pass != p ||
       commands_.back().blend != blend || commands_.back().lines != lines) {
     commands_.push_back({p, blend, lines, vertices_.size(), 0});
   }

@@ -73,6 +73,12 @@ class Canvas {
   /// Vertices and commands of the static part (everything when end_static() was not called).
   std::size_t static_vertices() const { return static_set_ ? static_vertices_ : vertices_.size(); }
   std::size_t static_commands() const { return static_set_ ? static_commands_ : commands_.size(); }
+  /// Marks the start of the static top: what follows (after end_static()) is again the
+  /// same from frame to frame (the legend), but drawn over the changing layers.
+  void begin_static_top();
+  /// First vertex and command of the static top (the end when there is none).
+  std::size_t top_vertices() const { return top_set_ ? top_vertices_ : vertices_.size(); }
+  std::size_t top_commands() const { return top_set_ ? top_commands_ : commands_.size(); }
 
   const std::vector<Vertex>& vertices() const { return vertices_; }
   const std::vector<DrawCmd>& commands() const { return commands_; }
@@ -85,8 +91,9 @@ class Canvas {
   std::vector<Vertex> vertices_;
   std::vector<DrawCmd> commands_;
   Rgba background_{};
-  bool static_set_ = false;
+  bool static_set_ = false, top_set_ = false;
   std::size_t static_vertices_ = 0, static_commands_ = 0;
+  std::size_t top_vertices_ = 0, top_commands_ = 0;
 };
 
 }  // namespace freeway::render::detail

@@ -573,6 +573,9 @@ void compose(const FrameLayers& f, const RenderOptions& o, const Camera& cam,
   if (f.follow && x.on(layer_inset)) draw_inset(x, view);
   if (!f.overlay_lines.empty() && x.on(layer_overlay)) draw_panel_text(x, 8.0 * u, 8.0 * u, f.overlay_lines);
   if (f.follow && x.on(layer_scale)) draw_scale_bar(x);
+  // The legend changes only with the layers present: kept with the static layers, and
+  // redrawn only where the layers below it change.
+  c.begin_static_top();
   if (o.legend && x.on(layer_legend)) draw_legend(x, roadmap);
 }
 

@@ -65,8 +65,12 @@ struct Renderer::Impl {
   static constexpr int kTile = 32;
   int tiles_x = 0, tiles_y = 0;
   std::vector<char> dirty_prev, dirty_cur, dirty_both, done;
-  std::vector<Vertex> cached_vertices;
-  std::vector<DrawCmd> cached_commands;
+  // The static top (the legend, Canvas::begin_static_top) is drawn over the dynamic
+  // layers: while it stays the same and they stay off its tiles, the frame there is
+  // the cache's static layers plus the top, so those tiles are left alone.
+  std::vector<char> top_prev, top_cur, restore;
+  std::vector<Vertex> cached_vertices, cached_top_vertices;
+  std::vector<DrawCmd> cached_commands, cached_top_commands;  // the top's first counted from its start
   Rgba cached_background{};
   GLuint program = 0, vao = 0, vbo = 0;
   GLint u_size = -1;
@@ -200,15 +204,16 @@ struct Renderer::Impl {
     }
   }
 
-  /// Marks in dirty_cur the tiles that every primitive of commands [from, end) may
-  /// touch: those its bounding box meets (padded for anti-aliasing) that no edge of the
-  /// primitive separates from it, so a long thin line marks only the tiles along it.
-  void mark_dynamic(const Canvas& c, std::size_t from) {
-    std::fill(dirty_cur.begin(), dirty_cur.end(), 0);
+  /// Marks in `tiles` (cleared first) the tiles that every primitive of commands
+  /// [from, to) may touch: those its bounding box meets (padded for anti-aliasing) that no
+  /// edge of the primitive separates from it, so a long thin line marks only the tiles
+  /// along it.
+  void mark_tiles(const Canvas& c, std::size_t from, std::size_t to, std::vector<char>& tiles) {
+    std::fill(tiles.begin(), tiles.end(), 0);
     constexpr double pad = 2.0;
     const auto& v = c.vertices();
     Vec2 p[3];
-    for (std::size_t i = from; i < c.commands().size(); ++i) {
+    for (std::size_t i = from; i < to; ++i) {
       const DrawCmd& cmd = c.commands()[i];
       const std::size_t n = cmd.lines ? 2 : 3;
       for (std::size_t k = cmd.first; k + n <= cmd.first + cmd.count; k += n) {
@@ -228,7 +233,7 @@ struct Renderer::Impl {
         const bool small = tx1 - tx0 <= 1 && ty1 - ty0 <= 1;
         for (int ty = ty0; ty <= ty1; ++ty) {
           for (int tx = tx0; tx <= tx1; ++tx) {
-            char& d = dirty_cur[std::size_t(ty) * tiles_x + tx];
+            char& d = tiles[std::size_t(ty) * tiles_x + tx];
             if (d) continue;
             if (small ||
                 touches(p, n, tx * kTile - pad, ty * kTile - pad, (tx + 1) * kTile + pad, (ty + 1) * kTile + pad)) {
@@ -348,7 +353,7 @@ struct Renderer::Impl {
     tiles_x = (opt.width + kTile - 1) / kTile;
     tiles_y = (opt.height + kTile - 1) / kTile;
     dirty_prev.assign(std::size_t(tiles_x) * tiles_y, 0);
-    dirty_cur = dirty_both = dirty_prev;
+    dirty_cur = dirty_both = top_prev = top_cur = restore = dirty_prev;
     if (opt.cache_static) {
       gl.glGenFramebuffers(1, &cache_fbo);
       gl.glBindFramebuffer(GL_FRAMEBUFFER, cache_fbo);
@@ -428,6 +433,29 @@ struct Renderer::Impl {
     return true;
   }
 
+  /// True when the static top of `c` is the one of the last frame drawn.
+  bool same_top(const Canvas& c) const {
+    const std::size_t v0 = c.top_vertices(), nv = c.vertices().size() - v0;
+    const std::size_t c0 = c.top_commands(), nc = c.commands().size() - c0;
+    if (nv != cached_top_vertices.size() || nc != cached_top_commands.size()) return false;
+    if (nv && std::memcmp(c.vertices().data() + v0, cached_top_vertices.data(), nv * sizeof(Vertex)) != 0) return false;
+    for (std::size_t i = 0; i < nc; ++i) {
+      const DrawCmd& a = c.commands()[c0 + i];
+      const DrawCmd& b = cached_top_commands[i];
+      if (a.pass != b.pass || a.blend != b.blend || a.lines != b.lines || a.first - v0 != b.first || a.count != b.count)
+        return false;
+    }
+    return true;
+  }
+
+  /// Keeps the static top of `c` (what same_top compares with).
+  void keep_top(const Canvas& c) {
+    const std::size_t v0 = c.top_vertices(), c0 = c.top_commands();
+    cached_top_vertices.assign(c.vertices().begin() + std::ptrdiff_t(v0), c.vertices().end());
+    cached_top_commands.assign(c.commands().begin() + std::ptrdiff_t(c0), c.commands().end());
+    for (DrawCmd& cmd : cached_top_commands) cmd.first -= v0;
+  }
+
   /// Draws `c` and reads the frame into `out`. camera_moves: the static layers move with
   /// the camera (follow view), so they are kept only once a frame repeats the previous
   /// frame's (the robot waiting): copying them into the cache costs a full-frame blit.
@@ -452,20 +480,35 @@ struct Renderer::Impl {
 
     const std::size_t split = c.static_commands();
     const bool partial = opt.cache_static && cache_valid && same_static(c);
+    const std::size_t top = c.top_commands(), end = c.commands().size();
     if (partial) {
       // The target holds the static layers plus last frame's dynamic ones, which lie
-      // within dirty_prev: put the static pixels back there, draw, and resolve only
-      // where something may have changed.
-      mark_dynamic(c, split);
-      for (std::size_t i = 0; i < dirty_both.size(); ++i) {
-        dirty_both[i] = dirty_prev[i] || dirty_cur[i];
+      // within dirty_prev, plus the static top: put the static pixels back there, draw,
+      // and resolve only where something may have changed. The top's tiles are put back
+      // and the top drawn again only when it changed or the dynamic layers meet them.
+      mark_tiles(c, split, top, dirty_cur);
+      const bool top_same = same_top(c);
+      if (top_same) {
+        top_cur = top_prev;
+      } else {
+        mark_tiles(c, top, end, top_cur);
       }
-      copy_tiles(cache_fbo, target, dirty_prev);
+      bool redo_top = !top_same;
+      for (std::size_t i = 0; i < top_cur.size() && !redo_top; ++i) {
+        redo_top = top_cur[i] && (dirty_cur[i] || dirty_prev[i]);
+      }
+      for (std::size_t i = 0; i < restore.size(); ++i) {
+        restore[i] = dirty_prev[i] || (redo_top && (top_prev[i] || top_cur[i]));
+        dirty_both[i] = restore[i] || dirty_cur[i];
+      }
+      copy_tiles(cache_fbo, target, restore);
       gl.glBindFramebuffer(GL_FRAMEBUFFER, target);
-      run(c, split, c.commands().size());
+      run(c, split, redo_top ? end : top);
       set_pass(Pass::color);
       if (samples > 1) copy_tiles(ms_fbo, fbo, dirty_both);  // the MSAA resolve
       std::swap(dirty_prev, dirty_cur);
+      std::swap(top_prev, top_cur);
+      if (!top_same) keep_top(c);
     } else {
       const Rgba bg = c.background();
       gl.glClearColor(bg.r / 255.0f, bg.g / 255.0f, bg.b / 255.0f, 1.0f);
@@ -487,15 +530,16 @@ struct Renderer::Impl {
         if (cache_valid) {
           copy(target, cache_fbo);
           gl.glBindFramebuffer(GL_FRAMEBUFFER, target);
-          mark_dynamic(c, split);
-          std::swap(dirty_prev, dirty_cur);
+          mark_tiles(c, split, top, dirty_prev);
+          mark_tiles(c, top, end, top_prev);
+          keep_top(c);
         }
         const std::size_t nv = c.static_vertices();
         cached_vertices.assign(v.begin(), v.begin() + nv);
         cached_commands.assign(c.commands().begin(), c.commands().begin() + split);
         cached_background = c.background();
       }
-      run(c, split, c.commands().size());
+      run(c, split, end);
       set_pass(Pass::color);
       if (samples > 1) copy(ms_fbo, fbo);  // the MSAA resolve
     }

@@ -375,6 +375,32 @@ TEST_P(CacheTest, CachedStaticLayersGiveTheSameImage) {
   }
 }
 
+// The legend is kept with the static layers and drawn over the dynamic ones: the robot
+// drives under it and away again, and the legend changes (a contact entry comes and goes)
+// while the other static layers stay.
+TEST_P(CacheTest, TheLegendOverTheDynamicLayersIsTheSameWithTheCache) {
+  const Scenario s = test_scenario();
+  RenderOptions cached = small_options(), uncached = small_options();
+  cached.samples = uncached.samples = GetParam();
+  uncached.cache_static = false;
+  Renderer a(cached), b(uncached);
+  FrameLayers f;
+  f.scenario = &s;
+  f.path = {{1, 9, 0}, {19, 1, 0}};
+  Image x;
+  for (int k = 0; k < 14; ++k) {
+    const double t = k < 7 ? k : 13 - k;  // to the bottom right corner and back
+    f.robot_pose = Pose{13.0 + t, 4.0 - 0.45 * t, 0.1 * t};
+    f.trail = {{1, 9, 0}, *f.robot_pose};
+    f.contacts.clear();
+    if (k == 4 || k == 5 || k == 10) f.contacts = {{13.5 + t, 4.0 - 0.45 * t}};
+    a.render_into(f, x);
+    const Image y = b.render(f);
+    ASSERT_EQ(x.pixels.size(), y.pixels.size());
+    EXPECT_TRUE(x.pixels == y.pixels) << "frame " << k;
+  }
+}
+
 // The follow view: the static layers move with the camera while the robot moves, and
 // are kept while it waits (frames 3 to 6); the inset map and the read-back of only the
 // changed tiles (into an image reused from frame to frame) give the same pixels too.
