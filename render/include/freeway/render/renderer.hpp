@@ -69,8 +69,9 @@ struct RenderOptions {
   double clearance_reference = 0.5;  ///< clearance (m) at which the witness turns green
   double trace_seconds = 3.0;        ///< s ahead that a moving obstacle's trace shows
   /// Keep the pixels of the layers that rarely change (world, C-obstacles, obstacles,
-  /// roadmap, alternatives, path, names) and redraw only the rest while their geometry
-  /// stays identical to the previous frame's. The image is the same either way.
+  /// roadmap, alternatives, path, names, the whole view's scale bar, the legend) and redraw
+  /// only the rest while their geometry stays identical to the previous frame's. The image
+  /// is the same either way.
   bool cache_static = true;
   /// OpenGL backend: "osmesa", "egl", or "" for the environment variable FREEWAY_GL when
   /// set, else OSMesa where it is built and works, else EGL.
