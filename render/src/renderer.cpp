@@ -64,9 +64,13 @@ struct Renderer::Impl {
   // from the cache and resolved; everywhere else the frame equals the static layers.
   static constexpr int kTile = 32;
   int tiles_x = 0, tiles_y = 0;
-  std::vector<char> dirty_prev, dirty_cur, dirty_both;
-  std::vector<Vertex> cached_vertices;
-  std::vector<DrawCmd> cached_commands;
+  std::vector<char> dirty_prev, dirty_cur, dirty_both, done;
+  // The static top (the legend, Canvas::begin_static_top) is drawn over the dynamic
+  // layers: while it stays the same and they stay off its tiles, the frame there is
+  // the cache's static layers plus the top, so those tiles are left alone.
+  std::vector<char> top_prev, top_cur, restore;
+  std::vector<Vertex> cached_vertices, cached_top_vertices;
+  std::vector<DrawCmd> cached_commands, cached_top_commands;  // the top's first counted from its start
   Rgba cached_background{};
   GLuint program = 0, vao = 0, vbo = 0;
   GLint u_size = -1;
@@ -200,15 +204,16 @@ struct Renderer::Impl {
     }
   }
 
-  /// Marks in dirty_cur the tiles that every primitive of commands [from, end) may
-  /// touch: those its bounding box meets (padded for anti-aliasing) that no edge of the
-  /// primitive separates from it, so a long thin line marks only the tiles along it.
-  void mark_dynamic(const Canvas& c, std::size_t from) {
-    std::fill(dirty_cur.begin(), dirty_cur.end(), 0);
+  /// Marks in `tiles` (cleared first) the tiles that every primitive of commands
+  /// [from, to) may touch: those its bounding box meets (padded for anti-aliasing) that no
+  /// edge of the primitive separates from it, so a long thin line marks only the tiles
+  /// along it.
+  void mark_tiles(const Canvas& c, std::size_t from, std::size_t to, std::vector<char>& tiles) {
+    std::fill(tiles.begin(), tiles.end(), 0);
     constexpr double pad = 2.0;
     const auto& v = c.vertices();
     Vec2 p[3];
-    for (std::size_t i = from; i < c.commands().size(); ++i) {
+    for (std::size_t i = from; i < to; ++i) {
       const DrawCmd& cmd = c.commands()[i];
       const std::size_t n = cmd.lines ? 2 : 3;
       for (std::size_t k = cmd.first; k + n <= cmd.first + cmd.count; k += n) {
@@ -228,7 +233,7 @@ struct Renderer::Impl {
         const bool small = tx1 - tx0 <= 1 && ty1 - ty0 <= 1;
         for (int ty = ty0; ty <= ty1; ++ty) {
           for (int tx = tx0; tx <= tx1; ++tx) {
-            char& d = dirty_cur[std::size_t(ty) * tiles_x + tx];
+            char& d = tiles[std::size_t(ty) * tiles_x + tx];
             if (d) continue;
             if (small ||
                 touches(p, n, tx * kTile - pad, ty * kTile - pad, (tx + 1) * kTile + pad, (ty + 1) * kTile + pad)) {
@@ -266,12 +271,18 @@ struct Renderer::Impl {
     return true;
   }
 
-  /// Copies (or resolves) the marked tiles from one framebuffer to another: runs of
-  /// marked tiles along a row, merged with the rows below while they match.
-  void copy_tiles(GLuint from, GLuint to, const std::vector<char>& tiles) {
-    gl.glBindFramebuffer(GL_READ_FRAMEBUFFER, from);
-    gl.glBindFramebuffer(GL_DRAW_FRAMEBUFFER, to);
-    std::vector<char> done(tiles.size(), 0);
+  /// A rectangle of whole tiles in pixels, rows top to bottom: [x0, x1) x [top, bottom).
+  struct TileRect {
+    int x0, x1, top, bottom;
+  };
+
+  std::vector<TileRect> rects;
+
+  /// The marked tiles as rectangles: runs of marked tiles along a row, merged with the
+  /// rows below while they match; clipped to the image.
+  std::vector<TileRect>& tile_rects(const std::vector<char>& tiles) {
+    rects.clear();
+    done.assign(tiles.size(), 0);
     for (int ty = 0; ty < tiles_y; ++ty) {
       for (int tx = 0; tx < tiles_x; ++tx) {
         const std::size_t i = std::size_t(ty) * tiles_x + tx;
@@ -289,11 +300,20 @@ struct Renderer::Impl {
         while (ty1 + 1 < tiles_y && row_matches(ty1 + 1)) ++ty1;
         for (int y = ty; y <= ty1; ++y)
           for (int x = tx; x <= tx1; ++x) done[std::size_t(y) * tiles_x + x] = 1;
-        const int x0 = tx * kTile, x1 = std::min(opt.width, (tx1 + 1) * kTile);
-        const int top = ty * kTile, bottom = std::min(opt.height, (ty1 + 1) * kTile);
-        const int gy0 = opt.height - bottom, gy1 = opt.height - top;  // GL rows go up
-        gl.glBlitFramebuffer(x0, gy0, x1, gy1, x0, gy0, x1, gy1, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+        rects.push_back(
+            {tx * kTile, std::min(opt.width, (tx1 + 1) * kTile), ty * kTile, std::min(opt.height, (ty1 + 1) * kTile)});
       }
+    }
+    return rects;
+  }
+
+  /// Copies (or resolves) the marked tiles from one framebuffer to another.
+  void copy_tiles(GLuint from, GLuint to, const std::vector<char>& tiles) {
+    gl.glBindFramebuffer(GL_READ_FRAMEBUFFER, from);
+    gl.glBindFramebuffer(GL_DRAW_FRAMEBUFFER, to);
+    for (const TileRect& r : tile_rects(tiles)) {
+      const int gy0 = opt.height - r.bottom, gy1 = opt.height - r.top;  // GL rows go up
+      gl.glBlitFramebuffer(r.x0, gy0, r.x1, gy1, r.x0, gy0, r.x1, gy1, GL_COLOR_BUFFER_BIT, GL_NEAREST);
     }
   }
 
@@ -333,7 +353,7 @@ struct Renderer::Impl {
     tiles_x = (opt.width + kTile - 1) / kTile;
     tiles_y = (opt.height + kTile - 1) / kTile;
     dirty_prev.assign(std::size_t(tiles_x) * tiles_y, 0);
-    dirty_cur = dirty_both = dirty_prev;
+    dirty_cur = dirty_both = top_prev = top_cur = restore = dirty_prev;
     if (opt.cache_static) {
       gl.glGenFramebuffers(1, &cache_fbo);
       gl.glBindFramebuffer(GL_FRAMEBUFFER, cache_fbo);
@@ -372,6 +392,8 @@ struct Renderer::Impl {
   bool blending = true;
   bool stencil_dirty = true;
   std::vector<std::uint8_t> readback;  // RGBA rows, bottom first
+  std::vector<std::uint8_t> frame;     // the last frame: RGB rows, top to bottom
+  bool frame_valid = false;
 
   /// Replays commands [from, to).
   void run(const Canvas& c, std::size_t from, std::size_t to) {
@@ -411,7 +433,33 @@ struct Renderer::Impl {
     return true;
   }
 
-  void draw(const Canvas& c, Image& out) {
+  /// True when the static top of `c` is the one of the last frame drawn.
+  bool same_top(const Canvas& c) const {
+    const std::size_t v0 = c.top_vertices(), nv = c.vertices().size() - v0;
+    const std::size_t c0 = c.top_commands(), nc = c.commands().size() - c0;
+    if (nv != cached_top_vertices.size() || nc != cached_top_commands.size()) return false;
+    if (nv && std::memcmp(c.vertices().data() + v0, cached_top_vertices.data(), nv * sizeof(Vertex)) != 0) return false;
+    for (std::size_t i = 0; i < nc; ++i) {
+      const DrawCmd& a = c.commands()[c0 + i];
+      const DrawCmd& b = cached_top_commands[i];
+      if (a.pass != b.pass || a.blend != b.blend || a.lines != b.lines || a.first - v0 != b.first || a.count != b.count)
+        return false;
+    }
+    return true;
+  }
+
+  /// Keeps the static top of `c` (what same_top compares with).
+  void keep_top(const Canvas& c) {
+    const std::size_t v0 = c.top_vertices(), c0 = c.top_commands();
+    cached_top_vertices.assign(c.vertices().begin() + std::ptrdiff_t(v0), c.vertices().end());
+    cached_top_commands.assign(c.commands().begin() + std::ptrdiff_t(c0), c.commands().end());
+    for (DrawCmd& cmd : cached_top_commands) cmd.first -= v0;
+  }
+
+  /// Draws `c` and reads the frame into `out`. camera_moves: the static layers move with
+  /// the camera (follow view), so they are kept only once a frame repeats the previous
+  /// frame's (the robot waiting): copying them into the cache costs a full-frame blit.
+  void draw(const Canvas& c, Image& out, bool camera_moves) {
     if (!backend->make_current(opt.width, opt.height)) {
       throw RenderError("cannot make the OpenGL context current: " + backend->error());
     }
@@ -431,20 +479,36 @@ struct Renderer::Impl {
     blending = true;
 
     const std::size_t split = c.static_commands();
-    if (opt.cache_static && cache_valid && same_static(c)) {
+    const bool partial = opt.cache_static && cache_valid && same_static(c);
+    const std::size_t top = c.top_commands(), end = c.commands().size();
+    if (partial) {
       // The target holds the static layers plus last frame's dynamic ones, which lie
-      // within dirty_prev: put the static pixels back there, draw, and resolve only
-      // where something may have changed.
-      mark_dynamic(c, split);
-      for (std::size_t i = 0; i < dirty_both.size(); ++i) {
-        dirty_both[i] = dirty_prev[i] || dirty_cur[i];
+      // within dirty_prev, plus the static top: put the static pixels back there, draw,
+      // and resolve only where something may have changed. The top's tiles are put back
+      // and the top drawn again only when it changed or the dynamic layers meet them.
+      mark_tiles(c, split, top, dirty_cur);
+      const bool top_same = same_top(c);
+      if (top_same) {
+        top_cur = top_prev;
+      } else {
+        mark_tiles(c, top, end, top_cur);
       }
-      copy_tiles(cache_fbo, target, dirty_prev);
+      bool redo_top = !top_same;
+      for (std::size_t i = 0; i < top_cur.size() && !redo_top; ++i) {
+        redo_top = top_cur[i] && (dirty_cur[i] || dirty_prev[i]);
+      }
+      for (std::size_t i = 0; i < restore.size(); ++i) {
+        restore[i] = dirty_prev[i] || (redo_top && (top_prev[i] || top_cur[i]));
+        dirty_both[i] = restore[i] || dirty_cur[i];
+      }
+      copy_tiles(cache_fbo, target, restore);
       gl.glBindFramebuffer(GL_FRAMEBUFFER, target);
-      run(c, split, c.commands().size());
+      run(c, split, redo_top ? end : top);
       set_pass(Pass::color);
       if (samples > 1) copy_tiles(ms_fbo, fbo, dirty_both);  // the MSAA resolve
       std::swap(dirty_prev, dirty_cur);
+      std::swap(top_prev, top_cur);
+      if (!top_same) keep_top(c);
     } else {
       const Rgba bg = c.background();
       gl.glClearColor(bg.r / 255.0f, bg.g / 255.0f, bg.b / 255.0f, 1.0f);
@@ -461,47 +525,64 @@ struct Renderer::Impl {
       stencil_dirty = false;
       run(c, 0, split);
       if (opt.cache_static) {
-        copy(target, cache_fbo);
-        gl.glBindFramebuffer(GL_FRAMEBUFFER, target);
+        // cached_*: the static part of the last frame drawn, in the cache or not.
+        cache_valid = !camera_moves || same_static(c);
+        if (cache_valid) {
+          copy(target, cache_fbo);
+          gl.glBindFramebuffer(GL_FRAMEBUFFER, target);
+          mark_tiles(c, split, top, dirty_prev);
+          mark_tiles(c, top, end, top_prev);
+          keep_top(c);
+        }
         const std::size_t nv = c.static_vertices();
         cached_vertices.assign(v.begin(), v.begin() + nv);
         cached_commands.assign(c.commands().begin(), c.commands().begin() + split);
         cached_background = c.background();
-        cache_valid = true;
-        mark_dynamic(c, split);
-        std::swap(dirty_prev, dirty_cur);
       }
-      run(c, split, c.commands().size());
+      run(c, split, end);
       set_pass(Pass::color);
       if (samples > 1) copy(ms_fbo, fbo);  // the MSAA resolve
     }
     gl.glBindFramebuffer(GL_READ_FRAMEBUFFER, fbo);
     gl.glReadBuffer(GL_COLOR_ATTACHMENT0);
-    out.width = opt.width;
-    out.height = opt.height;
-    out.pixels.resize(std::size_t(opt.width) * opt.height * 3);
     gl.glPixelStorei(GL_PACK_ALIGNMENT, 1);
-    // RGBA matches the framebuffer's format, so the read is a plain copy; dropping alpha
-    // and reversing the rows (glReadPixels returns the bottom row first) is done here in
-    // one pass, which is several times cheaper than letting GL convert to RGB.
-    readback.resize(std::size_t(opt.width) * opt.height * 4);
-    gl.glReadPixels(0, 0, opt.width, opt.height, GL_RGBA, GL_UNSIGNED_BYTE, readback.data());
+    // Only the tiles that may have changed are read back into the last frame's pixels
+    // (the rest of the single-sample target is what it was).
+    if (partial && frame_valid) {
+      for (const TileRect& r : tile_rects(dirty_both)) read_back(r);
+    } else {
+      read_back({0, opt.width, 0, opt.height});
+    }
     if (GLenum err = gl.glGetError(); err != GL_NO_ERROR) {
       cache_valid = false;
+      frame_valid = false;
       stencil_dirty = true;
       throw RenderError("OpenGL error " + std::to_string(err) + " while rendering");
     }
-    const std::size_t w = std::size_t(opt.width);
-    for (int y = 0; y < opt.height; ++y) {
-      const std::uint8_t* src = readback.data() + std::size_t(opt.height - 1 - y) * w * 4;
-      std::uint8_t* dst = out.pixels.data() + std::size_t(y) * w * 3;
-      const bool last_row = y + 1 == opt.height;
+    frame_valid = true;
+    out.width = opt.width;
+    out.height = opt.height;
+    out.pixels = frame;
+  }
+
+  /// Reads the rectangle r of the single-sample target into `frame` (RGB rows top to bottom).
+  void read_back(const TileRect& r) {
+    const std::size_t w = std::size_t(r.x1 - r.x0), h = std::size_t(r.bottom - r.top);
+    if (w == 0 || h == 0) return;
+    frame.resize(std::size_t(opt.width) * opt.height * 3);
+    // RGBA matches the framebuffer's format, so the read is a plain copy; dropping alpha
+    // and reversing the rows (glReadPixels returns the bottom row first) is done here in
+    // one pass, which is several times cheaper than letting GL convert to RGB.
+    readback.resize(w * h * 4);
+    gl.glReadPixels(r.x0, opt.height - r.bottom, GLsizei(w), GLsizei(h), GL_RGBA, GL_UNSIGNED_BYTE, readback.data());
+    for (std::size_t y = 0; y < h; ++y) {
+      const std::uint8_t* src = readback.data() + (h - 1 - y) * w * 4;
+      std::uint8_t* dst = frame.data() + ((std::size_t(r.top) + y) * std::size_t(opt.width) + std::size_t(r.x0)) * 3;
       // Four bytes per pixel written three apart: each store's fourth byte is
-      // overwritten by the next pixel (or the next row); the very last pixel is
-      // copied exactly so nothing is written past the image.
-      const std::size_t n = last_row ? w - 1 : w;
-      for (std::size_t x = 0; x < n; ++x) std::memcpy(dst + 3 * x, src + 4 * x, 4);
-      if (last_row) std::memcpy(dst + 3 * (w - 1), src + 4 * (w - 1), 3);
+      // overwritten by the next pixel; the row's last pixel is copied exactly so nothing
+      // is written past the rectangle.
+      for (std::size_t x = 0; x + 1 < w; ++x) std::memcpy(dst + 3 * x, src + 4 * x, 4);
+      std::memcpy(dst + 3 * (w - 1), src + 4 * (w - 1), 3);
     }
   }
 };
@@ -560,7 +641,7 @@ Image Renderer::render(const FrameLayers& layers) {
 void Renderer::render_into(const FrameLayers& layers, Image& out) {
   Canvas& c = impl_->canvas;
   detail::compose(layers, impl_->opt, camera(layers), impl_->outlines_for(layers.scenario), c);
-  impl_->draw(c, out);
+  impl_->draw(c, out, layers.follow && layers.robot_pose);
 }
 
 int Renderer::width() const {
