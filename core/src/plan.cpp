@@ -14,9 +14,10 @@ constexpr std::array<std::pair<PlanStatus, std::string_view>, 5> kStatusNames{{
     {PlanStatus::timeout, "timeout"},
 }};
 
-constexpr std::array<std::pair<Motion, std::string_view>, 2> kMotionNames{{
+constexpr std::array<std::pair<Motion, std::string_view>, 3> kMotionNames{{
     {Motion::translate, "translate"},
     {Motion::rotate, "rotate"},
+    {Motion::translate_rotate, "translate-rotate"},
 }};
 
 }  // namespace
@@ -49,6 +50,17 @@ std::optional<Motion> parse_motion(std::string_view s) {
   return std::nullopt;
 }
 
+std::string motion_names() {
+  std::string out;
+  for (const auto& [value, name] : kMotionNames) {
+    if (!out.empty()) out += ", ";
+    out += '"';
+    out += name;
+    out += '"';
+  }
+  return out;
+}
+
 double path_length(const std::vector<Pose>& waypoints) {
   double total = 0.0;
   for (std::size_t i = 1; i < waypoints.size(); ++i) {
@@ -60,8 +72,12 @@ double path_length(const std::vector<Pose>& waypoints) {
 double motion_cost(const std::vector<Pose>& waypoints, const std::vector<Motion>& motions, double rotation_weight) {
   double total = 0.0;
   for (std::size_t i = 1; i < waypoints.size(); ++i) {
-    if (i - 1 < motions.size() && motions[i - 1] == Motion::rotate) {
+    const Motion m = i - 1 < motions.size() ? motions[i - 1] : Motion::translate;
+    if (m == Motion::rotate) {
       total += rotation_weight * std::abs(wrap_angle(waypoints[i].theta - waypoints[i - 1].theta));
+    } else if (m == Motion::translate_rotate) {
+      total += distance(waypoints[i - 1].position(), waypoints[i].position()) +
+               rotation_weight * std::abs(wrap_angle(waypoints[i].theta - waypoints[i - 1].theta));
     } else {
       total += distance(waypoints[i - 1].position(), waypoints[i].position());
     }

@@ -123,7 +123,7 @@ FrameLayers still_frame(FrameLayers layers, const std::vector<Pose>& trajectory,
   std::vector<double> along(route.size(), 0.0);
   for (std::size_t i = 1; i < route.size(); ++i) {
     along[i] = along[i - 1] + distance(route[i - 1].position(), route[i].position()) +
-               radius * std::abs(route[i].theta - route[i - 1].theta);
+               radius * std::abs(wrap_angle(route[i].theta - route[i - 1].theta));
   }
   layers.ghost_poses.clear();
   if (route.size() >= 2 && ghosts > 0) {
@@ -143,7 +143,10 @@ FrameLayers still_frame(FrameLayers layers, const std::vector<Pose>& trajectory,
         const double t = (s - along[i - 1]) / (along[i] - along[i - 1]);
         const Pose& a = route[i - 1];
         const Pose& b = route[i];
-        layers.ghost_poses.push_back({a.x + t * (b.x - a.x), a.y + t * (b.y - a.y), a.theta + t * (b.theta - a.theta)});
+        // The pose moves as the plan's motions do: position and heading together, by the
+        // shortest signed turn (a translate_rotate step turns while it moves).
+        layers.ghost_poses.push_back(
+            {a.x + t * (b.x - a.x), a.y + t * (b.y - a.y), a.theta + t * wrap_angle(b.theta - a.theta)});
       } else {
         layers.ghost_poses.push_back(route[i]);
       }

@@ -284,7 +284,7 @@ class PlanReader : public detail::JsonIssues {
     const std::size_t segments = plan.waypoints.empty() ? 0 : plan.waypoints.size() - 1;
     if (const json* v = optional(j, "motions")) {
       if (!v->is_array()) {
-        add("/motions", "expected an array of motions (\"translate\" or \"rotate\"), got " + describe(*v));
+        add("/motions", "expected an array of motions (" + motion_names() + "), got " + describe(*v));
       } else {
         for (std::size_t i = 0; i < v->size(); ++i) {
           const std::string p = child("/motions", i);
@@ -292,7 +292,7 @@ class PlanReader : public detail::JsonIssues {
             if (auto m = parse_motion(*s)) {
               plan.motions.push_back(*m);
             } else {
-              add(p, "invalid value " + in_quotes(*s) + "; expected one of \"translate\", \"rotate\"");
+              add(p, "invalid value " + in_quotes(*s) + "; expected one of " + motion_names());
             }
           }
         }

@@ -166,7 +166,8 @@ TEST(PlanIo, StrictErrors) {
   expect_issue(issues, "/status", "did you mean \"found\"?");
   expect_issue(issues, "/length", "must be >= 0, got -3");
   expect_issue(issues, "/waypoints/1/1", "expected a number, got string");
-  expect_issue(issues, "/motions/1", "invalid value \"slide\"; expected one of \"translate\", \"rotate\"");
+  expect_issue(issues, "/motions/1",
+               "invalid value \"slide\"; expected one of \"translate\", \"rotate\", \"translate-rotate\"");
   expect_issue(issues, "/stats/nodes", "expected a non-negative integer, got 3.5");
   expect_issue(issues, "/extra", "unknown key \"extra\"");
   EXPECT_EQ(issues.size(), 6u) << testing::dump(issues);

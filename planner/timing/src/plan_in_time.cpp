@@ -96,7 +96,7 @@ Plan plan_in_time(const Scenario& scenario, const ParamMap& options, const Stati
   const double best_translation = path_length(plan.waypoints);
   double best_turn = 0.0;
   for (std::size_t i = 0; i + 1 < plan.waypoints.size(); ++i)
-    if (plan.motions[i] == Motion::rotate)
+    if (plan.motions[i] != Motion::translate)  // rotate and translate_rotate turn (and are costed for it)
       best_turn += std::abs(wrap_angle(plan.waypoints[i + 1].theta - plan.waypoints[i].theta));
   const double rotation_weight = best_turn > 0 ? (plan.length - best_translation) / best_turn : 0.0;
 

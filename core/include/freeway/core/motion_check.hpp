@@ -26,6 +26,13 @@ namespace freeway {
 /// two sub-poses), so the bound can be lower than the true clearance by more than
 /// `arc_tolerance` (at the piano-mover corner: 0.039 m reported where 0.071 m is true),
 /// and its collision test may report a collision that a finer bound would not.
+/// translate_rotate segments are bounded by the same hulls, refined where needed: an
+/// interval of the segment is halved until its bound is within `arc_tolerance` of the
+/// exact clearance of the robot at a pose sampled on the segment and, unless such a pose
+/// overlaps an obstacle, enters none. Their clearance is a lower bound at most
+/// `arc_tolerance` below the true one (to floating point), and a collision is reported
+/// only where the robot at a sampled pose overlaps an obstacle or the bound of an interval
+/// of 2^-30 of the segment still enters one.
 struct MotionCheck {
   /// No swept region enters the interior of an obstacle piece (exact predicate on the
   /// swept regions as computed); touching is allowed.

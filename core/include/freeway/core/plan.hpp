@@ -19,10 +19,17 @@ enum class PlanStatus { found, no_path, invalid_start, invalid_goal, timeout };
 std::string_view to_string(PlanStatus s);
 std::optional<PlanStatus> parse_plan_status(std::string_view s);
 
-/// How the robot moves from one waypoint to the next.
-enum class Motion { translate, rotate };
+/// How the robot moves from one waypoint to the next: `translate` at a fixed heading,
+/// `rotate` in place, or `translate_rotate` ("translate-rotate") along the straight
+/// segment while turning, position and heading moving together at constant rates (the
+/// heading by the shortest signed turn, |turn| < π). Every motion turns by the shortest
+/// signed angle between its waypoints' headings and moves its position in proportion;
+/// the type says which of the two a planner meant to change.
+enum class Motion { translate, rotate, translate_rotate };
 std::string_view to_string(Motion m);
 std::optional<Motion> parse_motion(std::string_view s);
+/// The motion names, quoted and comma separated (`"translate", "rotate", ...`), for messages.
+std::string motion_names();
 
 struct PlanStats {
   double preprocess_ms = 0.0;  ///< building C-obstacles and roadmap (once per world)
@@ -79,7 +86,8 @@ struct Plan {
 double path_length(const std::vector<Pose>& waypoints);
 
 /// Cost of a motion, metres: the length of its translations plus rotation_weight (metres
-/// per radian) times each rotation's turn, taken the shorter way round as it is executed.
+/// per radian) times each rotation's turn, taken the shorter way round as it is executed;
+/// a translate_rotate step costs both (its length plus rotation_weight times its turn).
 /// Steps beyond `motions` are translations (a plan without motions translates only).
 double motion_cost(const std::vector<Pose>& waypoints, const std::vector<Motion>& motions, double rotation_weight);
 
