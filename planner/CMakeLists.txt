@@ -65,6 +65,7 @@ freeway_planner_module(cso
   cso/src/roadmap_landmarks.cpp
   cso/src/space.cpp
   cso/src/rotation_slices.cpp
+  cso/src/se2_shortcut.cpp
   cso/src/cso_planner.cpp)
 freeway_planner_module(ep ep/src/ep_space.cpp ep/src/ep_query.cpp ep/src/ep_planner.cpp)
 target_link_libraries(freeway_planner_ep PRIVATE PkgConfig::POLYCLIPPING Boost::headers)

@@ -57,8 +57,12 @@ void expect_sound(const fw::Scenario& s, const fw::Plan& p, const std::string& w
     const fw::Pose& b = p.waypoints[i + 1];
     if (p.motions[i] == fw::Motion::translate) {
       EXPECT_EQ(std::remainder(b.theta - a.theta, 2 * M_PI), 0.0) << what << " segment " << i;
-    } else {
+    } else if (p.motions[i] == fw::Motion::rotate) {
       EXPECT_EQ(a.position(), b.position()) << what << " segment " << i;
+      EXPECT_LT(std::abs(std::remainder(b.theta - a.theta, 2 * M_PI)), M_PI) << what << " segment " << i;
+    } else {  // translate_rotate: both move
+      EXPECT_NE(a.position(), b.position()) << what << " segment " << i;
+      EXPECT_NE(std::remainder(b.theta - a.theta, 2 * M_PI), 0.0) << what << " segment " << i;
       EXPECT_LT(std::abs(std::remainder(b.theta - a.theta, 2 * M_PI)), M_PI) << what << " segment " << i;
     }
   }
@@ -82,8 +86,8 @@ double rotation_cost(const fw::Plan& p, double w) {
   for (std::size_t i = 0; i < p.motions.size(); ++i) {
     const fw::Pose& a = p.waypoints[i];
     const fw::Pose& b = p.waypoints[i + 1];
-    L += p.motions[i] == fw::Motion::translate ? fw::distance(a.position(), b.position())
-                                               : w * std::abs(std::remainder(b.theta - a.theta, 2 * M_PI));
+    if (p.motions[i] != fw::Motion::rotate) L += fw::distance(a.position(), b.position());
+    if (p.motions[i] != fw::Motion::translate) L += w * std::abs(std::remainder(b.theta - a.theta, 2 * M_PI));
   }
   return L;
 }
@@ -195,13 +199,26 @@ TEST(Se2, TurningNeverCostsMoreThanTranslatingWhenTheOrientationIsKept) {
 
 TEST(Se2, SearchAlgorithmsGiveSoundPlans) {
   const fw::Scenario s = bundled("piano-mover");
-  const double best = run(s, {{"search", std::string("dijkstra")}}).length;
-  EXPECT_NEAR(run(s, {{"search", std::string("astar")}}).length, best, 1e-9);
+  // The searches' own paths (before the shortcut pass): Dijkstra's and A*'s are the
+  // cheapest over the slices.
+  auto slice_path = [&](const char* alg) {
+    fp::Se2Options o;
+    o.margin = 0.05;  // the scenario's
+    o.search = *fp::parse_search(alg);
+    o.shortcut = false;
+    return fp::plan_se2(s, o);
+  };
+  const double best = slice_path("dijkstra").length;
+  EXPECT_NEAR(slice_path("astar").length, best, 1e-9);
+  EXPECT_NEAR(run(s, {{"search", std::string("dijkstra")}}).length, run(s, {{"search", std::string("astar")}}).length,
+              1e-9);
   for (const char* alg : {"dijkstra", "astar", "bfs", "best-first"}) {
     const fw::Plan p = run(s, {{"search", std::string(alg)}});
     ASSERT_EQ(p.status, fw::PlanStatus::found) << alg;
     EXPECT_EQ(p.search, alg);
-    EXPECT_GE(p.length, best - 1e-9) << alg;
+    const fw::Plan slices = slice_path(alg);
+    EXPECT_GE(slices.length, best - 1e-9) << alg;
+    EXPECT_LE(p.length, slices.length) << alg;
     expect_sound(s, p, alg);
   }
 }

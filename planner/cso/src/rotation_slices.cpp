@@ -28,6 +28,7 @@
 #include "freeway/planner/cspace/space_cache.hpp"
 #include "freeway/planner/cspace/voronoi.hpp"
 #include "rotation_graph.hpp"
+#include "se2_shortcut.hpp"
 
 namespace freeway::planner {
 namespace {
@@ -352,6 +353,10 @@ Plan plan_se2(const Scenario& s, const Se2Options& o, const Se2ExtraPoints& x) {
       for (const Vec2& p : route) poses.push_back({p.x, p.y, s.start.theta});
       plan.alternatives.push_back(std::move(poses));
     }
+  }
+  if (o.shortcut && shortcut_se2(s, o.margin + kRotationSlack, w, plan.waypoints, plan.motions)) {
+    plan.length = motion_cost(plan.waypoints, plan.motions, w);
+    plan.min_clearance = check_motion(s, plan.waypoints, plan.motions).min_clearance;
   }
   return finish(std::move(plan));
 }

@@ -32,6 +32,10 @@
 ///
 /// Consecutive elementary turns of the found path are merged into one rotate motion as
 /// far as check_motion (default arc tolerance) accepts it with clearance >= margin.
+/// Then, when the path turns, a shortcut pass (se2_shortcut.hpp) replaces stretches of
+/// it by translate_rotate motions (straight while turning) where that is cheaper and
+/// check_motion finds them clear by margin + kRotationSlack; a plan that does not turn
+/// is left as it is.
 ///
 /// A point robot does not depend on its orientation: it translates at the start
 /// orientation and turns at the goal. Lengths are metres, angles radians.
@@ -78,13 +82,17 @@ struct Se2Options {
   std::size_t neighbours = 8;
   /// ... and to this many of the nearest roadmap nodes of its slice.
   std::size_t node_neighbours = 4;
+  /// Shorten a turning plan with translate_rotate motions (see plan_se2); false: the
+  /// slice path as found (translations and rotations in place only).
+  bool shortcut = true;
 };
 
 /// Plans in SE(2) as described above. Status invalid_start / invalid_goal when the
 /// robot at the start (goal) pose overlaps an obstacle or its margin, no_path when no
 /// sequence of slice translations and checked rotations joins them. Waypoints carry the
-/// heading; motions are translate (fixed heading) or rotate (fixed position, by the
-/// shortest signed angle between the waypoints' headings, always below π); collinear
+/// heading; motions are translate (fixed heading), rotate (fixed position, by the
+/// shortest signed angle between the waypoints' headings, always below π) or, after the
+/// shortcut pass, translate_rotate (both at once); collinear
 /// translations and same-direction rotations are merged. length = translation + w·
 /// rotation. min_clearance is a lower bound of the clearance along the motion (exact on
 /// translations, check_motion's arc bound on rotations). alternatives: further routes at
