@@ -2,7 +2,9 @@
 // budget each; RRT-Connect and BIT* at 1 s for reference) on the bundled scenarios that
 // need turning: the goal orientation differs from the start's, or translation alone
 // finds no path. One cost for all: translation + w * rotation, w the robot's radius (or
-// the scenario's planner.rotation_weight).
+// the scenario's planner.rotation_weight). `cso-slices` is the cso planner without its
+// shortcut pass (translations and rotations in place only: the baseline, in the same
+// run); `cso` turns while it moves where that is shorter (translate_rotate motions).
 //   ./build/bench/bench_se2                              all (about a minute)
 //   ./build/bench/bench_se2 --benchmark_filter=piano     one scenario
 // Every run is one plan from scratch: the cso planner's process-wide preprocessing cache
@@ -25,6 +27,7 @@
 #include "freeway/core/motion_check.hpp"
 #include "freeway/core/plan.hpp"
 #include "freeway/core/scenario.hpp"
+#include "freeway/planner/cso/rotation_slices.hpp"
 #include "freeway/planner/planner.hpp"
 #include "freeway/scenarios/load.hpp"
 
@@ -39,8 +42,18 @@ struct Method {
   std::string label;    ///< benchmark name part
   std::string planner;  ///< registry name
   fw::ParamMap overrides;
-  bool evict = false;  ///< empty the planner's cache before each run
+  bool evict = false;        ///< empty the planner's cache before each run
+  bool slices_only = false;  ///< cso's SE(2) planner without the shortcut pass (plan_se2 itself)
 };
+
+/// The cso planner's SE(2) request for resolved options, as the cso planner makes it.
+fp::Se2Options se2_options(const fw::ParamMap& o) {
+  fp::Se2Options se2;
+  se2.margin = std::max(0.0, fw::param_number(o, "margin", 0.0));
+  se2.theta_slices = static_cast<std::size_t>(std::max(1.0, fw::param_number(o, "theta_slices", 32.0)));
+  se2.rotation_weight = fw::param_number(o, "rotation_weight", -1.0);
+  return se2;
+}
 
 struct Outcome {
   int runs = 0, found = 0, sound = 0;
@@ -117,7 +130,9 @@ void BM_SE2(benchmark::State& state, std::string scenario, Method method) {
     }
     const auto t0 = std::chrono::steady_clock::now();
     const double cpu0 = process_cpu_ms();
-    const fw::Plan p = info->make()->plan(s, options);
+    fp::Se2Options slices = se2_options(options);
+    slices.shortcut = false;
+    const fw::Plan p = method.slices_only ? fp::plan_se2(s, slices) : info->make()->plan(s, options);
     const double cpu_ms = process_cpu_ms() - cpu0;
     const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     state.PauseTiming();
@@ -148,6 +163,7 @@ std::vector<Method> methods() {
   if (const fp::PlannerInfo* cso = fp::find_planner("cso")) {
     fw::ParamMap o;
     if (declares(*cso, "rotation")) o["rotation"] = true;
+    m.push_back({"cso-slices", "cso", o, true, true});
     m.push_back({"cso", "cso", o, true});
     m.push_back({"cso-warm", "cso", o, false});
   }
@@ -158,27 +174,33 @@ std::vector<Method> methods() {
 }
 
 void print_summary() {
-  std::printf("\nSE(2) target: cso's path no longer than RRT*'s 1 s result, in <= 1/10 of its time\n");
+  std::printf("\nSE(2) target: cso's cost no more than the better of RRT*'s and BIT*'s 1 s results, in <= 100 ms\n");
   for (const auto& [scenario, by_method] : outcomes()) {
-    const auto cso = by_method.find("cso");
-    const auto rrt = by_method.find("ompl-rrtstar");
-    if (cso == by_method.end() || rrt == by_method.end()) continue;
-    const Outcome& c = cso->second;
-    const Outcome& r = rrt->second;
-    if (c.found < c.runs) {
-      std::printf("  %-16s cso %s (%s): target not met\n", scenario.c_str(), c.last_status.c_str(),
-                  c.last_message.c_str());
+    auto get = [&](const char* label) {
+      const auto it = by_method.find(label);
+      return it == by_method.end() ? nullptr : &it->second;
+    };
+    const Outcome* c = get("cso");
+    const Outcome* base = get("cso-slices");
+    const Outcome* rrt = get("ompl-rrtstar");
+    const Outcome* bit = get("ompl-bitstar");
+    if (!c || !rrt || !bit) continue;
+    if (c->found < c->runs) {
+      std::printf("  %-16s cso %s (%s): target not met\n", scenario.c_str(), c->last_status.c_str(),
+                  c->last_message.c_str());
       continue;
     }
-    const bool shorter = r.found == 0 || c.mean_length() <= r.mean_length() + 1e-9;
-    const bool faster = c.mean_ms() <= r.mean_ms() / 10.0;
+    double best = INFINITY;
+    if (rrt->found) best = std::min(best, rrt->mean_length());
+    if (bit->found) best = std::min(best, bit->mean_length());
+    const bool cheaper = c->mean_length() <= best + 1e-9;
+    const bool fast = c->mean_ms() <= 100.0;
     std::printf(
-        "  %-16s length %.4f vs %.4f m (%+.2f %%), time %.2f vs %.1f ms (%.4f of RRT*'s; CPU %.2f vs %.1f "
-        "ms, %.4f): %s\n",
-        scenario.c_str(), c.mean_length(), r.mean_length(),
-        100.0 * (c.mean_length() - r.mean_length()) / r.mean_length(), c.mean_ms(), r.mean_ms(),
-        c.mean_ms() / r.mean_ms(), c.mean_cpu_ms(), r.mean_cpu_ms(), c.mean_cpu_ms() / r.mean_cpu_ms(),
-        shorter && faster ? "met" : "not met");
+        "  %-16s cso %.4f (slices only %.4f) vs RRT* %.4f, BIT* %.4f: %+.4f m; time %.1f ms (CPU %.1f), slices "
+        "only %.1f ms: %s\n",
+        scenario.c_str(), c->mean_length(), base ? base->mean_length() : NAN, rrt->mean_length(), bit->mean_length(),
+        c->mean_length() - best, c->mean_ms(), c->mean_cpu_ms(), base ? base->mean_ms() : NAN,
+        cheaper && fast ? "met" : "not met");
   }
 }
 
