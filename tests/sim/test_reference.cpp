@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <vector>
@@ -108,4 +109,30 @@ TEST(TimedReference, RejectsTimesThatAreNotASchedule) {
   EXPECT_THROW(Reference(w, m, {0, 0}, l, 0.0), std::invalid_argument);
   EXPECT_THROW(Reference(w, m, {0, std::nan("")}, l, 0.0), std::invalid_argument);
   EXPECT_NO_THROW(Reference({{0, 0, 0}, {0, 0, 0}}, m, {0, 0}, l, 0.0));
+}
+
+TEST(Reference, TranslateRotateMovesAndTurnsTogetherWithinBothLimits) {
+  // 2 m and a quarter turn at once: the distance's profile is the longer (limits 1 m/s,
+  // 2 m/s^2, 1 rad/s, 2 rad/s^2), so the turn follows it in proportion.
+  const Reference ref({{0, 0, 0}, {2, 0, 0.5 * M_PI}}, {Motion::translate_rotate}, {1.0, 2.0, 1.0, 2.0}, 0.0);
+  ASSERT_EQ(ref.segments().size(), 1u);
+  EXPECT_EQ(ref.segments()[0].motion, Motion::translate_rotate);
+  EXPECT_FALSE(ref.segments()[0].turn_profile);
+  const double T = ref.duration();
+  EXPECT_NEAR(T, std::max(Trapezoid::make(2, 1, 2).duration(), Trapezoid::make(0.5 * M_PI, 1, 2).duration()), 1e-12);
+  const Pose mid = ref.pose_at(0.5 * T);
+  EXPECT_NEAR(mid.x, 1.0, 1e-12);
+  EXPECT_NEAR(mid.y, 0.0, 1e-12);
+  EXPECT_NEAR(mid.theta, 0.25 * M_PI, 1e-12);
+  // Neither rate exceeds its limit anywhere.
+  for (int k = 0; k < 100; ++k) {
+    const double t = T * k / 100.0, dt = T / 1000.0;
+    const Pose a = ref.pose_at(t), b = ref.pose_at(t + dt);
+    EXPECT_LE(distance(a.position(), b.position()) / dt, 1.0 + 1e-9);
+    EXPECT_LE(std::abs(b.theta - a.theta) / dt, 1.0 + 1e-9);
+  }
+  // A turn longer than the distance sets the pace instead.
+  const Reference turning({{0, 0, 0}, {0.1, 0, 3.0}}, {Motion::translate_rotate}, {1.0, 2.0, 1.0, 2.0}, 0.0);
+  EXPECT_TRUE(turning.segments()[0].turn_profile);
+  EXPECT_NEAR(turning.duration(), Trapezoid::make(3.0, 1, 2).duration(), 1e-12);
 }

@@ -18,7 +18,7 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 /// check_motion() calls one shortcut pass may spend (rejected candidates included).
 constexpr int kMaxChecks = 400;
 /// Samples a shortcut spans at most.
-constexpr std::size_t kMaxSpan = 64;
+constexpr std::size_t kMaxSpan = 24;
 /// Shortcuts taken at most (each restarts the pass on the new path).
 constexpr int kMaxRounds = 40;
 /// Robot radii between samples along a translation.
