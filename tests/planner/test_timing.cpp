@@ -437,3 +437,33 @@ TEST(Timing, NodeBudgetEndsInTimeout) {
     }
   }
 }
+
+// A translate_rotate path is timed as it is executed: its motions keep their type, and
+// between timed waypoints neither the speed nor the turn rate exceeds its limit.
+TEST(Timing, TranslateRotateKeepsBothRateLimits) {
+  const fw::Scenario s = corridor(0.1, {sliding_door()});
+  const fw::Pose mid{0.5 * (s.start.x + s.goal.x), 0.5 * (s.start.y + s.goal.y), s.start.theta + 0.3};
+  const std::vector<fw::Pose> path{s.start, mid, s.goal};
+  const std::vector<fw::Motion> motions{fw::Motion::translate_rotate, fw::Motion::translate_rotate};
+  fp::TimingOptions o;
+  o.limits = fw::motion_limits(s.sim, s.robot);
+  const fp::TimingResult r = fp::time_path(s, path, motions, o);
+  ASSERT_EQ(r.status, fw::PlanStatus::found) << r.message;
+  const fp::TimedPath& t = r.path;
+  ASSERT_EQ(t.times.size(), t.waypoints.size());
+  ASSERT_EQ(t.motions.size() + 1, t.waypoints.size());
+  bool combined = false;
+  for (std::size_t i = 0; i + 1 < t.waypoints.size(); ++i) {
+    combined = combined || t.motions[i] == fw::Motion::translate_rotate;
+    const double dt = t.times[i + 1] - t.times[i];
+    const fw::Pose& a = t.waypoints[i];
+    const fw::Pose& b = t.waypoints[i + 1];
+    if (dt <= 0.0) {
+      EXPECT_EQ(a, b) << i;
+      continue;
+    }
+    EXPECT_LE(fw::distance(a.position(), b.position()) / dt, o.limits.max_speed * (1 + 1e-9)) << i;
+    EXPECT_LE(std::abs(fw::wrap_angle(b.theta - a.theta)) / dt, o.limits.max_turn_rate * (1 + 1e-9)) << i;
+  }
+  EXPECT_TRUE(combined);
+}
