@@ -104,6 +104,10 @@ def plan(request):
     if len(robot) >= 3 and not is_convex(robot):
         raise SystemExit("visibility.py: the robot of %s is not convex; this planner needs a convex robot"
                          % scenario["name"])
+    # The robot translates at the start heading.
+    if float(start[2]) != 0.0:
+        c, s = math.cos(float(start[2])), math.sin(float(start[2]))
+        robot = [(x * c - y * s, x * s + y * c) for x, y in robot]
     grow = [(-x, -y) for x, y in robot]
     if margin > 0:
         k = 32
