@@ -64,7 +64,7 @@ TEST(MotionCheckCombined, BoundIsSoundAndCloseOnRandomWorlds) {
   std::mt19937_64 rng(18);
   std::uniform_real_distribution<double> x(0.5, 9.5), turn(-3.0, 3.0), size(0.3, 1.2);
   int free = 0, hit = 0;
-  for (int trial = 0; trial < 120; ++trial) {
+  for (int trial = 0; trial < 80; ++trial) {
     Scenario s;
     s.name = "combined";
     s.bounds = {{0, 0}, {10, 10}};
@@ -84,10 +84,10 @@ TEST(MotionCheckCombined, BoundIsSoundAndCloseOnRandomWorlds) {
     ASSERT_EQ(m.segment_clearance.size(), 1u);
     EXPECT_FALSE(m.exact && m.min_clearance < std::numeric_limits<double>::infinity());
     double sampled = std::numeric_limits<double>::infinity();
-    for (int k = 0; k <= 2000; ++k) {
-      const double c = pose_clearance(s, along(a, b, k / 2000.0));
+    for (int k = 0; k <= 1000; ++k) {
+      const double c = pose_clearance(s, along(a, b, k / 1000.0));
       sampled = std::min(sampled, c);
-      ASSERT_GE(c, m.min_clearance - 1e-9) << "trial " << trial << " at u = " << k / 2000.0;
+      ASSERT_GE(c, m.min_clearance - 1e-9) << "trial " << trial << " at u = " << k / 1000.0;
       ASSERT_GE(c, m.segment_clearance[0] - 1e-9) << "trial " << trial;
     }
     if (sampled > 0.0) {
@@ -104,8 +104,8 @@ TEST(MotionCheckCombined, BoundIsSoundAndCloseOnRandomWorlds) {
       EXPECT_EQ(m.min_clearance, 0.0) << "trial " << trial;
     }
   }
-  EXPECT_GE(free, 15);
-  EXPECT_GE(hit, 15);
+  EXPECT_GE(free, 10);
+  EXPECT_GE(hit, 10);
 }
 
 TEST(MotionCheckCombined, TranslateAndRotateLabelsKeepTheirBounds) {

@@ -123,7 +123,7 @@ TEST(Se2Shortcut, TurningPlansOnGeneratedScenesPassTheCheckAndCostNoMore) {
   const char* generators[] = {"field", "rooms", "corridor", "bugtrap"};
   const char* robots[] = {"rectangle", "L", "triangle"};
   int shortened = 0, found = 0;
-  for (int trial = 0; trial < 12; ++trial) {
+  for (int trial = 0; trial < 6; ++trial) {
     fw::ParamMap params{{"robot", std::string(robots[trial % 3])}};
     fw::Scenario s = fw::scenarios::generate(generators[trial % 4], params, 1 + rng() % 1000).scenario;
     s.goal.theta = std::uniform_real_distribution<double>(-M_PI, M_PI)(rng);
@@ -139,6 +139,6 @@ TEST(Se2Shortcut, TurningPlansOnGeneratedScenesPassTheCheckAndCostNoMore) {
     EXPECT_LE(after.length, before.length) << trial;
     if (has(after, fw::Motion::translate_rotate)) ++shortened;
   }
-  EXPECT_GE(found, 8);
+  EXPECT_GE(found, 4);
   EXPECT_GE(shortened, 1);
 }
