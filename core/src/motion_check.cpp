@@ -144,6 +144,11 @@ MotionCheck check_motion(const Scenario& s, const std::vector<Pose>& waypoints, 
   // floating point, and to a depth of kMaxDepth halvings).
   auto combined_segment = [&](std::size_t i, const Pose& from, const Pose& to, int n) {
     constexpr int kMaxDepth = 30;
+    // Intervals measured at most per segment: past that the rest are kept as they are
+    // (still lower bounds), so that a tiny arc_tolerance on a motion that keeps one
+    // clearance all along cannot take forever.
+    constexpr std::size_t kMaxIntervals = std::size_t{1} << 12;
+    std::size_t measured = 0;
     const Vec2 d = to.position() - from.position();
     const double turn = to.theta - from.theta;
     auto pose_at = [&](double u) {
@@ -173,7 +178,7 @@ MotionCheck check_motion(const Scenario& s, const std::vector<Pose>& waypoints, 
       const auto [pb, tb] = pose_at(iv.u1);
       const SweepBound b = sweep_bound(pieces, targets, pa, pb, ta, tb, pts);
       const bool conclusive = b.distance >= upper - arc_tolerance && !(b.enters && upper > 0.0);
-      if (!conclusive && iv.depth < kMaxDepth) {
+      if (!conclusive && iv.depth < kMaxDepth && ++measured < kMaxIntervals) {
         const double um = 0.5 * (iv.u0 + iv.u1);
         upper = std::min(upper, exact_at(um));
         stack.push_back({um, iv.u1, iv.depth + 1});

@@ -124,3 +124,22 @@ TEST(MotionCheckCombined, TranslateAndRotateLabelsKeepTheirBounds) {
   EXPECT_GE(refined.min_clearance, fixed.min_clearance - 1e-12);
   EXPECT_FALSE(refined.exact);
 }
+
+TEST(MotionCheckCombined, FineToleranceAlongAWallEndsWithALowerBound) {
+  // A 16-gon sliding along a wall while it turns keeps nearly one clearance all along: a
+  // 1e-6 tolerance would halve it nearly everywhere; the interval budget stops that, the
+  // bound still sound.
+  Scenario s;
+  s.name = "combined";
+  s.bounds = {{0, 0}, {10, 10}};
+  for (int k = 0; k < 16; ++k) {
+    s.robot.polygon.vertices.push_back(0.5 * Vec2{std::cos(2 * M_PI * k / 16), std::sin(2 * M_PI * k / 16)});
+  }
+  s.obstacles.push_back({"wall", rectangle(0.5, 0, 9, 0.4), {}});
+  finalize(s);
+  const std::vector<Pose> w{{1, 1, 0.0}, {9, 1, 3.0}};
+  const MotionCheck m = check_motion(s, w, {Motion::translate_rotate}, 1e-6);
+  EXPECT_TRUE(m.collision_free);
+  EXPECT_LE(m.min_clearance, pose_clearance(s, w[0]) + 1e-12);
+  EXPECT_GE(m.min_clearance, 0.1 - 0.01);
+}

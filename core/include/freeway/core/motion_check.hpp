@@ -32,7 +32,8 @@ namespace freeway {
 /// overlaps an obstacle, enters none. Their clearance is a lower bound at most
 /// `arc_tolerance` below the true one (to floating point), and a collision is reported
 /// only where the robot at a sampled pose overlaps an obstacle or the bound of an interval
-/// of 2^-30 of the segment still enters one.
+/// of 2^-30 of the segment still enters one. At most 2^12 intervals are halved per
+/// segment; past that the bound stays a lower bound but may be looser than that.
 struct MotionCheck {
   /// No swept region enters the interior of an obstacle piece (exact predicate on the
   /// swept regions as computed); touching is allowed.
