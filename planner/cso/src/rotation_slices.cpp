@@ -100,9 +100,13 @@ void merge_rotations(const Scenario& s, double margin, std::vector<Pose>& wps, s
   motions = std::move(om);
 }
 
-/// Clearance lower bound: exact on translations, check_motion's bound on rotations.
+/// Clearance lower bound: exact on translations, check_motion's bound on rotations (and
+/// check_motion's on the whole plan when it translates and rotates together somewhere, as
+/// the shortcut pass measures it).
 std::optional<double> motion_clearance(const Scenario& s, const std::vector<Pose>& wps,
                                        const std::vector<Motion>& motions) {
+  if (std::find(motions.begin(), motions.end(), Motion::translate_rotate) != motions.end())
+    return check_motion(s, wps, motions).min_clearance;
   std::optional<double> c = path_clearance(s, wps);
   if (std::find(motions.begin(), motions.end(), Motion::rotate) == motions.end()) return c;
   const MotionCheck mc = check_motion(s, wps, motions);
