@@ -45,12 +45,11 @@ std::string write_sweep(const fs::path& dir) {
   return path.string();
 }
 
-void BM_Sweep1000(benchmark::State& state) {
+/// Runs `sweep` (on 2 workers, isolated or in-process as the benchmark's argument says)
+/// once per iteration into dir/out; counters: runs, passed and runs_per_s. Removes dir.
+void time_sweep(benchmark::State& state, const fs::path& dir, const std::string& sweep) {
   const bool isolate = state.range(0) != 0;
-  const fs::path dir = fs::temp_directory_path() / ("freeway-bench-sweep-" + std::to_string(::getpid()));
-  fs::create_directories(dir);
-  const std::string sweep = write_sweep(dir);
-  std::size_t runs = 0;
+  std::size_t runs = 0, passed = 0;
   for (auto _ : state) {
     const fs::path out = dir / "out";
     state.PauseTiming();
@@ -66,11 +65,20 @@ void BM_Sweep1000(benchmark::State& state) {
     const int code = freeway::harness::sweep(cmd, o, e);
     if (code > 1) state.SkipWithError(e.str().c_str());
     std::ostringstream ignored;
-    runs += freeway::harness::read_results(out.string(), ignored).size();
+    const auto records = freeway::harness::read_results(out.string(), ignored);
+    runs += records.size();
+    for (const auto& r : records) passed += r.passed();
   }
   state.counters["runs"] = static_cast<double>(runs) / static_cast<double>(state.iterations());
+  state.counters["passed"] = static_cast<double>(passed) / static_cast<double>(state.iterations());
   state.counters["runs_per_s"] = benchmark::Counter(static_cast<double>(runs), benchmark::Counter::kIsRate);
   fs::remove_all(dir);
+}
+
+void BM_Sweep1000(benchmark::State& state) {
+  const fs::path dir = fs::temp_directory_path() / ("freeway-bench-sweep-" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  time_sweep(state, dir, write_sweep(dir));
 }
 
 fs::path movingai_dir() {
@@ -116,39 +124,13 @@ std::string write_map_sweep(const fs::path& dir) {
 }
 
 void BM_MapSweep(benchmark::State& state) {
-  const bool isolate = state.range(0) != 0;
   if (!fs::exists(movingai_dir() / "AR0011SR.map")) {
     state.SkipWithError(("MovingAI data not found in " + movingai_dir().string()).c_str());
     return;
   }
   const fs::path dir = fs::temp_directory_path() / ("freeway-bench-maps-" + std::to_string(::getpid()));
   fs::create_directories(dir);
-  const std::string sweep = write_map_sweep(dir);
-  std::size_t runs = 0;
-  std::size_t passed = 0;
-  for (auto _ : state) {
-    const fs::path out = dir / "out";
-    state.PauseTiming();
-    fs::remove_all(out);
-    state.ResumeTiming();
-    freeway::harness::SweepCommand cmd;
-    cmd.sweep_path = sweep;
-    cmd.out_dir = out.string();
-    cmd.jobs = 2;
-    cmd.isolate = isolate;
-    cmd.progress = freeway::harness::SweepCommand::Progress::none;
-    std::ostringstream o, e;
-    const int code = freeway::harness::sweep(cmd, o, e);
-    if (code > 1) state.SkipWithError(e.str().c_str());
-    std::ostringstream ignored;
-    const auto records = freeway::harness::read_results(out.string(), ignored);
-    runs += records.size();
-    for (const auto& r : records) passed += r.passed();
-  }
-  state.counters["runs"] = static_cast<double>(runs) / static_cast<double>(state.iterations());
-  state.counters["passed"] = static_cast<double>(passed) / static_cast<double>(state.iterations());
-  state.counters["runs_per_s"] = benchmark::Counter(static_cast<double>(runs), benchmark::Counter::kIsRate);
-  fs::remove_all(dir);
+  time_sweep(state, dir, write_map_sweep(dir));
 }
 
 }  // namespace

@@ -406,17 +406,24 @@ class Se2Graph {
     ++added_edges_;
   }
 
-  /// Joins the rotation points of slice s that are free there and can rotate to a
-  /// neighbouring slice (and the start and goal in their own slices) to the roadmap and
-  /// to each other.
-  void ensure(std::size_t s) const {
-    if (ready_[s]) return;
+  /// The first time slice s is reached: its region (if not built yet) and roadmap. False
+  /// when it was reached before.
+  bool reach(std::size_t s) const {
+    if (ready_[s]) return false;
     ready_[s] = 1;
     if (!slices_[s]) slices_[s] = make_slice_(s);
     roadmaps_[s] = roadmap_of(*slices_[s], roadmap_ms_);
     if (roadmaps_[s]->node_count() > reserved_[s]) {
       throw std::logic_error("SE(2) planner: a roadmap has more nodes than its slice reserved ids");
     }
+    return true;
+  }
+
+  /// Joins the rotation points of slice s that are free there and can rotate to a
+  /// neighbouring slice (and the start and goal in their own slices) to the roadmap and
+  /// to each other.
+  void ensure(std::size_t s) const {
+    if (!reach(s)) return;
     const VisibilityRoadmap& roadmap = *roadmaps_[s];
     const CObstacleRegion& region = slices_[s]->region;
     const std::size_t S = slices_.size();
@@ -492,13 +499,7 @@ class Se2Graph {
   /// The roadmap of slice s, its free test, every point's nearest roadmap nodes and the
   /// start's and goal's tangent connections.
   void prepare(std::size_t s) const {
-    if (ready_[s]) return;
-    ready_[s] = 1;
-    if (!slices_[s]) slices_[s] = make_slice_(s);
-    roadmaps_[s] = roadmap_of(*slices_[s], roadmap_ms_);
-    if (roadmaps_[s]->node_count() > reserved_[s]) {
-      throw std::logic_error("SE(2) planner: a roadmap has more nodes than its slice reserved ids");
-    }
+    if (!reach(s)) return;
     LazySlice& L = lazy_slices_[s];
     L.active.assign(points_.size(), -1);
     const AdjacencyGraph& rg = roadmaps_[s]->graph();
