@@ -175,7 +175,9 @@ std::vector<Method> methods() {
 
 void print_summary() {
   std::printf("\nSE(2) target: cso's cost no more than the better of RRT*'s and BIT*'s 1 s results, in <= 100 ms\n");
-  for (const auto& [scenario, by_method] : outcomes()) {
+  for (const auto& entry : outcomes()) {  // not a structured binding: clang 15 cannot capture one
+    const std::string& scenario = entry.first;
+    const auto& by_method = entry.second;
     auto get = [&](const char* label) {
       const auto it = by_method.find(label);
       return it == by_method.end() ? nullptr : &it->second;

@@ -149,7 +149,9 @@ int main(int argc, char** argv) {
   benchmark::Shutdown();
   std::printf("\n%-18s %14s %14s %14s %10s %10s\n", "case", "rotation-off", "window", "whole-world", "on/off",
               "cpu on/off");
-  for (const auto& [name, m] : mean_ms()) {
+  for (const auto& entry : mean_ms()) {  // not a structured binding: clang 15 cannot capture one
+    const std::string& name = entry.first;
+    const auto& m = entry.second;
     auto get = [&](const char* k) { return m.count(k) ? m.at(k) : NAN; };
     std::printf("%-18s %11.1f ms %11.1f ms %11.1f ms %9.2fx %9.2fx\n", name.c_str(), get("rotation-off"), get("window"),
                 get("whole-world"), get("window") / get("rotation-off"), get("window cpu") / get("rotation-off cpu"));

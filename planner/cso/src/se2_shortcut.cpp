@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
-#include <limits>
 #include <tuple>
 #include <vector>
 
@@ -14,7 +13,6 @@
 namespace freeway::planner {
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
 /// check_motion() calls one shortcut pass may spend (rejected candidates included).
 constexpr int kMaxChecks = 400;
 /// Samples a shortcut spans at most.
