@@ -17,7 +17,6 @@
 #include <cstdlib>
 #include <ctime>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <sstream>
 #include <string>
@@ -28,6 +27,7 @@
 #include "freeway/planner/cso/testing/baselines.hpp"
 #include "freeway/planner/planner.hpp"
 #include "freeway/scenarios/load.hpp"
+#include "freeway/scenarios/movingai.hpp"
 
 namespace fw = freeway;
 namespace fp = freeway::planner;
@@ -53,17 +53,12 @@ const Case kCases[] = {
 /// AR0011SR between the cell centres of .scen line 101.
 fw::Scenario map_case(const Case& c) {
   const std::filesystem::path map = movingai_dir() / "AR0011SR.map";
-  std::ifstream scen(map.string() + ".scen");
-  if (!scen) {
+  if (!std::filesystem::exists(map.string() + ".scen")) {
     std::fprintf(stderr, "MovingAI data not found in %s (set FREEWAY_MOVINGAI_DIR)\n", movingai_dir().c_str());
     std::exit(2);
   }
-  std::string text;
-  for (int i = 0; i <= 101 && std::getline(scen, text);) ++i;
-  std::istringstream row(text);
-  std::string bucket, name;
-  double w, h, sx, sy, gx, gy;
-  row >> bucket >> name >> w >> h >> sx >> sy >> gx >> gy;
+  const fw::scenarios::MovingAIQuery q = fw::scenarios::read_movingai_scen(map.string() + ".scen").at(100);
+  const double sx = q.sx, sy = q.sy, gx = q.gx, gy = q.gy;
   std::ostringstream json;
   json.precision(17);
   json << R"({"format": "freeway/scenario@1", "name": "ar0011sr-)" << c.name << R"(", "bounds": [0, 0, 256, 256],)"

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "freeway/harness/sweep.hpp"
+#include "freeway/scenarios/movingai.hpp"
 
 namespace {
 
@@ -94,16 +95,10 @@ std::string write_map_sweep(const fs::path& dir) {
   bool first = true;
   for (const char* map : {"arena", "AR0011SR", "16room_000"}) {
     const fs::path file = movingai_dir() / (std::string(map) + ".map");
-    std::ifstream scen(file.string() + ".scen");
-    std::vector<std::string> lines;
-    std::string line;
-    std::getline(scen, line);  // version
-    while (std::getline(scen, line)) lines.push_back(line);
-    for (int q = 0; q < 10 && !lines.empty(); ++q) {
-      std::istringstream row(lines[(lines.size() * (2 * q + 1)) / 20]);
-      std::string bucket, name;
-      double w, h, sx, sy, gx, gy;
-      row >> bucket >> name >> w >> h >> sx >> sy >> gx >> gy;
+    const auto queries = freeway::scenarios::read_movingai_scen(file.string() + ".scen");
+    for (int q = 0; q < 10 && !queries.empty(); ++q) {
+      const freeway::scenarios::MovingAIQuery& m = queries[(queries.size() * (2 * q + 1)) / 20];
+      const double w = m.map_width, h = m.map_height, sx = m.sx, sy = m.sy, gx = m.gx, gy = m.gy;
       const std::string id = std::string(map) + "-" + std::to_string(q);
       std::ofstream(dir / (id + ".json"))
           << R"({"format": "freeway/scenario@1", "name": ")" << id << R"(", "bounds": [0, 0, )" << w * 0.5 << ", "

@@ -9,7 +9,6 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <random>
 #include <sstream>
 #include <string>
@@ -24,6 +23,7 @@
 #include "freeway/planner/planner.hpp"
 #include "freeway/scenarios/generators.hpp"
 #include "freeway/scenarios/load.hpp"
+#include "freeway/scenarios/movingai.hpp"
 
 namespace fw = freeway;
 namespace fp = freeway::planner;
@@ -83,13 +83,8 @@ std::filesystem::path movingai_dir() {
 /// centres of the cells of line `line` (1-based, after the version line) of its .scen.
 fw::Scenario ar0011sr(int line, double goal_theta = 0.0) {
   const std::filesystem::path map = movingai_dir() / "AR0011SR.map";
-  std::ifstream scen(map.string() + ".scen");
-  std::string text;
-  for (int i = 0; i <= line && std::getline(scen, text);) ++i;
-  std::istringstream row(text);
-  std::string bucket, name;
-  double w, h, sx, sy, gx, gy;
-  row >> bucket >> name >> w >> h >> sx >> sy >> gx >> gy;
+  const fw::scenarios::MovingAIQuery q = fw::scenarios::read_movingai_scen(map.string() + ".scen").at(line - 1);
+  const double sx = q.sx, sy = q.sy, gx = q.gx, gy = q.gy;
   std::ostringstream json;
   json.precision(17);
   json << R"({"format": "freeway/scenario@1", "name": "ar0011sr-)" << line << R"(", "bounds": [0, 0, 256, 256],)"

@@ -9,34 +9,11 @@
 #include "freeway/core/distance.hpp"
 #include "freeway/planner/cso/cso.hpp"
 #include "freeway/planner/cso/rotation_slices.hpp"
-#include "freeway/planner/cspace/space_cache.hpp"
 #include "freeway/planner/timing/timing.hpp"
 
 namespace freeway::planner {
 namespace detail {
 namespace {
-
-struct CacheKey {
-  Box bounds;
-  Polygon robot;
-  std::vector<Polygon> obstacles;
-  double theta = 0, margin = 0;
-  bool operator==(const CacheKey&) const = default;
-};
-
-CacheKey key_of(const Scenario& s, double theta, double margin) {
-  CacheKey k{s.bounds, s.robot.polygon, {}, theta, margin};
-  k.obstacles.reserve(s.obstacles.size());
-  for (const Obstacle& o : s.obstacles) k.obstacles.push_back(o.polygon);
-  return k;
-}
-
-/// The last space built (process-wide).
-SpaceCache<CacheKey, const CsoSpace> space_cache;
-
-std::shared_ptr<const CsoSpace> space_for(const Scenario& s, double theta, double margin) {
-  return space_cache.get(key_of(s, theta, margin), [&] { return std::make_shared<const CsoSpace>(s, theta, margin); });
-}
 
 using Clock = std::chrono::steady_clock;
 inline double ms_since(Clock::time_point t0) {
@@ -76,7 +53,7 @@ Plan CsoPlanner::plan(const Scenario& s, const ParamMap& options) {
   // Translation only: the goal orientation must be the start's.
   if (std::remainder(s.goal.theta - theta, 2.0 * M_PI) != 0.0) {
     const auto t0 = detail::Clock::now();
-    const std::shared_ptr<const CsoSpace> space = detail::space_for(s, theta, margin);
+    const std::shared_ptr<const CsoSpace> space = shared_space(s, theta, margin);
     plan.stats.preprocess_ms = space->preprocess_ms();
     if (!space->region().is_free(s.start.position())) {
       plan.status = PlanStatus::invalid_start;
@@ -94,7 +71,7 @@ Plan CsoPlanner::plan(const Scenario& s, const ParamMap& options) {
     return plan;
   }
 
-  const std::shared_ptr<const CsoSpace> space = detail::space_for(s, theta, margin);
+  const std::shared_ptr<const CsoSpace> space = shared_space(s, theta, margin);
   const CsoQueryResult q = space->query(s.start.position(), s.goal.position(), algorithm, alternatives);
   plan.status = q.status;
   plan.stats.preprocess_ms = space->preprocess_ms();

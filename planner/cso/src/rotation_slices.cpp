@@ -116,6 +116,17 @@ std::optional<double> motion_clearance(const Scenario& s, const std::vector<Pose
   return c;
 }
 
+/// A translation query's alternative routes as poses at heading theta.
+std::vector<std::vector<Pose>> alternatives_at(const CsoQueryResult& q, double theta) {
+  std::vector<std::vector<Pose>> out;
+  for (const auto& route : q.alternatives) {
+    std::vector<Pose> poses;
+    for (const Vec2& p : route) poses.push_back({p.x, p.y, theta});
+    out.push_back(std::move(poses));
+  }
+  return out;
+}
+
 Plan point_robot_plan(const Scenario& s, const Se2Options& o, Plan plan, double w) {
   const auto t0 = Clock::now();
   const CsoSpace space(s, s.start.theta, o.margin);
@@ -146,11 +157,7 @@ Plan point_robot_plan(const Scenario& s, const Se2Options& o, Plan plan, double 
     plan.length = motion_cost(plan.waypoints, plan.motions, w);
     plan.min_clearance = path_clearance(s, plan.waypoints);
     if (plan.motions.back() == Motion::translate) {
-      for (const auto& route : q.alternatives) {
-        std::vector<Pose> poses;
-        for (const Vec2& p : route) poses.push_back({p.x, p.y, s.start.theta});
-        plan.alternatives.push_back(std::move(poses));
-      }
+      plan.alternatives = alternatives_at(q, s.start.theta);
     }
   }
   if (o.geometry) {
@@ -176,20 +183,9 @@ double rotation_clearance(const Scenario& s, Vec2 p, double theta0, double turn,
 
 namespace {
 
-/// Guides of the last world: its start slice's space and its lower-bound roadmap.
-struct GuideKey {
-  WorldKey world;
-  double theta = 0;
-  bool operator==(const GuideKey&) const = default;
-};
-SpaceCache<GuideKey, const CsoSpace> guide_spaces;
+/// The lower-bound roadmap of the last whole world a window was guided in (the world
+/// cache holds the windows' worlds).
 SpaceCache<WorldKey, const VisibilityRoadmap> guide_bounds;
-
-WorldKey world_key(const Scenario& s, double margin) {
-  WorldKey key{s.bounds, s.robot.polygon, {}, margin};
-  for (const Obstacle& ob : s.obstacles) key.obstacles.push_back(ob.polygon);
-  return key;
-}
 
 }  // namespace
 
@@ -212,9 +208,7 @@ Plan plan_se2(const Scenario& s, const Se2Options& o) {
   // The guide: the translation at the start orientation, else the way round the
   // obstacles grown by the disk inside the robot (the A* bound's roadmap).
   const WorldKey key = world_key(s, o.margin);
-  const auto space = guide_spaces.get({key, s.start.theta}, [&] {
-    return timed([&] { return std::make_shared<const CsoSpace>(s, s.start.theta, o.margin); });
-  });
+  const auto space = timed([&] { return shared_space(s, s.start.theta, o.margin); });
   const Vec2 start = s.start.position(), goal = s.goal.position();
   if (!space->region().is_free(start)) return whole();  // invalid_start, answered by the whole world's search
   std::vector<Vec2> guide;
@@ -245,11 +239,7 @@ Plan plan_se2(const Scenario& s, const Se2Options& o) {
     const bool turns = std::find(p.motions.begin(), p.motions.end(), Motion::rotate) != p.motions.end();
     if (o.alternatives > 0 && !turns && wrap_angle(s.goal.theta - s.start.theta) == 0.0) {
       const CsoQueryResult qa = space->query(start, goal, o.search, o.alternatives);
-      for (const auto& route : qa.alternatives) {
-        std::vector<Pose> poses;
-        for (const Vec2& v : route) poses.push_back({v.x, v.y, s.start.theta});
-        p.alternatives.push_back(std::move(poses));
-      }
+      p.alternatives = alternatives_at(qa, s.start.theta);
     }
     if (o.geometry) {
       PlanGeometry g;
@@ -446,11 +436,7 @@ Plan plan_se2(const Scenario& s, const Se2Options& o, const Se2ExtraPoints& x) {
   if (o.alternatives > 0 && single_slice && circle.goal_slice == 0) {
     const CsoSpace space(s, s.start.theta, o.margin);
     const CsoQueryResult q = space.query(s.start.position(), s.goal.position(), o.search, o.alternatives);
-    for (const auto& route : q.alternatives) {
-      std::vector<Pose> poses;
-      for (const Vec2& p : route) poses.push_back({p.x, p.y, s.start.theta});
-      plan.alternatives.push_back(std::move(poses));
-    }
+    plan.alternatives = alternatives_at(q, s.start.theta);
   }
   if (o.shortcut && shortcut_se2(s, o.margin + kRotationSlack, w, plan.waypoints, plan.motions)) {
     plan.length = motion_cost(plan.waypoints, plan.motions, w);

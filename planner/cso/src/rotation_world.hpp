@@ -67,10 +67,14 @@ struct World {
 /// The last world planned in (process-wide).
 SpaceCache<WorldKey, World> world_cache;
 
-std::shared_ptr<World> world_for(const Scenario& s, double margin) {
+WorldKey world_key(const Scenario& s, double margin) {
   WorldKey key{s.bounds, s.robot.polygon, {}, margin};
   for (const Obstacle& o : s.obstacles) key.obstacles.push_back(o.polygon);
-  return world_cache.get(key, [] { return std::make_shared<World>(); });
+  return key;
+}
+
+std::shared_ptr<World> world_for(const Scenario& s, double margin) {
+  return world_cache.get(world_key(s, margin), [] { return std::make_shared<World>(); });
 }
 
 /// The slice at `theta`: cached, or its region built now (the time added to `built_ms`).

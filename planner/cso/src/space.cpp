@@ -6,6 +6,7 @@
 
 #include "freeway/core/distance.hpp"
 #include "freeway/planner/cso/testing/baselines.hpp"
+#include "freeway/planner/cspace/space_cache.hpp"
 
 namespace freeway::planner {
 namespace detail {
@@ -234,6 +235,27 @@ CsoQueryResult CsoSpace::run_query(Vec2 start, Vec2 goal, SearchAlgorithm algori
   }
   out.query_ms = detail::ms_since(t0);
   return out;
+}
+
+namespace {
+
+struct SpaceKey {
+  Box bounds;
+  Polygon robot;
+  std::vector<Polygon> obstacles;
+  double theta = 0, margin = 0;
+  bool operator==(const SpaceKey&) const = default;
+};
+
+SpaceCache<SpaceKey, const CsoSpace> space_cache;
+
+}  // namespace
+
+std::shared_ptr<const CsoSpace> shared_space(const Scenario& s, double theta, double margin) {
+  SpaceKey k{s.bounds, s.robot.polygon, {}, theta, margin};
+  k.obstacles.reserve(s.obstacles.size());
+  for (const Obstacle& o : s.obstacles) k.obstacles.push_back(o.polygon);
+  return space_cache.get(k, [&] { return std::make_shared<const CsoSpace>(s, theta, margin); });
 }
 
 }  // namespace freeway::planner

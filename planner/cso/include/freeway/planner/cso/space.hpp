@@ -4,6 +4,7 @@
 /// radians, times milliseconds.
 
 #include <cstddef>
+#include <memory>
 #include <utility>
 #include <vector>
 
@@ -71,5 +72,9 @@ class CsoSpace {
   double preprocess_ms_ = 0.0;
   VisibilityRoadmap roadmap_;
 };
+
+/// The space of (scenario, theta, margin): the last one built (process-wide, shared by
+/// the translation planner and the rotation mode's guide), or built now.
+std::shared_ptr<const CsoSpace> shared_space(const Scenario& scenario, double theta, double margin);
 
 }  // namespace freeway::planner
