@@ -49,15 +49,15 @@ std::vector<std::string> World::overlapping_obstacles(const Pose& pose) const {
   b2Transform xf(detail::to_b2(pose.position()), b2Rot(static_cast<float>(pose.theta)));
   for (const b2Body* body = sc.world.GetBodyList(); body; body = body->GetNext()) {
     if (body == sc.robot) continue;
-    const std::string& name = sc.name_of(body);
-    if (std::find(names.begin(), names.end(), name) != names.end()) continue;
-    bool hit = false;
-    for (const b2Fixture* rf = sc.robot->GetFixtureList(); rf && !hit; rf = rf->GetNext()) {
-      for (const b2Fixture* of = body->GetFixtureList(); of && !hit; of = of->GetNext()) {
+    for (const b2Fixture* of = body->GetFixtureList(); of; of = of->GetNext()) {
+      const std::string& name = sc.name_of(of);
+      if (std::find(names.begin(), names.end(), name) != names.end()) continue;
+      bool hit = false;
+      for (const b2Fixture* rf = sc.robot->GetFixtureList(); rf && !hit; rf = rf->GetNext()) {
         hit = b2TestOverlap(rf->GetShape(), 0, of->GetShape(), 0, xf, body->GetTransform());
       }
+      if (hit) names.push_back(name);
     }
-    if (hit) names.push_back(name);
   }
   return names;
 }

@@ -105,23 +105,43 @@ double convex_width(const Polygon& p) {
   return w;
 }
 
-std::string piece_problem_impl(const Polygon& piece) {
-  if (piece.size() < 3) return "fewer than 3 vertices";
-  return box2d_problem(local_vertices(piece, vertex_mean(piece)));
+Vec2 static_tile_origin(Vec2 p) {
+  return {(std::floor(p.x / kStaticTile) + 0.5) * kStaticTile, (std::floor(p.y / kStaticTile) + 0.5) * kStaticTile};
 }
 
-void Scene::add_static(const std::vector<Polygon>& parts, const std::string& name) {
-  names.push_back(name);
+std::string piece_problem_impl(const Polygon& piece) {
+  if (piece.size() < 3) return "fewer than 3 vertices";
+  return box2d_problem(local_vertices(piece, static_tile_origin(vertex_mean(piece))));
+}
+
+b2Body* Scene::static_body_at(Vec2 p, bool own) {
   b2BodyDef def;
   def.type = b2_staticBody;
-  def.userData.pointer = names.size();
+  if (own) {
+    def.position = to_b2(p);
+    ++static_bodies;
+    return world.CreateBody(&def);
+  }
+  auto [it, fresh] = static_tiles.try_emplace(std::make_pair(p.x, p.y), nullptr);
+  if (fresh) {
+    def.position = to_b2(p);
+    it->second = world.CreateBody(&def);
+    ++static_bodies;
+  }
+  return it->second;
+}
+
+void Scene::add_static(const std::vector<Polygon>& parts, const std::string& name, bool own_body) {
+  names.push_back(name);
   for (std::size_t k = 0; k < parts.size(); ++k) {
     const Polygon& piece = parts[k];
     if (piece.size() < 3) {
       throw std::invalid_argument("obstacle \"" + name + "\" piece " + std::to_string(k) +
                                   " cannot be simulated: fewer than 3 vertices");
     }
-    Vec2 origin = vertex_mean(piece);
+    const Vec2 mean = vertex_mean(piece);
+    const Vec2 origin = own_body ? mean : static_tile_origin(mean);
+    b2Body* body = static_body_at(origin, own_body);
     std::vector<b2Vec2> local = local_vertices(piece, origin);
     std::string problem = box2d_problem(local);
     if (!problem.empty()) {
@@ -129,11 +149,6 @@ void Scene::add_static(const std::vector<Polygon>& parts, const std::string& nam
       msg << "obstacle \"" << name << "\" piece " << k << " cannot be simulated: " << problem;
       throw std::invalid_argument(msg.str());
     }
-    // One body per piece keeps the shape local to its own centroid (float accuracy);
-    // all of an obstacle's bodies carry the obstacle's name.
-    def.position = to_b2(origin);
-    b2Body* body = world.CreateBody(&def);
-    ++static_bodies;
     b2PolygonShape shape;
     shape.Set(local.data(), static_cast<int32>(local.size()));
     pieces.push_back({piece, bounding_box(piece), convex_width(piece), names.size() - 1});
@@ -224,7 +239,7 @@ Scene::Scene(const Scenario& s, const SceneOptions& options) {
     if (o.moves()) {
       add_moving(o);
     } else {
-      add_static(o.motion ? o.pieces_at(0.0) : o.pieces, o.name);
+      add_static(o.motion ? o.pieces_at(0.0) : o.pieces, o.name, false);
     }
   }
   // Walls: four slabs outside the bounds, as thick as the world is wide or high.
@@ -233,7 +248,7 @@ Scene::Scene(const Scenario& s, const SceneOptions& options) {
   std::vector<Polygon> wall(1);
   for (std::size_t k = 0; k < walls.size(); ++k) {
     wall[0] = std::move(walls[k]);
-    add_static(wall, std::string(kWallNames[k]));
+    add_static(wall, std::string(kWallNames[k]), true);
   }
 
   b2BodyDef def;

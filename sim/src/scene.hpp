@@ -7,8 +7,10 @@
 #include <box2d/b2_collision.h>
 #include <box2d/b2_distance.h>
 
+#include <map>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "freeway/core/polygon.hpp"
@@ -55,13 +57,23 @@ struct MovingBody {
   Displacement commanded;  // where the commanded velocities put the body (heading unwrapped)
 };
 
-/// A zero-gravity b2World: one static body per convex piece of every obstacle that does
-/// not move (positioned at the piece's vertex mean, local vertices), one kinematic body
+/// Side of the square tiles that group the static pieces into bodies, m.
+inline constexpr double kStaticTile = 32.0;
+/// The origin of the static body that holds a piece whose vertex mean is `p`: the centre
+/// of p's tile (a multiple of kStaticTile / 2, exact in float). A piece's vertices stay
+/// within a tile or so of it, so their float coordinates keep about 1e-5 m.
+Vec2 static_tile_origin(Vec2 p);
+
+/// A zero-gravity b2World: one static body per kStaticTile tile that holds the vertex
+/// mean of a convex piece of an obstacle that does not move (positioned at the tile's
+/// centre, local vertices: Box2D's steps visit every body, so a map's thousands of
+/// pieces cost a few hundred bodies, not thousands), one kinematic body
 /// per moving obstacle (`MovingBody`), four static walls outside the bounds and the robot
 /// as a dynamic bullet body at the scenario's start pose.
 ///
-/// User data: a static or kinematic body's pointer is its name index + 1; a static
-/// fixture's pointer is its piece index + 1; robot and kinematic fixtures carry 0.
+/// User data: a kinematic body's pointer is its name index + 1 (static bodies carry 0:
+/// a tile holds the pieces of many obstacles); a static fixture's pointer is its piece
+/// index + 1; robot and kinematic fixtures carry 0.
 struct Scene {
   b2World world{b2Vec2(0.0f, 0.0f)};
   b2Body* robot = nullptr;
@@ -92,11 +104,20 @@ struct Scene {
     const auto p = const_cast<b2Fixture*>(f)->GetUserData().pointer;
     return p == 0 ? nullptr : &pieces[p - 1];
   }
-  const std::string& name_of(const b2Fixture* f) const { return name_of(f->GetBody()); }
-  const std::string& name_of(const b2Body* b) const { return names[const_cast<b2Body*>(b)->GetUserData().pointer - 1]; }
+  /// The name of the obstacle (or wall) a static or kinematic fixture belongs to.
+  const std::string& name_of(const b2Fixture* f) const {
+    if (const StaticPiece* p = piece_of(f)) return names[p->name];
+    return names[const_cast<b2Fixture*>(f)->GetBody()->GetUserData().pointer - 1];
+  }
 
  private:
-  void add_static(const std::vector<Polygon>& parts, const std::string& name);
+  /// The static body whose origin is `origin`: a wall's own (`own`), else the tile's,
+  /// made when first asked for.
+  b2Body* static_body_at(Vec2 origin, bool own);
+  /// An obstacle's convex pieces as fixtures of static bodies: of their tiles' bodies,
+  /// or (`own_body`, the walls) each of a body of its own at its vertex mean.
+  void add_static(const std::vector<Polygon>& parts, const std::string& name, bool own_body);
+  std::map<std::pair<double, double>, b2Body*> static_tiles;
   void add_moving(const Obstacle& o);
 };
 

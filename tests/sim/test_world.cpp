@@ -59,3 +59,34 @@ TEST(SimWorld, OverlapTestFindsTheObstacleUnderTheRobot) {
   // Walls are obstacles too.
   EXPECT_EQ(world.overlapping_obstacles({0.2, 5, 0}), std::vector<std::string>{"wall-west"});
 }
+
+TEST(SimWorld, MapSizedWorldsShareStaticBodiesByTileAndKeepNamesAndPrecision) {
+  // 1600 named blocks over 200 m x 200 m: a few dozen tile bodies, not 1600, and every
+  // overlap still names the block under the robot, far from the origin included.
+  Scenario s;
+  s.name = "lattice";
+  s.bounds = {{0, 0}, {200, 200}};
+  s.robot.polygon = rectangle(-0.5, -0.5, 1, 1);
+  for (int i = 0; i < 40; ++i) {
+    for (int j = 0; j < 40; ++j) {
+      std::string name = "b";
+      name += std::to_string(i);
+      name += '-';
+      name += std::to_string(j);
+      s.obstacles.push_back({name, rectangle(5.0 * i + 2, 5.0 * j + 2, 2, 2), {}});
+    }
+  }
+  s.start = {1, 1, 0};
+  s.goal = {199, 199, 0};
+  finalize(s);
+  sim::World world(s);
+  EXPECT_EQ(world.static_fixture_count(), 1600u + 4u);
+  EXPECT_LE(world.static_body_count(), 7u * 7u + 4u);
+  EXPECT_TRUE(world.overlapping_obstacles({1, 1, 0}).empty());
+  EXPECT_EQ(world.overlapping_obstacles({3, 3, 0.3}), std::vector<std::string>{"b0-0"});
+  EXPECT_EQ(world.overlapping_obstacles({5.0 * 37 + 3, 5.0 * 38 + 3, 0}), std::vector<std::string>{"b37-38"});
+  // Between b39-39 (x from 197) and b38-39: 0.3 m clear, then a 0.005 m gap inside the
+  // two skins, as near the origin.
+  EXPECT_TRUE(world.overlapping_obstacles({196.5 - 0.3, 198, 0}).empty());
+  EXPECT_EQ(world.overlapping_obstacles({196.495, 198, 0}), std::vector<std::string>{"b39-39"});
+}
