@@ -1,21 +1,21 @@
 // Sweep throughput: 1000 runs (plan + Box2D execution + one fsynced results line each,
 // then the reports) of demo-size scenarios without pictures, on 2 workers; each run in
 // its own child process (the default) and in the worker threads (--in-process).
-// BM_MapSweep: the same at map size, 3 MovingAI maps x 10 .scen queries x cso (rotation
-// on), ep and grid = 90 runs (the maps from $FREEWAY_MOVINGAI_DIR or the folder CMake was
-// given; the bundled triangle robot, margin 0.05, start and goal at the cells' centres).
+// BM_MapSweep: the same at map size, the bundled scenarios/sweeps/maps.json: 3 MovingAI
+// maps x 10 .scen queries x cso (rotation on), ep and grid = 90 runs (the maps from
+// $FREEWAY_MOVINGAI_DIR or the folder CMake was given).
 #include <benchmark/benchmark.h>
 #include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "freeway/harness/sweep.hpp"
-#include "freeway/scenarios/movingai.hpp"
 
 namespace {
 
@@ -87,34 +87,19 @@ fs::path movingai_dir() {
   return FREEWAY_MOVINGAI_DIR;
 }
 
-/// 10 queries (evenly spaced .scen lines) of each of the three maps as scenario files in
-/// `dir`, and a sweep over them with cso, ep and grid.
+/// The bundled scenarios/sweeps/maps.json, its maps read from movingai_dir(): a copy in
+/// `dir` with the folder it names ("../../../shared/data/movingai/", beside the
+/// checkout) replaced.
 std::string write_map_sweep(const fs::path& dir) {
-  std::ostringstream s;
-  s << R"({"format": "freeway/sweep@1", "name": "maps", "scenarios": [)";
-  bool first = true;
-  for (const char* map : {"arena", "AR0011SR", "16room_000"}) {
-    const fs::path file = movingai_dir() / (std::string(map) + ".map");
-    const auto queries = freeway::scenarios::read_movingai_scen(file.string() + ".scen");
-    for (int q = 0; q < 10 && !queries.empty(); ++q) {
-      const freeway::scenarios::MovingAIQuery& m = queries[(queries.size() * (2 * q + 1)) / 20];
-      const double w = m.map_width, h = m.map_height, sx = m.sx, sy = m.sy, gx = m.gx, gy = m.gy;
-      const std::string id = std::string(map) + "-" + std::to_string(q);
-      std::ofstream(dir / (id + ".json"))
-          << R"({"format": "freeway/scenario@1", "name": ")" << id << R"(", "bounds": [0, 0, )" << w * 0.5 << ", "
-          << h * 0.5 << "],"
-          << R"( "robot": {"polygon": [[-0.3, -0.2], [0.3, -0.2], [0.0, 0.3]]},)"
-          << R"( "map": {"movingai": ")" << file.string() << R"(", "cell": 0.5}, "obstacles": [], "start": [)"
-          << (sx + 0.5) * 0.5 << ", " << (sy + 0.5) * 0.5 << R"(, 0], "goal": [)" << (gx + 0.5) * 0.5 << ", "
-          << (gy + 0.5) * 0.5 << R"(, 0], "planner": {"margin": 0.05}})";
-      s << (first ? "" : ", ") << '"' << (dir / (id + ".json")).string() << '"';
-      first = false;
-    }
+  const fs::path bundled = fs::path(FREEWAY_SCENARIO_DIR).parent_path() / "sweeps" / "maps.json";
+  std::ifstream in(bundled);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string from = "../../../shared/data/movingai/", to = fs::absolute(movingai_dir()).string() + "/";
+  for (std::size_t at = text.find(from); at != std::string::npos; at = text.find(from, at + to.size())) {
+    text.replace(at, from.size(), to);
   }
-  s << R"(], "planners": [{"method": "cso", "margin": 0.05}, {"method": "ep", "margin": 0.05},
-    {"method": "grid", "margin": 0.05}], "seeds": {"count": 1}, "video": "none", "stills": "none"})";
-  const fs::path path = dir / "map-sweep.json";
-  std::ofstream(path) << s.str();
+  const fs::path path = dir / "maps.json";
+  std::ofstream(path) << text;
   return path.string();
 }
 

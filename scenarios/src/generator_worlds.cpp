@@ -259,7 +259,29 @@ void make_movingai(Builder& b, const GeneratorInfo& info, const ParamMap& p, Rng
   const GridMap map = read_movingai_map(path.lexically_normal().string());
   const double cell = num(p, info, "cell"), min_fraction = num(p, info, "min_distance");
   b.s.bounds = Box{{0, 0}, {map.width * cell, map.height * cell}};
-  for (const Polygon& r : blocked_cells_as_polygons(map, cell)) b.add("cells", r);
+  // The map by reference, as a scenario file's "map" key: its blocked cells become the
+  // obstacles map-0, map-1, ... when the scenario is read (absolute: the generated
+  // document is read again from other folders).
+  b.s.map = GridMapRef{fs::absolute(path).lexically_normal().string(), cell};
+  auto centre = [&](int x, int y) { return Pose{(x + 0.5) * cell, (y + 0.5) * cell, 0}; };
+  if (const int query = static_cast<int>(num(p, info, "query")); query >= 0) {
+    const std::string scen = path.lexically_normal().string() + ".scen";
+    const std::vector<MovingAIQuery> queries = read_movingai_scen(scen);
+    if (static_cast<std::size_t>(query) >= queries.size()) {
+      throw std::invalid_argument("query " + std::to_string(query) + " is not in " + scen + ", which has " +
+                                  std::to_string(queries.size()) + " queries (0 to " +
+                                  std::to_string(static_cast<long>(queries.size()) - 1) + ")");
+    }
+    const MovingAIQuery& q = queries[static_cast<std::size_t>(query)];
+    if (q.map_width != map.width || q.map_height != map.height) {
+      throw std::invalid_argument(scen + " line " + std::to_string(q.line) + " is for a " +
+                                  std::to_string(q.map_width) + " x " + std::to_string(q.map_height) + " map, not " +
+                                  std::to_string(map.width) + " x " + std::to_string(map.height));
+    }
+    b.s.start = centre(q.sx, q.sy);
+    b.s.goal = centre(q.gx, q.gy);
+    return;
+  }
 
   // 4-connected components of the passable cells.
   const int n = map.width * map.height;
@@ -287,7 +309,7 @@ void make_movingai(Builder& b, const GeneratorInfo& info, const ParamMap& p, Rng
     ++components;
   }
   if (passable.empty()) throw std::invalid_argument("map " + path.string() + " has no passable cell");
-  auto centre = [&](int c) { return Pose{(c % map.width + 0.5) * cell, (c / map.width + 0.5) * cell, 0}; };
+  auto cell_centre = [&](int c) { return centre(c % map.width, c / map.width); };
   const double wanted = min_fraction * std::hypot(map.width, map.height) * cell;
   int start = -1, goal = -1;
   double best = -1;
@@ -295,7 +317,7 @@ void make_movingai(Builder& b, const GeneratorInfo& info, const ParamMap& p, Rng
     const int a = passable[rng.below(passable.size())];
     const int g = passable[rng.below(passable.size())];
     if (a == g || component[static_cast<std::size_t>(a)] != component[static_cast<std::size_t>(g)]) continue;
-    const double dist = distance(centre(a).position(), centre(g).position());
+    const double dist = distance(cell_centre(a).position(), cell_centre(g).position());
     if (dist > best) {
       best = dist;
       start = a;
@@ -304,8 +326,8 @@ void make_movingai(Builder& b, const GeneratorInfo& info, const ParamMap& p, Rng
     if (dist >= wanted) break;
   }
   if (start < 0) start = goal = passable.front();
-  b.s.start = centre(start);
-  b.s.goal = centre(goal);
+  b.s.start = cell_centre(start);
+  b.s.goal = cell_centre(goal);
 }
 
 void make_traffic(Builder& b, const GeneratorInfo& info, const ParamMap& p, Rng& rng) {

@@ -128,12 +128,17 @@ std::vector<GeneratorInfo> make_generators() {
                })});
   GeneratorParam map{"map", K::path, ParamValue{std::string()}, "MovingAI .map file, relative to the sweep file", {}, 0,
                      0,     true};
-  g.push_back({"movingai", "a MovingAI grid map (blocked cells as rectangles) with a random start/goal pair",
-               with_robot({
-                   map,
-                   number("cell", 1.0, 0.01, 100, "side of one grid cell, metres"),
-                   number("min_distance", 0.25, 0, 1, "least start-goal distance, as a fraction of the map's diagonal"),
-               })});
+  g.push_back(
+      {"movingai",
+       "a MovingAI grid map (blocked cells as rectangles) with a random start/goal pair or a query of its .scen file",
+       with_robot({
+           map,
+           number("cell", 1.0, 0.01, 100, "side of one grid cell, metres"),
+           number("min_distance", 0.25, 0, 1, "least start-goal distance, as a fraction of the map's diagonal"),
+           integer("query", -1, -1, 100000000,
+                   "index (from 0) of a query of the map's .scen file (the map's path + .scen): its start and "
+                   "goal at the cells' centres; -1: a random pair"),
+       })});
   g.push_back({"traffic",
                "square blocks crossing the way from start (left) to goal (right), each up and down its own lane at a "
                "random speed (moving obstacles)",

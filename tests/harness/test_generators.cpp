@@ -220,6 +220,34 @@ TEST(Generators, MovingAiMapWithStartAndGoalInOneComponent) {
   }
 }
 
+TEST(Generators, MovingAiQueryTakesStartAndGoalFromTheScenFile) {
+  const std::filesystem::path map = std::filesystem::path(FREEWAY_MOVINGAI_DIR) / "arena.map";
+  ASSERT_TRUE(std::filesystem::exists(map)) << "MovingAI maps not found in " << FREEWAY_MOVINGAI_DIR;
+  const auto queries = scenarios::read_movingai_scen(map.string() + ".scen");
+  ASSERT_GT(queries.size(), 24u);
+  const ParamMap params = {{"map", map.string()}, {"cell", 2.0}, {"query", 24.0}};
+  const Scenario s = scenarios::generate("movingai", params, 7).scenario;
+  const auto& q = queries[24];
+  EXPECT_EQ(s.start, (Pose{(q.sx + 0.5) * 2, (q.sy + 0.5) * 2, 0}));
+  EXPECT_EQ(s.goal, (Pose{(q.gx + 0.5) * 2, (q.gy + 0.5) * 2, 0}));
+  // The map by reference, its cells as the loader names them (no names drawn).
+  ASSERT_TRUE(s.map.has_value());
+  EXPECT_EQ(s.map->cell, 2.0);
+  const auto cells = scenarios::blocked_cells_as_polygons(scenarios::read_movingai_map(map.string()), 2.0);
+  EXPECT_EQ(s.obstacles.size(), cells.size());
+  EXPECT_EQ(s.obstacles.front().name, "map-0");
+  EXPECT_TRUE(s.obstacles.front().generated_name);
+  // The same seed or another: the query decides.
+  EXPECT_EQ(scenarios::generate("movingai", params, 8).scenario.start, s.start);
+  try {
+    scenarios::generate("movingai", {{"map", map.string()}, {"query", 100000.0}}, 1);
+    ADD_FAILURE() << "a query past the end of the .scen file was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_THAT(e.what(), HasSubstr("query 100000 is not in " + map.lexically_normal().string() + ".scen, which has " +
+                                    std::to_string(queries.size()) + " queries"));
+  }
+}
+
 TEST(Generators, ScenarioToJsonRoundTripsTheBundledScenarios) {
   for (const auto& entry : std::filesystem::directory_iterator(FREEWAY_SCENARIO_DIR)) {
     if (entry.path().extension() != ".json" || entry.path().filename().string().find("schema") != std::string::npos)

@@ -2,6 +2,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <map>
 #include <set>
 
 #include "freeway/harness/sweep.hpp"
@@ -229,6 +230,20 @@ TEST(SweepFile, BundledSweepsLoad) {
     }
   }
   EXPECT_GE(loaded, 1);
+}
+
+TEST(SweepFile, TheMapSweepIsTenQueriesOfEachMapByThreePlanners) {
+  const fs::path maps = fs::path(FREEWAY_SCENARIO_DIR).parent_path() / "sweeps" / "maps.json";
+  ASSERT_TRUE(fs::exists(fs::path(FREEWAY_SCENARIO_DIR) / "../../../shared/data/movingai/AR0011SR.map"))
+      << "maps.json reads the MovingAI maps from ../shared/data/movingai beside the checkout";
+  const harness::Sweep sw = harness::load_sweep(maps.string());
+  EXPECT_EQ(sw.runs.size(), 90u);
+  std::map<std::string, int> per_family;
+  for (const auto& s : sw.spec.scenarios) ++per_family[s.family];
+  EXPECT_EQ(per_family, (std::map<std::string, int>{{"16room_000", 10}, {"AR0011SR", 10}, {"arena", 10}}));
+  std::set<std::string> methods;
+  for (const auto& p : sw.spec.planners) methods.insert(p.method);
+  EXPECT_EQ(methods, (std::set<std::string>{"cso", "ep", "grid"}));
 }
 
 TEST(SweepFile, DemoSweepCoversSixFamiliesAndThreePlanners) {
