@@ -150,13 +150,14 @@ int sweep(const SweepCommand& cmd, std::ostream& out, std::ostream& err) {
   std::size_t running = jobs;
   bool write_failed = false;
   auto worker = [&] {
+    detail::IsolatedWorker child;
     while (true) {
       const std::size_t k = next.fetch_add(1);
       if (k >= pending.size()) break;
       const SweepRun& run = *pending[k];
       RunRecord rec;
       if (cmd.isolate) {
-        rec = detail::run_isolated(sw.spec, run, pics, timeout);
+        rec = child.run(sw.spec, run, pics, timeout);
       } else {
         const auto t0 = Clock::now();
         rec = run_one(sw.spec, run, pics);

@@ -2,6 +2,8 @@
 // Pieces of the sweeps shared by their source files (not installed): the results file,
 // one run in a child process, failed records and progress.
 
+#include <sys/types.h>
+
 #include <chrono>
 #include <cstddef>
 #include <iosfwd>
@@ -29,12 +31,31 @@ inline double ms_since(Clock::time_point t0) {
 RunRecord failed_record(const scenarios::SweepSpec& spec, const SweepRun& run, const std::string& status,
                         const std::string& message, double total_ms);
 
-/// Runs `run` in a forked child that sends its record back through a pipe. A child that
-/// does not answer within `timeout` seconds is killed; one that dies is recorded as
-/// crashed. Falls back to running in this thread when no process can be made
-/// (sweep_isolate.cpp).
-RunRecord run_isolated(const scenarios::SweepSpec& spec, const SweepRun& run, const RunPictures& pics,
-                       std::optional<double> timeout);
+/// A sweep worker's child process (sweep_isolate.cpp): forked when the first run is
+/// sent, it runs the runs it is sent one at a time and sends each record back through a
+/// pipe, keeping the planners' caches from run to run. A child that does not answer
+/// within `timeout` seconds is killed; one that dies is recorded as crashed; either way
+/// the next run gets a new child. Falls back to running in this thread when no process
+/// can be made.
+class IsolatedWorker {
+ public:
+  /// Blocks SIGPIPE in the calling thread, the worker's.
+  IsolatedWorker();
+  IsolatedWorker(const IsolatedWorker&) = delete;
+  IsolatedWorker& operator=(const IsolatedWorker&) = delete;
+  /// Closes the child's input, so that it exits, and waits for it.
+  ~IsolatedWorker();
+
+  /// `run` must stay where it is for the whole sweep: the child is sent its address.
+  RunRecord run(const scenarios::SweepSpec& spec, const SweepRun& run, const RunPictures& pics,
+                std::optional<double> timeout);
+
+ private:
+  bool start(const scenarios::SweepSpec& spec, const RunPictures& pics);
+  void stop(bool kill);
+  pid_t pid_ = -1;
+  int to_child_ = -1, from_child_ = -1;
+};
 
 // ---------------------------------------------------------------------------------------
 // results.jsonl and manifest.json (results_file.cpp)

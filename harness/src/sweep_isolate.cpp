@@ -1,8 +1,11 @@
-// One sweep run in a child process of its own (fork), so that a crash is recorded and a
-// run over the timeout is stopped.
+// Sweep runs in child processes (fork): each worker keeps one child that runs the runs it
+// is sent one after the other, so that a crash is recorded and a run over the timeout is
+// stopped, while the planners' caches of a world (its C-space, Voronoi diagram or grid)
+// serve every run of that world the child is given.
 
 #include <fcntl.h>
 #include <poll.h>
+#include <pthread.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -10,6 +13,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <sstream>
 
@@ -23,44 +27,129 @@ using scenarios::SweepSpec;
 
 namespace detail {
 
-RunRecord run_isolated(const SweepSpec& spec, const SweepRun& run, const RunPictures& pics,
-                       std::optional<double> timeout) {
-  const auto t0 = Clock::now();
-  int fds[2];
-  if (::pipe2(fds, O_CLOEXEC) != 0) return run_one(spec, run, pics);
+namespace {
+
+/// Writes all of [p, p + n) to fd; false on an error other than EINTR.
+bool write_all(int fd, const void* data, std::size_t n) {
+  const char* p = static_cast<const char*>(data);
+  while (n > 0) {
+    const ssize_t k = ::write(fd, p, n);
+    if (k < 0) {
+      if (errno == EINTR) continue;
+      return false;
+    }
+    p += k;
+    n -= static_cast<std::size_t>(k);
+  }
+  return true;
+}
+
+/// Reads exactly n bytes from fd; false at end of file or on an error other than EINTR.
+bool read_all(int fd, void* data, std::size_t n) {
+  char* p = static_cast<char*>(data);
+  while (n > 0) {
+    const ssize_t k = ::read(fd, p, n);
+    if (k < 0 && errno == EINTR) continue;
+    if (k <= 0) return false;
+    p += k;
+    n -= static_cast<std::size_t>(k);
+  }
+  return true;
+}
+
+/// The child: reads the address of a SweepRun (valid here: the child is a copy of the
+/// sweep's memory when it was forked), runs it and answers with the record's length
+/// (8 bytes) and JSON text; exits when the sweep closes the pipe.
+[[noreturn]] void child_loop(const SweepSpec& spec, const RunPictures& pics, int in, int out) {
+  while (true) {
+    std::uintptr_t address = 0;
+    if (!read_all(in, &address, sizeof address)) ::_exit(0);
+    const SweepRun& run = *reinterpret_cast<const SweepRun*>(address);
+    const std::string text = json(run_one(spec, run, pics)).dump();
+    const std::uint64_t size = text.size();
+    if (!write_all(out, &size, sizeof size) || !write_all(out, text.data(), text.size())) ::_exit(3);
+  }
+}
+
+}  // namespace
+
+IsolatedWorker::IsolatedWorker() {
+  // A write to a child that has just died must fail with EPIPE, not end the sweep: the
+  // signal is blocked in this worker's thread (the only writer of its pipe).
+  sigset_t pipe_signal;
+  sigemptyset(&pipe_signal);
+  sigaddset(&pipe_signal, SIGPIPE);
+  ::pthread_sigmask(SIG_BLOCK, &pipe_signal, nullptr);
+}
+
+IsolatedWorker::~IsolatedWorker() {
+  stop(false);
+}
+
+void IsolatedWorker::stop(bool kill) {
+  if (pid_ <= 0) return;
+  ::close(to_child_);
+  ::close(from_child_);
+  if (kill) ::kill(pid_, SIGKILL);
+  int status = 0;
+  while (::waitpid(pid_, &status, 0) < 0 && errno == EINTR) {
+  }
+  pid_ = -1;
+}
+
+bool IsolatedWorker::start(const SweepSpec& spec, const RunPictures& pics) {
+  int down[2], up[2];
+  if (::pipe2(down, O_CLOEXEC) != 0) return false;
+  if (::pipe2(up, O_CLOEXEC) != 0) {
+    ::close(down[0]);
+    ::close(down[1]);
+    return false;
+  }
   const pid_t pid = fork_process();
   if (pid < 0) {
-    ::close(fds[0]);
-    ::close(fds[1]);
-    return run_one(spec, run, pics);
+    for (int fd : {down[0], down[1], up[0], up[1]}) ::close(fd);
+    return false;
   }
   if (pid == 0) {
-    // Keep only the standard streams and this run's pipe: the results file (and its
-    // lock) stays with the sweep, and the pipes of runs that other workers started at
-    // the same time must not stay open here, or their readers would wait for this run.
-    const unsigned keep = static_cast<unsigned>(fds[1]);
-    if (keep > 3) ::close_range(3, keep - 1, 0);
-    ::close_range(keep + 1, ~0u, 0);
+    // Keep only the standard streams and this child's two pipe ends: the results file
+    // (and its lock) stays with the sweep, and the pipes of other workers' children must
+    // not stay open here, or those children would not see their end of input.
+    const unsigned lo = static_cast<unsigned>(std::min(down[0], up[1]));
+    const unsigned hi = static_cast<unsigned>(std::max(down[0], up[1]));
+    if (lo > 3) ::close_range(3, lo - 1, 0);
+    if (hi > lo + 1) ::close_range(lo + 1, hi - 1, 0);
+    ::close_range(hi + 1, ~0u, 0);
+    sigset_t pipe_signal;
+    sigemptyset(&pipe_signal);
+    sigaddset(&pipe_signal, SIGPIPE);
+    ::pthread_sigmask(SIG_UNBLOCK, &pipe_signal, nullptr);
     ::signal(SIGPIPE, SIG_DFL);
-    std::string text = json(run_one(spec, run, pics)).dump();
-    const char* p = text.data();
-    std::size_t left = text.size();
-    while (left > 0) {
-      const ssize_t n = ::write(fds[1], p, left);
-      if (n < 0) {
-        if (errno == EINTR) continue;
-        ::_exit(3);
-      }
-      p += n;
-      left -= static_cast<std::size_t>(n);
-    }
-    ::_exit(0);
+    child_loop(spec, pics, down[0], up[1]);
   }
-  ::close(fds[1]);
+  ::close(down[0]);
+  ::close(up[1]);
+  pid_ = pid;
+  to_child_ = down[1];
+  from_child_ = up[0];
+  return true;
+}
+
+RunRecord IsolatedWorker::run(const SweepSpec& spec, const SweepRun& run, const RunPictures& pics,
+                              std::optional<double> timeout) {
+  const auto t0 = Clock::now();
+  if (pid_ <= 0 && !start(spec, pics)) return run_one(spec, run, pics);
+  const std::uintptr_t address = reinterpret_cast<std::uintptr_t>(&run);
+  bool sent = write_all(to_child_, &address, sizeof address);
+
+  // The answer: 8 bytes of length, then the record; the deadline covers both.
   std::string text;
-  bool timed_out = false;
+  std::uint64_t size = 0;
+  std::size_t have = 0;  // bytes of the answer read so far
+  bool timed_out = false, closed = !sent;
   char buf[1 << 16];
-  while (true) {
+  while (!closed) {
+    const std::size_t want = have < sizeof size ? sizeof size - have : sizeof size + size - have;
+    if (have >= sizeof size && want == 0) break;
     int wait_ms = -1;
     if (timeout) {
       const double left = *timeout * 1000.0 - ms_since(t0);
@@ -70,42 +159,59 @@ RunRecord run_isolated(const SweepSpec& spec, const SweepRun& run, const RunPict
       }
       wait_ms = static_cast<int>(std::ceil(std::min(left, 1e9)));
     }
-    pollfd pfd{fds[0], POLLIN, 0};
+    pollfd pfd{from_child_, POLLIN, 0};
     const int r = ::poll(&pfd, 1, wait_ms);
     if (r < 0) {
       if (errno == EINTR) continue;
+      closed = true;
       break;
     }
     if (r == 0) continue;  // the deadline check above ends the wait
-    const ssize_t n = ::read(fds[0], buf, sizeof buf);
+    const ssize_t n = ::read(from_child_, buf, std::min(sizeof buf, want));
     if (n < 0) {
       if (errno == EINTR) continue;
+      closed = true;
       break;
     }
-    if (n == 0) break;
-    text.append(buf, static_cast<std::size_t>(n));
-  }
-  ::close(fds[0]);
-  if (timed_out) ::kill(pid, SIGKILL);
-  int status = 0;
-  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+    if (n == 0) {
+      closed = true;
+      break;
+    }
+    std::size_t used = 0;
+    while (used < static_cast<std::size_t>(n) && have < sizeof size) {
+      reinterpret_cast<char*>(&size)[have++] = buf[used++];
+    }
+    text.append(buf + used, static_cast<std::size_t>(n) - used);
+    have += static_cast<std::size_t>(n) - used;
   }
   const double total = ms_since(t0);
   if (timed_out) {
+    stop(true);
     std::ostringstream m;
     m << "no result within " << *timeout << " s; the run was stopped";
     return failed_record(spec, run, "timeout", m.str(), total);
   }
-  if (WIFSIGNALED(status)) {
-    return failed_record(spec, run, "crashed", "the run's process was killed by " + signal_text(WTERMSIG(status)),
-                         total);
-  }
-  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-    return failed_record(spec, run, "crashed",
-                         "the run's process exited with code " + std::to_string(WEXITSTATUS(status)), total);
+  if (closed) {
+    // The child died (or closed its pipe) during this run.
+    ::close(to_child_);
+    ::close(from_child_);
+    int status = 0;
+    while (::waitpid(pid_, &status, 0) < 0 && errno == EINTR) {
+    }
+    pid_ = -1;
+    if (WIFSIGNALED(status)) {
+      return failed_record(spec, run, "crashed", "the run's process was killed by " + signal_text(WTERMSIG(status)),
+                           total);
+    }
+    if (WIFEXITED(status) && WEXITSTATUS(status) != 0) {
+      return failed_record(spec, run, "crashed",
+                           "the run's process exited with code " + std::to_string(WEXITSTATUS(status)), total);
+    }
+    return failed_record(spec, run, "crashed", "the run's process sent no record", total);
   }
   const json rec = json::parse(text, nullptr, false);
   if (rec.is_discarded() || !rec.is_object()) {
+    stop(true);
     return failed_record(spec, run, "crashed", "the run's process sent no record", total);
   }
   try {

@@ -108,6 +108,33 @@ TEST(SweepRun, JobsDoNotChangeTheResults) {
   EXPECT_EQ(fails, 4u);
 }
 
+TEST(SweepRun, AChildKeepsItsCachesFromRunToRunWithTheRecordsOfColdStarts) {
+  // One worker: one child plans all 20 runs, the scenarios' later seeds finding their
+  // worlds preprocessed; 20 one-run shards: each run in a fresh child, cold.
+  const std::string warm = fresh_dir("warm");
+  ASSERT_EQ(run_sweep(fixture("small.json"), warm, 1), 0);
+  std::map<std::string, json> cold;
+  for (int k = 1; k <= 20; ++k) {
+    const std::string dir = fresh_dir("cold" + std::to_string(k));
+    ASSERT_EQ(run_sweep(fixture("small.json"), dir, 1, k, 20), 0);
+    const auto one = by_id(dir);
+    ASSERT_EQ(one.size(), 1u);
+    cold.insert(one.begin(), one.end());
+  }
+  EXPECT_EQ(by_id(warm), cold);
+  // And in the worker threads, which share the caches too.
+  const std::string threads = fresh_dir("threads");
+  freeway::harness::SweepCommand cmd;
+  cmd.sweep_path = fixture("small.json");
+  cmd.out_dir = threads;
+  cmd.jobs = 2;
+  cmd.isolate = false;
+  cmd.progress = freeway::harness::SweepCommand::Progress::none;
+  std::ostringstream o, e;
+  ASSERT_EQ(freeway::harness::sweep(cmd, o, e), 0) << e.str();
+  EXPECT_EQ(by_id(threads), cold);
+}
+
 TEST(SweepRun, ShardsMergedEqualTheWholeSweep) {
   const std::string whole = fresh_dir("whole");
   ASSERT_EQ(run_sweep(fixture("small.json"), whole, 2), 0);

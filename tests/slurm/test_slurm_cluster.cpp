@@ -146,7 +146,7 @@ TEST(SlurmCluster, DemoSweepAsAFourTaskArrayMergesToTheLocalResults) {
 }
 
 TEST(SlurmCluster, ACancelledTaskIsReportedResubmittedAndCompletes) {
-  const std::string sweep = fixture("kill.json");
+  const std::string sweep = fixture("cancel.json");
   // A folder with a space: sbatch reads the quoted #SBATCH --output line, the shell the
   // quoted paths.
   const std::string dir = fresh_dir("slurm cancel"), local = fresh_dir("slurm-cancel-local");
