@@ -1,6 +1,7 @@
 // Grid search benchmarks on the MovingAI maps: A* (find_grid_path, over jump points) over
 // every query of each map (mean, p50, p99 and max per query), the Dijkstra baseline on the
-// same queries, and preprocessing (map load + grid + graph build). bench_movingai
+// same queries, preprocessing (map load + grid + graph build) and the rasterisation of a
+// map's C-obstacle pieces against a cell-by-cell baseline. bench_movingai
 // compares with plain A* over every cell and covers the CSO planner.
 //   ./build/bench/bench_grid                                  all
 //   ./build/bench/bench_grid --benchmark_filter=AStar         A* only
@@ -9,6 +10,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdlib>
 #include <ctime>
 #include <filesystem>
@@ -18,6 +20,8 @@
 #include <vector>
 
 #include "bench_support.hpp"
+#include "freeway/core/scenario.hpp"
+#include "freeway/planner/cspace/cspace.hpp"
 #include "freeway/planner/grid/grid.hpp"
 #include "freeway/scenarios/movingai.hpp"
 
@@ -123,6 +127,74 @@ void BM_GridPreprocess(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_GridPreprocess)->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
+
+/// Rasterising a map-sized world's C-obstacle pieces: AR0011SR at 1 m per cell with the
+/// triangle robot of scenarios/sweeps/maps.json, on a grid of 0.09 m cells.
+/// BM_GridRasterize is rasterize_convex (the exact test at each row's ends);
+/// BM_GridRasterizeEveryCell_Baseline tests every cell of each piece's box; both block the
+/// same cells (the `blocked` counter).
+struct RasterCase {
+  std::vector<freeway::Polygon> pieces;
+  freeway::Box bounds;
+  double cell = 0;
+};
+const RasterCase* raster_case() {
+  static std::unique_ptr<RasterCase> c;
+  if (c) return c.get();
+  const auto map = movingai_dir() / "AR0011SR.map";
+  if (!std::filesystem::is_regular_file(map)) return nullptr;
+  freeway::Scenario s = fs::movingai_scenario(fs::read_movingai_map(map.string()), "AR0011SR");
+  for (int i = 0; i < 3; ++i) {
+    const double t = i * 2 * M_PI / 3;
+    s.robot.polygon.vertices.push_back({0.36 * std::cos(t), 0.36 * std::sin(t)});
+  }
+  freeway::finalize(s);
+  c = std::make_unique<RasterCase>();
+  c->pieces = fp::c_obstacle_pieces(s, 0.0, 0.05);
+  c->bounds = s.bounds;
+  c->cell = 0.09;
+  return c.get();
+}
+template <bool kEveryCell>
+void rasterize_map(benchmark::State& state) {
+  const RasterCase* c = raster_case();
+  if (c == nullptr) {
+    state.SkipWithError(("MovingAI data not found in " + movingai_dir().string()).c_str());
+    return;
+  }
+  std::size_t blocked = 0;
+  for (auto _ : state) {
+    fp::OccupancyGrid g(static_cast<int>(std::ceil(c->bounds.width() / c->cell)),
+                        static_cast<int>(std::ceil(c->bounds.height() / c->cell)), c->cell, c->bounds.min);
+    for (const freeway::Polygon& p : c->pieces) {
+      if constexpr (kEveryCell) {
+        for (int y = 0; y < g.height(); ++y) {
+          if (g.line_y(y + 1) < freeway::bounding_box(p).min.y - c->cell) continue;
+          if (g.line_y(y) > freeway::bounding_box(p).max.y + c->cell) break;
+          const freeway::Box b = freeway::bounding_box(p);
+          const int x0 = std::max(0, static_cast<int>(std::floor((b.min.x - g.origin().x) / c->cell)) - 1);
+          const int x1 = std::min(g.width() - 1, static_cast<int>(std::floor((b.max.x - g.origin().x) / c->cell)) + 1);
+          for (int x = x0; x <= x1; ++x) {
+            if (!g.blocked(x, y) && fp::convex_overlaps_open_box(p, g.cell_box(x, y))) g.set_blocked(x, y);
+          }
+        }
+      } else {
+        fp::rasterize_convex(g, p);
+      }
+    }
+    blocked = g.blocked_count();
+  }
+  state.counters["pieces"] = static_cast<double>(c->pieces.size());
+  state.counters["blocked"] = static_cast<double>(blocked);
+}
+void BM_GridRasterize(benchmark::State& state) {
+  rasterize_map<false>(state);
+}
+void BM_GridRasterizeEveryCell_Baseline(benchmark::State& state) {
+  rasterize_map<true>(state);
+}
+BENCHMARK(BM_GridRasterize)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_GridRasterizeEveryCell_Baseline)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

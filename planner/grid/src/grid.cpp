@@ -112,15 +112,21 @@ std::size_t rasterize_convex(OccupancyGrid& grid, const Polygon& convex) {
     return 0;
   const auto [x0, x1] = index_range(minx, maxx, o.x, grid.width());
   const auto [y0, y1] = index_range(miny, maxy, o.y, grid.height());
+  // In a row, the cells a convex polygon overlaps are contiguous (the polygon's part in
+  // the row's open strip is convex, so its x-extent is an interval): the exact test finds
+  // the first and the last, and the cells between them are blocked without one.
   std::size_t added = 0;
   for (int y = y0; y <= y1; ++y) {
     check_budget(static_cast<std::size_t>(x1 - x0 + 1));
-    for (int x = x0; x <= x1; ++x) {
+    int first = x0;
+    while (first <= x1 && !convex_overlaps_open_box(convex, grid.cell_box(first, y))) ++first;
+    if (first > x1) continue;
+    int last = x1;
+    while (last > first && !convex_overlaps_open_box(convex, grid.cell_box(last, y))) --last;
+    for (int x = first; x <= last; ++x) {
       if (grid.blocked(x, y)) continue;
-      if (convex_overlaps_open_box(convex, grid.cell_box(x, y))) {
-        grid.set_blocked(x, y);
-        ++added;
-      }
+      grid.set_blocked(x, y);
+      ++added;
     }
   }
   return added;
