@@ -14,6 +14,7 @@
 #include <thread>
 
 #include "freeway/scenarios/load.hpp"
+#include "process.hpp"
 #include "sweep_detail.hpp"
 
 namespace freeway::harness {
@@ -55,18 +56,7 @@ bool ResultsFile::open(const std::string& path, std::string& error) {
 bool ResultsFile::append(const RunRecord& record) {
   const std::string line = json(record).dump() + "\n";
   std::lock_guard<std::mutex> lock(mutex_);
-  const char* p = line.data();
-  std::size_t left = line.size();
-  while (left > 0) {
-    const ssize_t n = ::write(fd_, p, left);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      return false;
-    }
-    p += n;
-    left -= static_cast<std::size_t>(n);
-  }
-  return ::fsync(fd_) == 0;
+  return write_all(fd_, line.data(), line.size()) && ::fsync(fd_) == 0;
 }
 
 std::size_t drop_torn_line(const std::string& path) {

@@ -29,34 +29,6 @@ namespace detail {
 
 namespace {
 
-/// Writes all of [p, p + n) to fd; false on an error other than EINTR.
-bool write_all(int fd, const void* data, std::size_t n) {
-  const char* p = static_cast<const char*>(data);
-  while (n > 0) {
-    const ssize_t k = ::write(fd, p, n);
-    if (k < 0) {
-      if (errno == EINTR) continue;
-      return false;
-    }
-    p += k;
-    n -= static_cast<std::size_t>(k);
-  }
-  return true;
-}
-
-/// Reads exactly n bytes from fd; false at end of file or on an error other than EINTR.
-bool read_all(int fd, void* data, std::size_t n) {
-  char* p = static_cast<char*>(data);
-  while (n > 0) {
-    const ssize_t k = ::read(fd, p, n);
-    if (k < 0 && errno == EINTR) continue;
-    if (k <= 0) return false;
-    p += k;
-    n -= static_cast<std::size_t>(k);
-  }
-  return true;
-}
-
 /// The child: reads the address of a SweepRun (valid here: the child is a copy of the
 /// sweep's memory when it was forked), runs it and answers with the record's length
 /// (8 bytes) and JSON text; exits when the sweep closes the pipe.
