@@ -354,7 +354,10 @@ GridPath find_grid_path(const GridGraph& graph, std::pair<int, int> start, std::
 
 GridPath find_grid_path(const GridGraph& graph, std::pair<int, int> start, std::pair<int, int> goal,
                         SearchAlgorithm algorithm) {
-  SearchWorkspace workspace;
+  // Kept by the thread: a map-sized grid's per-cell states (16 bytes a cell) cost more to
+  // allocate and clear than a jump point search takes, and generation stamps make a used
+  // workspace as good as a fresh one.
+  thread_local SearchWorkspace workspace;
   return find_grid_path(graph, start, goal, algorithm, workspace);
 }
 
