@@ -12,6 +12,7 @@
 #include <unordered_map>
 #include <utility>
 
+#include "clipper_union.hpp"
 #include "freeway/core/decomposition.hpp"
 #include "freeway/core/predicates.hpp"
 #include "freeway/core/segment.hpp"

@@ -11,6 +11,7 @@
 #include <utility>
 #include <vector>
 
+#include "clipper_union.hpp"
 #include "freeway/planner/cspace/voronoi.hpp"
 
 namespace freeway::planner {
@@ -260,6 +261,10 @@ EpSites ep_sites(const EpRegion& region) {
   if (clip.empty()) {
     add_ring(frame, false);
   } else {
+    // The obstacles' union first, batch by batch: one difference over thousands of
+    // touching map cells spends its time joining their common edges (quadratic in the
+    // rings), while the union of their union has few left to join.
+    clip = tree_union(std::move(clip));
     ClipperLib::Clipper c;
     c.StrictlySimple(true);
     c.AddPath(frame, ClipperLib::ptSubject, true);
