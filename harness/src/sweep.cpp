@@ -16,6 +16,7 @@
 #include <sstream>
 #include <thread>
 
+#include "freeway/core/distance.hpp"
 #include "freeway/harness/commands.hpp"
 #include "freeway/harness/report.hpp"
 #include "harness_detail.hpp"
@@ -33,6 +34,51 @@ using detail::parse_results;
 using detail::read_manifest;
 using detail::results_path;
 using scenarios::SweepSpec;
+
+namespace detail {
+
+/// The order the workers take the runs in: world by world (scenarios with the same
+/// bounds and obstacles), the world with the most estimated work first, and in a world
+/// the runs with the most first, ties in run order. The estimate of a run is its
+/// scenario's obstacle vertices times its start-goal distance: large worlds and long
+/// routes cost most, and starting them first keeps a long run from being the last one
+/// going on a single worker while the others wait; keeping a world's runs together lets
+/// each worker's planners reuse that world's preprocessing. Records do not depend on it.
+void order_for_workers(const scenarios::SweepSpec& spec, std::vector<const SweepRun*>& runs) {
+  const std::size_t n = spec.scenarios.size();
+  std::vector<std::size_t> world(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    world[i] = i;
+    const Scenario& a = spec.scenarios[i].scenario;
+    for (std::size_t j = 0; j < i; ++j) {
+      if (world[j] != j || spec.scenarios[j].obstacle_vertices != spec.scenarios[i].obstacle_vertices) continue;
+      const Scenario& b = spec.scenarios[j].scenario;
+      if (!(a.bounds == b.bounds) || a.obstacles.size() != b.obstacles.size()) continue;
+      bool same = true;
+      for (std::size_t k = 0; k < a.obstacles.size() && same; ++k) {
+        same = a.obstacles[k].polygon == b.obstacles[k].polygon;
+      }
+      if (same) {
+        world[i] = j;
+        break;
+      }
+    }
+  }
+  std::vector<double> estimate(n), world_total(n, 0.0);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Scenario& s = spec.scenarios[i].scenario;
+    estimate[i] = static_cast<double>(spec.scenarios[i].obstacle_vertices + 1) *
+                  (distance(s.start.position(), s.goal.position()) + 1.0);
+  }
+  for (const SweepRun* r : runs) world_total[world[r->scenario]] += estimate[r->scenario];
+  std::stable_sort(runs.begin(), runs.end(), [&](const SweepRun* a, const SweepRun* b) {
+    const std::size_t wa = world[a->scenario], wb = world[b->scenario];
+    if (wa != wb) return world_total[wa] != world_total[wb] ? world_total[wa] > world_total[wb] : wa < wb;
+    return estimate[a->scenario] > estimate[b->scenario];
+  });
+}
+
+}  // namespace detail
 
 namespace {
 
@@ -139,6 +185,7 @@ int sweep(const SweepCommand& cmd, std::ostream& out, std::ostream& err) {
   const json manifest = make_manifest(sw, cmd, selected.size(), read_manifest(cmd.out_dir), timeout);
   if (!detail::write_file(manifest_path(cmd.out_dir), manifest.dump(2) + "\n", err)) return exit_bad_input;
 
+  detail::order_for_workers(sw.spec, pending);
   const RunPictures pics = pictures_of(sw.spec, cmd.out_dir);
   unsigned jobs = cmd.jobs > 0 ? cmd.jobs : std::max(1u, std::thread::hardware_concurrency());
   jobs = static_cast<unsigned>(std::min<std::size_t>(jobs, std::max<std::size_t>(1, pending.size())));

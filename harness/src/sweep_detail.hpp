@@ -31,6 +31,12 @@ inline double ms_since(Clock::time_point t0) {
 RunRecord failed_record(const scenarios::SweepSpec& spec, const SweepRun& run, const std::string& status,
                         const std::string& message, double total_ms);
 
+/// Puts `runs` in the order the workers take them (sweep.cpp): world by world (the
+/// scenarios' bounds and obstacles), the world with the most estimated work first (a
+/// run's estimate: its scenario's obstacle vertices + 1 times its start-goal distance
+/// + 1 m), in a world the runs with the most first, ties in the order given.
+void order_for_workers(const scenarios::SweepSpec& spec, std::vector<const SweepRun*>& runs);
+
 /// A sweep worker's child process (sweep_isolate.cpp): forked when the first run is
 /// sent, it runs the runs it is sent one at a time and sends each record back through a
 /// pipe, keeping the planners' caches from run to run. A child that does not answer

@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <fstream>
 #include <set>
 #include <thread>
 
@@ -133,6 +134,33 @@ TEST(SweepRun, AChildKeepsItsCachesFromRunToRunWithTheRecordsOfColdStarts) {
   std::ostringstream o, e;
   ASSERT_EQ(freeway::harness::sweep(cmd, o, e), 0) << e.str();
   EXPECT_EQ(by_id(threads), cold);
+}
+
+TEST(SweepRun, WorkersTakeTheLargestWorldFirstItsLongestRunsFirst) {
+  // Listed small world first, then the large world's short route, then its long one; one
+  // worker records them largest world first, long route first.
+  const std::string dir = fresh_dir("order");
+  auto scenario = [&](const std::string& name, const std::string& obstacles, const std::string& start,
+                      const std::string& goal) {
+    std::ofstream(dir + "/" + name + ".json")
+        << R"({"format": "freeway/scenario@1", "name": ")" << name << R"(", "bounds": [0, 0, 20, 10],)"
+        << R"( "robot": {"polygon": [[-0.2, -0.2], [0.2, -0.2], [0.2, 0.2], [-0.2, 0.2]]}, "obstacles": [)" << obstacles
+        << R"(], "start": [)" << start << R"(], "goal": [)" << goal << "]}";
+  };
+  const std::string one = R"({"name": "a", "polygon": [[5, 2], [6, 2], [6, 8], [5, 8]]})";
+  const std::string three = one + R"(, {"name": "b", "polygon": [[10, 2], [11, 2], [11, 8], [10, 8]]},)" +
+                            R"( {"name": "c", "polygon": [[15, 2], [16, 2], [16, 8], [15, 8]]})";
+  scenario("small", one, "1, 5, 0", "19, 5, 0");
+  scenario("large-short", three, "1, 5, 0", "3, 5, 0");
+  scenario("large-long", three, "1, 5, 0", "19, 5, 0");
+  std::ofstream(dir + "/order.json") << R"({"format": "freeway/sweep@1", "name": "order",)"
+                                     << R"( "scenarios": ["small.json", "large-short.json", "large-long.json"],)"
+                                     << R"( "planners": [{"method": "cso", "margin": 0.05}], "stills": "none"})";
+  const std::string out = fresh_dir("order-out");
+  ASSERT_EQ(run_sweep(dir + "/order.json", out, 1), 0);
+  std::vector<std::string> order;
+  for (const json& line : raw_lines(out)) order.push_back(line["scenario"].get<std::string>());
+  EXPECT_EQ(order, (std::vector<std::string>{"large-long", "large-short", "small"}));
 }
 
 TEST(SweepRun, ShardsMergedEqualTheWholeSweep) {
