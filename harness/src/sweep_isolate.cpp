@@ -112,6 +112,13 @@ RunRecord IsolatedWorker::run(const SweepSpec& spec, const SweepRun& run, const 
   if (pid_ <= 0 && !start(spec, pics)) return run_one(spec, run, pics);
   const std::uintptr_t address = reinterpret_cast<std::uintptr_t>(&run);
   bool sent = write_all(to_child_, &address, sizeof address);
+  if (!sent) {
+    // The child ended while it waited for this run (killed from outside, say): the run
+    // gets a new one.
+    stop(true);
+    sent = start(spec, pics) && write_all(to_child_, &address, sizeof address);
+    if (pid_ <= 0) return run_one(spec, run, pics);
+  }
 
   // The answer: 8 bytes of length, then the record; the deadline covers both.
   std::string text;
