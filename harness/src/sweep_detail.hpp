@@ -58,7 +58,8 @@ class IsolatedWorker {
 
  private:
   bool start(const scenarios::SweepSpec& spec, const RunPictures& pics);
-  void stop(bool kill);
+  /// Closes the pipes, kills the child when asked, waits for it; its wait status.
+  int stop(bool kill);
   pid_t pid_ = -1;
   int to_child_ = -1, from_child_ = -1;
 };

@@ -30,16 +30,16 @@ namespace detail {
 namespace {
 
 /// The child: reads the address of a SweepRun (valid here: the child is a copy of the
-/// sweep's memory when it was forked), runs it and answers with the record's length
-/// (8 bytes) and JSON text; exits when the sweep closes the pipe.
+/// sweep's memory when it was forked), runs it and answers with the record as one line
+/// of JSON (a compact dump has no newline of its own); exits when the sweep closes the
+/// pipe.
 [[noreturn]] void child_loop(const SweepSpec& spec, const RunPictures& pics, int in, int out) {
   while (true) {
     std::uintptr_t address = 0;
     if (!read_all(in, &address, sizeof address)) ::_exit(0);
     const SweepRun& run = *reinterpret_cast<const SweepRun*>(address);
-    const std::string text = json(run_one(spec, run, pics)).dump();
-    const std::uint64_t size = text.size();
-    if (!write_all(out, &size, sizeof size) || !write_all(out, text.data(), text.size())) ::_exit(3);
+    const std::string line = json(run_one(spec, run, pics)).dump() + "\n";
+    if (!write_all(out, line.data(), line.size())) ::_exit(3);
   }
 }
 
@@ -58,8 +58,8 @@ IsolatedWorker::~IsolatedWorker() {
   stop(false);
 }
 
-void IsolatedWorker::stop(bool kill) {
-  if (pid_ <= 0) return;
+int IsolatedWorker::stop(bool kill) {
+  if (pid_ <= 0) return 0;
   ::close(to_child_);
   ::close(from_child_);
   if (kill) ::kill(pid_, SIGKILL);
@@ -67,6 +67,7 @@ void IsolatedWorker::stop(bool kill) {
   while (::waitpid(pid_, &status, 0) < 0 && errno == EINTR) {
   }
   pid_ = -1;
+  return status;
 }
 
 bool IsolatedWorker::start(const SweepSpec& spec, const RunPictures& pics) {
@@ -120,15 +121,12 @@ RunRecord IsolatedWorker::run(const SweepSpec& spec, const SweepRun& run, const 
     if (pid_ <= 0) return run_one(spec, run, pics);
   }
 
-  // The answer: 8 bytes of length, then the record; the deadline covers both.
+  // The answer: one line, within the deadline. The child writes nothing more until it
+  // is sent the next run, so the line ends what there is to read.
   std::string text;
-  std::uint64_t size = 0;
-  std::size_t have = 0;  // bytes of the answer read so far
   bool timed_out = false, closed = !sent;
   char buf[1 << 16];
-  while (!closed) {
-    const std::size_t want = have < sizeof size ? sizeof size - have : sizeof size + size - have;
-    if (have >= sizeof size && want == 0) break;
+  while (!closed && (text.empty() || text.back() != '\n')) {
     int wait_ms = -1;
     if (timeout) {
       const double left = *timeout * 1000.0 - ms_since(t0);
@@ -140,28 +138,15 @@ RunRecord IsolatedWorker::run(const SweepSpec& spec, const SweepRun& run, const 
     }
     pollfd pfd{from_child_, POLLIN, 0};
     const int r = ::poll(&pfd, 1, wait_ms);
-    if (r < 0) {
-      if (errno == EINTR) continue;
-      closed = true;
-      break;
-    }
+    if (r < 0 && errno == EINTR) continue;
     if (r == 0) continue;  // the deadline check above ends the wait
-    const ssize_t n = ::read(from_child_, buf, std::min(sizeof buf, want));
-    if (n < 0) {
-      if (errno == EINTR) continue;
+    const ssize_t n = r < 0 ? -1 : ::read(from_child_, buf, sizeof buf);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
       closed = true;
       break;
     }
-    if (n == 0) {
-      closed = true;
-      break;
-    }
-    std::size_t used = 0;
-    while (used < static_cast<std::size_t>(n) && have < sizeof size) {
-      reinterpret_cast<char*>(&size)[have++] = buf[used++];
-    }
-    text.append(buf + used, static_cast<std::size_t>(n) - used);
-    have += static_cast<std::size_t>(n) - used;
+    text.append(buf, static_cast<std::size_t>(n));
   }
   const double total = ms_since(t0);
   if (timed_out) {
@@ -172,12 +157,7 @@ RunRecord IsolatedWorker::run(const SweepSpec& spec, const SweepRun& run, const 
   }
   if (closed) {
     // The child died (or closed its pipe) during this run.
-    ::close(to_child_);
-    ::close(from_child_);
-    int status = 0;
-    while (::waitpid(pid_, &status, 0) < 0 && errno == EINTR) {
-    }
-    pid_ = -1;
+    const int status = stop(false);
     if (WIFSIGNALED(status)) {
       return failed_record(spec, run, "crashed", "the run's process was killed by " + signal_text(WTERMSIG(status)),
                            total);
