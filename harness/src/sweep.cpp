@@ -37,13 +37,9 @@ using scenarios::SweepSpec;
 
 namespace detail {
 
-/// The order the workers take the runs in: world by world (scenarios with the same
-/// bounds and obstacles), the world with the most estimated work first, and in a world
-/// the runs with the most first, ties in run order. The estimate of a run is its
-/// scenario's obstacle vertices times its start-goal distance: large worlds and long
-/// routes cost most, and starting them first keeps a long run from being the last one
-/// going on a single worker while the others wait; keeping a world's runs together lets
-/// each worker's planners reuse that world's preprocessing. Records do not depend on it.
+// Large worlds and long routes cost most: started first, a long run is not the last one
+// going on a single worker while the others wait; a world's runs kept together let each
+// worker's planners reuse that world's preprocessing. Records do not depend on the order.
 void order_for_workers(const scenarios::SweepSpec& spec, std::vector<const SweepRun*>& runs) {
   const std::size_t n = spec.scenarios.size();
   std::vector<std::size_t> world(n);
