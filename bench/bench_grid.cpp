@@ -168,12 +168,16 @@ void rasterize_map(benchmark::State& state) {
                         static_cast<int>(std::ceil(c->bounds.height() / c->cell)), c->cell, c->bounds.min);
     for (const freeway::Polygon& p : c->pieces) {
       if constexpr (kEveryCell) {
-        for (int y = 0; y < g.height(); ++y) {
-          if (g.line_y(y + 1) < freeway::bounding_box(p).min.y - c->cell) continue;
-          if (g.line_y(y) > freeway::bounding_box(p).max.y + c->cell) break;
-          const freeway::Box b = freeway::bounding_box(p);
-          const int x0 = std::max(0, static_cast<int>(std::floor((b.min.x - g.origin().x) / c->cell)) - 1);
-          const int x1 = std::min(g.width() - 1, static_cast<int>(std::floor((b.max.x - g.origin().x) / c->cell)) + 1);
+        // rasterize_convex before the row ends: the same candidate range, every cell tested.
+        const freeway::Box b = freeway::bounding_box(p);
+        auto range = [&](double lo, double hi, double origin, int n) {
+          const double a = std::floor((lo - origin) / c->cell) - 1.0, z = std::floor((hi - origin) / c->cell) + 1.0;
+          return std::pair{static_cast<int>(std::clamp(a, 0.0, double(n - 1))),
+                           static_cast<int>(std::clamp(z, 0.0, double(n - 1)))};
+        };
+        const auto [x0, x1] = range(b.min.x, b.max.x, g.origin().x, g.width());
+        const auto [y0, y1] = range(b.min.y, b.max.y, g.origin().y, g.height());
+        for (int y = y0; y <= y1; ++y) {
           for (int x = x0; x <= x1; ++x) {
             if (!g.blocked(x, y) && fp::convex_overlaps_open_box(p, g.cell_box(x, y))) g.set_blocked(x, y);
           }
