@@ -336,14 +336,29 @@ TEST(Renderer, StillShowsTheWholeRunWithGhosts) {
   EXPECT_LE(diff(at_world(img, cam, {18.7, 9.2}), over(pal.robot, rgb(pal.background))), 1);
 }
 
-class CacheTest : public ::testing::TestWithParam<int> {};
+class CacheTest : public ::testing::TestWithParam<int> {
+ protected:
+  /// small_options() at the parameter's samples per pixel.
+  RenderOptions options() const {
+    RenderOptions o = small_options();
+    o.samples = GetParam();
+    return o;
+  }
+  static RenderOptions without_cache(RenderOptions o) {
+    o.cache_static = false;
+    return o;
+  }
+  /// Frame k of the cached renderer against the one that redraws everything.
+  static void expect_same(const Image& cached, const Image& redrawn, int k) {
+    ASSERT_EQ(cached.pixels.size(), redrawn.pixels.size());
+    EXPECT_TRUE(cached.pixels == redrawn.pixels) << "frame " << k;
+  }
+};
 
 TEST_P(CacheTest, CachedStaticLayersGiveTheSameImage) {
   const Scenario s = test_scenario();
-  RenderOptions cached = small_options(), uncached = small_options();
-  cached.samples = uncached.samples = GetParam();
-  uncached.cache_static = false;
-  Renderer a(cached), b(uncached);
+  const RenderOptions o = options();
+  Renderer a(o), b(without_cache(o));
   FrameLayers f;
   f.scenario = &s;
   f.cso_rings = {{{0.5, 0.5}, {3.5, 0.5}, {3.5, 3.5}, {0.5, 3.5}}, u_shape(5.5, 0.5).vertices};
@@ -369,9 +384,7 @@ TEST_P(CacheTest, CachedStaticLayersGiveTheSameImage) {
         f.contacts.clear();
       f.clearance_witness = std::pair{f.robot_pose->position(), Vec2{3, 3}};
     }
-    const Image x = a.render(f), y = b.render(f);
-    ASSERT_EQ(x.pixels.size(), y.pixels.size());
-    EXPECT_TRUE(x.pixels == y.pixels) << "frame " << k;
+    ASSERT_NO_FATAL_FAILURE(expect_same(a.render(f), b.render(f), k));
   }
 }
 
@@ -380,10 +393,8 @@ TEST_P(CacheTest, CachedStaticLayersGiveTheSameImage) {
 // while the other static layers stay.
 TEST_P(CacheTest, TheLegendOverTheDynamicLayersIsTheSameWithTheCache) {
   const Scenario s = test_scenario();
-  RenderOptions cached = small_options(), uncached = small_options();
-  cached.samples = uncached.samples = GetParam();
-  uncached.cache_static = false;
-  Renderer a(cached), b(uncached);
+  const RenderOptions o = options();
+  Renderer a(o), b(without_cache(o));
   FrameLayers f;
   f.scenario = &s;
   f.path = {{1, 9, 0}, {19, 1, 0}};
@@ -395,9 +406,7 @@ TEST_P(CacheTest, TheLegendOverTheDynamicLayersIsTheSameWithTheCache) {
     f.contacts.clear();
     if (k == 4 || k == 5 || k == 10) f.contacts = {{13.5 + t, 4.0 - 0.45 * t}};
     a.render_into(f, x);
-    const Image y = b.render(f);
-    ASSERT_EQ(x.pixels.size(), y.pixels.size());
-    EXPECT_TRUE(x.pixels == y.pixels) << "frame " << k;
+    ASSERT_NO_FATAL_FAILURE(expect_same(x, b.render(f), k));
   }
 }
 
@@ -406,11 +415,9 @@ TEST_P(CacheTest, TheLegendOverTheDynamicLayersIsTheSameWithTheCache) {
 // changed tiles (into an image reused from frame to frame) give the same pixels too.
 TEST_P(CacheTest, FollowViewFramesAreTheSameWithTheCache) {
   const Scenario s = test_scenario();
-  RenderOptions cached = small_options(), uncached = small_options();
-  cached.samples = uncached.samples = GetParam();
-  cached.legend = uncached.legend = true;
-  uncached.cache_static = false;
-  Renderer a(cached), b(uncached);
+  RenderOptions o = options();
+  o.legend = true;
+  Renderer a(o), b(without_cache(o));
   FrameLayers f;
   f.scenario = &s;
   f.follow = true;
@@ -425,9 +432,7 @@ TEST_P(CacheTest, FollowViewFramesAreTheSameWithTheCache) {
     f.overlay_lines = {"frame " + std::to_string(k)};
     f.clearance_witness = std::pair{f.robot_pose->position(), Vec2{3, 3}};
     a.render_into(f, x);
-    const Image y = b.render(f);
-    ASSERT_EQ(x.pixels.size(), y.pixels.size());
-    EXPECT_TRUE(x.pixels == y.pixels) << "frame " << k;
+    ASSERT_NO_FATAL_FAILURE(expect_same(x, b.render(f), k));
   }
   // Back to the whole view with the same renderer.
   f.follow = false;
