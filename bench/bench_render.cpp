@@ -1,7 +1,7 @@
 // Frames per second of the renderer at 1280x720: render only (with and without 4x MSAA,
-// whole and follow view), encode only, and render + encode through the ffmpeg pipe (whole
-// and follow view), on a scene like the bundled ones (20 obstacles, C-obstacles, a
-// roadmap, alternatives, a path, a moving robot).
+// whole and follow view), encode only (a still, and the follow view's moving frames), and
+// render + encode through the ffmpeg pipe (whole and follow view), on a scene like the
+// bundled ones (20 obstacles, C-obstacles, a roadmap, alternatives, a path, a moving robot).
 //
 // --frames=N (before Google Benchmark's own flags) runs each render-only benchmark for
 // exactly N frames: the instructions of one frame are the difference between two counts,
@@ -19,6 +19,7 @@
 #include <filesystem>
 #include <numbers>
 #include <string>
+#include <vector>
 
 #include "freeway/core/scenario.hpp"
 #include "freeway/render/renderer.hpp"
@@ -170,14 +171,23 @@ void BM_RenderFollow(benchmark::State& state) {
 }
 
 // One iteration: a 150-frame clip piped to ffmpeg, including waiting for the file.
+// follow:0 repeats the first whole-view frame; follow:1 encodes the 150 frames of the
+// follow view, rendered beforehand (the encoder's work on a moving picture: the baseline
+// of BM_RenderEncode/follow:1).
 void BM_EncodeOnly(benchmark::State& state) {
   Renderer r(kWidth, kHeight);
-  const Image img = r.render(scene().frame(0));
+  const bool follow = state.range(0) != 0;
+  std::vector<Image> frames;
+  for (int k = 0; k < (follow ? kClipFrames : 1); ++k) {
+    FrameLayers f = scene().frame(k);
+    f.follow = follow;
+    frames.push_back(r.render(f));
+  }
   const std::string out = clip_path();
   const double c0 = children_cpu_ms();
   for (auto _ : state) {
     VideoWriter video(out, kWidth, kHeight);
-    for (int k = 0; k < kClipFrames; ++k) video.write(img);
+    for (int k = 0; k < kClipFrames; ++k) video.write(frames[std::size_t(k) % frames.size()]);
     video.close();
   }
   std::filesystem::remove(out);
@@ -245,6 +255,9 @@ int main(int argc, char** argv) {
                   ->ArgsProduct({{1, 4}, {0, 1}}));
   render_only(benchmark::RegisterBenchmark("BM_RenderFollow", BM_RenderFollow));
   benchmark::RegisterBenchmark("BM_EncodeOnly", BM_EncodeOnly)
+      ->ArgName("follow")
+      ->Arg(0)
+      ->Arg(1)
       ->Unit(benchmark::kMillisecond)
       ->UseRealTime()
       ->Iterations(2)

@@ -37,7 +37,8 @@ void Canvas::clear(Rgba background) {
   vertices_.clear();
   commands_.clear();
   background_ = background;
-  static_set_ = top_set_ = false;
+  static_set_ = top_set_ = panels_set_ = false;
+  panel_commands_ = 0;
   static_vertices_ = static_commands_ = top_vertices_ = top_commands_ = 0;
 }
 
@@ -45,6 +46,11 @@ void Canvas::end_static() {
   static_set_ = true;
   static_vertices_ = vertices_.size();
   static_commands_ = commands_.size();
+}
+
+void Canvas::begin_panels() {
+  panels_set_ = true;
+  panel_commands_ = commands_.size();
 }
 
 void Canvas::begin_static_top() {
@@ -56,8 +62,8 @@ void Canvas::begin_static_top() {
 void Canvas::begin(Pass p, bool blend, bool lines) {
   // A command never spans the boundary of the static part or of the static top.
   if (commands_.empty() || (static_set_ && commands_.size() == static_commands_) ||
-      (top_set_ && commands_.size() == top_commands_) || commands_.back().pass != p ||
-      commands_.back().blend != blend || commands_.back().lines != lines) {
+      (top_set_ && commands_.size() == top_commands_) || (panels_set_ && commands_.size() == panel_commands_) ||
+      commands_.back().pass != p || commands_.back().blend != blend || commands_.back().lines != lines) {
     commands_.push_back({p, blend, lines, vertices_.size(), 0});
   }
 }

@@ -79,6 +79,11 @@ class Canvas {
   /// First vertex and command of the static top (the end when there is none).
   std::size_t top_vertices() const { return top_set_ ? top_vertices_ : vertices_.size(); }
   std::size_t top_commands() const { return top_set_ ? top_commands_ : commands_.size(); }
+  /// Marks the start of the panels (after end_static(), before begin_static_top()): text
+  /// and flat shapes fixed on screen, which the follow view draws on the resolved frame.
+  void begin_panels();
+  /// First command of the panels (the end when there are none).
+  std::size_t panel_commands() const { return panels_set_ ? panel_commands_ : commands_.size(); }
 
   const std::vector<Vertex>& vertices() const { return vertices_; }
   const std::vector<DrawCmd>& commands() const { return commands_; }
@@ -91,7 +96,8 @@ class Canvas {
   std::vector<Vertex> vertices_;
   std::vector<DrawCmd> commands_;
   Rgba background_{};
-  bool static_set_ = false, top_set_ = false;
+  bool static_set_ = false, top_set_ = false, panels_set_ = false;
+  std::size_t panel_commands_ = 0;
   std::size_t static_vertices_ = 0, static_commands_ = 0;
   std::size_t top_vertices_ = 0, top_commands_ = 0;
 };

@@ -496,51 +496,56 @@ Rgba clearance_color(const Palette& p, double clearance, double reference) {
 }
 
 void compose(const FrameLayers& f, const RenderOptions& o, const Camera& cam,
-             const std::vector<std::vector<Vec2>>& outlines, Canvas& c) {
+             const std::vector<std::vector<Vec2>>& outlines, Canvas& c, const Camera* static_cam) {
   const double u = std::max(0.5, std::min(cam.width, cam.height) / 720.0);
   const double ts = std::max(1.0, std::round(std::min(cam.width, cam.height) / 360.0));
   constexpr unsigned kAll = (layer_inset << 1) - 1;
   const unsigned layers = (o.layers & layer_auto) ? (o.layers | kAll) : o.layers;
-  const Vec2 corner0 = cam.to_world({0.0, double(cam.height)}), corner1 = cam.to_world({double(cam.width), 0.0});
-  Ctx x{f, o, o.palette, cam, c, u, ts, layers, outlines, Box{corner0, corner1}};
+  auto context = [&](const Camera& k) {
+    const Vec2 corner0 = k.to_world({0.0, double(k.height)}), corner1 = k.to_world({double(k.width), 0.0});
+    return Ctx{f, o, o.palette, k, c, u, ts, layers, outlines, Box{corner0, corner1}};
+  };
+  // xs draws the static layers (on the renderer's larger scrolled image when given), x
+  // the rest.
+  Ctx x = context(cam), xs = context(static_cam ? *static_cam : cam);
   const Palette& p = o.palette;
   const Box view = frame_view(f);
 
   c.clear(p.background);
 
   // C-obstacles under the obstacles they grow from.
-  if (x.on(layer_cso) && !f.cso_rings.empty()) {
+  if (xs.on(layer_cso) && !f.cso_rings.empty()) {
     std::vector<std::vector<Vec2>> rings;
     rings.reserve(f.cso_rings.size());
     for (const auto& ring : f.cso_rings) {
-      if (x.shown(ring)) rings.push_back(x.pixels(ring));
+      if (xs.shown(ring)) rings.push_back(xs.pixels(ring));
     }
     // The first layer over the uniform background: blend once here, draw opaque.
     c.even_odd(rings, opaque_over(p.cso, p.background));
   }
-  if (x.on(layer_obstacles)) draw_obstacles(x);
+  if (xs.on(layer_obstacles)) draw_obstacles(xs);
   // The letterbox hides what the C-obstacles and obstacles have outside the view (the
   // planner's ring around the world bounds, for one).
-  draw_letterbox(x, view);
-  if (x.on(layer_obstacles)) draw_bounds(x, view);
+  draw_letterbox(xs, view);
+  if (xs.on(layer_obstacles)) draw_bounds(xs, view);
 
   // Hairlines at every resolution: the roadmap can have thousands of edges.
-  const RoadmapDrawn roadmap = draw_roadmap(x, view);
-  if (x.on(layer_alternatives)) {
+  const RoadmapDrawn roadmap = draw_roadmap(xs, view);
+  if (xs.on(layer_alternatives)) {
     for (const auto& alt : f.alternatives) {
-      c.polyline(x.pixels(alt, 0.5), 1.5 * u, p.alternative, false, false);
+      c.polyline(xs.pixels(alt, 0.5), 1.5 * u, p.alternative, false, false);
     }
   }
-  if (f.scenario && x.on(layer_endpoints)) {
-    draw_footprint(x, f.scenario->start, p.start);
-    draw_footprint(x, f.scenario->goal, p.goal);
+  if (f.scenario && xs.on(layer_endpoints)) {
+    draw_footprint(xs, f.scenario->start, p.start);
+    draw_footprint(xs, f.scenario->goal, p.goal);
   }
-  if (!f.path.empty() && x.on(layer_path)) {
-    const auto pts = x.pixels(f.path, 0.5);
+  if (!f.path.empty() && xs.on(layer_path)) {
+    const auto pts = xs.pixels(f.path, 0.5);
     c.polyline(pts, 6.5 * u, p.path_edge, false, true);
     c.polyline(pts, 4.0 * u, p.path, false, true);
   }
-  draw_names(x);
+  draw_names(xs);
   // The scale bar changes only with the camera: with the static layers (under the robot)
   // in the whole view, on top in the follow view, whose every layer moves anyway.
   if (!f.follow && x.on(layer_scale)) draw_scale_bar(x);
@@ -571,6 +576,7 @@ void compose(const FrameLayers& f, const RenderOptions& o, const Camera& cam,
   }
 
   if (f.follow && x.on(layer_inset)) draw_inset(x, view);
+  c.begin_panels();
   if (!f.overlay_lines.empty() && x.on(layer_overlay)) draw_panel_text(x, 8.0 * u, 8.0 * u, f.overlay_lines);
   if (f.follow && x.on(layer_scale)) draw_scale_bar(x);
   // The legend changes only with the layers present: kept with the static layers, and

@@ -69,8 +69,11 @@ Camera follow_camera(const Camera& whole, Vec2 centre, double robot_size, double
   const double span = std::min(whole.width, whole.height) / whole.scale;  // metres across the whole view
   const double size = robot_size > 0.0 ? robot_size : span / 8.0;
   cam.scale = std::max(whole.scale, robot_px / size);
-  cam.world_origin = centre;
-  cam.pixel_origin = {0.5 * whole.width, 0.5 * whole.height};
+  // The whole view's world origin stays, at a whole pixel: from frame to frame the world
+  // moves on screen by whole pixels, so the renderer can scroll its static layers.
+  cam.world_origin = whole.world_origin;
+  cam.pixel_origin = {std::round(0.5 * whole.width - (centre.x - whole.world_origin.x) * cam.scale),
+                      std::round(0.5 * whole.height + (centre.y - whole.world_origin.y) * cam.scale)};
   return cam;
 }
 

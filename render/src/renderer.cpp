@@ -59,12 +59,25 @@ struct Renderer::Impl {
   GLuint fbo = 0, color = 0, depth_stencil = 0;           // single-sample target / resolve
   GLuint cache_fbo = 0, cache_color = 0;                  // static layers (target's samples)
   bool cache_valid = false;
+  // The follow view's static layers, on an image kScroll pixels wider and taller than the
+  // frame (target's samples): the camera moves by whole pixels, and while the frame stays
+  // within the image each frame is a copy of its part plus the dynamic layers. The
+  // image's position is the camera's rounded down to multiples of kScroll, so the same
+  // camera always gives the same image, kept or redrawn.
+  static constexpr int kScroll = 256;
+  // The scroll image, and (with MSAA) its resolved pixels: a frame is those, but for
+  // the tiles the dynamic layers cover, drawn over the samples and resolved.
+  GLuint scroll_fbo = 0, scroll_color = 0, scroll_depth_stencil = 0;
+  GLuint resolved_fbo = 0, resolved_color = 0;
+  bool can_scroll = false;  // the image fits the OpenGL limits
+  bool scroll_valid = false;
+  std::vector<std::uint8_t> scroll_pixels;  // the scroll image's resolved pixels, RGB rows top to bottom
   // Tiles (kTile x kTile pixels, rows top to bottom) the dynamic layers covered in the
   // previous frame and in this one. While the cache holds, only these are restored
   // from the cache and resolved; everywhere else the frame equals the static layers.
   static constexpr int kTile = 32;
   int tiles_x = 0, tiles_y = 0;
-  std::vector<char> dirty_prev, dirty_cur, dirty_both, done;
+  std::vector<char> dirty_prev, dirty_cur, dirty_both, done, panel_tiles;
   // The static top (the legend, Canvas::begin_static_top) is drawn over the dynamic
   // layers: while it stays the same and they stay off its tiles, the frame there is
   // the cache's static layers plus the top, so those tiles are left alone.
@@ -124,10 +137,11 @@ struct Renderer::Impl {
     if (program) gl.glDeleteProgram(program);
     if (vbo) gl.glDeleteBuffers(1, &vbo);
     if (vao) gl.glDeleteVertexArrays(1, &vao);
-    const GLuint fbos[] = {ms_fbo, fbo, cache_fbo};
-    const GLuint rbs[] = {ms_color, ms_depth_stencil, color, depth_stencil, cache_color};
-    gl.glDeleteFramebuffers(3, fbos);
-    gl.glDeleteRenderbuffers(5, rbs);
+    const GLuint fbos[] = {ms_fbo, fbo, cache_fbo, scroll_fbo, resolved_fbo};
+    const GLuint rbs[] = {ms_color,     ms_depth_stencil,     color,         depth_stencil, cache_color,
+                          scroll_color, scroll_depth_stencil, resolved_color};
+    gl.glDeleteFramebuffers(5, fbos);
+    gl.glDeleteRenderbuffers(8, rbs);
   }
 
   GLuint compile(GLenum type, const std::string& source) {
@@ -183,14 +197,15 @@ struct Renderer::Impl {
                              reinterpret_cast<const void*>(offsetof(Vertex, r)));
   }
 
-  GLuint renderbuffer(int n, GLenum format) {
+  GLuint renderbuffer(int n, GLenum format, int margin = 0) {
     GLuint rb = 0;
     gl.glGenRenderbuffers(1, &rb);
     gl.glBindRenderbuffer(GL_RENDERBUFFER, rb);
+    const int w = opt.width + margin, h = opt.height + margin;
     if (n > 1) {
-      gl.glRenderbufferStorageMultisample(GL_RENDERBUFFER, n, format, opt.width, opt.height);
+      gl.glRenderbufferStorageMultisample(GL_RENDERBUFFER, n, format, w, h);
     } else {
-      gl.glRenderbufferStorage(GL_RENDERBUFFER, format, opt.width, opt.height);
+      gl.glRenderbufferStorage(GL_RENDERBUFFER, format, w, h);
     }
     return rb;
   }
@@ -307,13 +322,16 @@ struct Renderer::Impl {
     return rects;
   }
 
-  /// Copies (or resolves) the marked tiles from one framebuffer to another.
-  void copy_tiles(GLuint from, GLuint to, const std::vector<char>& tiles) {
+  /// Copies (or resolves) the marked tiles from one framebuffer to another; the source
+  /// may be `margin` pixels larger each way, its part from (dx, dy) (rows down) copied.
+  void copy_tiles(GLuint from, GLuint to, const std::vector<char>& tiles, int margin = 0, int dx = 0, int dy = 0) {
     gl.glBindFramebuffer(GL_READ_FRAMEBUFFER, from);
     gl.glBindFramebuffer(GL_DRAW_FRAMEBUFFER, to);
+    const int from_height = opt.height + margin;
     for (const TileRect& r : tile_rects(tiles)) {
       const int gy0 = opt.height - r.bottom, gy1 = opt.height - r.top;  // GL rows go up
-      gl.glBlitFramebuffer(r.x0, gy0, r.x1, gy1, r.x0, gy0, r.x1, gy1, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+      gl.glBlitFramebuffer(r.x0 + dx, from_height - r.bottom - dy, r.x1 + dx, from_height - r.top - dy, r.x0, gy0, r.x1,
+                           gy1, GL_COLOR_BUFFER_BIT, GL_NEAREST);
     }
   }
 
@@ -326,6 +344,7 @@ struct Renderer::Impl {
                         " exceeds the OpenGL limit " + std::to_string(max_size));
     }
     const int want = std::clamp(opt.samples, 1, std::max(1, int(max_samples)));
+    can_scroll = opt.width + kScroll <= max_size && opt.height + kScroll <= max_size;
 
     // Single-sample target: the resolve destination, or the render target without MSAA.
     gl.glGenFramebuffers(1, &fbo);
@@ -353,7 +372,7 @@ struct Renderer::Impl {
     tiles_x = (opt.width + kTile - 1) / kTile;
     tiles_y = (opt.height + kTile - 1) / kTile;
     dirty_prev.assign(std::size_t(tiles_x) * tiles_y, 0);
-    dirty_cur = dirty_both = top_prev = top_cur = restore = dirty_prev;
+    dirty_cur = dirty_both = top_prev = top_cur = restore = panel_tiles = dirty_prev;
     if (opt.cache_static) {
       gl.glGenFramebuffers(1, &cache_fbo);
       gl.glBindFramebuffer(GL_FRAMEBUFFER, cache_fbo);
@@ -459,24 +478,126 @@ struct Renderer::Impl {
   /// Draws `c` and reads the frame into `out`. camera_moves: the static layers move with
   /// the camera (follow view), so they are kept only once a frame repeats the previous
   /// frame's (the robot waiting): copying them into the cache costs a full-frame blit.
-  void draw(const Canvas& c, Image& out, bool camera_moves) {
+  /// Makes the context current and uploads `c`'s vertices, with the state every draw starts from.
+  void begin_frame(const Canvas& c) {
     if (!backend->make_current(opt.width, opt.height)) {
       throw RenderError("cannot make the OpenGL context current: " + backend->error());
     }
-    const GLuint target = samples > 1 ? ms_fbo : fbo;
-    gl.glBindFramebuffer(GL_FRAMEBUFFER, target);
-    gl.glViewport(0, 0, opt.width, opt.height);
     gl.glDisable(GL_DEPTH_TEST);
     gl.glDisable(GL_CULL_FACE);
     gl.glEnable(GL_BLEND);
     gl.glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
     gl.glUseProgram(program);
-    gl.glUniform2f(u_size, float(opt.width), float(opt.height));
     gl.glBindVertexArray(vao);
     gl.glBindBuffer(GL_ARRAY_BUFFER, vbo);
     const auto& v = c.vertices();
     gl.glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(v.size() * sizeof(Vertex)), v.data(), GL_STREAM_DRAW);
     blending = true;
+  }
+
+  /// Binds framebuffer `f` of `margin` pixels more than the frame each way for drawing.
+  void bind_target(GLuint f, int margin) {
+    gl.glBindFramebuffer(GL_FRAMEBUFFER, f);
+    gl.glViewport(0, 0, opt.width + margin, opt.height + margin);
+    gl.glUniform2f(u_size, float(opt.width + margin), float(opt.height + margin));
+  }
+
+  /// Keeps the static part of `c` (what same_static compares with).
+  void keep_static(const Canvas& c) {
+    const std::size_t nv = c.static_vertices();
+    cached_vertices.assign(c.vertices().begin(), c.vertices().begin() + std::ptrdiff_t(nv));
+    cached_commands.assign(c.commands().begin(), c.commands().begin() + std::ptrdiff_t(c.static_commands()));
+    cached_background = c.background();
+  }
+
+  /// Draws a follow-view frame: `c`'s static part was composed for the scroll image, of
+  /// which the frame is the part from pixel (dx, dy) (top left, rows down).
+  void draw_scrolled(const Canvas& c, Image& out, int dx, int dy) {
+    begin_frame(c);
+    if (!scroll_fbo) {
+      gl.glGenFramebuffers(1, &scroll_fbo);
+      gl.glBindFramebuffer(GL_FRAMEBUFFER, scroll_fbo);
+      scroll_color = renderbuffer(samples, GL_RGBA8, kScroll);
+      gl.glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, scroll_color);
+      scroll_depth_stencil = renderbuffer(samples, GL_DEPTH24_STENCIL8, kScroll);
+      gl.glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_STENCIL_ATTACHMENT, GL_RENDERBUFFER, scroll_depth_stencil);
+      check_complete("scroll");
+      if (samples > 1) {
+        gl.glGenFramebuffers(1, &resolved_fbo);
+        gl.glBindFramebuffer(GL_FRAMEBUFFER, resolved_fbo);
+        resolved_color = renderbuffer(1, GL_RGBA8, kScroll);
+        gl.glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, resolved_color);
+        check_complete("resolved scroll");
+      }
+      scroll_valid = false;
+    }
+    cache_valid = false;  // the whole view's cache is not kept meanwhile
+    const std::size_t split = c.static_commands(), panels = c.panel_commands(), end = c.commands().size();
+    if (!(opt.cache_static && scroll_valid && same_static(c))) {
+      bind_target(scroll_fbo, kScroll);
+      const Rgba bg = c.background();
+      gl.glClearColor(bg.r / 255.0f, bg.g / 255.0f, bg.b / 255.0f, 1.0f);
+      gl.glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+      gl.glClearStencil(0);
+      gl.glStencilMask(0xff);
+      gl.glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
+      run(c, 0, split);
+      set_pass(Pass::color);
+      if (samples > 1) {
+        const int w = opt.width + kScroll, h = opt.height + kScroll;
+        gl.glBindFramebuffer(GL_READ_FRAMEBUFFER, scroll_fbo);
+        gl.glBindFramebuffer(GL_DRAW_FRAMEBUFFER, resolved_fbo);
+        gl.glBlitFramebuffer(0, 0, w, h, 0, 0, w, h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+      }
+      // Its pixels, read once: a frame starts as a copy of its part.
+      const int w = opt.width + kScroll, h = opt.height + kScroll;
+      gl.glBindFramebuffer(GL_READ_FRAMEBUFFER, samples > 1 ? resolved_fbo : scroll_fbo);
+      gl.glReadBuffer(GL_COLOR_ATTACHMENT0);
+      gl.glPixelStorei(GL_PACK_ALIGNMENT, 1);
+      scroll_pixels.resize(std::size_t(w) * h * 3);
+      read_rgb({0, w, 0, h}, h, scroll_pixels.data(), std::size_t(w) * 3);
+      scroll_valid = opt.cache_static;
+      if (scroll_valid) keep_static(c);
+    }
+    // The scroll image's pixels go to the target only where the layers that move with the
+    // robot (dirty_cur) and the panels (panel_tiles) are drawn; with MSAA, its samples go
+    // where the former are, which are resolved there only, and the panels are drawn on
+    // the resolved frame.
+    mark_tiles(c, split, panels, dirty_cur);
+    mark_tiles(c, panels, end, panel_tiles);
+    for (std::size_t i = 0; i < restore.size(); ++i) restore[i] = dirty_cur[i] || panel_tiles[i];
+    copy_tiles(samples > 1 ? resolved_fbo : scroll_fbo, fbo, restore, kScroll, dx, dy);
+    const GLuint target = samples > 1 ? ms_fbo : fbo;
+    if (samples > 1) copy_tiles(scroll_fbo, ms_fbo, dirty_cur, kScroll, dx, dy);
+    bind_target(target, 0);
+    if (stencil_dirty) {
+      gl.glClearStencil(0);
+      gl.glStencilMask(0xff);
+      gl.glClear(GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
+      stencil_dirty = false;
+    }
+    run(c, split, panels);
+    set_pass(Pass::color);
+    if (samples > 1) {
+      copy_tiles(ms_fbo, fbo, dirty_cur);  // the MSAA resolve
+      bind_target(fbo, 0);
+    }
+    run(c, panels, end);
+    set_pass(Pass::color);
+    const std::size_t row = std::size_t(opt.width) * 3, image_row = std::size_t(opt.width + kScroll) * 3;
+    frame.resize(row * opt.height);
+    for (int y = 0; y < opt.height; ++y) {
+      std::memcpy(frame.data() + std::size_t(y) * row,
+                  scroll_pixels.data() + std::size_t(y + dy) * image_row + std::size_t(dx) * 3, row);
+    }
+    finish(out, &restore);
+  }
+
+  void draw(const Canvas& c, Image& out, bool camera_moves) {
+    begin_frame(c);
+    const GLuint target = samples > 1 ? ms_fbo : fbo;
+    bind_target(target, 0);
+    scroll_valid = false;  // the cached static part below is not the scroll image's
 
     const std::size_t split = c.static_commands();
     const bool partial = opt.cache_static && cache_valid && same_static(c);
@@ -534,22 +655,25 @@ struct Renderer::Impl {
           mark_tiles(c, top, end, top_prev);
           keep_top(c);
         }
-        const std::size_t nv = c.static_vertices();
-        cached_vertices.assign(v.begin(), v.begin() + nv);
-        cached_commands.assign(c.commands().begin(), c.commands().begin() + split);
-        cached_background = c.background();
+        keep_static(c);
       }
       run(c, split, end);
       set_pass(Pass::color);
       if (samples > 1) copy(ms_fbo, fbo);  // the MSAA resolve
     }
+    // Only the tiles that may have changed are read back into the last frame's pixels
+    // (the rest of the single-sample target is what it was).
+    finish(out, partial && frame_valid ? &dirty_both : nullptr);
+  }
+
+  /// Reads the frame back into `frame` (only `tiles` when given, else all of it) and
+  /// gives it to `out`.
+  void finish(Image& out, const std::vector<char>* tiles) {
     gl.glBindFramebuffer(GL_READ_FRAMEBUFFER, fbo);
     gl.glReadBuffer(GL_COLOR_ATTACHMENT0);
     gl.glPixelStorei(GL_PACK_ALIGNMENT, 1);
-    // Only the tiles that may have changed are read back into the last frame's pixels
-    // (the rest of the single-sample target is what it was).
-    if (partial && frame_valid) {
-      for (const TileRect& r : tile_rects(dirty_both)) read_back(r);
+    if (tiles) {
+      for (const TileRect& r : tile_rects(*tiles)) read_back(r);
     } else {
       read_back({0, opt.width, 0, opt.height});
     }
@@ -557,6 +681,7 @@ struct Renderer::Impl {
       cache_valid = false;
       frame_valid = false;
       stencil_dirty = true;
+      scroll_valid = false;
       throw RenderError("OpenGL error " + std::to_string(err) + " while rendering");
     }
     frame_valid = true;
@@ -567,17 +692,24 @@ struct Renderer::Impl {
 
   /// Reads the rectangle r of the single-sample target into `frame` (RGB rows top to bottom).
   void read_back(const TileRect& r) {
+    frame.resize(std::size_t(opt.width) * opt.height * 3);
+    read_rgb(r, opt.height, frame.data() + (std::size_t(r.top) * std::size_t(opt.width) + std::size_t(r.x0)) * 3,
+             std::size_t(opt.width) * 3);
+  }
+
+  /// Reads the rectangle r (rows top to bottom) of the bound read framebuffer, `height`
+  /// pixels high, as RGB rows top to bottom `stride` bytes apart from `out`.
+  void read_rgb(const TileRect& r, int height, std::uint8_t* out, std::size_t stride) {
     const std::size_t w = std::size_t(r.x1 - r.x0), h = std::size_t(r.bottom - r.top);
     if (w == 0 || h == 0) return;
-    frame.resize(std::size_t(opt.width) * opt.height * 3);
     // RGBA matches the framebuffer's format, so the read is a plain copy; dropping alpha
     // and reversing the rows (glReadPixels returns the bottom row first) is done here in
     // one pass, which is several times cheaper than letting GL convert to RGB.
     readback.resize(w * h * 4);
-    gl.glReadPixels(r.x0, opt.height - r.bottom, GLsizei(w), GLsizei(h), GL_RGBA, GL_UNSIGNED_BYTE, readback.data());
+    gl.glReadPixels(r.x0, height - r.bottom, GLsizei(w), GLsizei(h), GL_RGBA, GL_UNSIGNED_BYTE, readback.data());
     for (std::size_t y = 0; y < h; ++y) {
       const std::uint8_t* src = readback.data() + (h - 1 - y) * w * 4;
-      std::uint8_t* dst = frame.data() + ((std::size_t(r.top) + y) * std::size_t(opt.width) + std::size_t(r.x0)) * 3;
+      std::uint8_t* dst = out + y * stride;
       // Four bytes per pixel written three apart: each store's fourth byte is
       // overwritten by the next pixel; the row's last pixel is copied exactly so nothing
       // is written past the rectangle.
@@ -640,8 +772,25 @@ Image Renderer::render(const FrameLayers& layers) {
 
 void Renderer::render_into(const FrameLayers& layers, Image& out) {
   Canvas& c = impl_->canvas;
-  detail::compose(layers, impl_->opt, camera(layers), impl_->outlines_for(layers.scenario), c);
-  impl_->draw(c, out, layers.follow && layers.robot_pose);
+  const Camera cam = camera(layers);
+  const bool moves = layers.follow && layers.robot_pose;
+  const auto& outlines = impl_->outlines_for(layers.scenario);
+  if (moves && impl_->can_scroll) {
+    // The scroll image's top left at the camera's (whole) pixel position rounded down to
+    // multiples of kScroll: the frame is its part from (dx, dy).
+    constexpr int k = Impl::kScroll;
+    Camera image = cam;
+    image.width += k;
+    image.height += k;
+    const double qx = -cam.pixel_origin.x, qy = -cam.pixel_origin.y;
+    image.pixel_origin = {-std::floor(qx / k) * k, -std::floor(qy / k) * k};
+    const int dx = int(std::lround(qx + image.pixel_origin.x)), dy = int(std::lround(qy + image.pixel_origin.y));
+    detail::compose(layers, impl_->opt, cam, outlines, c, &image);
+    impl_->draw_scrolled(c, out, std::clamp(dx, 0, k - 1), std::clamp(dy, 0, k - 1));
+    return;
+  }
+  detail::compose(layers, impl_->opt, cam, outlines, c);
+  impl_->draw(c, out, moves);
 }
 
 int Renderer::width() const {

@@ -290,19 +290,33 @@ TEST(FollowView, TheCameraCentresTheRobotAtItsSizeWithAnInset) {
   // 40 px at 720 lines is 20 px at 360: the robot's diameter (2 x 0.42 m) across.
   EXPECT_NEAR(cam.scale, 20.0 / (2.0 * s.robot.radius()), 1e-9);
   const Vec2 c = cam.to_pixel({98, 130});
-  EXPECT_NEAR(c.x, 320.0, 1e-9);
-  EXPECT_NEAR(c.y, 180.0, 1e-9);
+  EXPECT_NEAR(c.x, 320.0, 0.5);  // the camera moves by whole pixels
+  EXPECT_NEAR(c.y, 180.0, 0.5);
   const Palette p;
   const Rgb fill = over(p.robot, rgb(p.background));
   EXPECT_LE(diff(img.at(320 + 4, 180 + 4), fill), 12) << img.at(324, 184);
-  // The wall 1.7 m to the right is on screen, at the camera's scale.
-  EXPECT_LE(diff(at_world(img, cam, {105, 130}), rgb(p.obstacle)), 2);
+  // The wall 2 m to the right is on screen, at the camera's scale (away from its name).
+  EXPECT_LE(diff(at_world(img, cam, {103, 128}), rgb(p.obstacle)), 2);
   // The inset (top right) shows the camera's rectangle in the contact colour.
   EXPECT_GT(count(img, rgb(p.contact), 80, 440, 0, 640, 140), 4);
   // Whole view: no inset, the robot becomes a marker.
   f.follow = false;
   const Image whole = r.render(f);
   EXPECT_EQ(count(whole, rgb(p.contact), 80, 440, 0, 640, 140), 0);
+}
+
+// The world moves on screen by whole pixels (the renderer scrolls its static layers),
+// the followed point within half a pixel of the centre.
+TEST(FollowView, MovesTheWorldByWholePixels) {
+  const Camera whole = fit_camera({{0, 0}, {10, 10}}, 641, 361, 16);
+  for (const Vec2 centre : {Vec2{5, 5}, Vec2{1.234, 8.765}, Vec2{9.99, 0.01}, Vec2{-3.3, 12.7}}) {
+    const Camera cam = follow_camera(whole, centre, 0.7, 40.0);
+    EXPECT_EQ(cam.pixel_origin.x, std::round(cam.pixel_origin.x));
+    EXPECT_EQ(cam.pixel_origin.y, std::round(cam.pixel_origin.y));
+    const Vec2 c = cam.to_pixel(centre);
+    EXPECT_LE(std::abs(c.x - 320.5), 0.5) << c.x;
+    EXPECT_LE(std::abs(c.y - 180.5), 0.5) << c.y;
+  }
 }
 
 TEST(FollowView, NeverZoomsOutPastTheWholeView) {

@@ -348,6 +348,16 @@ class CacheTest : public ::testing::TestWithParam<int> {
     o.cache_static = false;
     return o;
   }
+  /// A follow-view frame of `s` with C-obstacles, a roadmap and a path (no robot yet).
+  static FrameLayers follow_frame(const Scenario& s) {
+    FrameLayers f;
+    f.scenario = &s;
+    f.follow = true;
+    f.cso_rings = {{{0.5, 0.5}, {3.5, 0.5}, {3.5, 3.5}, {0.5, 3.5}}, u_shape(5.5, 0.5).vertices};
+    f.roadmap = {{{0.2, 5}, {19.8, 5}}, {{4.5, 0.2}, {4.5, 9.8}}};
+    f.path = {{1, 9, 0}, {10, 6, 0}, {19, 9, 0}};
+    return f;
+  }
   /// Frame k of the cached renderer against the one that redraws everything.
   static void expect_same(const Image& cached, const Image& redrawn, int k) {
     ASSERT_EQ(cached.pixels.size(), redrawn.pixels.size());
@@ -418,12 +428,7 @@ TEST_P(CacheTest, FollowViewFramesAreTheSameWithTheCache) {
   RenderOptions o = options();
   o.legend = true;
   Renderer a(o), b(without_cache(o));
-  FrameLayers f;
-  f.scenario = &s;
-  f.follow = true;
-  f.cso_rings = {{{0.5, 0.5}, {3.5, 0.5}, {3.5, 3.5}, {0.5, 3.5}}, u_shape(5.5, 0.5).vertices};
-  f.roadmap = {{{0.2, 5}, {19.8, 5}}, {{4.5, 0.2}, {4.5, 9.8}}};
-  f.path = {{1, 9, 0}, {10, 6, 0}, {19, 9, 0}};
+  FrameLayers f = follow_frame(s);
   Image x;
   for (int k = 0; k < 10; ++k) {
     const double t = k < 3 ? k : k < 7 ? 3 : k - 3;
@@ -438,6 +443,31 @@ TEST_P(CacheTest, FollowViewFramesAreTheSameWithTheCache) {
   f.follow = false;
   a.render_into(f, x);
   EXPECT_TRUE(x.pixels == b.render(f).pixels);
+}
+
+// The follow view's static layers come from an image larger than the frame, kept while
+// the camera stays within it and redrawn when it leaves: zoomed in, the robot goes to the
+// top right corner and back (and waits), so the camera crosses the image's bounds several
+// times each way. Every frame is the same as from the renderer that redraws everything
+// and, now and then, from a new renderer.
+TEST_P(CacheTest, FollowViewScrollsAcrossTheStaticImageWithTheSamePixels) {
+  const Scenario s = test_scenario();
+  RenderOptions o = options();
+  o.follow_px = 120.0;  // 60 px for the 1.1 m robot at 360 lines: 54 px per metre
+  Renderer a(o), b(without_cache(o));
+  FrameLayers f = follow_frame(s);
+  Image x;
+  for (int k = 0; k < 30; ++k) {
+    const double t = k < 14 ? k : k < 17 ? 14 : 30 - k;  // out, wait, back
+    f.robot_pose = Pose{2.0 + 1.15 * t, 1.0 + 0.6 * t, 0.15 * t};
+    f.trail = {{1, 9, 0}, *f.robot_pose};
+    f.overlay_lines = {"frame " + std::to_string(k)};
+    a.render_into(f, x);
+    ASSERT_NO_FATAL_FAILURE(expect_same(x, b.render(f), k));
+    if (k % 7 == 3) {
+      ASSERT_NO_FATAL_FAILURE(expect_same(x, Renderer(o).render(f), k));
+    }
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Samples, CacheTest, ::testing::Values(1, 4));

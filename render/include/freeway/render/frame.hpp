@@ -98,6 +98,8 @@ Camera fit_camera(const Box& view, int width, int height, double margin_px);
 
 /// The follow-view camera: centred on `centre`, `robot_px` pixels per `robot_size` metres
 /// (a point robot: 1/8 of the whole view across), but never zoomed out past `whole`.
+/// `centre` is within half a pixel of the image's centre: the camera's pixel origin is a
+/// whole pixel, so the world moves on screen by whole pixels from frame to frame.
 Camera follow_camera(const Camera& whole, Vec2 centre, double robot_size, double robot_px);
 
 /// A scale bar length for `scale` pixels per metre: the 1, 2 or 5 x 10^k metres closest

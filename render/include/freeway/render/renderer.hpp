@@ -70,8 +70,9 @@ struct RenderOptions {
   double trace_seconds = 3.0;        ///< s ahead that a moving obstacle's trace shows
   /// Keep the pixels of the layers that rarely change (world, C-obstacles, obstacles,
   /// roadmap, alternatives, path, names, the whole view's scale bar, the legend) and redraw
-  /// only the rest while their geometry stays identical to the previous frame's. The image
-  /// is the same either way.
+  /// only the rest while their geometry stays identical to the previous frame's; in the
+  /// follow view, keep those layers on an image larger than the frame that the camera
+  /// scrolls over by whole pixels. The image is the same either way.
   bool cache_static = true;
   /// OpenGL backend: "osmesa", "egl", or "" for the environment variable FREEWAY_GL when
   /// set, else OSMesa where it is built and works, else EGL.
