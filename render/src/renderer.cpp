@@ -590,7 +590,7 @@ struct Renderer::Impl {
       std::memcpy(frame.data() + std::size_t(y) * row,
                   scroll_pixels.data() + std::size_t(y + dy) * image_row + std::size_t(dx) * 3, row);
     }
-    finish(out, &restore);
+    finish(out, &restore, false);  // the next frame starts from the scroll image again
   }
 
   void draw(const Canvas& c, Image& out, bool camera_moves) {
@@ -667,8 +667,9 @@ struct Renderer::Impl {
   }
 
   /// Reads the frame back into `frame` (only `tiles` when given, else all of it) and
-  /// gives it to `out`.
-  void finish(Image& out, const std::vector<char>* tiles) {
+  /// gives it to `out`: a copy when `keep` (a later frame may read only what changed),
+  /// else the pixels themselves (swapped with out's).
+  void finish(Image& out, const std::vector<char>* tiles, bool keep = true) {
     gl.glBindFramebuffer(GL_READ_FRAMEBUFFER, fbo);
     gl.glReadBuffer(GL_COLOR_ATTACHMENT0);
     gl.glPixelStorei(GL_PACK_ALIGNMENT, 1);
@@ -684,10 +685,14 @@ struct Renderer::Impl {
       scroll_valid = false;
       throw RenderError("OpenGL error " + std::to_string(err) + " while rendering");
     }
-    frame_valid = true;
     out.width = opt.width;
     out.height = opt.height;
-    out.pixels = frame;
+    if (keep) {
+      out.pixels = frame;
+    } else {
+      std::swap(out.pixels, frame);
+    }
+    frame_valid = keep;
   }
 
   /// Reads the rectangle r of the single-sample target into `frame` (RGB rows top to bottom).
