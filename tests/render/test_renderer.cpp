@@ -470,6 +470,24 @@ TEST_P(CacheTest, FollowViewScrollsAcrossTheStaticImageWithTheSamePixels) {
   }
 }
 
+// A frame so wide that the larger scroll image would pass llvmpipe's 16 384-pixel limit:
+// the follow view then draws its static layers in every frame, with the same pixels.
+TEST_P(CacheTest, FollowViewTooWideToScrollDrawsEveryFrameTheSame) {
+  const Scenario s = test_scenario();
+  RenderOptions o = options();
+  o.width = 16300;
+  o.height = 48;
+  Renderer a(o), b(without_cache(o));
+  FrameLayers f = follow_frame(s);
+  Image x;
+  for (int k = 0; k < 4; ++k) {
+    f.robot_pose = Pose{3.0 + 0.7 * k, 5.0 - 0.2 * k, 0.1 * k};
+    f.trail = {{1, 9, 0}, *f.robot_pose};
+    a.render_into(f, x);
+    ASSERT_NO_FATAL_FAILURE(expect_same(x, b.render(f), k));
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(Samples, CacheTest, ::testing::Values(1, 4));
 
 TEST(Renderer, ChangedStaticLayersAreRedrawn) {
