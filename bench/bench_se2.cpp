@@ -5,6 +5,8 @@
 // the scenario's planner.rotation_weight). `cso-slices` is the cso planner without its
 // shortcut pass (translations and rotations in place only: the baseline, in the same
 // run); `cso` turns while it moves where that is shorter (translate_rotate motions).
+// `bar-corner-margin0` is bar-corner at margin 0 for every planner (the margin of the
+// issue's figures: RRT* 12.45, freeway 12.51).
 //   ./build/bench/bench_se2                              all (about a minute)
 //   ./build/bench/bench_se2 --benchmark_filter=piano     one scenario
 // Every run is one plan from scratch: the cso planner's process-wide preprocessing cache
@@ -109,8 +111,18 @@ std::vector<std::string> turning_scenarios() {
   return names;
 }
 
-void BM_SE2(benchmark::State& state, std::string scenario, Method method) {
-  const fw::Scenario s = bundled(scenario);
+/// A bundled scenario run with every planner's margin set (the benchmark's name for it).
+struct MarginCase {
+  const char* label;
+  const char* scenario;
+  double margin;
+};
+constexpr MarginCase kMarginCases[] = {{"bar-corner-margin0", "bar-corner", 0.0}};
+
+/// scenario: the benchmark's name for the case; file: the bundled scenario; margin: every
+/// planner's margin (NaN: the scenario's).
+void BM_SE2(benchmark::State& state, std::string scenario, std::string file, double margin, Method method) {
+  const fw::Scenario s = bundled(file);
   const fw::Scenario other = bundled("figure1-triangle");
   const fp::PlannerInfo* info = fp::find_planner(method.planner);
   Outcome& out = outcomes()[scenario][method.label];
@@ -118,6 +130,7 @@ void BM_SE2(benchmark::State& state, std::string scenario, Method method) {
   double rotation_weight = s.robot.radius();
   for (auto _ : state) {
     fw::ParamMap overrides = method.overrides;
+    if (!std::isnan(margin)) overrides["margin"] = margin;
     if (declares(*info, "seed")) overrides["seed"] = static_cast<double>(out.runs + 1);
     const fw::ParamMap options = fp::resolve_options(*info, s.planner, overrides);
     if (const auto it = options.find("rotation_weight"); it != options.end()) {
@@ -209,9 +222,14 @@ void print_summary() {
 }  // namespace
 
 int main(int argc, char** argv) {
-  for (const std::string& scenario : turning_scenarios()) {
+  std::vector<MarginCase> cases;
+  const std::vector<std::string> names = turning_scenarios();
+  for (const std::string& scenario : names) cases.push_back({scenario.c_str(), scenario.c_str(), NAN});
+  for (const MarginCase& c : kMarginCases) cases.push_back(c);
+  for (const MarginCase& c : cases) {
     for (const Method& m : methods()) {
-      benchmark::RegisterBenchmark(("BM_SE2/" + scenario + "/" + m.label).c_str(), BM_SE2, scenario, m)
+      benchmark::RegisterBenchmark((std::string("BM_SE2/") + c.label + "/" + m.label).c_str(), BM_SE2, c.label,
+                                   c.scenario, c.margin, m)
           ->Iterations(kRuns)
           ->Unit(benchmark::kMillisecond)
           ->UseRealTime()
