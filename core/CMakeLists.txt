@@ -11,6 +11,7 @@ add_library(freeway_core
   src/moving_check.cpp
   src/pieces.cpp
   src/clearance.cpp
-  src/options.cpp)
+  src/options.cpp
+  src/fd_io.cpp)
 target_include_directories(freeway_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
                                                $<INSTALL_INTERFACE:include>)

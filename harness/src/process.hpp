@@ -19,13 +19,6 @@ pid_t fork_process();
 /// "signal 11 (Segmentation fault)".
 std::string signal_text(int sig);
 
-/// Writes all of [data, data + n) to fd, continuing after short writes and EINTR; false
-/// on any other error.
-bool write_all(int fd, const void* data, std::size_t n);
-/// Reads exactly n bytes from fd (continuing after EINTR); false at end of file first or
-/// on any other error.
-bool read_all(int fd, void* data, std::size_t n);
-
 struct ProcessSpec {
   std::vector<std::string> argv;     ///< argv[0] is the program: a path, or a name looked up on PATH
   std::vector<std::string> env;      ///< the whole environment, "NAME=value" each

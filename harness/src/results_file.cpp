@@ -13,8 +13,8 @@
 #include <set>
 #include <thread>
 
+#include "freeway/core/fd_io.hpp"
 #include "freeway/scenarios/load.hpp"
-#include "process.hpp"
 #include "sweep_detail.hpp"
 
 namespace freeway::harness {

@@ -17,6 +17,7 @@
 #include <cstring>
 #include <sstream>
 
+#include "freeway/core/fd_io.hpp"
 #include "process.hpp"
 #include "sweep_detail.hpp"
 

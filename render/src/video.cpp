@@ -18,6 +18,8 @@
 #include <mutex>
 #include <thread>
 
+#include "freeway/core/fd_io.hpp"
+
 extern char** environ;
 
 namespace freeway::render {
@@ -32,20 +34,6 @@ std::string number(double v) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.10g", v);
   return buf;
-}
-
-/// Writes all of `data`, retrying on EINTR; false with errno set on failure.
-bool write_all(int fd, const std::uint8_t* data, std::size_t size) {
-  while (size > 0) {
-    const ssize_t n = ::write(fd, data, size);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      return false;
-    }
-    data += n;
-    size -= std::size_t(n);
-  }
-  return true;
 }
 
 }  // namespace
