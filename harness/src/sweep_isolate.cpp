@@ -44,15 +44,20 @@ namespace {
   }
 }
 
+/// Blocks (SIG_BLOCK) or unblocks (SIG_UNBLOCK) SIGPIPE in the calling thread.
+void mask_sigpipe(int how) {
+  sigset_t pipe_signal;
+  sigemptyset(&pipe_signal);
+  sigaddset(&pipe_signal, SIGPIPE);
+  ::pthread_sigmask(how, &pipe_signal, nullptr);
+}
+
 }  // namespace
 
 IsolatedWorker::IsolatedWorker() {
   // A write to a child that has just died must fail with EPIPE, not end the sweep: the
   // signal is blocked in this worker's thread (the only writer of its pipe).
-  sigset_t pipe_signal;
-  sigemptyset(&pipe_signal);
-  sigaddset(&pipe_signal, SIGPIPE);
-  ::pthread_sigmask(SIG_BLOCK, &pipe_signal, nullptr);
+  mask_sigpipe(SIG_BLOCK);
 }
 
 IsolatedWorker::~IsolatedWorker() {
@@ -93,10 +98,7 @@ bool IsolatedWorker::start(const SweepSpec& spec, const RunPictures& pics) {
     if (lo > 3) ::close_range(3, lo - 1, 0);
     if (hi > lo + 1) ::close_range(lo + 1, hi - 1, 0);
     ::close_range(hi + 1, ~0u, 0);
-    sigset_t pipe_signal;
-    sigemptyset(&pipe_signal);
-    sigaddset(&pipe_signal, SIGPIPE);
-    ::pthread_sigmask(SIG_UNBLOCK, &pipe_signal, nullptr);
+    mask_sigpipe(SIG_UNBLOCK);
     ::signal(SIGPIPE, SIG_DFL);
     child_loop(spec, pics, down[0], up[1]);
   }
