@@ -88,7 +88,6 @@ struct Renderer::Impl {
   GLuint program = 0, vao = 0, vbo = 0;
   GLint u_size = -1;
   int samples = 1;
-  bool first_frame = true;
   std::string description;
   Canvas canvas;
   // The outlines of the last scenario's obstacle union, and what they were made from.
@@ -533,6 +532,7 @@ struct Renderer::Impl {
     }
     cache_valid = false;  // the whole view's cache is not kept meanwhile
     const std::size_t split = c.static_commands(), panels = c.panel_commands(), end = c.commands().size();
+    const int w = opt.width + kScroll, h = opt.height + kScroll;
     if (!(opt.cache_static && scroll_valid && same_static(c))) {
       bind_target(scroll_fbo, kScroll);
       const Rgba bg = c.background();
@@ -544,13 +544,11 @@ struct Renderer::Impl {
       run(c, 0, split);
       set_pass(Pass::color);
       if (samples > 1) {
-        const int w = opt.width + kScroll, h = opt.height + kScroll;
         gl.glBindFramebuffer(GL_READ_FRAMEBUFFER, scroll_fbo);
         gl.glBindFramebuffer(GL_DRAW_FRAMEBUFFER, resolved_fbo);
         gl.glBlitFramebuffer(0, 0, w, h, 0, 0, w, h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
       }
       // Its pixels, read once: a frame starts as a copy of its part.
-      const int w = opt.width + kScroll, h = opt.height + kScroll;
       gl.glBindFramebuffer(GL_READ_FRAMEBUFFER, samples > 1 ? resolved_fbo : scroll_fbo);
       gl.glReadBuffer(GL_COLOR_ATTACHMENT0);
       gl.glPixelStorei(GL_PACK_ALIGNMENT, 1);
@@ -560,15 +558,23 @@ struct Renderer::Impl {
       if (scroll_valid) keep_static(c);
     }
     // The scroll image's pixels go to the target only where the layers that move with the
-    // robot (dirty_cur) and the panels (panel_tiles) are drawn; with MSAA, its samples go
-    // where the former are, which are resolved there only, and the panels are drawn on
-    // the resolved frame.
+    // robot (dirty_cur) and the panels (panel_tiles) are drawn, and only those tiles are
+    // read back (restore). With MSAA, its samples go where the former are, which are
+    // resolved there only, its resolved pixels where only panels are, and the panels are
+    // drawn on the resolved frame.
     mark_tiles(c, split, panels, dirty_cur);
     mark_tiles(c, panels, end, panel_tiles);
-    for (std::size_t i = 0; i < restore.size(); ++i) restore[i] = dirty_cur[i] || panel_tiles[i];
-    copy_tiles(samples > 1 ? resolved_fbo : scroll_fbo, fbo, restore, kScroll, dx, dy);
+    for (std::size_t i = 0; i < restore.size(); ++i) {
+      restore[i] = dirty_cur[i] || panel_tiles[i];
+      if (samples > 1) panel_tiles[i] = panel_tiles[i] && !dirty_cur[i];
+    }
     const GLuint target = samples > 1 ? ms_fbo : fbo;
-    if (samples > 1) copy_tiles(scroll_fbo, ms_fbo, dirty_cur, kScroll, dx, dy);
+    if (samples > 1) {
+      copy_tiles(resolved_fbo, fbo, panel_tiles, kScroll, dx, dy);
+      copy_tiles(scroll_fbo, ms_fbo, dirty_cur, kScroll, dx, dy);
+    } else {
+      copy_tiles(scroll_fbo, fbo, restore, kScroll, dx, dy);
+    }
     bind_target(target, 0);
     if (stencil_dirty) {
       gl.glClearStencil(0);
