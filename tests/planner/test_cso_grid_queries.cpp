@@ -7,9 +7,13 @@
 //    landmark heuristic) against every connection of start and goal searched with the
 //    search family's Dijkstra, on rooms with doors, random cells with pinches and mazes
 //    where detours force second and unbounded rounds; every path segment free;
-//  - the roadmap's edges against the naive build's, with their lengths and order.
+//  - the roadmap's edges against the naive build's, with their lengths and order;
+//  - the roadmap swept on demand (LazyVisibilityRoadmap): each node's edges those of the
+//    eager build, and its shortest paths as long as the eager roadmap's, the same points
+//    whatever was swept before.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -239,4 +243,74 @@ TEST(CsoGridQueries, RoadmapEdgesMatchTheNaiveBuild) {
       EXPECT_EQ(got, want) << "world " << i << " node " << u;
     }
   }
+}
+
+TEST(CsoGridQueries, RoadmapSweptOnDemandHasTheEagerEdges) {
+  std::mt19937 rng(13);
+  std::vector<std::vector<std::vector<bool>>> worlds;
+  for (int trial = 0; trial < 3; ++trial)
+    worlds.push_back(random_cells(rng, 12 + 4 * trial, 9 + 3 * trial, 0.2 + 0.05 * trial));
+  worlds.push_back(rooms(rng, 5, 3));
+  for (std::size_t i = 0; i < worlds.size(); ++i) {
+    const fw::Scenario s = grid_world(worlds[i]);
+    const fp::CsoSpace space(s, 0.0, 0.0);
+    const fp::LazyVisibilityRoadmap lazy(fp::c_obstacle_region(s, 0.0, 0.0));
+    const fp::AdjacencyGraph& graph = space.roadmap().graph();
+    ASSERT_EQ(lazy.node_count(), graph.node_count());
+    EXPECT_EQ(lazy.swept_count(), 0u);
+    for (std::size_t u = 0; u < graph.node_count(); ++u) {
+      EXPECT_EQ(lazy.position(u), graph.position(u));
+      std::set<std::pair<std::size_t, double>> got, want;
+      for (const auto& e : lazy.edges(u)) got.insert(e);
+      for (const auto& e : graph.edges(u)) want.emplace(e.to, e.weight);
+      EXPECT_EQ(got, want) << "world " << i << " node " << u;
+    }
+    EXPECT_EQ(lazy.swept_count(), graph.node_count());
+  }
+}
+
+TEST(CsoGridQueries, RoadmapSweptOnDemandGivesShortestPaths) {
+  std::mt19937 rng(17);
+  std::vector<std::vector<std::vector<bool>>> worlds;
+  for (int trial = 0; trial < 3; ++trial) worlds.push_back(random_cells(rng, 20 + 5 * trial, 16, 0.22));
+  worlds.push_back(rooms(rng, 5, 4));
+  std::vector<std::vector<bool>> wall(20, std::vector<bool>(30, false));
+  for (int y = 0; y < 19; ++y) wall[y][15] = true;
+  worlds.push_back(wall);
+  int found = 0;
+  for (std::size_t i = 0; i < worlds.size(); ++i) {
+    const fw::Scenario s = grid_world(worlds[i]);
+    const fp::CsoSpace space(s, 0.0, 0.0);
+    const fp::LazyVisibilityRoadmap lazy(fp::c_obstacle_region(s, 0.0, 0.0));
+    const int h = static_cast<int>(worlds[i].size()), w = static_cast<int>(worlds[i][0].size());
+    std::uniform_int_distribution<int> xs(0, w), ys(0, h);
+    std::vector<std::pair<fw::Vec2, fw::Vec2>> queries;
+    std::vector<fp::RoadmapPath> paths;
+    while (queries.size() < 30) {
+      const fw::Vec2 a{double(xs(rng)), double(ys(rng))}, b{double(xs(rng)), double(ys(rng))};
+      if (a == b || !lazy.is_free(a) || !lazy.is_free(b)) continue;
+      EXPECT_EQ(space.roadmap().is_free(a), true);
+      const fp::RoadmapPath want = space.roadmap().shortest_path(a, b);
+      const fp::RoadmapPath got = lazy.shortest_path(a, b);
+      const std::string where = "world " + std::to_string(i) + " query " + std::to_string(queries.size());
+      ASSERT_EQ(got.found, want.found) << where;
+      queries.emplace_back(a, b);
+      paths.push_back(got);
+      if (!want.found) continue;
+      ++found;
+      EXPECT_NEAR(got.length, want.length, 1e-9 * (1 + want.length)) << where;
+      EXPECT_EQ(got.points.front(), a);
+      EXPECT_EQ(got.points.back(), b);
+      for (std::size_t k = 1; k < got.points.size(); ++k)
+        EXPECT_TRUE(space.roadmap().segment_free(got.points[k - 1], got.points[k])) << where;
+    }
+    // A second roadmap, asked in the opposite order, sweeps other nodes first: the same paths.
+    const fp::LazyVisibilityRoadmap other(fp::c_obstacle_region(s, 0.0, 0.0));
+    for (std::size_t k = queries.size(); k-- > 0;) {
+      const fp::RoadmapPath again = other.shortest_path(queries[k].first, queries[k].second);
+      EXPECT_EQ(again.points, paths[k].points) << "world " << i << " query " << k;
+      EXPECT_EQ(again.length, paths[k].length) << "world " << i << " query " << k;
+    }
+  }
+  EXPECT_GT(found, 100);
 }

@@ -22,6 +22,7 @@
 #include "freeway/planner/cso/roadmap.hpp"
 #include "freeway/planner/cso/space.hpp"
 #include "freeway/planner/cso/testing/baselines.hpp"
+#include "freeway/planner/cspace/cspace.hpp"
 #include "freeway/scenarios/movingai.hpp"
 
 namespace fw = freeway;
@@ -74,6 +75,54 @@ TEST_P(CsoMovingAiQueries, MatchTheReferenceQueryOnEveryScenLine) {
     ++checked;
   }
   EXPECT_GT(checked, queries.size() / 2);
+}
+
+// The roadmap swept on demand (LazyVisibilityRoadmap, the rotation mode's guide) on the
+// same maps, every fourth query: the status and length of the eager roadmap's query, each
+// segment free; and, every sixteenth, the same points from a second one that answered
+// those queries in the opposite order (what earlier searches swept does not matter).
+TEST_P(CsoMovingAiQueries, RoadmapSweptOnDemandGivesTheSameLengths) {
+  const std::string map_path = data_dir() + "/" + GetParam() + ".map";
+  if (!std::filesystem::exists(map_path) || !std::filesystem::exists(map_path + ".scen"))
+    GTEST_SKIP() << "MovingAI data not found in " << data_dir();
+  const fs::GridMap map = fs::read_movingai_map(map_path);
+  const std::vector<fs::MovingAIQuery> queries = fs::read_movingai_scen(map_path + ".scen");
+  const fw::Scenario world = fs::movingai_scenario(map, "movingai");
+  const fp::CsoSpace space(world, 0.0, 0.0);
+  const fp::LazyVisibilityRoadmap lazy(fp::c_obstacle_region(world, 0.0, 0.0));
+  const fp::LazyVisibilityRoadmap reversed(fp::c_obstacle_region(world, 0.0, 0.0));
+  ASSERT_EQ(lazy.node_count(), space.roadmap().node_count());
+  auto point = [](int x, int y) { return fw::Vec2{static_cast<double>(x), static_cast<double>(y)}; };
+  std::vector<std::size_t> twice;
+  std::vector<fp::RoadmapPath> first;
+  std::size_t found = 0;
+  for (std::size_t i = 0; i < queries.size(); i += 4) {
+    const fs::MovingAIQuery& q = queries[i];
+    const fw::Vec2 s = point(q.sx, q.sy), g = point(q.gx, q.gy);
+    if (s == g || !space.roadmap().is_free(s) || !space.roadmap().is_free(g)) continue;
+    const fp::RoadmapPath want = space.roadmap().shortest_path(s, g);
+    const fp::RoadmapPath got = lazy.shortest_path(s, g);
+    ASSERT_EQ(got.found, want.found) << GetParam() << " line " << q.line;
+    if (!want.found) continue;
+    ++found;
+    ASSERT_NEAR(got.length, want.length, 1e-9 * std::max(1.0, want.length)) << GetParam() << " line " << q.line;
+    ASSERT_GE(got.points.size(), 2u);
+    EXPECT_EQ(got.points.front(), s);
+    EXPECT_EQ(got.points.back(), g);
+    for (std::size_t k = 0; k + 1 < got.points.size(); ++k)
+      ASSERT_TRUE(space.roadmap().segment_free(got.points[k], got.points[k + 1])) << GetParam() << " line " << q.line;
+    if (i % 16 == 0) {
+      twice.push_back(i);
+      first.push_back(got);
+    }
+  }
+  EXPECT_GT(found, queries.size() / 8);
+  for (std::size_t k = twice.size(); k-- > 0;) {
+    const fs::MovingAIQuery& q = queries[twice[k]];
+    const fp::RoadmapPath again = reversed.shortest_path(point(q.sx, q.sy), point(q.gx, q.gy));
+    EXPECT_EQ(again.points, first[k].points) << GetParam() << " line " << q.line;
+    EXPECT_EQ(again.length, first[k].length) << GetParam() << " line " << q.line;
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(MovingAI, CsoMovingAiQueries, ::testing::Values("arena", "AR0011SR", "16room_000"));

@@ -1,5 +1,6 @@
 #include "freeway/planner/cso/roadmap.hpp"
 
+#include <atomic>
 #include <cstddef>
 #include <cstdint>
 #include <limits>
@@ -75,6 +76,42 @@ std::vector<std::pair<Vec2, Vec2>> VisibilityRoadmap::edge_segments() const {
       if (e.to > u) out.emplace_back(g.position(u), g.position(e.to));
     }
   }
+  return out;
+}
+
+LazyVisibilityRoadmap::LazyVisibilityRoadmap(CObstacleRegion region)
+    : index_(std::make_unique<detail::RoadmapIndex>(std::move(region), true)) {}
+LazyVisibilityRoadmap::~LazyVisibilityRoadmap() = default;
+LazyVisibilityRoadmap::LazyVisibilityRoadmap(LazyVisibilityRoadmap&&) noexcept = default;
+LazyVisibilityRoadmap& LazyVisibilityRoadmap::operator=(LazyVisibilityRoadmap&&) noexcept = default;
+
+const CObstacleRegion& LazyVisibilityRoadmap::region() const {
+  return index_->region;
+}
+bool LazyVisibilityRoadmap::is_free(Vec2 p) const {
+  return index_->is_free(p);
+}
+std::size_t LazyVisibilityRoadmap::node_count() const {
+  return index_->node_vertex.size();
+}
+Vec2 LazyVisibilityRoadmap::position(std::size_t u) const {
+  return index_->verts[index_->node_vertex[u]];
+}
+std::size_t LazyVisibilityRoadmap::swept_count() const {
+  return index_->swept.load(std::memory_order_relaxed);
+}
+
+std::vector<std::pair<std::size_t, double>> LazyVisibilityRoadmap::edges(std::size_t u) const {
+  std::vector<std::pair<std::size_t, double>> out;
+  for (const auto& a : index_->swept_arcs(static_cast<std::uint32_t>(u), index_->buffers())) {
+    out.emplace_back(a.to, a.weight);
+  }
+  return out;
+}
+
+RoadmapPath LazyVisibilityRoadmap::shortest_path(Vec2 start, Vec2 goal) const {
+  RoadmapPath out;
+  index_->shortest_path(start, goal, true, out);
   return out;
 }
 

@@ -1,6 +1,7 @@
 // The build of the visibility roadmap's index (roadmap_index.hpp): vertices and their
 // occurrences, the grid, the point-location slabs, the nodes, the graph's edges (one
-// sweep per node) and its arcs. The landmarks are roadmap_landmarks.cpp's.
+// sweep per node) and its arcs, or for a lazy index one node's arcs when a search asks.
+// The landmarks are roadmap_landmarks.cpp's.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -40,13 +41,22 @@ inline VecKey key_of(Vec2 p) {
 
 }  // namespace
 
-RoadmapIndex::RoadmapIndex(CObstacleRegion r) : region(std::move(r)) {
+RoadmapIndex::RoadmapIndex(CObstacleRegion r, bool lazy_arcs_only) : region(std::move(r)), lazy(lazy_arcs_only) {
   index_vertices();
   build_grid();
   build_slabs();
   build_nodes();
+  if (lazy) {
+    lazy_arcs = std::make_unique<std::atomic<const std::vector<Arc>*>[]>(node_vertex.size());
+    return;
+  }
   build_edges();
   build_arcs();
+}
+
+RoadmapIndex::~RoadmapIndex() {
+  if (!lazy_arcs) return;
+  for (std::size_t u = 0; u < node_vertex.size(); ++u) delete lazy_arcs[u].load(std::memory_order_acquire);
 }
 
 inline void RoadmapIndex::index_vertices() {
@@ -166,6 +176,10 @@ inline void RoadmapIndex::build_nodes() {
   for (std::uint32_t u = 0; u < node_vertex.size(); ++u) cell_nodes[count[cell_of(verts[node_vertex[u]])]++] = u;
 }
 
+inline bool RoadmapIndex::joins(std::uint32_t vp, Vec2 p, std::uint32_t vq, Vec2 q, Scratch& segment) const {
+  return passes(vp, p, q) && passes(vq, q, p) && segment_free(p, q, true, true, segment, vp, vq);
+}
+
 /// Each pair of nodes is tested from its lexicographically smaller end (x, then y),
 /// whose sweep keeps to the half-plane right of it; the edges are added to the graph
 /// by node pair, lower id first.
@@ -186,8 +200,7 @@ inline void RoadmapIndex::build_edges() {
           const std::uint32_t vw = node_vertex[w];
           const Vec2 q = verts[vw];
           if (!freeway::detail::lex_less(p, q)) return;
-          if (!passes(vu, p, q) || !passes(vw, q, p)) return;
-          if (!segment_free(p, q, true, true, seg, vu, vw)) return;
+          if (!joins(vu, p, vw, q, seg)) return;
           found.push_back({std::min(u, w), std::max(u, w), distance(p, q)});
         },
         vu, {}, kInf, true);
@@ -195,6 +208,22 @@ inline void RoadmapIndex::build_edges() {
   std::sort(found.begin(), found.end(),
             [](const Found& a, const Found& b) { return a.lo != b.lo ? a.lo < b.lo : a.hi < b.hi; });
   for (const Found& e : found) graph.add_edge(e.lo, e.hi, e.length);
+}
+
+void RoadmapIndex::sweep_node(std::uint32_t u, Scratch& sweep, Scratch& segment, std::vector<Arc>& out) const {
+  check_budget();
+  const std::uint32_t vu = node_vertex[u];
+  const Vec2 p = verts[vu];
+  out.clear();
+  for_each_candidate<false, kBuildBins>(
+      p, sweep,
+      [&](std::uint32_t w) {
+        const std::uint32_t vw = node_vertex[w];
+        const Vec2 q = verts[vw];
+        if (w == u || !joins(vu, p, vw, q, segment)) return;
+        out.push_back({w, corner_side(vu, p, q), distance(p, q), q});
+      },
+      vu, {}, kInf, false);
 }
 
 inline void RoadmapIndex::build_arcs() {

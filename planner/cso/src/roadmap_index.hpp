@@ -7,7 +7,8 @@
 ///   roadmap_segment.hpp   local tests at a vertex and the exact segment test
 ///   roadmap_sweep.hpp     the visibility sweep and the tests of its candidates
 ///   roadmap_query.hpp     point-to-point shortest paths and connections
-///   roadmap_build.cpp     the build (vertices, grid, slabs, nodes, edges, arcs)
+///   roadmap_build.cpp     the build (vertices, grid, slabs, nodes, edges, arcs) and the
+///                         on-demand sweep of one node (lazy indexes)
 ///   roadmap_landmarks.cpp the landmarks of the A* heuristic
 
 #include <algorithm>
@@ -16,6 +17,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <memory>
 #include <mutex>
 #include <utility>
 #include <vector>
@@ -87,7 +89,12 @@ struct Scratch {
 };
 class RoadmapIndex {
  public:
-  explicit RoadmapIndex(CObstacleRegion r);
+  /// lazy: no edges, arcs or landmarks are built; the search sweeps a node when it first
+  /// expands it (swept_arcs) and keeps its arcs (LazyVisibilityRoadmap).
+  explicit RoadmapIndex(CObstacleRegion r, bool lazy = false);
+  ~RoadmapIndex();
+  RoadmapIndex(const RoadmapIndex&) = delete;
+  RoadmapIndex& operator=(const RoadmapIndex&) = delete;
 
   /// Tells apart indexes for the per-thread query buffers (addresses may be reused).
   const std::uint64_t instance = next_instance.fetch_add(1) + 1;
@@ -124,6 +131,12 @@ class RoadmapIndex {
   /// on a shortest path through the node: see shortest_round.)
   std::vector<std::uint32_t> turn_begin[2];
   std::vector<Arc> turn_arcs[2];
+  /// A lazy index's arcs: per node, null until a search (or swept_arcs) sweeps it, then
+  /// its arcs in sweep order, published once (a thread that loses the race drops its
+  /// copy, which is the same). `swept` counts the nodes published.
+  const bool lazy;
+  std::unique_ptr<std::atomic<const std::vector<Arc>*>[]> lazy_arcs;
+  mutable std::atomic<std::size_t> swept{0};
   /// Landmarks for the A* heuristic: roadmap distances from up to kLandmarks nodes, one
   /// row of kLandmarks per node (infinity where unreachable, 0 for landmarks beyond
   /// landmark_count).
@@ -158,6 +171,12 @@ class RoadmapIndex {
   void build_edges();
   void build_arcs();
   void build_landmarks();
+  /// The arcs of node u found by a full visibility sweep from it (not only the half-plane
+  /// of build_edges), in sweep order, into `out`; the same edges as the build's.
+  void sweep_node(std::uint32_t u, Scratch& sweep, Scratch& segment, std::vector<Arc>& out) const;
+  /// The edge test of the build and of sweep_node for the candidate pair of node vertices
+  /// vp at p and vq at q: tangent at both ends, and the segment free.
+  bool joins(std::uint32_t vp, Vec2 p, std::uint32_t vq, Vec2 q, Scratch& segment) const;
 
   // ---- grid and point location (roadmap_grid.hpp) -------------------------------------
   int col(double x) const {
@@ -215,8 +234,11 @@ class RoadmapIndex {
     std::vector<std::uint32_t> start_nodes, goal_nodes;
     std::vector<double> h;  // per node: the heuristic, valid where h_stamp == stamp
     std::vector<std::uint32_t> h_stamp;
+    std::unique_ptr<Scratch> node_sweep;  // lazy indexes: swept_arcs' sweeps, made when first needed
   };
   QueryBuffers& buffers() const;
+  /// A lazy index's arcs of node u, swept now with this thread's buffers unless done.
+  const std::vector<Arc>& swept_arcs(std::uint32_t u, QueryBuffers& b) const;
   void shortest_round(Vec2 s, Vec2 g, bool astar, double bound, bool resume, RoadmapPath& out) const;
   /// resume: later rounds carry the earlier round's sweeps on (shortest_round); without
   /// it every round sweeps from nothing (the baseline shortest_path_fresh_rounds).

@@ -96,7 +96,8 @@ inline RoadmapIndex::QueryBuffers& RoadmapIndex::buffers() const {
                                        {},
                                        {},
                                        std::vector<double>(n, 0.0),
-                                       std::vector<std::uint32_t>(n, 0)});
+                                       std::vector<std::uint32_t>(n, 0),
+                                       nullptr});
   slot->owner = instance;
   slot->used = ++clock;
   return *slot->buffers;
@@ -132,7 +133,8 @@ struct RoundPolicy {
       // sqrt of the rounded square: within an ulp of the distance, cheaper than hypot.
       const double straight = std::sqrt(norm2(ix.verts[ix.node_vertex[u]] - g)) * (1.0 - 0x1p-50);
       const double best =
-          std::max(straight, max_difference(to_goal, ix.landmark_dist.data() + std::size_t{u} * kLandmarks));
+          ix.lazy ? straight
+                  : std::max(straight, max_difference(to_goal, ix.landmark_dist.data() + std::size_t{u} * kLandmarks));
       b.h[u] = best >= std::numeric_limits<double>::max() ? kInf : best;
     }
     return b.h[u];
@@ -182,7 +184,8 @@ struct RoundPolicy {
   /// corners lie on the other side of it than of the incoming segment (side == -inner)
   /// never continues a shortest path: it turns away from the corners, or goes straight
   /// back (a straight continuation has the incoming segment's side), so only the arcs
-  /// of turn_arcs are looked at. Then the goal entry through u, when u is a goal candidate.
+  /// of turn_arcs are looked at (of a lazy index's arcs, those with side 0 or inner).
+  /// Then the goal entry through u, when u is a goal candidate.
   template <class Relax>
   void expand(std::size_t node, double gu, Relax&& relax) {
     const auto u = static_cast<std::uint32_t>(node);
@@ -192,9 +195,16 @@ struct RoundPolicy {
     const int inner = from == up ? 0 : ix.corner_side(ix.node_vertex[u], from, up);
     const Vec2 in = up - from;
     using Arc = RoadmapIndex::Arc;
-    const Arc* first = ix.arcs.data() + ix.arc_begin[u];
-    const Arc* last = ix.arcs.data() + ix.arc_begin[u + 1];
-    if (inner != 0) {
+    const Arc* first;
+    const Arc* last;
+    if (ix.lazy) {
+      const std::vector<Arc>& swept = ix.swept_arcs(u, b);
+      first = swept.data();
+      last = first + swept.size();
+    } else if (inner == 0) {
+      first = ix.arcs.data() + ix.arc_begin[u];
+      last = ix.arcs.data() + ix.arc_begin[u + 1];
+    } else {
       const int t = inner > 0 ? 0 : 1;
       first = ix.turn_arcs[t].data() + ix.turn_begin[t][u];
       last = ix.turn_arcs[t].data() + ix.turn_begin[t][u + 1];
@@ -202,8 +212,9 @@ struct RoundPolicy {
     for (const Arc* ap = first; ap != last; ++ap) {
       const Arc& a = *ap;
       if (inner != 0 && a.side != 0) {
-        // a.side == inner. The turn's sign where the rounded cross product is clear by
-        // far more than its error; a turn not clear counts as straight (the arc is kept).
+        if (a.side != inner) continue;  // a lazy index's arcs only: turn_arcs have none
+        // The turn's sign where the rounded cross product is clear by far more than its
+        // error; a turn not clear counts as straight (the arc is kept).
         const Vec2 out_dir = a.at - up;
         const double l = in.x * out_dir.y, r = in.y * out_dir.x;
         const double margin = 1e-12 * (std::fabs(l) + std::fabs(r));
@@ -280,7 +291,7 @@ inline void RoadmapIndex::shortest_round(Vec2 s, Vec2 g, bool astar, double boun
   // is (u reaches no goal candidate: infinite); landmarks beyond landmark_count give
   // -infinity.
   alignas(16) std::array<double, kLandmarks> to_goal;
-  if (astar) {
+  if (astar && !lazy) {  // a lazy index has no landmarks: the straight-line bound alone
     prepare_landmarks();
     to_goal.fill(kInf);
     for (const std::uint32_t w : goal_nodes)
@@ -301,6 +312,17 @@ inline void RoadmapIndex::shortest_round(Vec2 s, Vec2 g, bool astar, double boun
   }
   const AStarRun run = astar_core(ws, policy);
   out.expanded += 1 + run.expanded + (run.found ? 1 : 0);  // the start, the nodes, the goal
+}
+
+inline const std::vector<RoadmapIndex::Arc>& RoadmapIndex::swept_arcs(std::uint32_t u, QueryBuffers& b) const {
+  if (const std::vector<Arc>* done = lazy_arcs[u].load(std::memory_order_acquire)) return *done;
+  if (!b.node_sweep) b.node_sweep = std::make_unique<Scratch>(edges.size(), cell_count());
+  auto made = std::make_unique<std::vector<Arc>>();
+  sweep_node(u, *b.node_sweep, b.segment, *made);
+  const std::vector<Arc>* expected = nullptr;
+  if (!lazy_arcs[u].compare_exchange_strong(expected, made.get(), std::memory_order_acq_rel)) return *expected;
+  swept.fetch_add(1, std::memory_order_relaxed);
+  return *made.release();
 }
 
 inline void RoadmapIndex::shortest_path(Vec2 s, Vec2 g, bool astar, RoadmapPath& out, bool resume) const {

@@ -187,6 +187,15 @@ namespace {
 /// cache holds the windows' worlds).
 SpaceCache<WorldKey, const VisibilityRoadmap> guide_bounds;
 
+/// The start orientation's roadmap of the last whole world a window was guided in, swept
+/// on demand: a guide needs one shortest path, not every edge.
+struct GuideKey {
+  WorldKey world;
+  double theta = 0;
+  bool operator==(const GuideKey&) const = default;
+};
+SpaceCache<GuideKey, const LazyVisibilityRoadmap> guide_roadmaps;
+
 }  // namespace
 
 Plan plan_se2(const Scenario& s, const Se2Options& o) {
@@ -206,16 +215,37 @@ Plan plan_se2(const Scenario& s, const Se2Options& o) {
     return p;
   };
   // The guide: the translation at the start orientation, else the way round the
-  // obstacles grown by the disk inside the robot (the A* bound's roadmap).
+  // obstacles grown by the disk inside the robot (the A* bound's roadmap). Shortest
+  // translations (A*, Dijkstra) come from the roadmap swept on demand; the other
+  // searches' paths from the whole roadmap, which is also built for alternatives and
+  // geometry.
   const WorldKey key = world_key(s, o.margin);
-  const auto space = timed([&] { return shared_space(s, s.start.theta, o.margin); });
   const Vec2 start = s.start.position(), goal = s.goal.position();
-  if (!space->region().is_free(start)) return whole();  // invalid_start, answered by the whole world's search
+  std::shared_ptr<const CsoSpace> space;
+  auto whole_space = [&] {
+    if (!space) space = timed([&] { return shared_space(s, s.start.theta, o.margin); });
+    return space;
+  };
   std::vector<Vec2> guide;
-  const CsoQueryResult q = space->query(start, goal, o.search, 0);
-  if (q.status == PlanStatus::found) {
-    guide = q.path;
-  } else if (inner_radius(s.robot) >= 0) {
+  if (o.search == SearchAlgorithm::astar || o.search == SearchAlgorithm::dijkstra) {
+    const auto lazy = timed([&] {
+      return guide_roadmaps.get({key, s.start.theta}, [&] {
+        return std::make_shared<const LazyVisibilityRoadmap>(c_obstacle_region(s, s.start.theta, o.margin));
+      });
+    });
+    if (!lazy->is_free(start)) return whole();  // invalid_start, answered by the whole world's search
+    if (start == goal) {
+      guide = {start, goal};
+    } else if (lazy->is_free(goal)) {
+      RoadmapPath p = lazy->shortest_path(start, goal);
+      if (p.found) guide = std::move(p.points);
+    }
+  } else {
+    if (!whole_space()->region().is_free(start)) return whole();
+    const CsoQueryResult q = space->query(start, goal, o.search, 0);
+    if (q.status == PlanStatus::found) guide = q.path;
+  }
+  if (guide.empty() && inner_radius(s.robot) >= 0) {
     const auto bound = guide_bounds.get(key, [&] { return timed([&] { return lower_bound_roadmap(s, o.margin); }); });
     if (bound && bound->region().is_free(start) && bound->region().is_free(goal)) {
       const RoadmapPath p = bound->shortest_path(start, goal);
@@ -238,12 +268,12 @@ Plan plan_se2(const Scenario& s, const Se2Options& o) {
     p.min_clearance = motion_clearance(s, p.waypoints, p.motions);
     const bool turns = std::find(p.motions.begin(), p.motions.end(), Motion::rotate) != p.motions.end();
     if (o.alternatives > 0 && !turns && wrap_angle(s.goal.theta - s.start.theta) == 0.0) {
-      const CsoQueryResult qa = space->query(start, goal, o.search, o.alternatives);
+      const CsoQueryResult qa = whole_space()->query(start, goal, o.search, o.alternatives);
       p.alternatives = alternatives_at(qa, s.start.theta);
     }
     if (o.geometry) {
       PlanGeometry g;
-      g.cso = space->region().rings;
+      g.cso = whole_space()->region().rings;
       g.roadmap = space->roadmap().edge_segments();
       p.geometry = std::move(g);
     }

@@ -104,4 +104,43 @@ class VisibilityRoadmap {
   std::unique_ptr<detail::RoadmapIndex> index_;
 };
 
+/// The same roadmap for one or a few shortest paths in a large world: the index (grid,
+/// nodes) is built, but a node's edges are found only when a search first expands it, by
+/// a visibility sweep all round the node, and kept for later searches. A search then
+/// sweeps only the nodes whose straight-line bound is below the path's length (on the
+/// MovingAI maps a fifth to a half of them) and needs no landmarks, where the eager build
+/// sweeps every node and prepares the landmarks.
+///
+/// A node's edges are those of VisibilityRoadmap's node on the same region, and
+/// shortest_path returns paths of the same length as VisibilityRoadmap::shortest_path (A*
+/// with the straight-line bound only; among paths of equal length it may take another).
+/// Its paths do not depend on what earlier searches swept. Thread-safe: concurrent
+/// searches share the swept edges.
+class LazyVisibilityRoadmap {
+ public:
+  explicit LazyVisibilityRoadmap(CObstacleRegion region);
+  ~LazyVisibilityRoadmap();
+  LazyVisibilityRoadmap(LazyVisibilityRoadmap&&) noexcept;
+  LazyVisibilityRoadmap& operator=(LazyVisibilityRoadmap&&) noexcept;
+
+  const CObstacleRegion& region() const;
+  /// region().is_free(p), answered from the grid.
+  bool is_free(Vec2 p) const;
+  std::size_t node_count() const;
+  /// Node u's position.
+  Vec2 position(std::size_t u) const;
+  /// The nodes swept so far (each once).
+  std::size_t swept_count() const;
+  /// Node u's edges as pairs of node and length (metres) in sweep order, swept now
+  /// unless done.
+  std::vector<std::pair<std::size_t, double>> edges(std::size_t u) const;
+
+  /// A shortest path between the free points start and goal, as
+  /// VisibilityRoadmap::shortest_path with the heuristic (see above).
+  RoadmapPath shortest_path(Vec2 start, Vec2 goal) const;
+
+ private:
+  std::unique_ptr<detail::RoadmapIndex> index_;
+};
+
 }  // namespace freeway::planner
