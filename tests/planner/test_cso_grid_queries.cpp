@@ -10,7 +10,8 @@
 //  - the roadmap's edges against the naive build's, with their lengths and order;
 //  - the roadmap swept on demand (LazyVisibilityRoadmap): each node's edges those of the
 //    eager build, and its shortest paths as long as the eager roadmap's, the same points
-//    whatever was swept before.
+//    whatever was swept before;
+//  - connections of a point bounded by an ellipse: those of every connection inside it.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -313,4 +314,35 @@ TEST(CsoGridQueries, RoadmapSweptOnDemandGivesShortestPaths) {
     }
   }
   EXPECT_GT(found, 100);
+}
+
+TEST(CsoGridQueries, ConnectionsInsideAnEllipseAreEveryConnectionInside) {
+  std::mt19937 rng(19);
+  const fw::Scenario s = grid_world(rooms(rng, 5, 4));
+  const fp::CsoSpace space(s, 0.0, 0.0);
+  const fp::VisibilityRoadmap& roadmap = space.roadmap();
+  const fp::AdjacencyGraph& graph = roadmap.graph();
+  std::uniform_int_distribution<int> xy(0, 20);
+  std::uniform_real_distribution<double> stretch(1.0, 2.0);
+  std::vector<std::pair<std::size_t, double>> bounded;
+  int checked = 0, outside = 0;
+  while (checked < 200) {
+    const fw::Vec2 p{double(xy(rng)), double(xy(rng))}, focus{double(xy(rng)), double(xy(rng))};
+    if (!roadmap.is_free(p)) continue;
+    const double bound = stretch(rng) * fw::distance(p, focus) + 0.5;
+    roadmap.connections(p, focus, bound, bounded);
+    std::set<std::pair<std::size_t, double>> got(bounded.begin(), bounded.end()), want;
+    for (const auto& [u, len] : roadmap.connections(p)) {
+      const double sum = len + fw::distance(graph.position(u), focus);
+      if (sum <= bound) want.emplace(u, len);
+      if (sum > bound * (1 + 1e-9)) {
+        EXPECT_EQ(got.count({u, len}), 0u) << "a connection outside the ellipse";
+        ++outside;
+      }
+    }
+    for (const auto& e : want) EXPECT_EQ(got.count(e), 1u) << "a connection inside the ellipse is missing";
+    EXPECT_TRUE(std::is_sorted(bounded.begin(), bounded.end()));
+    ++checked;
+  }
+  EXPECT_GT(outside, 100);
 }

@@ -194,3 +194,33 @@ TEST(Se2Window, MapQueryThatNeedsNoTurnGivesTheTranslationPlan) {
   expect_sound(turn, p, "quarter turn");
   EXPECT_EQ(p.waypoints.back(), turn.goal);
 }
+
+TEST(Se2Window, BoundToGoalIsThatOfEveryConnection) {
+  // The search's bound of the translation to go, from sweeps bounded by ellipses round
+  // the point and the goal first, against one unbounded sweep per point: equal, bit for
+  // bit, at random points of the bundled scenarios and of the map.
+  std::vector<fw::Scenario> worlds;
+  for (const std::string& f : bundled_files()) worlds.push_back(fw::scenarios::load_scenario(f));
+  ASSERT_TRUE(std::filesystem::exists(movingai_dir() / "AR0011SR.map"))
+      << "MovingAI data not found in " << movingai_dir() << " (set FREEWAY_MOVINGAI_DIR to ../shared/data/movingai)";
+  worlds.push_back(ar0011sr(101));
+  std::mt19937 rng(23);
+  std::size_t compared = 0, detours = 0;
+  for (const fw::Scenario& s : worlds) {
+    std::uniform_real_distribution<double> x(s.bounds.min.x, s.bounds.max.x), y(s.bounds.min.y, s.bounds.max.y);
+    std::vector<fw::Vec2> points;
+    for (int k = 0; k < (s.obstacles.size() > 100 ? 400 : 60); ++k) points.push_back({x(rng), y(rng)});
+    const double margin = options_of(s).margin;
+    const fw::Vec2 goal = s.goal.position();
+    const std::vector<double> got = fp::rotation_bound_to_goal(s, margin, goal, points, false);
+    const std::vector<double> want = fp::rotation_bound_to_goal(s, margin, goal, points, true);
+    ASSERT_EQ(got.size(), want.size()) << s.name;
+    for (std::size_t k = 0; k < got.size(); ++k) {
+      EXPECT_EQ(got[k], want[k]) << s.name << " point " << k;
+      detours += want[k] > fw::distance(points[k], goal) * (1 + 1e-9);
+    }
+    compared += got.size();
+  }
+  EXPECT_GT(compared, 1000u);
+  EXPECT_GT(detours, 200u);  // points whose bound goes round obstacles, not the straight line
+}

@@ -49,13 +49,13 @@ bool VisibilityRoadmap::is_free(Vec2 p) const {
 
 std::vector<std::pair<std::size_t, double>> VisibilityRoadmap::connections(Vec2 p) const {
   std::vector<std::pair<std::size_t, double>> out;
-  index_->connections(p, std::numeric_limits<double>::infinity(), out);
+  index_->connections(p, p, std::numeric_limits<double>::infinity(), out);
   return out;
 }
 
-void VisibilityRoadmap::connections(Vec2 p, double max_distance,
+void VisibilityRoadmap::connections(Vec2 p, Vec2 focus, double bound,
                                     std::vector<std::pair<std::size_t, double>>& out) const {
-  index_->connections(p, max_distance, out);
+  index_->connections(p, focus, bound, out);
 }
 
 void VisibilityRoadmap::prepare_shortest_paths() const {

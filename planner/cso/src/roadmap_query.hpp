@@ -66,14 +66,16 @@ inline double max_difference(const double* a, const double* b) {
 }
 
 inline RoadmapIndex::QueryBuffers& RoadmapIndex::buffers() const {
-  // The buffers of the last few indexes this thread queried (planners that alternate
-  // between several roadmaps, such as orientation slices, keep theirs), the least
-  // recently used replaced.
+  // The buffers of the last indexes this thread queried (planners that alternate
+  // between several roadmaps, such as the rotation mode's 32 slices and its bound, keep
+  // theirs), the least recently used replaced. With 8, the rotation mode's searches
+  // remade buffers all the time: on a 668 m route of 16room_000 that was 15 % of the plan
+  // (bench_se2_scale, docs/performance.md).
   struct Entry {
     std::uint64_t owner = 0, used = 0;
     std::unique_ptr<QueryBuffers> buffers;
   };
-  thread_local std::array<Entry, 8> cache;
+  thread_local std::array<Entry, 64> cache;
   thread_local std::uint64_t clock = 0;
   Entry* slot = &cache[0];
   for (Entry& e : cache) {
@@ -351,8 +353,9 @@ inline void RoadmapIndex::shortest_path(Vec2 s, Vec2 g, bool astar, RoadmapPath&
   }
 }
 
-/// The connections of the free point p no longer than max_distance (every one of them).
-inline void RoadmapIndex::connections(Vec2 p, double max_distance,
+/// The connections of the free point p to nodes w with |p w| + |w focus| <= bound (every
+/// one of them).
+inline void RoadmapIndex::connections(Vec2 p, Vec2 focus, double bound,
                                       std::vector<std::pair<std::size_t, double>>& out) const {
   out.clear();
   Scratch& sc = buffers().sweep;
@@ -369,7 +372,7 @@ inline void RoadmapIndex::connections(Vec2 p, double max_distance,
         if (!sweep_free(sc, p, q, false, true, kNoVertex, vw)) return;
         out.emplace_back(w, distance(p, q));
       },
-      kNoVertex, p, 2.0 * max_distance);
+      kNoVertex, focus, bound);
   std::sort(out.begin(), out.end());
 }
 

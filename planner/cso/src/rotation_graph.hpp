@@ -167,8 +167,14 @@ std::shared_ptr<const VisibilityRoadmap> lower_bound_roadmap(const Scenario& s, 
 /// Shortest distances to the goal on a lower-bound roadmap, and the bound at any point.
 class GoalDistance {
  public:
-  GoalDistance(std::shared_ptr<const VisibilityRoadmap> roadmap, Vec2 goal)
-      : roadmap_(std::move(roadmap)), goal_(goal) {
+  /// The bounds of operator()'s sweeps before the unbounded one, times the straight-line
+  /// distance. On the 4 m bar's map case of bench_se2_scale, 89 % of the points need only
+  /// the first; 1.1 took 40 % longer, 1.5 alone or 2 alone 5-15 % longer.
+  static constexpr double kFirstBound = 1.25, kSecondBound = 1.6;
+
+  /// every_connection: one unbounded sweep per point (the baseline of the bounded ones).
+  GoalDistance(std::shared_ptr<const VisibilityRoadmap> roadmap, Vec2 goal, bool every_connection = false)
+      : roadmap_(std::move(roadmap)), goal_(goal), every_connection_(every_connection) {
     if (!roadmap_ || !roadmap_->region().is_free(goal)) {
       roadmap_ = nullptr;
       return;
@@ -201,20 +207,34 @@ class GoalDistance {
 
   /// A lower bound of the length of any free path from p to the goal: the straight line,
   /// or the way round the grown obstacles; +infinity when they separate p from the goal.
+  ///
+  /// The way round is the least |p u| + d(u) over p's connections u, d(u) >= |u goal|
+  /// being u's roadmap distance to the goal. It is looked for first among the
+  /// connections with |p u| + |u goal| <= B = kFirstBound |p goal| (a small sweep, the
+  /// ellipse round p and the goal); when the least there is below B it is the least of
+  /// all, as every other connection gives more than B. Otherwise with kSecondBound, then
+  /// among every connection. Either way the value is that of all connections.
   double operator()(Vec2 p) const {
     const double straight = distance(p, goal_);
-    if (!roadmap_ || !roadmap_->region().is_free(p)) return straight;
+    if (!roadmap_ || !roadmap_->is_free(p)) return straight;
     if (roadmap_->segment_free(p, goal_)) return straight;
-    const auto links = roadmap_->connections(p);
-    if (links.empty()) return straight;  // on the boundary at a pinch, say: no bound
-    double best = kInf;
-    for (const auto& [u, len] : links) best = std::min(best, len + dist_[u]);
-    return std::max(best, straight);
+    thread_local std::vector<std::pair<std::size_t, double>> links;
+    for (const double bound : {kFirstBound * straight, kSecondBound * straight, kInf}) {
+      if (every_connection_ && bound != kInf) continue;
+      roadmap_->connections(p, goal_, bound, links);
+      double best = kInf;
+      for (const auto& [u, len] : links) best = std::min(best, len + dist_[u]);
+      if (bound == kInf) return links.empty() ? straight : std::max(best, straight);  // empty: at a pinch, no bound
+      // 1e-9: the sweep's slack and the rounding of d(u) against |u goal|.
+      if (best < bound * (1 - 1e-9)) return std::max(best, straight);
+    }
+    return straight;  // not reached
   }
 
  private:
   std::shared_ptr<const VisibilityRoadmap> roadmap_;
   Vec2 goal_;
+  bool every_connection_;
   std::vector<double> dist_;
 };
 

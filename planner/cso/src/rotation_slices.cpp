@@ -198,6 +198,17 @@ SpaceCache<GuideKey, const LazyVisibilityRoadmap> guide_roadmaps;
 
 }  // namespace
 
+std::vector<double> rotation_bound_to_goal(const Scenario& s, double margin, Vec2 goal, const std::vector<Vec2>& points,
+                                           bool every_connection) {
+  const auto bound = lower_bound_roadmap(s, margin);
+  if (!bound) return {};
+  const GoalDistance to_go(bound, goal, every_connection);
+  std::vector<double> out;
+  out.reserve(points.size());
+  for (const Vec2 p : points) out.push_back(to_go(p));
+  return out;
+}
+
 Plan plan_se2(const Scenario& s, const Se2Options& o) {
   if (!o.window || s.robot.is_point() || o.theta_slices < 1) return plan_se2(s, o, Se2ExtraPoints{});
   const auto t0 = Clock::now();

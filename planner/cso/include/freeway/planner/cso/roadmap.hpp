@@ -72,11 +72,12 @@ class VisibilityRoadmap {
   /// the segment is free and tangent at the node. Pairs of node and length (metres); a
   /// node at p itself comes with length 0.
   std::vector<std::pair<std::size_t, double>> connections(Vec2 p) const;
-  /// The connections of p no longer than `max_distance` metres (every one of them, and
-  /// none longer by more than a relative 1e-9; infinity: all), into `out`, sorted by
-  /// node. The sweep stops at that distance, so short queries do not pay for everything
-  /// p can see. Reuses per-thread buffers.
-  void connections(Vec2 p, double max_distance, std::vector<std::pair<std::size_t, double>>& out) const;
+  /// The connections of p to nodes w with |p w| + |w focus| <= bound metres (every one
+  /// of them, and none beyond by more than a relative 1e-9; focus = p and bound = 2 D:
+  /// those no longer than D; infinity: all), into `out`, sorted by node. The sweep keeps
+  /// to that ellipse, so short queries do not pay for everything p can see. Reuses
+  /// per-thread buffers.
+  void connections(Vec2 p, Vec2 focus, double bound, std::vector<std::pair<std::size_t, double>>& out) const;
 
   /// A shortest path (A*, or Dijkstra when `heuristic` is false) between the free
   /// points `start` and `goal`: the straight segment when it is free; otherwise over the

@@ -28,6 +28,14 @@ RoadmapPath shortest_path_fresh_rounds(const VisibilityRoadmap& roadmap, Vec2 st
 /// and the direct segment. The reference and baseline of the shortest-path queries.
 CsoQueryResult query_all_connections(const CsoSpace& space, Vec2 start, Vec2 goal, SearchAlgorithm algorithm);
 
+/// The rotation mode's A* bound of the translation still to go from each of `points` to
+/// `goal` (the way round the obstacles grown by the disk inside the robot, or the straight
+/// line): as the search computes it (sweeps bounded by ellipses first), or with
+/// `every_connection` from one unbounded sweep per point, its baseline. Empty when the
+/// robot has no inner disk.
+std::vector<double> rotation_bound_to_goal(const Scenario& scenario, double margin, Vec2 goal,
+                                           const std::vector<Vec2>& points, bool every_connection);
+
 /// Rotation points besides Se2Options' (measured to add nothing on the bundled scenarios
 /// and the narrowed piano movers, docs/decisions.md, bench/bench_se2_points.cpp).
 struct Se2ExtraPoints {
