@@ -9,7 +9,7 @@
 //    where detours force second and unbounded rounds; every path segment free;
 //  - the roadmap's edges against the naive build's, with their lengths and order;
 //  - the roadmap swept on demand (LazyVisibilityRoadmap): each node's edges those of the
-//    eager build, and its shortest paths as long as the eager roadmap's, the same points
+//    eager build in the same order, and its shortest paths as long as the eager roadmap's, the same points
 //    whatever was swept before;
 //  - connections of a point bounded by an ellipse: those of every connection inside it.
 #include <gtest/gtest.h>
@@ -261,12 +261,13 @@ TEST(CsoGridQueries, RoadmapSweptOnDemandHasTheEagerEdges) {
     EXPECT_EQ(lazy.swept_count(), 0u);
     for (std::size_t u = 0; u < graph.node_count(); ++u) {
       EXPECT_EQ(lazy.position(u), graph.position(u));
-      std::set<std::pair<std::size_t, double>> got, want;
-      for (const auto& e : lazy.edges(u)) got.insert(e);
-      for (const auto& e : graph.edges(u)) want.emplace(e.to, e.weight);
-      EXPECT_EQ(got, want) << "world " << i << " node " << u;
+      std::vector<std::pair<std::size_t, double>> want;
+      for (const auto& e : graph.edges(u)) want.emplace_back(e.to, e.weight);
+      EXPECT_EQ(lazy.edges(u), want) << "world " << i << " node " << u;  // the same order too
     }
     EXPECT_EQ(lazy.swept_count(), graph.node_count());
+    EXPECT_EQ(lazy.known_edge_count(), graph.edge_count());
+    EXPECT_EQ(lazy.edge_segments(), space.roadmap().edge_segments());
   }
 }
 

@@ -101,11 +101,47 @@ std::size_t LazyVisibilityRoadmap::swept_count() const {
   return index_->swept.load(std::memory_order_relaxed);
 }
 
+std::size_t LazyVisibilityRoadmap::known_edge_count() const {
+  const detail::RoadmapIndex& x = *index_;
+  std::size_t n = 0;
+  for (std::size_t u = 0; u < x.node_vertex.size(); ++u) {
+    const auto* arcs = x.lazy_arcs[u].load(std::memory_order_acquire);
+    if (!arcs) continue;
+    for (const auto& a : *arcs) n += a.to > u || !x.lazy_arcs[a.to].load(std::memory_order_acquire);
+  }
+  return n;
+}
+
 std::vector<std::pair<std::size_t, double>> LazyVisibilityRoadmap::edges(std::size_t u) const {
   std::vector<std::pair<std::size_t, double>> out;
+  edges(u, out);
+  return out;
+}
+
+void LazyVisibilityRoadmap::edges(std::size_t u, std::vector<std::pair<std::size_t, double>>& out) const {
+  out.clear();
   for (const auto& a : index_->swept_arcs(static_cast<std::uint32_t>(u), index_->buffers())) {
     out.emplace_back(a.to, a.weight);
   }
+}
+
+std::vector<std::pair<Vec2, Vec2>> LazyVisibilityRoadmap::edge_segments() const {
+  std::vector<std::pair<Vec2, Vec2>> out;
+  for (std::size_t u = 0; u < node_count(); ++u) {
+    for (const auto& a : index_->swept_arcs(static_cast<std::uint32_t>(u), index_->buffers())) {
+      if (a.to > u) out.emplace_back(position(u), a.at);
+    }
+  }
+  return out;
+}
+
+bool LazyVisibilityRoadmap::segment_free(Vec2 p, Vec2 q) const {
+  return index_->segment_free(p, q, false, false, index_->buffers().segment);
+}
+
+std::vector<std::pair<std::size_t, double>> LazyVisibilityRoadmap::connections(Vec2 p) const {
+  std::vector<std::pair<std::size_t, double>> out;
+  index_->connections(p, p, std::numeric_limits<double>::infinity(), out);
   return out;
 }
 

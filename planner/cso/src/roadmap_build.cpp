@@ -224,6 +224,7 @@ void RoadmapIndex::sweep_node(std::uint32_t u, Scratch& sweep, Scratch& segment,
         out.push_back({w, corner_side(vu, p, q), distance(p, q), q});
       },
       vu, {}, kInf, false);
+  std::sort(out.begin(), out.end(), [](const Arc& a, const Arc& b) { return a.to < b.to; });
 }
 
 inline void RoadmapIndex::build_arcs() {

@@ -132,7 +132,7 @@ class RoadmapIndex {
   std::vector<std::uint32_t> turn_begin[2];
   std::vector<Arc> turn_arcs[2];
   /// A lazy index's arcs: per node, null until a search (or swept_arcs) sweeps it, then
-  /// its arcs in sweep order, published once (a thread that loses the race drops its
+  /// its arcs (sweep_node), published once (a thread that loses the race drops its
   /// copy, which is the same). `swept` counts the nodes published.
   const bool lazy;
   std::unique_ptr<std::atomic<const std::vector<Arc>*>[]> lazy_arcs;
@@ -172,7 +172,8 @@ class RoadmapIndex {
   void build_arcs();
   void build_landmarks();
   /// The arcs of node u found by a full visibility sweep from it (not only the half-plane
-  /// of build_edges), in sweep order, into `out`; the same edges as the build's.
+  /// of build_edges), by increasing `to`, into `out`: the same edges in the same order as
+  /// the build's graph gives u.
   void sweep_node(std::uint32_t u, Scratch& sweep, Scratch& segment, std::vector<Arc>& out) const;
   /// The edge test of the build and of sweep_node for the candidate pair of node vertices
   /// vp at p and vq at q: tangent at both ends, and the segment free.

@@ -326,7 +326,9 @@ class Se2Graph {
     };
     if (u < cbase_) {
       const std::size_t base = rbase_[s];
-      roadmaps_[s]->graph().for_each_neighbor(u - base, [&](std::size_t v, double w) { g(v + base, w); });
+      thread_local std::vector<std::pair<std::size_t, double>> arcs;
+      roadmaps_[s]->edges(u - base, arcs);
+      for (const auto& [v, w] : arcs) g(v + base, w);
     }
     for (const auto& [v, w] : extra_[u]) g(v, w);
     if (u >= cbase_ && circle_.gaps() > 0) {
@@ -356,7 +358,7 @@ class Se2Graph {
   Vec2 position(std::size_t u) const {
     if (u >= cbase_) return points_[point_of(u)];
     const std::size_t s = slice_of(u);
-    return roadmaps_[s]->graph().position(u - rbase_[s]);
+    return roadmaps_[s]->position(u - rbase_[s]);
   }
   double theta_of(std::size_t u) const { return circle_.theta[circle_.slice[slice_of(u)]]; }
 
@@ -374,7 +376,7 @@ class Se2Graph {
   std::size_t edges_built() const {
     std::size_t e = added_edges_ + rotation_edges_;
     for (std::size_t s = 0; s < slices_.size(); ++s) {
-      if (ready_[s]) e += roadmaps_[s]->edge_count();
+      if (ready_[s]) e += roadmaps_[s]->known_edge_count();
     }
     return e;
   }
@@ -444,7 +446,7 @@ class Se2Graph {
   /// to each other.
   void ensure(std::size_t s) const {
     if (!reach(s)) return;
-    const VisibilityRoadmap& roadmap = *roadmaps_[s];
+    const LazyVisibilityRoadmap& roadmap = *roadmaps_[s];
     const CObstacleRegion& region = slices_[s]->region;
     const std::size_t S = slices_.size();
     std::vector<std::size_t> active;
@@ -478,9 +480,8 @@ class Se2Graph {
     }
     std::vector<char> is_active(points_.size(), 0);
     for (std::size_t i : active) is_active[i] = 1;
-    const AdjacencyGraph& rg = roadmap.graph();
-    std::vector<Vec2> node_pos(rg.node_count());
-    for (std::size_t u = 0; u < rg.node_count(); ++u) node_pos[u] = rg.position(u);
+    std::vector<Vec2> node_pos(roadmap.node_count());
+    for (std::size_t u = 0; u < node_pos.size(); ++u) node_pos[u] = roadmap.position(u);
     const NearestGrid near_nodes(node_pos);
     std::vector<std::size_t> found;
     for (std::size_t i : plain) {
@@ -522,11 +523,11 @@ class Se2Graph {
     if (!reach(s)) return;
     LazySlice& L = lazy_slices_[s];
     L.active.assign(points_.size(), -1);
-    const AdjacencyGraph& rg = roadmaps_[s]->graph();
-    std::vector<Vec2> node_pos(rg.node_count());
-    for (std::size_t u = 0; u < rg.node_count(); ++u) node_pos[u] = rg.position(u);
+    const std::size_t n = roadmaps_[s]->node_count();
+    std::vector<Vec2> node_pos(n);
+    for (std::size_t u = 0; u < n; ++u) node_pos[u] = roadmaps_[s]->position(u);
     const NearestGrid near_nodes(node_pos);
-    L.chosen.assign(rg.node_count(), {});
+    L.chosen.assign(n, {});
     L.nearest_nodes.assign(points_.size(), {});
     std::vector<std::size_t> found;
     for (std::size_t i = 0; i < points_.size(); ++i) {
@@ -537,7 +538,7 @@ class Se2Graph {
         L.chosen[u].push_back(static_cast<std::uint32_t>(i));
       }
     }
-    L.tangent.assign(rg.node_count(), {});
+    L.tangent.assign(n, {});
     L.special_links.assign(2, {});
     for (std::size_t k = 0; k < 2; ++k) {
       const std::size_t i = k == 0 ? 0 : goal_point_;
@@ -617,7 +618,7 @@ class Se2Graph {
     }
     std::sort(others.begin(), others.end());
     others.erase(std::unique(others.begin(), others.end()), others.end());
-    const VisibilityRoadmap& roadmap = *roadmaps_[s];
+    const LazyVisibilityRoadmap& roadmap = *roadmaps_[s];
     for (std::size_t v : others) {
       const std::size_t a = std::min(u, v), b = std::max(u, v);
       const Vec2 p = position(a), q = position(b);
@@ -637,7 +638,7 @@ class Se2Graph {
   const Sweeper& sweeper_;
   const Circle& circle_;
   mutable std::vector<std::shared_ptr<SliceData>> slices_;
-  mutable std::vector<std::shared_ptr<const VisibilityRoadmap>> roadmaps_;
+  mutable std::vector<std::shared_ptr<const LazyVisibilityRoadmap>> roadmaps_;
   mutable double roadmap_ms_ = 0;
   std::vector<Vec2> points_;
   std::size_t goal_point_;

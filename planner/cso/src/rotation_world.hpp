@@ -45,12 +45,13 @@ struct WorldKey {
 };
 
 /// One orientation's configuration space: the C-obstacle region (with the margin),
-/// built when the slice is first asked for, and its visibility roadmap, built when a
-/// search first reaches the slice.
+/// built when the slice is first asked for, and its visibility roadmap, indexed when a
+/// search first reaches the slice, a node's edges swept when the search first expands
+/// it (the same edges in the same order as the whole roadmap's graph).
 struct SliceData {
   double theta = 0;
   CObstacleRegion region;
-  SpaceCache<bool, const VisibilityRoadmap> roadmap;  ///< one entry (key true) once built
+  SpaceCache<bool, const LazyVisibilityRoadmap> roadmap;  ///< one entry (key true) once built
 };
 
 /// How many slices and point lists a world keeps before it drops them all.
@@ -90,10 +91,10 @@ std::shared_ptr<SliceData> slice_at(World& w, const Scenario& s, double theta, d
 }
 
 /// The slice's roadmap, built now if it is not yet (the time added to `built_ms`).
-std::shared_ptr<const VisibilityRoadmap> roadmap_of(SliceData& slice, double& built_ms) {
+std::shared_ptr<const LazyVisibilityRoadmap> roadmap_of(SliceData& slice, double& built_ms) {
   return slice.roadmap.get(true, [&] {
     const auto t0 = Clock::now();
-    auto roadmap = std::make_shared<const VisibilityRoadmap>(slice.region);
+    auto roadmap = std::make_shared<const LazyVisibilityRoadmap>(slice.region);
     built_ms += ms_since(t0);
     return roadmap;
   });

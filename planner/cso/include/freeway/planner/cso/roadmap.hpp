@@ -132,9 +132,19 @@ class LazyVisibilityRoadmap {
   Vec2 position(std::size_t u) const;
   /// The nodes swept so far (each once).
   std::size_t swept_count() const;
-  /// Node u's edges as pairs of node and length (metres) in sweep order, swept now
-  /// unless done.
+  /// The edges found so far (those of the swept nodes), each once.
+  std::size_t known_edge_count() const;
+  /// Node u's edges as pairs of node and length (metres), by increasing node (the order
+  /// of VisibilityRoadmap::graph()'s), swept now unless done.
   std::vector<std::pair<std::size_t, double>> edges(std::size_t u) const;
+  /// The same into `out`.
+  void edges(std::size_t u, std::vector<std::pair<std::size_t, double>>& out) const;
+  /// Every edge as its two end points (sweeps every node not swept yet).
+  std::vector<std::pair<Vec2, Vec2>> edge_segments() const;
+
+  /// As VisibilityRoadmap::segment_free and connections(p).
+  bool segment_free(Vec2 p, Vec2 q) const;
+  std::vector<std::pair<std::size_t, double>> connections(Vec2 p) const;
 
   /// A shortest path between the free points start and goal, as
   /// VisibilityRoadmap::shortest_path with the heuristic (see above).
