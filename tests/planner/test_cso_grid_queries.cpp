@@ -266,7 +266,6 @@ TEST(CsoGridQueries, RoadmapSweptOnDemandHasTheEagerEdges) {
       EXPECT_EQ(lazy.edges(u), want) << "world " << i << " node " << u;  // the same order too
     }
     EXPECT_EQ(lazy.swept_count(), graph.node_count());
-    EXPECT_EQ(lazy.known_edge_count(), graph.edge_count());
     EXPECT_EQ(lazy.edge_segments(), space.roadmap().edge_segments());
   }
 }

@@ -224,3 +224,26 @@ TEST(Se2Window, BoundToGoalIsThatOfEveryConnection) {
   EXPECT_GT(compared, 1000u);
   EXPECT_GT(detours, 200u);  // points whose bound goes round obstacles, not the straight line
 }
+
+TEST(Se2Window, PlansAndCountsDoNotDependOnWhatEarlierPlansBuilt) {
+  // Slices and their roadmaps are kept between plans of a world, and a roadmap sweeps a
+  // node's edges when a search first expands it: a plan after other plans in the same
+  // world, which swept other nodes, has the same waypoints and the same node, edge and
+  // expansion counts as the same plan first.
+  const fw::Scenario other = fw::scenarios::load_scenario(std::string(FREEWAY_SCENARIO_DIR) + "/piano-mover.json");
+  for (const char* name : {"figure1-triangle", "maze", "triangle-field"}) {
+    const fw::Scenario s = fw::scenarios::load_scenario(std::string(FREEWAY_SCENARIO_DIR) + "/" + name + ".json");
+    (void)cso(other);  // the caches hold another world
+    const fw::Plan first = cso(s);
+    fw::Scenario elsewhere = s;
+    std::swap(elsewhere.start, elsewhere.goal);
+    elsewhere.goal.theta += 1.0;
+    (void)cso(elsewhere);
+    const fw::Plan again = cso(s);
+    expect_same(again, first, name);
+    EXPECT_EQ(again.stats.nodes, first.stats.nodes) << name;
+    EXPECT_EQ(again.stats.edges, first.stats.edges) << name;
+    EXPECT_EQ(again.stats.expanded, first.stats.expanded) << name;
+    EXPECT_GT(first.stats.edges, 0u) << name;
+  }
+}

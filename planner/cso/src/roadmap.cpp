@@ -101,17 +101,6 @@ std::size_t LazyVisibilityRoadmap::swept_count() const {
   return index_->swept.load(std::memory_order_relaxed);
 }
 
-std::size_t LazyVisibilityRoadmap::known_edge_count() const {
-  const detail::RoadmapIndex& x = *index_;
-  std::size_t n = 0;
-  for (std::size_t u = 0; u < x.node_vertex.size(); ++u) {
-    const auto* arcs = x.lazy_arcs[u].load(std::memory_order_acquire);
-    if (!arcs) continue;
-    for (const auto& a : *arcs) n += a.to > u || !x.lazy_arcs[a.to].load(std::memory_order_acquire);
-  }
-  return n;
-}
-
 std::vector<std::pair<std::size_t, double>> LazyVisibilityRoadmap::edges(std::size_t u) const {
   std::vector<std::pair<std::size_t, double>> out;
   edges(u, out);

@@ -277,6 +277,7 @@ class Se2Graph {
       total_ += reserved_[s];
     }
     cbase_ = total_;
+    expanded_.assign(cbase_, 0);
     total_ += S * points_.size();
     ready_.assign(S, 0);
     extra_.resize(total_);
@@ -328,6 +329,11 @@ class Se2Graph {
       const std::size_t base = rbase_[s];
       thread_local std::vector<std::pair<std::size_t, double>> arcs;
       roadmaps_[s]->edges(u - base, arcs);
+      if (!expanded_[u]) {
+        // Each roadmap edge the search met once, whatever earlier plans swept.
+        expanded_[u] = 1;
+        for (const auto& [v, w] : arcs) roadmap_edges_ += !expanded_[v + base];
+      }
       for (const auto& [v, w] : arcs) g(v + base, w);
     }
     for (const auto& [v, w] : extra_[u]) g(v, w);
@@ -373,13 +379,9 @@ class Se2Graph {
     return state != 0;
   }
 
-  std::size_t edges_built() const {
-    std::size_t e = added_edges_ + rotation_edges_;
-    for (std::size_t s = 0; s < slices_.size(); ++s) {
-      if (ready_[s]) e += roadmaps_[s]->known_edge_count();
-    }
-    return e;
-  }
+  /// Edges met: the roadmap edges of the roadmap nodes expanded, those joining rotation
+  /// points and rotations.
+  std::size_t edges_built() const { return roadmap_edges_ + added_edges_ + rotation_edges_; }
   /// Nodes of the slices reached and rotation points in every slice.
   std::size_t nodes_built() const {
     std::size_t n = (total_ - cbase_);
@@ -654,7 +656,8 @@ class Se2Graph {
   mutable std::vector<std::vector<std::pair<std::size_t, double>>> extra_;
   mutable std::vector<std::int8_t> gap_;
   mutable std::vector<Local> local_;
-  mutable std::size_t added_edges_ = 0, rotation_edges_ = 0;
+  mutable std::size_t added_edges_ = 0, rotation_edges_ = 0, roadmap_edges_ = 0;
+  mutable std::vector<char> expanded_;  ///< per roadmap node id
 };
 
 }  // namespace

@@ -132,8 +132,6 @@ class LazyVisibilityRoadmap {
   Vec2 position(std::size_t u) const;
   /// The nodes swept so far (each once).
   std::size_t swept_count() const;
-  /// The edges found so far (those of the swept nodes), each once.
-  std::size_t known_edge_count() const;
   /// Node u's edges as pairs of node and length (metres), by increasing node (the order
   /// of VisibilityRoadmap::graph()'s), swept now unless done.
   std::vector<std::pair<std::size_t, double>> edges(std::size_t u) const;
