@@ -58,6 +58,11 @@ void VisibilityRoadmap::connections(Vec2 p, Vec2 focus, double bound,
   index_->connections(p, focus, bound, out);
 }
 
+std::pair<std::size_t, double> VisibilityRoadmap::least_connection(Vec2 p, Vec2 focus, double bound,
+                                                                   const std::vector<double>& cost) const {
+  return index_->least_connection(p, focus, bound, cost);
+}
+
 void VisibilityRoadmap::prepare_shortest_paths() const {
   index_->prepare_landmarks();
 }

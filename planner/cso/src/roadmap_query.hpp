@@ -353,6 +353,32 @@ inline void RoadmapIndex::shortest_path(Vec2 s, Vec2 g, bool astar, RoadmapPath&
   }
 }
 
+/// The least |p w| + cost[w] over the connections of the free point p to nodes w with
+/// |p w| + |w focus| <= bound: the sweep's tangent candidates (not tested against the
+/// edges it met) by increasing value, each tested exactly until one passes, those of
+/// infinite cost last.
+inline std::pair<std::size_t, double> RoadmapIndex::least_connection(Vec2 p, Vec2 focus, double bound,
+                                                                     const std::vector<double>& cost) const {
+  QueryBuffers& b = buffers();
+  thread_local std::vector<std::pair<double, std::uint32_t>> candidates;
+  candidates.clear();
+  for_each_candidate<false, kBins>(
+      p, b.sweep,
+      [&](std::uint32_t w) {
+        const Vec2 q = verts[node_vertex[w]];
+        if (!(p == q) && !passes(node_vertex[w], q, p)) return;
+        candidates.emplace_back(distance(p, q) + cost[w], w);
+      },
+      kNoVertex, focus, bound);
+  std::sort(candidates.begin(), candidates.end());
+  for (const auto& [value, w] : candidates) {
+    const std::uint32_t vw = node_vertex[w];
+    const Vec2 q = verts[vw];
+    if (p == q || segment_free(p, q, false, true, b.segment, kNoVertex, vw)) return {w, value};
+  }
+  return {kNone, kInf};
+}
+
 /// The connections of the free point p to nodes w with |p w| + |w focus| <= bound (every
 /// one of them).
 inline void RoadmapIndex::connections(Vec2 p, Vec2 focus, double bound,

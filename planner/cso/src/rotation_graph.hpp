@@ -213,18 +213,23 @@ class GoalDistance {
   /// connections with |p u| + |u goal| <= B = kFirstBound |p goal| (a small sweep, the
   /// ellipse round p and the goal); when the least there is below B it is the least of
   /// all, as every other connection gives more than B. Otherwise with kSecondBound, then
-  /// among every connection. Either way the value is that of all connections.
+  /// among every connection. Either way the value is that of all connections. The
+  /// sweep's candidates are tested exactly by increasing |p u| + d(u) until one passes
+  /// (VisibilityRoadmap::least_connection), not each of them.
   double operator()(Vec2 p) const {
     const double straight = distance(p, goal_);
     if (!roadmap_ || !roadmap_->is_free(p)) return straight;
     if (roadmap_->segment_free(p, goal_)) return straight;
-    thread_local std::vector<std::pair<std::size_t, double>> links;
-    for (const double bound : {kFirstBound * straight, kSecondBound * straight, kInf}) {
-      if (every_connection_ && bound != kInf) continue;
-      roadmap_->connections(p, goal_, bound, links);
+    if (every_connection_) {
+      thread_local std::vector<std::pair<std::size_t, double>> links;
+      roadmap_->connections(p, goal_, kInf, links);
       double best = kInf;
       for (const auto& [u, len] : links) best = std::min(best, len + dist_[u]);
-      if (bound == kInf) return links.empty() ? straight : std::max(best, straight);  // empty: at a pinch, no bound
+      return links.empty() ? straight : std::max(best, straight);  // empty: at a pinch, say: no bound
+    }
+    for (const double bound : {kFirstBound * straight, kSecondBound * straight, kInf}) {
+      const auto [u, best] = roadmap_->least_connection(p, goal_, bound, dist_);
+      if (bound == kInf) return u == static_cast<std::size_t>(-1) ? straight : std::max(best, straight);
       // 1e-9: the sweep's slack and the rounding of d(u) against |u goal|.
       if (best < bound * (1 - 1e-9)) return std::max(best, straight);
     }

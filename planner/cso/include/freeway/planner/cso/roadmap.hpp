@@ -78,6 +78,12 @@ class VisibilityRoadmap {
   /// to that ellipse, so short queries do not pay for everything p can see. Reuses
   /// per-thread buffers.
   void connections(Vec2 p, Vec2 focus, double bound, std::vector<std::pair<std::size_t, double>>& out) const;
+  /// The connection u of those (as above) with the least |p u| + cost[u] (cost: a value
+  /// per node, possibly infinite) and that value; (SIZE_MAX, infinity) when p has none.
+  /// The sweep's candidates are tested exactly by increasing value until one passes, so
+  /// the rest are not tested at all.
+  std::pair<std::size_t, double> least_connection(Vec2 p, Vec2 focus, double bound,
+                                                  const std::vector<double>& cost) const;
 
   /// A shortest path (A*, or Dijkstra when `heuristic` is false) between the free
   /// points `start` and `goal`: the straight segment when it is free; otherwise over the
