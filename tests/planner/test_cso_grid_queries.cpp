@@ -217,16 +217,21 @@ TEST(CsoGridQueries, DetoursAndWalledInGoals) {
 TEST(CsoGridQueries, RoadmapEdgesMatchTheNaiveBuild) {
   // The indexed build (each pair from its lexicographically smaller end, half-plane
   // sweeps) against every node pair tested against every region edge: the same edges
-  // with the same lengths, each node's edges in increasing order of the other end.
+  // with the same lengths, each node's edges in increasing order of the other end. And
+  // the roadmap swept on demand: each node's edges those of the build, in its order.
   std::mt19937 rng(11);
   std::vector<std::vector<std::vector<bool>>> worlds;
   for (int trial = 0; trial < 4; ++trial)
     worlds.push_back(random_cells(rng, 10 + 3 * trial, 8 + 2 * trial, 0.2 + 0.04 * trial));
   worlds.push_back(rooms(rng, 4, 3));
   for (std::size_t i = 0; i < worlds.size(); ++i) {
-    const fp::CsoSpace space(grid_world(worlds[i]), 0.0, 0.0);
+    const fw::Scenario s = grid_world(worlds[i]);
+    const fp::CsoSpace space(s, 0.0, 0.0);
     const fp::AdjacencyGraph& graph = space.roadmap().graph();
     const fp::AdjacencyGraph naive = fp::naive_graph(space.roadmap());
+    const fp::LazyVisibilityRoadmap lazy(fp::c_obstacle_region(s, 0.0, 0.0));
+    ASSERT_EQ(lazy.node_count(), graph.node_count());
+    EXPECT_EQ(lazy.swept_count(), 0u);
     ASSERT_EQ(graph.node_count(), naive.node_count());
     EXPECT_GT(graph.edge_count(), 0u) << "world " << i;
     EXPECT_EQ(graph.edge_count(), naive.edge_count()) << "world " << i;
@@ -242,28 +247,10 @@ TEST(CsoGridQueries, RoadmapEdgesMatchTheNaiveBuild) {
       }
       for (const auto& e : naive.edges(u)) want.emplace(e.to, e.weight);
       EXPECT_EQ(got, want) << "world " << i << " node " << u;
-    }
-  }
-}
-
-TEST(CsoGridQueries, RoadmapSweptOnDemandHasTheEagerEdges) {
-  std::mt19937 rng(13);
-  std::vector<std::vector<std::vector<bool>>> worlds;
-  for (int trial = 0; trial < 3; ++trial)
-    worlds.push_back(random_cells(rng, 12 + 4 * trial, 9 + 3 * trial, 0.2 + 0.05 * trial));
-  worlds.push_back(rooms(rng, 5, 3));
-  for (std::size_t i = 0; i < worlds.size(); ++i) {
-    const fw::Scenario s = grid_world(worlds[i]);
-    const fp::CsoSpace space(s, 0.0, 0.0);
-    const fp::LazyVisibilityRoadmap lazy(fp::c_obstacle_region(s, 0.0, 0.0));
-    const fp::AdjacencyGraph& graph = space.roadmap().graph();
-    ASSERT_EQ(lazy.node_count(), graph.node_count());
-    EXPECT_EQ(lazy.swept_count(), 0u);
-    for (std::size_t u = 0; u < graph.node_count(); ++u) {
       EXPECT_EQ(lazy.position(u), graph.position(u));
-      std::vector<std::pair<std::size_t, double>> want;
-      for (const auto& e : graph.edges(u)) want.emplace_back(e.to, e.weight);
-      EXPECT_EQ(lazy.edges(u), want) << "world " << i << " node " << u;  // the same order too
+      std::vector<std::pair<std::size_t, double>> in_order;
+      for (const auto& e : graph.edges(u)) in_order.emplace_back(e.to, e.weight);
+      EXPECT_EQ(lazy.edges(u), in_order) << "world " << i << " node " << u;
     }
     EXPECT_EQ(lazy.swept_count(), graph.node_count());
     EXPECT_EQ(lazy.edge_segments(), space.roadmap().edge_segments());
