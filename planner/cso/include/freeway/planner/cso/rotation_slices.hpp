@@ -28,8 +28,11 @@
 /// goal round the obstacles grown by the largest disk about the reference point inside
 /// the robot plus the margin (a regular polygon inscribed in it), plus w times the angle
 /// still to turn; nodes that bound separates from the goal are left out of the search.
-/// A slice's roadmap is built when the search first reaches the slice, and a node's edges
-/// when the search first expands it (the same edges as joining the whole slice at once).
+/// A slice's roadmap is indexed when the search first reaches the slice, and a node's
+/// edges are swept when the search first expands it (LazyVisibilityRoadmap: the same
+/// edges in the same order as joining the whole slice at once). The bound's value at a
+/// point comes from sweeps bounded by ellipses round the point and the goal first, its
+/// candidates tested by value (the same value as testing them all).
 ///
 /// Consecutive elementary turns of the found path are merged into one rotate motion as
 /// far as check_motion (default arc tolerance) accepts it with clearance >= margin.
@@ -40,8 +43,9 @@
 ///
 /// In a large world the search is confined to a window: the square tiles (of the robot's
 /// radius) within window_reach robot radii (plus the margin) of a guide path, which is the
-/// translation at the start orientation or, without one, the shortest way round the
-/// obstacles grown by the disk inside the robot. The window is a world of its own: the
+/// translation at the start orientation (from a roadmap swept only where its A* goes, for
+/// A* and Dijkstra) or, without one, the shortest way round the obstacles grown by the
+/// disk inside the robot. The window is a world of its own: the
 /// bounding box of its tiles, the obstacles that come near them, and walls over the other
 /// tiles of that box. Its rotation points come from the Voronoi diagram of that world's
 /// obstacles (one diagram for every orientation), so a slice's C-obstacles are built only
