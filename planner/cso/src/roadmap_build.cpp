@@ -220,7 +220,15 @@ void RoadmapIndex::sweep_node(std::uint32_t u, Scratch& sweep, Scratch& segment,
       [&](std::uint32_t w) {
         const std::uint32_t vw = node_vertex[w];
         const Vec2 q = verts[vw];
-        if (w == u || !joins(vu, p, vw, q, segment)) return;
+        if (w == u) return;
+        if (const std::vector<Arc>* known = lazy_arcs[w].load(std::memory_order_acquire)) {
+          // w is swept: the pair is an edge exactly when w's arcs hold u (joins is symmetric).
+          const auto it =
+              std::lower_bound(known->begin(), known->end(), u, [](const Arc& a, std::uint32_t v) { return a.to < v; });
+          if (it == known->end() || it->to != u) return;
+        } else if (!joins(vu, p, vw, q, segment)) {
+          return;
+        }
         out.push_back({w, corner_side(vu, p, q), distance(p, q), q});
       },
       vu, {}, kInf, false);
