@@ -36,6 +36,10 @@ inline constexpr std::size_t kBins = 1024;  // angular occlusion bins per visibi
 /// bounded sweeps keep 1024 (AR0011SR: 512 took 20 % more, 2048 4 % fewer but 10 % more
 /// on 16room_000).
 inline constexpr std::size_t kBuildBins = 512;
+/// Bins of least_connection's sweeps (the rotation mode's bound, from every node it
+/// reaches): 256 took 4-5 % less time than 1024 on bench_se2_scale's bar and on a 668 m
+/// route of 16room_000, 512 3-4 %, 128 1-3 %, 64 2-32 % more.
+inline constexpr std::size_t kLeastBins = 256;
 inline constexpr std::size_t kLandmarks = 16;  // landmarks of the A* heuristic (RoadmapIndex::build_landmarks)
 inline constexpr long kWideBins = 24;          // edges spanning more bins are tested by every candidate
 inline constexpr std::uint32_t kNoVertex = std::numeric_limits<std::uint32_t>::max();

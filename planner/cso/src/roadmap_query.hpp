@@ -362,7 +362,7 @@ inline std::pair<std::size_t, double> RoadmapIndex::least_connection(Vec2 p, Vec
   QueryBuffers& b = buffers();
   thread_local std::vector<std::pair<double, std::uint32_t>> candidates;
   candidates.clear();
-  for_each_candidate<false, kBins>(
+  for_each_candidate<false, kLeastBins>(
       p, b.sweep,
       [&](std::uint32_t w) {
         const Vec2 q = verts[node_vertex[w]];
