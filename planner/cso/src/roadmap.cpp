@@ -123,7 +123,7 @@ std::vector<std::pair<Vec2, Vec2>> LazyVisibilityRoadmap::edge_segments() const 
   std::vector<std::pair<Vec2, Vec2>> out;
   for (std::size_t u = 0; u < node_count(); ++u) {
     for (const auto& a : index_->swept_arcs(static_cast<std::uint32_t>(u), index_->buffers())) {
-      if (a.to > u) out.emplace_back(position(u), a.at);
+      if (a.to > u) out.emplace_back(position(u), position(a.to));
     }
   }
   return out;

@@ -47,7 +47,7 @@ RoadmapIndex::RoadmapIndex(CObstacleRegion r, bool lazy_arcs_only) : region(std:
   build_slabs();
   build_nodes();
   if (lazy) {
-    lazy_arcs = std::make_unique<std::atomic<const std::vector<Arc>*>[]>(node_vertex.size());
+    lazy_arcs = std::make_unique<std::atomic<const std::vector<SweptArc>*>[]>(node_vertex.size());
     return;
   }
   build_edges();
@@ -210,7 +210,7 @@ inline void RoadmapIndex::build_edges() {
   for (const Found& e : found) graph.add_edge(e.lo, e.hi, e.length);
 }
 
-void RoadmapIndex::sweep_node(std::uint32_t u, Scratch& sweep, Scratch& segment, std::vector<Arc>& out) const {
+void RoadmapIndex::sweep_node(std::uint32_t u, Scratch& sweep, Scratch& segment, std::vector<SweptArc>& out) const {
   check_budget();
   const std::uint32_t vu = node_vertex[u];
   const Vec2 p = verts[vu];
@@ -221,18 +221,18 @@ void RoadmapIndex::sweep_node(std::uint32_t u, Scratch& sweep, Scratch& segment,
         const std::uint32_t vw = node_vertex[w];
         const Vec2 q = verts[vw];
         if (w == u) return;
-        if (const std::vector<Arc>* known = lazy_arcs[w].load(std::memory_order_acquire)) {
+        if (const std::vector<SweptArc>* known = lazy_arcs[w].load(std::memory_order_acquire)) {
           // w is swept: the pair is an edge exactly when w's arcs hold u (joins is symmetric).
-          const auto it =
-              std::lower_bound(known->begin(), known->end(), u, [](const Arc& a, std::uint32_t v) { return a.to < v; });
+          const auto it = std::lower_bound(known->begin(), known->end(), u,
+                                           [](const SweptArc& a, std::uint32_t v) { return a.to < v; });
           if (it == known->end() || it->to != u) return;
         } else if (!joins(vu, p, vw, q, segment)) {
           return;
         }
-        out.push_back({w, corner_side(vu, p, q), distance(p, q), q});
+        out.push_back({w, corner_side(vu, p, q), distance(p, q)});
       },
       vu, {}, kInf, false);
-  std::sort(out.begin(), out.end(), [](const Arc& a, const Arc& b) { return a.to < b.to; });
+  std::sort(out.begin(), out.end(), [](const SweptArc& a, const SweptArc& b) { return a.to < b.to; });
 }
 
 inline void RoadmapIndex::build_arcs() {

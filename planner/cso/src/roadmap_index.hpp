@@ -139,7 +139,14 @@ class RoadmapIndex {
   /// its arcs (sweep_node), published once (a thread that loses the race drops its
   /// copy, which is the same). `swept` counts the nodes published.
   const bool lazy;
-  std::unique_ptr<std::atomic<const std::vector<Arc>*>[]> lazy_arcs;
+  /// A swept arc: as Arc without the position of `to` (half the size; a map's slices hold
+  /// millions).
+  struct SweptArc {
+    std::uint32_t to;
+    std::int32_t side;
+    double weight;
+  };
+  std::unique_ptr<std::atomic<const std::vector<SweptArc>*>[]> lazy_arcs;
   mutable std::atomic<std::size_t> swept{0};
   /// Landmarks for the A* heuristic: roadmap distances from up to kLandmarks nodes, one
   /// row of kLandmarks per node (infinity where unreachable, 0 for landmarks beyond
@@ -178,7 +185,7 @@ class RoadmapIndex {
   /// The arcs of node u found by a full visibility sweep from it (not only the half-plane
   /// of build_edges), by increasing `to`, into `out`: the same edges in the same order as
   /// the build's graph gives u.
-  void sweep_node(std::uint32_t u, Scratch& sweep, Scratch& segment, std::vector<Arc>& out) const;
+  void sweep_node(std::uint32_t u, Scratch& sweep, Scratch& segment, std::vector<SweptArc>& out) const;
   /// The edge test of the build and of sweep_node for the candidate pair of node vertices
   /// vp at p and vq at q: tangent at both ends, and the segment free.
   bool joins(std::uint32_t vp, Vec2 p, std::uint32_t vq, Vec2 q, Scratch& segment) const;
@@ -239,11 +246,11 @@ class RoadmapIndex {
     std::vector<std::uint32_t> start_nodes, goal_nodes;
     std::vector<double> h;  // per node: the heuristic, valid where h_stamp == stamp
     std::vector<std::uint32_t> h_stamp;
-    std::unique_ptr<Scratch> node_sweep;  // lazy indexes: swept_arcs' sweeps, made when first needed
+    bool paths_ready = false;  // goal_sweep and the per-node arrays sized (shortest_round)
   };
   QueryBuffers& buffers() const;
   /// A lazy index's arcs of node u, swept now with this thread's buffers unless done.
-  const std::vector<Arc>& swept_arcs(std::uint32_t u, QueryBuffers& b) const;
+  const std::vector<SweptArc>& swept_arcs(std::uint32_t u, QueryBuffers& b) const;
   void shortest_round(Vec2 s, Vec2 g, bool astar, double bound, bool resume, RoadmapPath& out) const;
   /// resume: later rounds carry the earlier round's sweeps on (shortest_round); without
   /// it every round sweeps from nothing (the baseline shortest_path_fresh_rounds).

@@ -85,21 +85,22 @@ inline RoadmapIndex::QueryBuffers& RoadmapIndex::buffers() const {
     }
     if (e.used < slot->used) slot = &e;
   }
-  const std::size_t n = node_vertex.size();
+  // The point-to-point search's own parts come with its first call (shortest_round):
+  // the rotation mode's slices never search point to point.
   slot->buffers.reset(new QueryBuffers{Scratch(edges.size(), cell_count()),
-                                       Scratch(edges.size(), cell_count()),
+                                       Scratch(0, 0),
                                        Scratch(edges.size(), 0),
                                        SearchWorkspace(),
-                                       std::vector<double>(n, 0.0),
-                                       std::vector<double>(n, 0.0),
-                                       std::vector<std::uint32_t>(n, 0),
-                                       std::vector<std::uint32_t>(n, 0),
+                                       {},
+                                       {},
+                                       {},
+                                       {},
                                        0,
                                        {},
                                        {},
-                                       std::vector<double>(n, 0.0),
-                                       std::vector<std::uint32_t>(n, 0),
-                                       nullptr});
+                                       {},
+                                       {},
+                                       false});
   slot->owner = instance;
   slot->used = ++clock;
   return *slot->buffers;
@@ -196,34 +197,33 @@ struct RoundPolicy {
     const Vec2 from = parent == SearchWorkspace::none ? s : ix.verts[ix.node_vertex[parent]];
     const int inner = from == up ? 0 : ix.corner_side(ix.node_vertex[u], from, up);
     const Vec2 in = up - from;
-    using Arc = RoadmapIndex::Arc;
-    const Arc* first;
-    const Arc* last;
-    if (ix.lazy) {
-      const std::vector<Arc>& swept = ix.swept_arcs(u, b);
-      first = swept.data();
-      last = first + swept.size();
-    } else if (inner == 0) {
-      first = ix.arcs.data() + ix.arc_begin[u];
-      last = ix.arcs.data() + ix.arc_begin[u + 1];
-    } else {
-      const int t = inner > 0 ? 0 : 1;
-      first = ix.turn_arcs[t].data() + ix.turn_begin[t][u];
-      last = ix.turn_arcs[t].data() + ix.turn_begin[t][u + 1];
-    }
-    for (const Arc* ap = first; ap != last; ++ap) {
-      const Arc& a = *ap;
-      if (inner != 0 && a.side != 0) {
-        if (a.side != inner) continue;  // a lazy index's arcs only: turn_arcs have none
+    // One arc to `to` (at `at`, or looked up when null): skipped when it turns away from
+    // the corners (a.side == inner was kept).
+    auto take = [&](std::uint32_t to, int side, double weight, const Vec2* at) {
+      if (inner != 0 && side != 0) {
+        if (side != inner) return;  // a lazy index's arcs only: turn_arcs have none
         // The turn's sign where the rounded cross product is clear by far more than its
         // error; a turn not clear counts as straight (the arc is kept).
-        const Vec2 out_dir = a.at - up;
+        const Vec2 out_dir = (at ? *at : ix.verts[ix.node_vertex[to]]) - up;
         const double l = in.x * out_dir.y, r = in.y * out_dir.x;
         const double margin = 1e-12 * (std::fabs(l) + std::fabs(r));
         const int turn = l - r > margin ? 1 : (r - l > margin ? -1 : 0);
-        if (turn != 0 && turn != inner) continue;
+        if (turn != 0 && turn != inner) return;
       }
-      relax(a.to, a.weight);
+      relax(to, weight);
+    };
+    if (ix.lazy) {
+      for (const RoadmapIndex::SweptArc& a : ix.swept_arcs(u, b)) take(a.to, a.side, a.weight, nullptr);
+    } else {
+      using Arc = RoadmapIndex::Arc;
+      const Arc* first = ix.arcs.data() + ix.arc_begin[u];
+      const Arc* last = ix.arcs.data() + ix.arc_begin[u + 1];
+      if (inner != 0) {
+        const int t = inner > 0 ? 0 : 1;
+        first = ix.turn_arcs[t].data() + ix.turn_begin[t][u];
+        last = ix.turn_arcs[t].data() + ix.turn_begin[t][u + 1];
+      }
+      for (const Arc* ap = first; ap != last; ++ap) take(ap->to, ap->side, ap->weight, &ap->at);
     }
     if (b.goal_stamp[u] == stamp) ws.push(gu + b.goal_len[u], 0.0f, goal_base + u);
   }
@@ -244,6 +244,16 @@ inline void RoadmapIndex::shortest_round(Vec2 s, Vec2 g, bool astar, double boun
                                          RoadmapPath& out) const {
   QueryBuffers& b = buffers();
   const auto n = static_cast<std::uint32_t>(node_vertex.size());
+  if (!b.paths_ready) {
+    b.goal_sweep = Scratch(edges.size(), cell_count());
+    b.start_len.assign(n, 0.0);
+    b.goal_len.assign(n, 0.0);
+    b.start_stamp.assign(n, 0);
+    b.goal_stamp.assign(n, 0);
+    b.h.assign(n, 0.0);
+    b.h_stamp.assign(n, 0);
+    b.paths_ready = true;
+  }
   if (++b.stamp == 0) {
     std::fill(b.start_stamp.begin(), b.start_stamp.end(), 0);
     std::fill(b.goal_stamp.begin(), b.goal_stamp.end(), 0);
@@ -316,12 +326,20 @@ inline void RoadmapIndex::shortest_round(Vec2 s, Vec2 g, bool astar, double boun
   out.expanded += 1 + run.expanded + (run.found ? 1 : 0);  // the start, the nodes, the goal
 }
 
-inline const std::vector<RoadmapIndex::Arc>& RoadmapIndex::swept_arcs(std::uint32_t u, QueryBuffers& b) const {
-  if (const std::vector<Arc>* done = lazy_arcs[u].load(std::memory_order_acquire)) return *done;
-  if (!b.node_sweep) b.node_sweep = std::make_unique<Scratch>(edges.size(), cell_count());
-  auto made = std::make_unique<std::vector<Arc>>();
-  sweep_node(u, *b.node_sweep, b.segment, *made);
-  const std::vector<Arc>* expected = nullptr;
+inline const std::vector<RoadmapIndex::SweptArc>& RoadmapIndex::swept_arcs(std::uint32_t u, QueryBuffers& b) const {
+  if (const std::vector<SweptArc>* done = lazy_arcs[u].load(std::memory_order_acquire)) return *done;
+  // One node-sweep scratch per thread for every lazy index (a sweep starts a new
+  // generation of its stamps, so another index's stamps never match), grown as needed:
+  // the rotation mode holds 32 slices.
+  thread_local std::unique_ptr<Scratch> node_sweep;
+  if (!node_sweep || node_sweep->stamp.size() < edges.size() || node_sweep->cell_stamp.size() < cell_count()) {
+    const std::size_t e = std::max(edges.size(), node_sweep ? node_sweep->stamp.size() : 0);
+    const std::size_t c = std::max(cell_count(), node_sweep ? node_sweep->cell_stamp.size() : 0);
+    node_sweep = std::make_unique<Scratch>(e, c);
+  }
+  auto made = std::make_unique<std::vector<SweptArc>>();
+  sweep_node(u, *node_sweep, b.segment, *made);
+  const std::vector<SweptArc>* expected = nullptr;
   if (!lazy_arcs[u].compare_exchange_strong(expected, made.get(), std::memory_order_acq_rel)) return *expected;
   swept.fetch_add(1, std::memory_order_relaxed);
   return *made.release();
