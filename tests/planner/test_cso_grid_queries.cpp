@@ -11,7 +11,7 @@
 //  - the roadmap swept on demand (LazyVisibilityRoadmap): each node's edges those of the
 //    eager build in the same order, and its shortest paths as long as the eager roadmap's, the same points
 //    whatever was swept before;
-//  - connections of a point bounded by an ellipse: those of every connection inside it.
+//  - the least connection of a point inside an ellipse, against every connection.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -303,33 +303,50 @@ TEST(CsoGridQueries, RoadmapSweptOnDemandGivesShortestPaths) {
   EXPECT_GT(found, 100);
 }
 
-TEST(CsoGridQueries, ConnectionsInsideAnEllipseAreEveryConnectionInside) {
+TEST(CsoGridQueries, LeastConnectionInsideAnEllipseIsTheBruteForceLeast) {
+  // least_connection (candidates inside the ellipse round p and a focus, tested exactly
+  // by increasing |p u| + cost[u]) against every connection of p filtered by the ellipse,
+  // with random costs, some infinite: the same least value, at a connection that gives it.
   std::mt19937 rng(19);
   const fw::Scenario s = grid_world(rooms(rng, 5, 4));
   const fp::CsoSpace space(s, 0.0, 0.0);
   const fp::VisibilityRoadmap& roadmap = space.roadmap();
   const fp::AdjacencyGraph& graph = roadmap.graph();
   std::uniform_int_distribution<int> xy(0, 20);
-  std::uniform_real_distribution<double> stretch(1.0, 2.0);
-  std::vector<std::pair<std::size_t, double>> bounded;
-  int checked = 0, outside = 0;
+  std::uniform_real_distribution<double> stretch(1.0, 2.0), costs(0.0, 30.0), coin(0.0, 1.0);
+  const double inf = std::numeric_limits<double>::infinity();
+  int checked = 0, cut = 0;
   while (checked < 200) {
     const fw::Vec2 p{double(xy(rng)), double(xy(rng))}, focus{double(xy(rng)), double(xy(rng))};
     if (!roadmap.is_free(p)) continue;
+    std::vector<double> cost(graph.node_count());
+    for (double& c : cost) c = coin(rng) < 0.1 ? inf : costs(rng);
     const double bound = stretch(rng) * fw::distance(p, focus) + 0.5;
-    roadmap.connections(p, focus, bound, bounded);
-    std::set<std::pair<std::size_t, double>> got(bounded.begin(), bounded.end()), want;
-    for (const auto& [u, len] : roadmap.connections(p)) {
-      const double sum = len + fw::distance(graph.position(u), focus);
-      if (sum <= bound) want.emplace(u, len);
-      if (sum > bound * (1 + 1e-9)) {
-        EXPECT_EQ(got.count({u, len}), 0u) << "a connection outside the ellipse";
-        ++outside;
+    const auto [u, value] = roadmap.least_connection(p, focus, bound, cost);
+    // Every connection inside the ellipse counts; those beyond it by the sweep's slack may.
+    double inside = inf, loose = inf;
+    bool any_loose = false;
+    for (const auto& [w, len] : roadmap.connections(p)) {
+      const double sum = len + fw::distance(graph.position(w), focus);
+      if (sum <= bound) inside = std::min(inside, len + cost[w]);
+      if (sum <= bound * (1 + 1e-9)) {
+        loose = std::min(loose, len + cost[w]);
+        any_loose = true;
+      }
+      if (sum > bound * (1 + 1e-9) && len + cost[w] < loose) ++cut;
+      if (w == u) {
+        EXPECT_EQ(value, len + cost[w]) << "the value is that of the connection returned";
       }
     }
-    for (const auto& e : want) EXPECT_EQ(got.count(e), 1u) << "a connection inside the ellipse is missing";
-    EXPECT_TRUE(std::is_sorted(bounded.begin(), bounded.end()));
+    if (!any_loose) {
+      EXPECT_EQ(u, static_cast<std::size_t>(-1));
+      EXPECT_EQ(value, inf);
+    } else {
+      ASSERT_NE(u, static_cast<std::size_t>(-1));
+      EXPECT_LE(value, inside);
+      EXPECT_GE(value, loose);
+    }
     ++checked;
   }
-  EXPECT_GT(outside, 100);
+  EXPECT_GT(cut, 100);  // connections outside the ellipse that would have given less
 }

@@ -3,7 +3,6 @@
 #include <atomic>
 #include <cstddef>
 #include <cstdint>
-#include <limits>
 #include <memory>
 #include <utility>
 #include <vector>
@@ -49,13 +48,8 @@ bool VisibilityRoadmap::is_free(Vec2 p) const {
 
 std::vector<std::pair<std::size_t, double>> VisibilityRoadmap::connections(Vec2 p) const {
   std::vector<std::pair<std::size_t, double>> out;
-  index_->connections(p, p, std::numeric_limits<double>::infinity(), out);
+  index_->connections(p, out);
   return out;
-}
-
-void VisibilityRoadmap::connections(Vec2 p, Vec2 focus, double bound,
-                                    std::vector<std::pair<std::size_t, double>>& out) const {
-  index_->connections(p, focus, bound, out);
 }
 
 std::pair<std::size_t, double> VisibilityRoadmap::least_connection(Vec2 p, Vec2 focus, double bound,
@@ -135,7 +129,7 @@ bool LazyVisibilityRoadmap::segment_free(Vec2 p, Vec2 q) const {
 
 std::vector<std::pair<std::size_t, double>> LazyVisibilityRoadmap::connections(Vec2 p) const {
   std::vector<std::pair<std::size_t, double>> out;
-  index_->connections(p, p, std::numeric_limits<double>::infinity(), out);
+  index_->connections(p, out);
   return out;
 }
 

@@ -255,7 +255,7 @@ class RoadmapIndex {
   /// resume: later rounds carry the earlier round's sweeps on (shortest_round); without
   /// it every round sweeps from nothing (the baseline shortest_path_fresh_rounds).
   void shortest_path(Vec2 s, Vec2 g, bool astar, RoadmapPath& out, bool resume = true) const;
-  void connections(Vec2 p, Vec2 focus, double bound, std::vector<std::pair<std::size_t, double>>& out) const;
+  void connections(Vec2 p, std::vector<std::pair<std::size_t, double>>& out) const;
   static constexpr std::size_t kNone = static_cast<std::size_t>(-1);
   std::pair<std::size_t, double> least_connection(Vec2 p, Vec2 focus, double bound,
                                                   const std::vector<double>& cost) const;

@@ -397,26 +397,21 @@ inline std::pair<std::size_t, double> RoadmapIndex::least_connection(Vec2 p, Vec
   return {kNone, kInf};
 }
 
-/// The connections of the free point p to nodes w with |p w| + |w focus| <= bound (every
-/// one of them).
-inline void RoadmapIndex::connections(Vec2 p, Vec2 focus, double bound,
-                                      std::vector<std::pair<std::size_t, double>>& out) const {
+/// Every connection of the free point p.
+inline void RoadmapIndex::connections(Vec2 p, std::vector<std::pair<std::size_t, double>>& out) const {
   out.clear();
   Scratch& sc = buffers().sweep;
-  for_each_candidate(
-      p, sc,
-      [&](std::uint32_t w) {
-        const std::uint32_t vw = node_vertex[w];
-        const Vec2 q = verts[vw];
-        if (p == q) {
-          out.emplace_back(w, 0.0);
-          return;
-        }
-        if (!passes(vw, q, p)) return;
-        if (!sweep_free(sc, p, q, false, true, kNoVertex, vw)) return;
-        out.emplace_back(w, distance(p, q));
-      },
-      kNoVertex, focus, bound);
+  for_each_candidate(p, sc, [&](std::uint32_t w) {
+    const std::uint32_t vw = node_vertex[w];
+    const Vec2 q = verts[vw];
+    if (p == q) {
+      out.emplace_back(w, 0.0);
+      return;
+    }
+    if (!passes(vw, q, p)) return;
+    if (!sweep_free(sc, p, q, false, true, kNoVertex, vw)) return;
+    out.emplace_back(w, distance(p, q));
+  });
   std::sort(out.begin(), out.end());
 }
 

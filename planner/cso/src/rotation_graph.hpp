@@ -221,8 +221,7 @@ class GoalDistance {
     if (!roadmap_ || !roadmap_->is_free(p)) return straight;
     if (roadmap_->segment_free(p, goal_)) return straight;
     if (every_connection_) {
-      thread_local std::vector<std::pair<std::size_t, double>> links;
-      roadmap_->connections(p, goal_, kInf, links);
+      const auto links = roadmap_->connections(p);
       double best = kInf;
       for (const auto& [u, len] : links) best = std::min(best, len + dist_[u]);
       return links.empty() ? straight : std::max(best, straight);  // empty: at a pinch, say: no bound

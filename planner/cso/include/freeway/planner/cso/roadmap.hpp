@@ -72,16 +72,12 @@ class VisibilityRoadmap {
   /// the segment is free and tangent at the node. Pairs of node and length (metres); a
   /// node at p itself comes with length 0.
   std::vector<std::pair<std::size_t, double>> connections(Vec2 p) const;
-  /// The connections of p to nodes w with |p w| + |w focus| <= bound metres (every one
-  /// of them, and none beyond by more than a relative 1e-9; focus = p and bound = 2 D:
-  /// those no longer than D; infinity: all), into `out`, sorted by node. The sweep keeps
-  /// to that ellipse, so short queries do not pay for everything p can see. Reuses
-  /// per-thread buffers.
-  void connections(Vec2 p, Vec2 focus, double bound, std::vector<std::pair<std::size_t, double>>& out) const;
-  /// The connection u of those (as above) with the least |p u| + cost[u] (cost: a value
-  /// per node, possibly infinite) and that value; (SIZE_MAX, infinity) when p has none.
-  /// The sweep's candidates are tested exactly by increasing value until one passes, so
-  /// the rest are not tested at all.
+  /// Of p's connections u to nodes with |p u| + |u focus| <= bound metres (every one of
+  /// them, and none beyond by more than a relative 1e-9: the sweep keeps to that
+  /// ellipse), the one with the least |p u| + cost[u] (cost: a value per node, possibly
+  /// infinite), and that value; (SIZE_MAX, infinity) when there is none. The sweep's
+  /// candidates are tested exactly by increasing value until one passes, so the rest are
+  /// not tested at all.
   std::pair<std::size_t, double> least_connection(Vec2 p, Vec2 focus, double bound,
                                                   const std::vector<double>& cost) const;
 
