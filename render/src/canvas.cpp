@@ -37,8 +37,10 @@ void Canvas::clear(Rgba background) {
   vertices_.clear();
   commands_.clear();
   background_ = background;
-  static_set_ = top_set_ = panels_set_ = false;
-  panel_commands_ = 0;
+  static_set_ = top_set_ = panels_set_ = fixed_set_ = false;
+  panel_commands_ = fixed_begin_ = fixed_end_ = 0;
+  fixed_vertices_ = {0, 0};
+  fixed_rect_ = {};
   static_vertices_ = static_commands_ = top_vertices_ = top_commands_ = 0;
 }
 
@@ -53,6 +55,18 @@ void Canvas::begin_panels() {
   panel_commands_ = commands_.size();
 }
 
+void Canvas::begin_fixed(const Box& rect) {
+  fixed_set_ = true;
+  fixed_rect_ = rect;
+  fixed_begin_ = fixed_end_ = commands_.size();
+  fixed_vertices_ = {vertices_.size(), vertices_.size()};
+}
+
+void Canvas::end_fixed() {
+  fixed_end_ = commands_.size();
+  fixed_vertices_.second = vertices_.size();
+}
+
 void Canvas::begin_static_top() {
   top_set_ = true;
   top_vertices_ = vertices_.size();
@@ -63,6 +77,7 @@ void Canvas::begin(Pass p, bool blend, bool lines) {
   // A command never spans the boundary of the static part or of the static top.
   if (commands_.empty() || (static_set_ && commands_.size() == static_commands_) ||
       (top_set_ && commands_.size() == top_commands_) || (panels_set_ && commands_.size() == panel_commands_) ||
+      (fixed_set_ && (commands_.size() == fixed_begin_ || commands_.size() == fixed_end_)) ||
       commands_.back().pass != p || commands_.back().blend != blend || commands_.back().lines != lines) {
     commands_.push_back({p, blend, lines, vertices_.size(), 0});
   }

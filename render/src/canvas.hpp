@@ -5,6 +5,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "freeway/core/geometry.hpp"
@@ -84,6 +85,19 @@ class Canvas {
   void begin_panels();
   /// First command of the panels (the end when there are none).
   std::size_t panel_commands() const { return panels_set_ ? panel_commands_ : commands_.size(); }
+  /// Marks the start of the fixed part (after end_static(), before begin_panels()): what
+  /// follows until end_fixed() stays on the same pixels whatever the camera (the inset
+  /// map's backdrop) and covers every pixel of `rect` (whole pixels, rows down) opaquely,
+  /// so the pixels there do not depend on what was drawn before.
+  void begin_fixed(const Box& rect);
+  void end_fixed();
+  /// Commands [fixed_begin(), fixed_end()) are the fixed part (empty when there is none).
+  std::size_t fixed_begin() const { return fixed_set_ ? fixed_begin_ : fixed_end(); }
+  std::size_t fixed_end() const { return fixed_set_ ? fixed_end_ : (panels_set_ ? panel_commands_ : commands_.size()); }
+  /// The vertices of the fixed part: [fixed_vertices_begin(), fixed_vertices_end()).
+  std::size_t fixed_vertices_begin() const { return fixed_set_ ? fixed_vertices_.first : 0; }
+  std::size_t fixed_vertices_end() const { return fixed_set_ ? fixed_vertices_.second : 0; }
+  const Box& fixed_rect() const { return fixed_rect_; }
 
   const std::vector<Vertex>& vertices() const { return vertices_; }
   const std::vector<DrawCmd>& commands() const { return commands_; }
@@ -96,8 +110,10 @@ class Canvas {
   std::vector<Vertex> vertices_;
   std::vector<DrawCmd> commands_;
   Rgba background_{};
-  bool static_set_ = false, top_set_ = false, panels_set_ = false;
-  std::size_t panel_commands_ = 0;
+  bool static_set_ = false, top_set_ = false, panels_set_ = false, fixed_set_ = false;
+  std::size_t panel_commands_ = 0, fixed_begin_ = 0, fixed_end_ = 0;
+  std::pair<std::size_t, std::size_t> fixed_vertices_{0, 0};
+  Box fixed_rect_{};
   std::size_t static_vertices_ = 0, static_commands_ = 0;
   std::size_t top_vertices_ = 0, top_commands_ = 0;
 };

@@ -424,9 +424,14 @@ void draw_scale_bar(Ctx& x) {
   x.c.text(x1 + 8.0 * u, y - 0.5 * Canvas::kCapHeight * s, buf, s, x.pal.text);
 }
 
-/// The whole view as a small map in the top right corner: obstacles, path, trail, the
-/// robot and the rectangle the camera shows.
-void draw_inset(Ctx& x, const Box& view) {
+/// Where the inset map goes: its backdrop (whole pixels) and the camera mapping the
+/// whole view into it.
+struct Inset {
+  Box backdrop;  ///< pixels, rows down
+  Camera map;
+};
+
+Inset inset_layout(const Ctx& x, const Box& view) {
   const double u = x.u, W = x.cam.width, H = x.cam.height;
   const double vw = std::max(view.width(), 1e-9), vh = std::max(view.height(), 1e-9);
   double iw = 0.26 * W, ih = iw * vh / vw;
@@ -434,15 +439,30 @@ void draw_inset(Ctx& x, const Box& view) {
     ih = 0.34 * H;
     iw = ih * vw / vh;
   }
-  const double right = W - 8.0 * u, top = 8.0 * u, border = 3.0 * u;
-  Camera m;
-  m.width = int(iw);
-  m.height = int(ih);
-  m.scale = std::min(iw / vw, ih / vh);
-  m.world_origin = (view.min + view.max) * 0.5;
-  m.pixel_origin = {right - border - 0.5 * iw, top + border + 0.5 * ih};
+  const double border = 3.0 * u;
+  const double right = std::round(W - 8.0 * u), top = std::round(8.0 * u);
+  const double left = std::round(right - iw - 2 * border), bottom = std::round(top + ih + 2 * border);
+  Inset in;
+  in.backdrop = {{left, top}, {right, bottom}};
+  in.map.width = int(iw);
+  in.map.height = int(ih);
+  in.map.scale = std::min(iw / vw, ih / vh);
+  in.map.world_origin = (view.min + view.max) * 0.5;
+  in.map.pixel_origin = {0.5 * (left + right), 0.5 * (top + bottom)};
+  return in;
+}
+
+/// The whole view as a small map in the top right corner: obstacles and path on an
+/// opaque backdrop (the canvas's fixed part, kept by the follow view between frames),
+/// then the moving obstacles, the trail and the robot.
+void draw_inset(Ctx& x, const Box& view) {
+  const double u = x.u;
+  const Inset in = inset_layout(x, view);
+  const Camera& m = in.map;
   const Palette& p = x.pal;
-  x.c.rect(right - iw - 2 * border, top, right, top + ih + 2 * border, p.panel);
+  x.c.begin_fixed(in.backdrop);
+  x.c.rect(in.backdrop.min.x, in.backdrop.min.y, in.backdrop.max.x, in.backdrop.max.y,
+           opaque_over(p.panel, p.obstacle));  // opaque: as dark as the panels over a wall
   const Vec2 a = m.to_pixel(view.min), b = m.to_pixel(view.max);
   x.c.rect(a.x, b.y, b.x, a.y, p.background);
   auto pts = [&m](const std::vector<Vec2>& w) {
@@ -451,11 +471,11 @@ void draw_inset(Ctx& x, const Box& view) {
     for (Vec2 q : w) out.push_back(m.to_pixel(q));
     return out;
   };
-  if (x.f.scenario && x.on(layer_obstacles)) {
+  const bool obstacles = x.f.scenario && x.on(layer_obstacles);
+  if (obstacles) {
     for (const Obstacle& ob : x.f.scenario->obstacles) {
-      if (ob.moves()) {
-        for (const Polygon& piece : ob.pieces_at(x.f.time)) x.c.convex(pts(piece.vertices), p.moving);
-      } else if (!ob.pieces.empty()) {
+      if (ob.moves()) continue;
+      if (!ob.pieces.empty()) {
         for (const Polygon& piece : ob.pieces) x.c.convex(pts(piece.vertices), p.obstacle);
       } else if (ob.polygon.size() >= 3) {
         x.c.even_odd({pts(ob.polygon.vertices)}, p.obstacle);
@@ -473,15 +493,40 @@ void draw_inset(Ctx& x, const Box& view) {
     x.c.polyline(out, width, col, false, false);
   };
   if (x.on(layer_path) && !x.f.path.empty()) route(x.f.path, 1.5 * u, p.path_edge);
+  x.c.end_fixed();
+  if (obstacles) {
+    for (const Obstacle& ob : x.f.scenario->obstacles) {
+      if (ob.moves()) {
+        for (const Polygon& piece : ob.pieces_at(x.f.time)) x.c.convex(pts(piece.vertices), p.moving);
+      }
+    }
+  }
   if (x.on(layer_trail) && !x.f.trail.empty()) route(x.f.trail, 1.5 * u, p.trail);
-  // The camera's rectangle, clipped to the inset.
-  const Vec2 c0 = m.to_pixel(x.visible.min), c1 = m.to_pixel(x.visible.max);
-  const double l = std::max(c0.x, a.x), r = std::min(c1.x, b.x), t = std::max(c1.y, b.y), bt = std::min(c0.y, a.y);
-  if (l < r && t < bt) x.c.polyline({{l, t}, {r, t}, {r, bt}, {l, bt}}, 1.5 * u, p.contact, true, false);
   if (x.f.robot_pose) {
     const Vec2 q = m.to_pixel(x.f.robot_pose->position());
     x.c.disc(q, 3.5 * u, p.robot_edge);
     x.c.disc(q, 2.5 * u, {255, 255, 255, 255});
+  }
+}
+
+/// The rectangle the camera shows, on the inset, clipped to its map: whole pixels, so it
+/// is drawn with the panels (no multisampling needed). Its lines are 2 px wide at 720
+/// lines, as four rectangles that do not overlap.
+void draw_inset_camera(Ctx& x, const Box& view) {
+  const Inset in = inset_layout(x, view);
+  const Camera& m = in.map;
+  const Vec2 a = m.to_pixel(view.min), b = m.to_pixel(view.max);
+  const Vec2 c0 = m.to_pixel(x.visible.min), c1 = m.to_pixel(x.visible.max);
+  const double l = std::round(std::max(c0.x, a.x)), r = std::round(std::min(c1.x, b.x));
+  const double t = std::round(std::max(c1.y, b.y)), bt = std::round(std::min(c0.y, a.y));
+  if (!(l < r && t < bt)) return;
+  const double h = std::max(1.0, std::round(x.u));  // half the line width
+  const Rgba col = x.pal.contact;
+  x.c.rect(l - h, t - h, r + h, t + h, col);
+  x.c.rect(l - h, bt - h, r + h, bt + h, col);
+  if (bt - t > 2 * h) {
+    x.c.rect(l - h, t + h, l + h, bt - h, col);
+    x.c.rect(r - h, t + h, r + h, bt - h, col);
   }
 }
 
@@ -577,6 +622,7 @@ void compose(const FrameLayers& f, const RenderOptions& o, const Camera& cam,
 
   if (f.follow && x.on(layer_inset)) draw_inset(x, view);
   c.begin_panels();
+  if (f.follow && x.on(layer_inset)) draw_inset_camera(x, view);
   if (!f.overlay_lines.empty() && x.on(layer_overlay)) draw_panel_text(x, 8.0 * u, 8.0 * u, f.overlay_lines);
   if (f.follow && x.on(layer_scale)) draw_scale_bar(x);
   // The legend changes only with the layers present: kept with the static layers, and

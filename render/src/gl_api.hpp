@@ -19,14 +19,15 @@
   X(glDrawArrays) X(glReadBuffer) X(glDrawBuffers) X(glGenFramebuffers) \
   X(glDeleteFramebuffers) X(glBindFramebuffer) X(glFramebufferRenderbuffer) X(glCheckFramebufferStatus) \
   X(glGenRenderbuffers) X(glDeleteRenderbuffers) X(glBindRenderbuffer) X(glRenderbufferStorage) \
-  X(glRenderbufferStorageMultisample) X(glGetRenderbufferParameteriv) X(glBlitFramebuffer) X(glGenBuffers) \
+  X(glRenderbufferStorageMultisample) X(glBlitFramebuffer) X(glGenBuffers) \
   X(glDeleteBuffers) X(glBindBuffer) X(glBufferData) X(glGenVertexArrays) \
   X(glDeleteVertexArrays) X(glBindVertexArray) X(glEnableVertexAttribArray) X(glVertexAttribPointer) \
   X(glCreateShader) X(glShaderSource) X(glCompileShader) X(glGetShaderiv) \
   X(glGetShaderInfoLog) X(glDeleteShader) X(glCreateProgram) X(glAttachShader) \
   X(glBindAttribLocation) X(glBindFragDataLocation) X(glLinkProgram) X(glGetProgramiv) \
   X(glGetProgramInfoLog) X(glUseProgram) X(glDeleteProgram) X(glGetUniformLocation) \
-  X(glUniform2f)
+  X(glUniform2f) X(glUniform1i) X(glGenTextures) X(glDeleteTextures) \
+  X(glBindTexture) X(glTexImage2DMultisample) X(glGetTexLevelParameteriv) X(glFramebufferTexture2D)
 // clang-format on
 
 namespace freeway::render::detail {

@@ -41,6 +41,20 @@ out vec4 o_color;
 void main() { o_color = v_color; }
 )";
 
+// The MSAA resolve (after kVertexShader): each pixel the average of its samples, summed in
+// order from zero and scaled by 1 / n, as Mesa's blit does it. One draw resolves every
+// rectangle of a frame, where a blit per rectangle costs a flush of llvmpipe's threads each.
+const char* kResolveFragmentShader = R"(
+uniform sampler2DMS u_samples;
+out vec4 o_color;
+void main() {
+  ivec2 p = ivec2(gl_FragCoord.xy);
+  vec4 sum = vec4(0.0);
+  for (int i = 0; i < SAMPLES; ++i) sum += texelFetch(u_samples, p, i);
+  o_color = sum * (1.0 / float(SAMPLES));
+}
+)";
+
 /// "major.minor" at the start of a version string (after any "OpenGL ES " prefix).
 bool parse_version(const char* s, int& major, int& minor) {
   if (!s) return false;
@@ -55,7 +69,7 @@ struct Renderer::Impl {
   RenderOptions opt;
   std::unique_ptr<detail::GlBackend> backend;
   GlApi gl;
-  GLuint ms_fbo = 0, ms_color = 0, ms_depth_stencil = 0;  // multisampled target (samples > 1)
+  GLuint ms_fbo = 0, ms_color = 0, ms_depth_stencil = 0;  // multisampled target (samples > 1), a texture
   GLuint fbo = 0, color = 0, depth_stencil = 0;           // single-sample target / resolve
   GLuint cache_fbo = 0, cache_color = 0;                  // static layers (target's samples)
   bool cache_valid = false;
@@ -67,9 +81,20 @@ struct Renderer::Impl {
   static constexpr int kScroll = 256;
   // The scroll image, and (with MSAA) its resolved pixels: a frame is those, but for
   // the tiles the dynamic layers cover, drawn over the samples and resolved.
-  GLuint scroll_fbo = 0, scroll_color = 0, scroll_depth_stencil = 0;
+  GLuint scroll_fbo = 0, scroll_color = 0, scroll_depth_stencil = 0;  // colour: a texture with MSAA
   GLuint resolved_fbo = 0, resolved_color = 0;
-  bool can_scroll = false;  // the image fits the OpenGL limits
+  // The follow view's fixed part (Canvas::begin_fixed, the inset's backdrop): drawn on a
+  // frame-sized target of the frame's samples (sharing its depth and stencil) whenever it
+  // changes, and resolved there. A frame copies its samples where the layers over it are
+  // drawn, its resolved pixels where only panels are, its pixels everywhere else.
+  GLuint fixed_fbo = 0, fixed_color = 0;                    // colour: a texture with MSAA
+  GLuint fixed_resolved_fbo = 0, fixed_resolved_color = 0;  // samples > 1
+  bool fixed_valid = false;
+  std::vector<Vertex> fixed_vertices;
+  std::vector<DrawCmd> fixed_commands;  // first counted from the fixed part's first vertex
+  Box fixed_rect{};
+  std::vector<std::uint8_t> fixed_pixels;  // the rectangle's resolved pixels, RGB rows down
+  bool can_scroll = false;                 // the image fits the OpenGL limits
   bool scroll_valid = false;
   std::vector<std::uint8_t> scroll_pixels;  // the scroll image's resolved pixels, RGB rows top to bottom
   // Tiles (kTile x kTile pixels, rows top to bottom) the dynamic layers covered in the
@@ -87,6 +112,10 @@ struct Renderer::Impl {
   Rgba cached_background{};
   GLuint program = 0, vao = 0, vbo = 0;
   GLint u_size = -1;
+  // The resolve (samples > 1): its program, its quads' buffer, the uniforms.
+  GLuint resolve_program = 0, resolve_vao = 0, resolve_vbo = 0;
+  GLint resolve_size = -1;
+  std::vector<Vertex> resolve_quads;
   int samples = 1;
   std::string description;
   Canvas canvas;
@@ -121,26 +150,35 @@ struct Renderer::Impl {
     }
     int major = 0, minor = 0;
     const char* version = reinterpret_cast<const char*>(gl.glGetString(GL_VERSION));
-    if (!parse_version(version, major, minor) || major < 3) {
-      throw RenderError(std::string("OpenGL 3.0 or later needed, got ") + (version ? version : "none"));
+    if (!parse_version(version, major, minor) || major * 10 + minor < 32) {
+      throw RenderError(std::string("OpenGL 3.2 or later needed, got ") + (version ? version : "none"));
     }
     const char* renderer = reinterpret_cast<const char*>(gl.glGetString(GL_RENDERER));
     build_program();
     build_targets();
+    build_resolve();
     description = backend->name() + ", OpenGL " + version + ", " + (renderer ? renderer : "?") + ", " +
                   (samples > 1 ? std::to_string(samples) + "x MSAA" : "no MSAA");
   }
 
   ~Impl() {
     if (!backend->make_current(opt.width, opt.height)) return;
-    if (program) gl.glDeleteProgram(program);
-    if (vbo) gl.glDeleteBuffers(1, &vbo);
-    if (vao) gl.glDeleteVertexArrays(1, &vao);
-    const GLuint fbos[] = {ms_fbo, fbo, cache_fbo, scroll_fbo, resolved_fbo};
-    const GLuint rbs[] = {ms_color,     ms_depth_stencil,     color,         depth_stencil, cache_color,
-                          scroll_color, scroll_depth_stencil, resolved_color};
-    gl.glDeleteFramebuffers(5, fbos);
-    gl.glDeleteRenderbuffers(8, rbs);
+    for (GLuint p : {program, resolve_program}) {
+      if (p) gl.glDeleteProgram(p);
+    }
+    const GLuint buffers[] = {vbo, resolve_vbo}, arrays[] = {vao, resolve_vao};
+    gl.glDeleteBuffers(2, buffers);
+    gl.glDeleteVertexArrays(2, arrays);
+    const GLuint fbos[] = {ms_fbo, fbo, cache_fbo, scroll_fbo, resolved_fbo, fixed_fbo, fixed_resolved_fbo};
+    const GLuint rbs[] = {ms_depth_stencil,     color,          depth_stencil,       cache_color,
+                          scroll_depth_stencil, resolved_color, fixed_resolved_color};
+    gl.glDeleteFramebuffers(7, fbos);
+    gl.glDeleteRenderbuffers(7, rbs);
+    // Colour with MSAA is a texture (the resolve reads it), else a renderbuffer.
+    for (GLuint t : {ms_color, scroll_color, fixed_color}) {
+      if (!t) continue;
+      samples > 1 ? gl.glDeleteTextures(1, &t) : gl.glDeleteRenderbuffers(1, &t);
+    }
   }
 
   GLuint compile(GLenum type, const std::string& source) {
@@ -159,41 +197,72 @@ struct Renderer::Impl {
     return s;
   }
 
+  /// Links a program from vertex and fragment shader sources (after `header`); attribute
+  /// 0 is a_pos, 1 a_color when used.
+  GLuint link(const std::string& header, const char* vertex, const char* fragment) {
+    const GLuint vs = compile(GL_VERTEX_SHADER, header + vertex);
+    const GLuint fs = compile(GL_FRAGMENT_SHADER, header + fragment);
+    const GLuint p = gl.glCreateProgram();
+    gl.glAttachShader(p, vs);
+    gl.glAttachShader(p, fs);
+    gl.glBindAttribLocation(p, 0, "a_pos");
+    gl.glBindAttribLocation(p, 1, "a_color");
+    gl.glBindFragDataLocation(p, 0, "o_color");
+    gl.glLinkProgram(p);
+    gl.glDeleteShader(vs);
+    gl.glDeleteShader(fs);
+    GLint ok = 0;
+    gl.glGetProgramiv(p, GL_LINK_STATUS, &ok);
+    if (!ok) {
+      char log[2048] = {};
+      gl.glGetProgramInfoLog(p, sizeof log, nullptr, log);
+      gl.glDeleteProgram(p);
+      throw RenderError(std::string("shader link failed: ") + log);
+    }
+    return p;
+  }
+
+  /// A vertex array over a new buffer of Vertex: a_pos, and a_color when `colors`.
+  void vertex_array(GLuint& array, GLuint& buffer, bool colors) {
+    gl.glGenVertexArrays(1, &array);
+    gl.glBindVertexArray(array);
+    gl.glGenBuffers(1, &buffer);
+    gl.glBindBuffer(GL_ARRAY_BUFFER, buffer);
+    gl.glEnableVertexAttribArray(0);
+    gl.glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, sizeof(Vertex),
+                             reinterpret_cast<const void*>(offsetof(Vertex, x)));
+    if (colors) {
+      gl.glEnableVertexAttribArray(1);
+      gl.glVertexAttribPointer(1, 4, GL_UNSIGNED_BYTE, GL_TRUE, sizeof(Vertex),
+                               reinterpret_cast<const void*>(offsetof(Vertex, r)));
+    }
+  }
+
   void build_program() {
     int major = 0, minor = 0;
     const char* glsl = reinterpret_cast<const char*>(gl.glGetString(GL_SHADING_LANGUAGE_VERSION));
     parse_version(glsl, major, minor);
-    const std::string header = major * 100 + minor >= 330 ? "#version 330 core\n" : "#version 130\n";
-    const GLuint vs = compile(GL_VERTEX_SHADER, header + kVertexShader);
-    const GLuint fs = compile(GL_FRAGMENT_SHADER, header + kFragmentShader);
-    program = gl.glCreateProgram();
-    gl.glAttachShader(program, vs);
-    gl.glAttachShader(program, fs);
-    gl.glBindAttribLocation(program, 0, "a_pos");
-    gl.glBindAttribLocation(program, 1, "a_color");
-    gl.glBindFragDataLocation(program, 0, "o_color");
-    gl.glLinkProgram(program);
-    gl.glDeleteShader(vs);
-    gl.glDeleteShader(fs);
-    GLint ok = 0;
-    gl.glGetProgramiv(program, GL_LINK_STATUS, &ok);
-    if (!ok) {
-      char log[2048] = {};
-      gl.glGetProgramInfoLog(program, sizeof log, nullptr, log);
-      throw RenderError(std::string("shader link failed: ") + log);
-    }
+    // 1.50 for the resolve's multisampled texture.
+    glsl_header = major * 100 + minor >= 330 ? "#version 330 core\n" : "#version 150\n";
+    program = link(glsl_header, kVertexShader, kFragmentShader);
     u_size = gl.glGetUniformLocation(program, "u_size");
+    vertex_array(vao, vbo, true);
+  }
 
-    gl.glGenVertexArrays(1, &vao);
+  std::string glsl_header;
+
+  /// The resolve's program for the target's sample count (known after build_targets).
+  void build_resolve() {
+    if (samples < 2) return;
+    resolve_program =
+        link(glsl_header + "#define SAMPLES " + std::to_string(samples) + "\n", kVertexShader, kResolveFragmentShader);
+    resolve_size = gl.glGetUniformLocation(resolve_program, "u_size");
+    gl.glUseProgram(resolve_program);
+    gl.glUniform1i(gl.glGetUniformLocation(resolve_program, "u_samples"), 0);
+    vertex_array(resolve_vao, resolve_vbo, false);
+    gl.glUseProgram(program);
     gl.glBindVertexArray(vao);
-    gl.glGenBuffers(1, &vbo);
     gl.glBindBuffer(GL_ARRAY_BUFFER, vbo);
-    gl.glEnableVertexAttribArray(0);
-    gl.glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, sizeof(Vertex),
-                             reinterpret_cast<const void*>(offsetof(Vertex, x)));
-    gl.glEnableVertexAttribArray(1);
-    gl.glVertexAttribPointer(1, 4, GL_UNSIGNED_BYTE, GL_TRUE, sizeof(Vertex),
-                             reinterpret_cast<const void*>(offsetof(Vertex, r)));
   }
 
   GLuint renderbuffer(int n, GLenum format, int margin = 0) {
@@ -218,12 +287,12 @@ struct Renderer::Impl {
     }
   }
 
-  /// Marks in `tiles` (cleared first) the tiles that every primitive of commands
+  /// Marks in `tiles` (cleared first unless `add`) the tiles that every primitive of commands
   /// [from, to) may touch: those its bounding box meets (padded for anti-aliasing) that no
   /// edge of the primitive separates from it, so a long thin line marks only the tiles
   /// along it.
-  void mark_tiles(const Canvas& c, std::size_t from, std::size_t to, std::vector<char>& tiles) {
-    std::fill(tiles.begin(), tiles.end(), 0);
+  void mark_tiles(const Canvas& c, std::size_t from, std::size_t to, std::vector<char>& tiles, bool add = false) {
+    if (!add) std::fill(tiles.begin(), tiles.end(), 0);
     constexpr double pad = 2.0;
     const auto& v = c.vertices();
     Vec2 p[3];
@@ -321,17 +390,77 @@ struct Renderer::Impl {
     return rects;
   }
 
-  /// Copies (or resolves) the marked tiles from one framebuffer to another; the source
-  /// may be `margin` pixels larger each way, its part from (dx, dy) (rows down) copied.
-  void copy_tiles(GLuint from, GLuint to, const std::vector<char>& tiles, int margin = 0, int dx = 0, int dy = 0) {
+  /// Copies the marked tiles (within `clip` when given) from one framebuffer to another of
+  /// the same sample count; the source may be `margin` pixels larger each way, its part
+  /// from (dx, dy) (rows down) copied.
+  void copy_tiles(GLuint from, GLuint to, const std::vector<char>& tiles, int margin = 0, int dx = 0, int dy = 0,
+                  const TileRect* clip = nullptr) {
     gl.glBindFramebuffer(GL_READ_FRAMEBUFFER, from);
     gl.glBindFramebuffer(GL_DRAW_FRAMEBUFFER, to);
     const int from_height = opt.height + margin;
-    for (const TileRect& r : tile_rects(tiles)) {
+    for (TileRect r : tile_rects(tiles)) {
+      if (clip) {
+        r = {std::max(r.x0, clip->x0), std::min(r.x1, clip->x1), std::max(r.top, clip->top),
+             std::min(r.bottom, clip->bottom)};
+        if (r.x0 >= r.x1 || r.top >= r.bottom) continue;
+      }
       const int gy0 = opt.height - r.bottom, gy1 = opt.height - r.top;  // GL rows go up
       gl.glBlitFramebuffer(r.x0 + dx, from_height - r.bottom - dy, r.x1 + dx, from_height - r.top - dy, r.x0, gy0, r.x1,
                            gy1, GL_COLOR_BUFFER_BIT, GL_NEAREST);
     }
+  }
+
+  /// A multisampled colour texture of the frame's size plus `margin` each way, attached
+  /// to the bound framebuffer; its sample count is what the driver gave.
+  GLuint multisampled_color(int n, int margin, int& got) {
+    GLuint t = 0;
+    gl.glGenTextures(1, &t);
+    gl.glBindTexture(GL_TEXTURE_2D_MULTISAMPLE, t);
+    gl.glTexImage2DMultisample(GL_TEXTURE_2D_MULTISAMPLE, n, GL_RGBA8, opt.width + margin, opt.height + margin,
+                               GL_TRUE);
+    gl.glGetTexLevelParameteriv(GL_TEXTURE_2D_MULTISAMPLE, 0, GL_TEXTURE_SAMPLES, &got);
+    gl.glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D_MULTISAMPLE, t, 0);
+    return t;
+  }
+
+  /// Resolves multisampled texture `from` (the frame's size plus `margin` each way) into
+  /// framebuffer `to` of the same size, in the rectangles `rs` (rows top to bottom), in one
+  /// draw. Leaves the frame's program and vertex array bound and blending off.
+  void resolve(GLuint from, GLuint to, const std::vector<TileRect>& rs, int margin = 0) {
+    if (rs.empty()) return;
+    resolve_quads.clear();
+    for (const TileRect& r : rs) {
+      const float x0 = float(r.x0), x1 = float(r.x1), y0 = float(r.top), y1 = float(r.bottom);
+      for (const auto& [x, y] : {std::pair{x0, y0}, {x1, y0}, {x1, y1}, {x0, y0}, {x1, y1}, {x0, y1}}) {
+        resolve_quads.push_back({x, y, 0, 0, 0, 0});
+      }
+    }
+    gl.glBindFramebuffer(GL_FRAMEBUFFER, to);
+    gl.glViewport(0, 0, opt.width + margin, opt.height + margin);
+    gl.glDisable(GL_STENCIL_TEST);
+    gl.glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+    if (blending) gl.glDisable(GL_BLEND);
+    blending = false;
+    gl.glUseProgram(resolve_program);
+    gl.glUniform2f(resolve_size, float(opt.width + margin), float(opt.height + margin));
+    gl.glBindTexture(GL_TEXTURE_2D_MULTISAMPLE, from);
+    gl.glBindVertexArray(resolve_vao);
+    gl.glBindBuffer(GL_ARRAY_BUFFER, resolve_vbo);
+    gl.glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(resolve_quads.size() * sizeof(Vertex)), resolve_quads.data(),
+                    GL_STREAM_DRAW);
+    gl.glDrawArrays(GL_TRIANGLES, 0, GLsizei(resolve_quads.size()));
+    gl.glUseProgram(program);
+    gl.glBindVertexArray(vao);
+    gl.glBindBuffer(GL_ARRAY_BUFFER, vbo);
+  }
+
+  /// Resolves the marked tiles of the multisampled target into the single-sample one.
+  void resolve_tiles(const std::vector<char>& tiles) { resolve(ms_color, fbo, tile_rects(tiles)); }
+
+  /// Resolves the whole multisampled target (`margin` pixels larger than the frame each way).
+  void resolve_all(GLuint from, GLuint to, int margin = 0) {
+    rects.assign(1, TileRect{0, opt.width + margin, 0, opt.height + margin});
+    resolve(from, to, rects, margin);
   }
 
   void build_targets() {
@@ -359,11 +488,9 @@ struct Renderer::Impl {
     if (want > 1) {
       gl.glGenFramebuffers(1, &ms_fbo);
       gl.glBindFramebuffer(GL_FRAMEBUFFER, ms_fbo);
-      ms_color = renderbuffer(want, GL_RGBA8);
       GLint got = 0;
-      gl.glGetRenderbufferParameteriv(GL_RENDERBUFFER, GL_RENDERBUFFER_SAMPLES, &got);
-      gl.glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, ms_color);
-      ms_depth_stencil = renderbuffer(want, GL_DEPTH24_STENCIL8);
+      ms_color = multisampled_color(want, 0, got);
+      ms_depth_stencil = renderbuffer(got, GL_DEPTH24_STENCIL8);
       gl.glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_STENCIL_ATTACHMENT, GL_RENDERBUFFER, ms_depth_stencil);
       check_complete("multisampled");
       samples = std::max(1, int(got));
@@ -409,6 +536,7 @@ struct Renderer::Impl {
 
   bool blending = true;
   bool stencil_dirty = true;
+  bool scroll_stencil_dirty = true;    // the scroll image's own depth and stencil
   std::vector<std::uint8_t> readback;  // RGBA rows, bottom first
   std::vector<std::uint8_t> frame;     // the last frame: RGB rows, top to bottom
   bool frame_valid = false;
@@ -428,8 +556,7 @@ struct Renderer::Impl {
     }
   }
 
-  /// Copies colour from one framebuffer to another of the same size: sample by sample
-  /// when both have the same sample count, else resolving (averaging) the samples.
+  /// Copies colour from one framebuffer to another of the same size and sample count.
   void copy(GLuint from, GLuint to) {
     gl.glBindFramebuffer(GL_READ_FRAMEBUFFER, from);
     gl.glBindFramebuffer(GL_DRAW_FRAMEBUFFER, to);
@@ -509,6 +636,79 @@ struct Renderer::Impl {
     cached_background = c.background();
   }
 
+  /// Clears the frame's depth and stencil (shared by the fixed part's target) the first
+  /// time: every draw leaves the stencil zero (see Canvas::stencil_fill).
+  void clear_stencil_once() {
+    if (!stencil_dirty) return;
+    gl.glClearStencil(0);
+    gl.glStencilMask(0xff);
+    gl.glClear(GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
+    stencil_dirty = false;
+  }
+
+  /// True when the fixed part of `c` is exactly what fixed_fbo holds.
+  bool same_fixed(const Canvas& c) const {
+    const std::size_t v0 = c.fixed_vertices_begin(), nv = c.fixed_vertices_end() - v0;
+    const std::size_t c0 = c.fixed_begin(), nc = c.fixed_end() - c0;
+    const Box& r = c.fixed_rect();
+    if (nv != fixed_vertices.size() || nc != fixed_commands.size() || !(r == fixed_rect)) return false;
+    if (nv && std::memcmp(c.vertices().data() + v0, fixed_vertices.data(), nv * sizeof(Vertex)) != 0) return false;
+    for (std::size_t i = 0; i < nc; ++i) {
+      const DrawCmd& a = c.commands()[c0 + i];
+      const DrawCmd& b = fixed_commands[i];
+      if (a.pass != b.pass || a.blend != b.blend || a.lines != b.lines || a.first - v0 != b.first || a.count != b.count)
+        return false;
+    }
+    return true;
+  }
+
+  /// Draws the fixed part of `c` on its frame-sized target (made on first use), resolves
+  /// it and reads its rectangle `px` into fixed_pixels.
+  void draw_fixed(const Canvas& c, const TileRect& px) {
+    if (!fixed_fbo) {
+      gl.glGenFramebuffers(1, &fixed_fbo);
+      gl.glBindFramebuffer(GL_FRAMEBUFFER, fixed_fbo);
+      if (samples > 1) {
+        GLint got = 0;
+        fixed_color = multisampled_color(samples, 0, got);
+      } else {
+        fixed_color = renderbuffer(1, GL_RGBA8);
+        gl.glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, fixed_color);
+      }
+      gl.glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_STENCIL_ATTACHMENT, GL_RENDERBUFFER,
+                                   samples > 1 ? ms_depth_stencil : depth_stencil);
+      check_complete("fixed part");
+      if (samples > 1) {
+        gl.glGenFramebuffers(1, &fixed_resolved_fbo);
+        gl.glBindFramebuffer(GL_FRAMEBUFFER, fixed_resolved_fbo);
+        fixed_resolved_color = renderbuffer(1, GL_RGBA8);
+        gl.glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, fixed_resolved_color);
+        check_complete("resolved fixed part");
+      } else {
+        fixed_resolved_fbo = fixed_fbo;
+      }
+    }
+    bind_target(fixed_fbo, 0);
+    clear_stencil_once();
+    run(c, c.fixed_begin(), c.fixed_end());
+    set_pass(Pass::color);
+    rects.assign(1, px);
+    if (samples > 1) resolve(fixed_color, fixed_resolved_fbo, rects);
+    gl.glBindFramebuffer(GL_READ_FRAMEBUFFER, fixed_resolved_fbo);
+    gl.glReadBuffer(GL_COLOR_ATTACHMENT0);
+    gl.glPixelStorei(GL_PACK_ALIGNMENT, 1);
+    fixed_pixels.resize(std::size_t(px.x1 - px.x0) * std::size_t(px.bottom - px.top) * 3);
+    read_rgb(px, opt.height, fixed_pixels.data(), std::size_t(px.x1 - px.x0) * 3);
+    fixed_valid = true;
+    const std::size_t v0 = c.fixed_vertices_begin();
+    fixed_vertices.assign(c.vertices().begin() + std::ptrdiff_t(v0),
+                          c.vertices().begin() + std::ptrdiff_t(c.fixed_vertices_end()));
+    fixed_commands.assign(c.commands().begin() + std::ptrdiff_t(c.fixed_begin()),
+                          c.commands().begin() + std::ptrdiff_t(c.fixed_end()));
+    for (DrawCmd& cmd : fixed_commands) cmd.first -= v0;
+    fixed_rect = c.fixed_rect();
+  }
+
   /// Draws a follow-view frame: `c`'s static part was composed for the scroll image, of
   /// which the frame is the part from pixel (dx, dy) (top left, rows down).
   void draw_scrolled(const Canvas& c, Image& out, int dx, int dy) {
@@ -516,8 +716,13 @@ struct Renderer::Impl {
     if (!scroll_fbo) {
       gl.glGenFramebuffers(1, &scroll_fbo);
       gl.glBindFramebuffer(GL_FRAMEBUFFER, scroll_fbo);
-      scroll_color = renderbuffer(samples, GL_RGBA8, kScroll);
-      gl.glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, scroll_color);
+      if (samples > 1) {
+        GLint got = 0;
+        scroll_color = multisampled_color(samples, kScroll, got);
+      } else {
+        scroll_color = renderbuffer(1, GL_RGBA8, kScroll);
+        gl.glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, scroll_color);
+      }
       scroll_depth_stencil = renderbuffer(samples, GL_DEPTH24_STENCIL8, kScroll);
       gl.glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_STENCIL_ATTACHMENT, GL_RENDERBUFFER, scroll_depth_stencil);
       check_complete("scroll");
@@ -538,16 +743,18 @@ struct Renderer::Impl {
       const Rgba bg = c.background();
       gl.glClearColor(bg.r / 255.0f, bg.g / 255.0f, bg.b / 255.0f, 1.0f);
       gl.glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
-      gl.glClearStencil(0);
-      gl.glStencilMask(0xff);
-      gl.glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
+      // Its stencil is all zero after every draw (see Canvas::stencil_fill): cleared once.
+      GLbitfield mask = GL_COLOR_BUFFER_BIT;
+      if (scroll_stencil_dirty) {
+        gl.glClearStencil(0);
+        gl.glStencilMask(0xff);
+        mask |= GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT;
+        scroll_stencil_dirty = false;
+      }
+      gl.glClear(mask);
       run(c, 0, split);
       set_pass(Pass::color);
-      if (samples > 1) {
-        gl.glBindFramebuffer(GL_READ_FRAMEBUFFER, scroll_fbo);
-        gl.glBindFramebuffer(GL_DRAW_FRAMEBUFFER, resolved_fbo);
-        gl.glBlitFramebuffer(0, 0, w, h, 0, 0, w, h, GL_COLOR_BUFFER_BIT, GL_NEAREST);
-      }
+      if (samples > 1) resolve_all(scroll_color, resolved_fbo, kScroll);
       // Its pixels, read once: a frame starts as a copy of its part.
       gl.glBindFramebuffer(GL_READ_FRAMEBUFFER, samples > 1 ? resolved_fbo : scroll_fbo);
       gl.glReadBuffer(GL_COLOR_ATTACHMENT0);
@@ -557,12 +764,26 @@ struct Renderer::Impl {
       scroll_valid = opt.cache_static;
       if (scroll_valid) keep_static(c);
     }
+    // The fixed part (the inset's backdrop) drawn anew only when it changed; without the
+    // cache it is drawn in place, with the layers around it.
+    const bool has_fixed = opt.cache_static && c.fixed_begin() < c.fixed_end();
+    const std::size_t fixed0 = has_fixed ? c.fixed_begin() : panels, fixed1 = has_fixed ? c.fixed_end() : panels;
+    TileRect fixed_px{0, 0, 0, 0};
+    if (has_fixed) {
+      const Box& r = c.fixed_rect();
+      fixed_px = {
+          std::clamp(int(std::lround(r.min.x)), 0, opt.width), std::clamp(int(std::lround(r.max.x)), 0, opt.width),
+          std::clamp(int(std::lround(r.min.y)), 0, opt.height), std::clamp(int(std::lround(r.max.y)), 0, opt.height)};
+      if (!(fixed_valid && same_fixed(c))) draw_fixed(c, fixed_px);
+    }
     // The scroll image's pixels go to the target only where the layers that move with the
     // robot (dirty_cur) and the panels (panel_tiles) are drawn, and only those tiles are
     // read back (restore). With MSAA, its samples go where the former are, which are
     // resolved there only, its resolved pixels where only panels are, and the panels are
-    // drawn on the resolved frame.
-    mark_tiles(c, split, panels, dirty_cur);
+    // drawn on the resolved frame. Over the fixed part's rectangle the same holds with
+    // its samples and pixels instead, after the layers it covers.
+    mark_tiles(c, split, fixed0, dirty_cur);
+    mark_tiles(c, fixed1, panels, dirty_cur, true);
     mark_tiles(c, panels, end, panel_tiles);
     for (std::size_t i = 0; i < restore.size(); ++i) {
       restore[i] = dirty_cur[i] || panel_tiles[i];
@@ -571,21 +792,23 @@ struct Renderer::Impl {
     const GLuint target = samples > 1 ? ms_fbo : fbo;
     if (samples > 1) {
       copy_tiles(resolved_fbo, fbo, panel_tiles, kScroll, dx, dy);
+      if (has_fixed) copy_tiles(fixed_resolved_fbo, fbo, panel_tiles, 0, 0, 0, &fixed_px);
       copy_tiles(scroll_fbo, ms_fbo, dirty_cur, kScroll, dx, dy);
     } else {
       copy_tiles(scroll_fbo, fbo, restore, kScroll, dx, dy);
     }
     bind_target(target, 0);
-    if (stencil_dirty) {
-      gl.glClearStencil(0);
-      gl.glStencilMask(0xff);
-      gl.glClear(GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
-      stencil_dirty = false;
-    }
-    run(c, split, panels);
+    clear_stencil_once();
+    run(c, split, fixed0);
     set_pass(Pass::color);
+    if (has_fixed) {
+      copy_tiles(fixed_fbo, target, samples > 1 ? dirty_cur : restore, 0, 0, 0, &fixed_px);
+      bind_target(target, 0);
+      run(c, fixed1, panels);
+      set_pass(Pass::color);
+    }
     if (samples > 1) {
-      copy_tiles(ms_fbo, fbo, dirty_cur);  // the MSAA resolve
+      resolve_tiles(dirty_cur);
       bind_target(fbo, 0);
     }
     run(c, panels, end);
@@ -595,6 +818,13 @@ struct Renderer::Impl {
     for (int y = 0; y < opt.height; ++y) {
       std::memcpy(frame.data() + std::size_t(y) * row,
                   scroll_pixels.data() + std::size_t(y + dy) * image_row + std::size_t(dx) * 3, row);
+    }
+    if (has_fixed) {
+      const std::size_t fixed_row = std::size_t(fixed_px.x1 - fixed_px.x0) * 3;
+      for (int y = fixed_px.top; y < fixed_px.bottom; ++y) {
+        std::memcpy(frame.data() + std::size_t(y) * row + std::size_t(fixed_px.x0) * 3,
+                    fixed_pixels.data() + std::size_t(y - fixed_px.top) * fixed_row, fixed_row);
+      }
     }
     finish(out, &restore, false);  // the next frame starts from the scroll image again
   }
@@ -632,7 +862,7 @@ struct Renderer::Impl {
       gl.glBindFramebuffer(GL_FRAMEBUFFER, target);
       run(c, split, redo_top ? end : top);
       set_pass(Pass::color);
-      if (samples > 1) copy_tiles(ms_fbo, fbo, dirty_both);  // the MSAA resolve
+      if (samples > 1) resolve_tiles(dirty_both);
       std::swap(dirty_prev, dirty_cur);
       std::swap(top_prev, top_cur);
       if (!top_same) keep_top(c);
@@ -665,7 +895,7 @@ struct Renderer::Impl {
       }
       run(c, split, end);
       set_pass(Pass::color);
-      if (samples > 1) copy(ms_fbo, fbo);  // the MSAA resolve
+      if (samples > 1) resolve_all(ms_color, fbo);
     }
     // Only the tiles that may have changed are read back into the last frame's pixels
     // (the rest of the single-sample target is what it was).
@@ -687,8 +917,9 @@ struct Renderer::Impl {
     if (GLenum err = gl.glGetError(); err != GL_NO_ERROR) {
       cache_valid = false;
       frame_valid = false;
-      stencil_dirty = true;
+      stencil_dirty = scroll_stencil_dirty = true;
       scroll_valid = false;
+      fixed_valid = false;
       throw RenderError("OpenGL error " + std::to_string(err) + " while rendering");
     }
     out.width = opt.width;

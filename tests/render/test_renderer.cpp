@@ -421,8 +421,9 @@ TEST_P(CacheTest, TheLegendOverTheDynamicLayersIsTheSameWithTheCache) {
 }
 
 // The follow view: the static layers move with the camera while the robot moves, and
-// are kept while it waits (frames 3 to 6); the inset map and the read-back of only the
-// changed tiles (into an image reused from frame to frame) give the same pixels too.
+// are kept while it waits (frames 3 to 6); the inset map (its backdrop kept, and drawn
+// anew when the path changes at frame 8) and the read-back of only the changed tiles
+// (into an image reused from frame to frame) give the same pixels too.
 TEST_P(CacheTest, FollowViewFramesAreTheSameWithTheCache) {
   const Scenario s = test_scenario();
   RenderOptions o = options();
@@ -432,6 +433,7 @@ TEST_P(CacheTest, FollowViewFramesAreTheSameWithTheCache) {
   Image x;
   for (int k = 0; k < 10; ++k) {
     const double t = k < 3 ? k : k < 7 ? 3 : k - 3;
+    if (k == 8) f.path = {{1, 9, 0}, {10, 3, 0}, {19, 9, 0}};
     f.robot_pose = Pose{2.0 + 1.3 * t, 8.5 - 0.4 * t, 0.2 * t};
     f.trail = {{1, 9, 0}, {1.5, 8.8, 0}, *f.robot_pose};
     f.overlay_lines = {"frame " + std::to_string(k)};

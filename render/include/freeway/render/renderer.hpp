@@ -72,7 +72,8 @@ struct RenderOptions {
   /// roadmap, alternatives, path, names, the whole view's scale bar, the legend) and redraw
   /// only the rest while their geometry stays identical to the previous frame's; in the
   /// follow view, keep those layers on an image larger than the frame that the camera
-  /// scrolls over by whole pixels. The image is the same either way.
+  /// scrolls over by whole pixels, and the inset map's backdrop (its obstacles and path) on
+  /// a frame of its own. The image is the same either way.
   bool cache_static = true;
   /// OpenGL backend: "osmesa", "egl", or "" for the environment variable FREEWAY_GL when
   /// set, else OSMesa where it is built and works, else EGL.
