@@ -209,7 +209,7 @@ void BM_RenderEncode(benchmark::State& state) {
       FrameLayers f = scene().frame(k);
       f.follow = follow;
       r.render_into(f, img);
-      video.write(img);
+      video.write(std::move(img));  // img gets an earlier frame's buffer back
     }
     video.close();
   }

@@ -221,7 +221,7 @@ void draw_pictures(const Scenario& s, const Plan& plan, const sim::Execution* e,
     }
     if (video) {
       try {
-        video->write(image);
+        video->write(std::move(image));  // image gets an earlier frame's buffer back
       } catch (const std::exception& ex) {
         problem(PictureProblem::video, ex.what());
         video.reset();

@@ -81,6 +81,15 @@ struct VideoWriter::Impl {
 
   std::string prefix() const { return "cannot write video " + path + ": "; }
 
+  /// A buffer of an earlier frame to copy the next one into (empty when there is none).
+  std::vector<std::uint8_t> take_spare() {
+    std::lock_guard lock(m);
+    if (spare.empty()) return {};
+    std::vector<std::uint8_t> b = std::move(spare.back());
+    spare.pop_back();
+    return b;
+  }
+
   ~Impl() { finish(); }
 
   void start() {
@@ -235,6 +244,15 @@ VideoWriter::VideoWriter(VideoWriter&&) noexcept = default;
 VideoWriter& VideoWriter::operator=(VideoWriter&&) noexcept = default;
 
 void VideoWriter::write(const Image& frame) {
+  Image copy;
+  copy.width = frame.width;
+  copy.height = frame.height;
+  copy.pixels = impl_ ? impl_->take_spare() : std::vector<std::uint8_t>{};
+  copy.pixels.assign(frame.pixels.begin(), frame.pixels.end());
+  write(std::move(copy));
+}
+
+void VideoWriter::write(Image&& frame) {
   if (!impl_) throw VideoError("cannot write video: moved-from writer");
   Impl& d = *impl_;
   if (d.closed) throw VideoError(d.prefix() + "writer already closed");
@@ -243,24 +261,23 @@ void VideoWriter::write(const Image& frame) {
     throw VideoError(d.prefix() + "frame is " + std::to_string(frame.width) + "x" + std::to_string(frame.height) +
                      ", video is " + std::to_string(d.width) + "x" + std::to_string(d.height));
   }
-  std::vector<std::uint8_t> buf;
+  std::vector<std::uint8_t> back;
   {
     std::unique_lock lock(d.m);
     d.cv.wait(lock, [&] { return d.broken || d.queue.size() < Impl::kQueueDepth; });
-    if (!d.broken && !d.spare.empty()) {
-      buf = std::move(d.spare.back());
-      d.spare.pop_back();
+    if (!d.broken) {
+      if (!d.spare.empty()) {
+        back = std::move(d.spare.back());
+        d.spare.pop_back();
+      }
+      d.queue.push_back(std::move(frame.pixels));
     }
   }
   if (d.broken) {
     const std::string what = d.finish();
     throw VideoError(what.empty() ? d.prefix() + "ffmpeg stopped accepting frames" : what);
   }
-  buf.assign(frame.pixels.begin(), frame.pixels.end());
-  {
-    std::lock_guard lock(d.m);
-    d.queue.push_back(std::move(buf));
-  }
+  frame.pixels = std::move(back);
   d.cv.notify_all();
   ++d.frames;
 }

@@ -78,8 +78,13 @@ TEST(FramePath, NumbersFramesWithSixDigits) {
   EXPECT_EQ(frame_path("out", 1234567), "out/frame_1234567.png");
 }
 
+// ffmpeg and ffprobe are installed by scripts/deps with the rest of the dependencies.
+constexpr const char* kNoFfmpeg =
+    "ffmpeg or ffprobe not found on PATH: install the Debian package ffmpeg (scripts/deps)";
+
+// Frames written by copy and handed over (alternately) all reach the file.
 TEST(VideoWriter, VideoHasTheExpectedFrameCountAndDuration) {
-  if (!find_executable("ffmpeg") || !find_executable("ffprobe")) GTEST_SKIP() << "no ffmpeg";
+  ASSERT_TRUE(find_executable("ffmpeg") && find_executable("ffprobe")) << kNoFfmpeg;
   const fs::path dir = temp_dir("video");
   const std::string out = (dir / "run.mp4").string();
   const Scenario s = scenes::test_scenario();
@@ -97,7 +102,13 @@ TEST(VideoWriter, VideoHasTheExpectedFrameCountAndDuration) {
       f.robot_pose = trajectory[fs.sample];
       f.trail.assign(trajectory.begin(), trajectory.begin() + fs.sample + 1);
       r.render_into(f, img);
-      video.write(img);
+      if (fs.frame % 2) {
+        video.write(img);
+      } else {
+        // Handed over: img gets an earlier frame's buffer (or none) to render into.
+        video.write(std::move(img));
+        EXPECT_TRUE(img.pixels.empty() || img.pixels.size() == std::size_t(r.width()) * r.height() * 3);
+      }
     }
     EXPECT_EQ(video.frames(), 61u);
     video.close();
@@ -116,7 +127,7 @@ TEST(VideoWriter, VideoHasTheExpectedFrameCountAndDuration) {
 }
 
 TEST(VideoWriter, OddSizesArePadded) {
-  if (!find_executable("ffmpeg") || !find_executable("ffprobe")) GTEST_SKIP() << "no ffmpeg";
+  ASSERT_TRUE(find_executable("ffmpeg") && find_executable("ffprobe")) << kNoFfmpeg;
   const fs::path dir = temp_dir("odd");
   const std::string out = (dir / "odd.mp4").string();
   {
@@ -156,7 +167,7 @@ TEST(VideoWriter, MissingFfmpegNamesTheDebianPackage) {
 }
 
 TEST(VideoWriter, FfmpegFailureIsReportedWithoutKillingTheProcess) {
-  if (!find_executable("ffmpeg")) GTEST_SKIP() << "no ffmpeg";
+  ASSERT_TRUE(find_executable("ffmpeg")) << kNoFfmpeg;
   bool thrown = false;
   try {
     VideoWriter video("/nonexistent-folder/out.mp4", 320, 240);
@@ -171,7 +182,7 @@ TEST(VideoWriter, FfmpegFailureIsReportedWithoutKillingTheProcess) {
 }
 
 TEST(VideoWriter, CanBeMovedWhileRunning) {
-  if (!find_executable("ffmpeg") || !find_executable("ffprobe")) GTEST_SKIP() << "no ffmpeg";
+  ASSERT_TRUE(find_executable("ffmpeg") && find_executable("ffprobe")) << kNoFfmpeg;
   const fs::path dir = temp_dir("move");
   std::optional<VideoWriter> holder;
   {
@@ -193,7 +204,7 @@ TEST(VideoWriter, CanBeMovedWhileRunning) {
 }
 
 TEST(VideoWriter, RejectsFramesOfTheWrongSize) {
-  if (!find_executable("ffmpeg")) GTEST_SKIP() << "no ffmpeg";
+  ASSERT_TRUE(find_executable("ffmpeg")) << kNoFfmpeg;
   const fs::path dir = temp_dir("size");
   VideoWriter video((dir / "s.mp4").string(), 64, 48);
   EXPECT_THROW(video.write(Image(32, 32)), VideoError);

@@ -49,6 +49,9 @@ class VideoWriter {
   /// Queues one frame (rows top to bottom, exactly width x height). Throws VideoError
   /// when ffmpeg has stopped accepting input or the size differs.
   void write(const Image& frame);
+  /// The same, taking the frame's pixels instead of copying them: `frame` is left with a
+  /// buffer from an earlier frame (or none), to render the next frame into.
+  void write(Image&& frame);
   /// Flushes, waits for ffmpeg to finish the file and throws VideoError when it failed.
   /// Further calls do nothing.
   void close();
