@@ -63,6 +63,32 @@ bool parse_version(const char* s, int& major, int& minor) {
   return std::sscanf(p, "%d.%d", &major, &minor) == 2;
 }
 
+/// A run of a canvas's vertices [v0, v1) and commands [c0, c1) (their first vertex
+/// counted from v0), kept to tell whether a later canvas has the same run.
+struct KeptPart {
+  std::vector<Vertex> vertices;
+  std::vector<DrawCmd> commands;
+
+  bool same(const Canvas& c, std::size_t v0, std::size_t v1, std::size_t c0, std::size_t c1) const {
+    const std::size_t nv = v1 - v0, nc = c1 - c0;
+    if (nv != vertices.size() || nc != commands.size()) return false;
+    if (nv && std::memcmp(c.vertices().data() + v0, vertices.data(), nv * sizeof(Vertex)) != 0) return false;
+    for (std::size_t i = 0; i < nc; ++i) {
+      const DrawCmd& a = c.commands()[c0 + i];
+      const DrawCmd& b = commands[i];
+      if (a.pass != b.pass || a.blend != b.blend || a.lines != b.lines || a.first - v0 != b.first || a.count != b.count)
+        return false;
+    }
+    return true;
+  }
+
+  void keep(const Canvas& c, std::size_t v0, std::size_t v1, std::size_t c0, std::size_t c1) {
+    vertices.assign(c.vertices().begin() + std::ptrdiff_t(v0), c.vertices().begin() + std::ptrdiff_t(v1));
+    commands.assign(c.commands().begin() + std::ptrdiff_t(c0), c.commands().begin() + std::ptrdiff_t(c1));
+    for (DrawCmd& cmd : commands) cmd.first -= v0;
+  }
+};
+
 }  // namespace
 
 struct Renderer::Impl {
@@ -90,8 +116,7 @@ struct Renderer::Impl {
   GLuint fixed_fbo = 0, fixed_color = 0;                    // colour: a texture with MSAA
   GLuint fixed_resolved_fbo = 0, fixed_resolved_color = 0;  // samples > 1
   bool fixed_valid = false;
-  std::vector<Vertex> fixed_vertices;
-  std::vector<DrawCmd> fixed_commands;  // first counted from the fixed part's first vertex
+  KeptPart kept_fixed;
   Box fixed_rect{};
   std::vector<std::uint8_t> fixed_pixels;  // the rectangle's resolved pixels, RGB rows down
   bool can_scroll = false;                 // the image fits the OpenGL limits
@@ -107,8 +132,7 @@ struct Renderer::Impl {
   // layers: while it stays the same and they stay off its tiles, the frame there is
   // the cache's static layers plus the top, so those tiles are left alone.
   std::vector<char> top_prev, top_cur, restore;
-  std::vector<Vertex> cached_vertices, cached_top_vertices;
-  std::vector<DrawCmd> cached_commands, cached_top_commands;  // the top's first counted from its start
+  KeptPart kept_static, kept_top;  // the last frame's static part and static top
   Rgba cached_background{};
   GLuint program = 0, vao = 0, vbo = 0;
   GLint u_size = -1;
@@ -565,40 +589,17 @@ struct Renderer::Impl {
 
   /// True when the static part of `c` is exactly what the cache holds.
   bool same_static(const Canvas& c) const {
-    const std::size_t nv = c.static_vertices(), nc = c.static_commands();
-    if (nv != cached_vertices.size() || nc != cached_commands.size()) return false;
-    if (!(c.background() == cached_background)) return false;
-    if (nv && std::memcmp(c.vertices().data(), cached_vertices.data(), nv * sizeof(Vertex)) != 0) return false;
-    for (std::size_t i = 0; i < nc; ++i) {
-      const DrawCmd& a = c.commands()[i];
-      const DrawCmd& b = cached_commands[i];
-      if (a.pass != b.pass || a.blend != b.blend || a.lines != b.lines || a.first != b.first || a.count != b.count)
-        return false;
-    }
-    return true;
+    return c.background() == cached_background && kept_static.same(c, 0, c.static_vertices(), 0, c.static_commands());
   }
 
   /// True when the static top of `c` is the one of the last frame drawn.
   bool same_top(const Canvas& c) const {
-    const std::size_t v0 = c.top_vertices(), nv = c.vertices().size() - v0;
-    const std::size_t c0 = c.top_commands(), nc = c.commands().size() - c0;
-    if (nv != cached_top_vertices.size() || nc != cached_top_commands.size()) return false;
-    if (nv && std::memcmp(c.vertices().data() + v0, cached_top_vertices.data(), nv * sizeof(Vertex)) != 0) return false;
-    for (std::size_t i = 0; i < nc; ++i) {
-      const DrawCmd& a = c.commands()[c0 + i];
-      const DrawCmd& b = cached_top_commands[i];
-      if (a.pass != b.pass || a.blend != b.blend || a.lines != b.lines || a.first - v0 != b.first || a.count != b.count)
-        return false;
-    }
-    return true;
+    return kept_top.same(c, c.top_vertices(), c.vertices().size(), c.top_commands(), c.commands().size());
   }
 
   /// Keeps the static top of `c` (what same_top compares with).
   void keep_top(const Canvas& c) {
-    const std::size_t v0 = c.top_vertices(), c0 = c.top_commands();
-    cached_top_vertices.assign(c.vertices().begin() + std::ptrdiff_t(v0), c.vertices().end());
-    cached_top_commands.assign(c.commands().begin() + std::ptrdiff_t(c0), c.commands().end());
-    for (DrawCmd& cmd : cached_top_commands) cmd.first -= v0;
+    kept_top.keep(c, c.top_vertices(), c.vertices().size(), c.top_commands(), c.commands().size());
   }
 
   /// Draws `c` and reads the frame into `out`. camera_moves: the static layers move with
@@ -630,9 +631,7 @@ struct Renderer::Impl {
 
   /// Keeps the static part of `c` (what same_static compares with).
   void keep_static(const Canvas& c) {
-    const std::size_t nv = c.static_vertices();
-    cached_vertices.assign(c.vertices().begin(), c.vertices().begin() + std::ptrdiff_t(nv));
-    cached_commands.assign(c.commands().begin(), c.commands().begin() + std::ptrdiff_t(c.static_commands()));
+    kept_static.keep(c, 0, c.static_vertices(), 0, c.static_commands());
     cached_background = c.background();
   }
 
@@ -648,18 +647,8 @@ struct Renderer::Impl {
 
   /// True when the fixed part of `c` is exactly what fixed_fbo holds.
   bool same_fixed(const Canvas& c) const {
-    const std::size_t v0 = c.fixed_vertices_begin(), nv = c.fixed_vertices_end() - v0;
-    const std::size_t c0 = c.fixed_begin(), nc = c.fixed_end() - c0;
-    const Box& r = c.fixed_rect();
-    if (nv != fixed_vertices.size() || nc != fixed_commands.size() || !(r == fixed_rect)) return false;
-    if (nv && std::memcmp(c.vertices().data() + v0, fixed_vertices.data(), nv * sizeof(Vertex)) != 0) return false;
-    for (std::size_t i = 0; i < nc; ++i) {
-      const DrawCmd& a = c.commands()[c0 + i];
-      const DrawCmd& b = fixed_commands[i];
-      if (a.pass != b.pass || a.blend != b.blend || a.lines != b.lines || a.first - v0 != b.first || a.count != b.count)
-        return false;
-    }
-    return true;
+    return c.fixed_rect() == fixed_rect &&
+           kept_fixed.same(c, c.fixed_vertices_begin(), c.fixed_vertices_end(), c.fixed_begin(), c.fixed_end());
   }
 
   /// Draws the fixed part of `c` on its frame-sized target (made on first use), resolves
@@ -700,12 +689,7 @@ struct Renderer::Impl {
     fixed_pixels.resize(std::size_t(px.x1 - px.x0) * std::size_t(px.bottom - px.top) * 3);
     read_rgb(px, opt.height, fixed_pixels.data(), std::size_t(px.x1 - px.x0) * 3);
     fixed_valid = true;
-    const std::size_t v0 = c.fixed_vertices_begin();
-    fixed_vertices.assign(c.vertices().begin() + std::ptrdiff_t(v0),
-                          c.vertices().begin() + std::ptrdiff_t(c.fixed_vertices_end()));
-    fixed_commands.assign(c.commands().begin() + std::ptrdiff_t(c.fixed_begin()),
-                          c.commands().begin() + std::ptrdiff_t(c.fixed_end()));
-    for (DrawCmd& cmd : fixed_commands) cmd.first -= v0;
+    kept_fixed.keep(c, c.fixed_vertices_begin(), c.fixed_vertices_end(), c.fixed_begin(), c.fixed_end());
     fixed_rect = c.fixed_rect();
   }
 
