@@ -3,13 +3,16 @@
 #include <fcntl.h>
 #include <signal.h>
 #include <spawn.h>
+#include <sys/ioctl.h>
 #include <sys/stat.h>
+#include <sys/uio.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <cmath>
 #include <condition_variable>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -78,6 +81,12 @@ struct VideoWriter::Impl {
   std::string broken_reason;
   std::thread worker;
   static constexpr std::size_t kQueueDepth = 2;
+  // vmsplice lends a frame's pages to the pipe instead of copying them: such a buffer is
+  // kept in `lent` (with the byte count sent up to its end) until ffmpeg has read it, and
+  // only then reused. Buffers are freed after ffmpeg has exited.
+  bool lend = true;        // false once vmsplice turned out unavailable: write() instead
+  std::uint64_t sent = 0;  // bytes handed to the pipe
+  std::deque<std::pair<std::vector<std::uint8_t>, std::uint64_t>> lent;
 
   std::string prefix() const { return "cannot write video " + path + ": "; }
 
@@ -166,18 +175,52 @@ struct VideoWriter::Impl {
         queue.pop_front();
       }
       cv.notify_all();
-      const bool ok = !broken && write_all(pipe_fd, frame.data(), frame.size());
+      const bool ok = !broken && send(frame);
       const int err = errno;
+      // What ffmpeg has read so far: the bytes sent less those still in the pipe.
+      int unread = 0;
+      const bool known = lend && ::ioctl(pipe_fd, FIONREAD, &unread) == 0;
       std::lock_guard lock(m);
       if (!ok && !broken) {
         broken = true;
         broken_reason = std::strerror(err);
       }
-      spare.push_back(std::move(frame));
+      if (lend && ok) {
+        lent.emplace_back(std::move(frame), sent);
+      } else {
+        spare.push_back(std::move(frame));
+      }
+      if (!known) lend = false;  // keep what is lent until the end, copy from now on
+      while (known && !lent.empty() && lent.front().second + std::uint64_t(unread) <= sent) {
+        spare.push_back(std::move(lent.front().first));
+        lent.pop_front();
+      }
     }
     const timespec zero{0, 0};
     while (sigtimedwait(&pipe_set, nullptr, &zero) > 0) {
     }
+  }
+
+  /// Puts all of `f` into the pipe, lending its pages with vmsplice where the kernel
+  /// allows it (from the first frame on), else writing it; false (errno set) on errors.
+  bool send(const std::vector<std::uint8_t>& f) {
+    std::size_t done = 0;
+    while (lend && done < f.size()) {
+      iovec iov{const_cast<std::uint8_t*>(f.data()) + done, f.size() - done};
+      const ssize_t n = ::vmsplice(pipe_fd, &iov, 1, 0);
+      if (n > 0) {
+        done += std::size_t(n);
+      } else if (n < 0 && errno == EINTR) {
+        continue;
+      } else if (n < 0 && sent == 0 && done == 0 && (errno == EINVAL || errno == ENOSYS || errno == EPERM)) {
+        lend = false;  // not on this pipe or kernel: write instead
+      } else {
+        return false;
+      }
+    }
+    if (!lend && !write_all(pipe_fd, f.data() + done, f.size() - done)) return false;
+    sent += f.size();
+    return true;
   }
 
   /// Stops the writer, closes the pipe and reaps ffmpeg; an empty string when all went

@@ -1,10 +1,13 @@
 #include <gtest/gtest.h>
 
+#include <array>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "freeway/render/renderer.hpp"
 #include "freeway/render/video.hpp"
@@ -123,6 +126,53 @@ TEST(VideoWriter, VideoHasTheExpectedFrameCountAndDuration) {
   ASSERT_EQ(std::sscanf(probe.c_str(), "%lf,%d", &duration, &frames), 2) << probe;
   EXPECT_EQ(frames, 61);
   EXPECT_NEAR(duration, 61.0 / 30.0, 1.0 / 30.0);
+  fs::remove_all(dir);
+}
+
+// Each frame reaches the file with its own pixels, though the writer reuses its buffers
+// (lent to the pipe until ffmpeg has read them) and the caller renders into the ones it
+// gets back at once: 90 small frames, each one flat colour, many of them in the pipe at a
+// time, by move and by copy. Decoded again, every frame has its colour (x264 keeps flat
+// colours within a few levels).
+TEST(VideoWriter, EveryFrameKeepsItsPixelsWhileBuffersAreReused) {
+  ASSERT_TRUE(find_executable("ffmpeg")) << kNoFfmpeg;
+  const fs::path dir = temp_dir("reuse");
+  const std::string out = (dir / "flat.mp4").string();
+  constexpr int kW = 64, kH = 48, kFrames = 90;
+  auto colour = [](int k) { return std::array<int, 3>{(k * 37) % 200 + 20, (k * 91) % 200 + 20, (k * 53) % 200 + 20}; };
+  {
+    VideoWriter video(out, kW, kH, {.fps = 30.0});
+    Image img;
+    for (int k = 0; k < kFrames; ++k) {
+      img.width = kW;
+      img.height = kH;
+      img.pixels.resize(std::size_t(kW) * kH * 3);
+      const auto c = colour(k);
+      for (std::size_t i = 0; i < img.pixels.size(); ++i) img.pixels[i] = std::uint8_t(c[i % 3]);
+      if (k % 3 == 2) {
+        video.write(img);
+      } else {
+        video.write(std::move(img));
+      }
+    }
+    video.close();
+  }
+  const std::string raw = (dir / "flat.rgb").string();
+  run("ffmpeg -v error -y -i '" + out + "' -f rawvideo -pix_fmt rgb24 '" + raw + "'");
+  std::FILE* f = std::fopen(raw.c_str(), "rb");
+  ASSERT_NE(f, nullptr) << "ffmpeg did not decode " << out;
+  std::vector<std::uint8_t> px(std::size_t(kW) * kH * 3);
+  int frames = 0;
+  while (std::fread(px.data(), 1, px.size(), f) == px.size()) {
+    const auto c = colour(frames);
+    const std::size_t centre = (std::size_t(kH / 2) * kW + kW / 2) * 3;
+    for (int ch = 0; ch < 3; ++ch) {
+      EXPECT_NEAR(int(px[centre + ch]), c[ch], 6) << "frame " << frames << " channel " << ch;
+    }
+    ++frames;
+  }
+  std::fclose(f);
+  EXPECT_EQ(frames, kFrames);
   fs::remove_all(dir);
 }
 
