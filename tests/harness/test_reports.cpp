@@ -162,9 +162,9 @@ TEST(Reports, OmplLogFollowsTheGrammar) {
 }
 
 TEST(Reports, OmplLogsLoadWithOmplBenchmarkStatistics) {
-  if (!on_path("ompl_benchmark_statistics")) {
-    GTEST_SKIP() << "ompl_benchmark_statistics not installed (Debian package ompl-demos)";
-  }
+  // scripts/deps installs it with the rest: missing, the set-up is incomplete.
+  ASSERT_TRUE(on_path("ompl_benchmark_statistics"))
+      << "ompl_benchmark_statistics not found on PATH: install the Debian package ompl-demos (scripts/deps)";
   const std::string dir = fresh_dir("ompl-db");
   const std::string db = dir + "/runs.db";
   const std::string cmd = "cd " + dir + " && ompl_benchmark_statistics " + sweep_dir() + "/ompl/*.log -d " + db +
