@@ -183,11 +183,10 @@ void Canvas::even_odd(const std::vector<std::vector<Vec2>>& rings, Rgba col) {
 
 void Canvas::stencil_fill(const std::vector<const std::vector<Vec2>*>& rings, Rgba col) {
   // Mark: a fan over every ring inverts the stencil bit, leaving it set exactly where an
-  // odd number of fan triangles overlap (the even-odd interior). Cover: the same
-  // triangles again, so every marked sample is reached (and nothing outside the fans
-  // is touched); the first hit blends and clears the bit, so each sample is blended
-  // once and the stencil is all zero afterwards.
-  const std::size_t first = vertices_.size();
+  // odd number of fan triangles overlap (the even-odd interior). Cover: each ring's
+  // bounding box, a pixel larger each way, so every marked sample is reached once per
+  // box instead of once per fan triangle over it; the first hit blends and clears the
+  // bit, so each sample is blended once and the stencil is all zero afterwards.
   begin(Pass::stencil_mark, false);
   for (const auto* ring : rings) {
     for (std::size_t i = 1; i + 1 < ring->size(); ++i) {
@@ -196,12 +195,12 @@ void Canvas::stencil_fill(const std::vector<const std::vector<Vec2>*>& rings, Rg
       push((*ring)[i + 1], col);
     }
   }
-  const std::size_t last = vertices_.size();
   begin(Pass::stencil_cover, col.a != 255);
-  vertices_.reserve(last + (last - first));
-  for (std::size_t i = first; i < last; ++i) {
-    vertices_.push_back(vertices_[i]);
-    ++commands_.back().count;
+  for (const auto* ring : rings) {
+    const Bounds b = bounds_of(*ring);
+    const Vec2 p0{b.x0 - 1.0, b.y0 - 1.0}, p1{b.x1 + 1.0, b.y0 - 1.0}, p2{b.x1 + 1.0, b.y1 + 1.0},
+        p3{b.x0 - 1.0, b.y1 + 1.0};
+    for (const Vec2& v : {p0, p1, p2, p0, p2, p3}) push(v, col);
   }
 }
 

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "freeway/core/distance.hpp"
 #include "freeway/render/renderer.hpp"
 #include "support_scenes.hpp"
 
@@ -210,6 +211,50 @@ TEST(Renderer, NonConvexCObstacleRingLeavesItsNotchEmpty) {
   EXPECT_LE(diff(at_world(img, cam, {5, 3}), filled), 1);
   EXPECT_EQ(at_world(img, cam, {5, 6}), rgb(pal.background));
   EXPECT_EQ(at_world(img, cam, {4.2, 7.5}), rgb(pal.background));
+}
+
+// A star whose 40 spikes reach 100 m out from a centre 40 m below the view: every ring edge
+// crosses far outside the image, where the C-obstacles are clipped before the stencil
+// fill. At 400 points of the view, at least 0.1 m from every edge, the pixel is filled
+// exactly when the point is inside the star (the even-odd rule on the world polygon).
+TEST(Renderer, CObstacleRingsFarBeyondTheImageFillTheirInside) {
+  RenderOptions o = small_options();
+  o.legend = false;
+  const Palette& pal = o.palette;
+  Renderer r(o);
+  FrameLayers f;
+  f.view = Box{{0, 0}, {10, 10}};
+  std::vector<Vec2> star;
+  const Vec2 c{5, -40};
+  for (int i = 0; i < 80; ++i) {
+    const double t = std::numbers::pi * i / 40.0, rad = i % 2 ? 20.0 : 100.0;
+    star.push_back({c.x + rad * std::sin(t), c.y + rad * std::cos(t)});
+  }
+  f.cso_rings = {star};
+  const Image img = r.render(f);
+  const Camera cam = r.camera(f);
+  const Rgb filled = over(pal.cso, rgb(pal.background));
+  int inside_points = 0, outside_points = 0;
+  for (int iy = 0; iy < 20; ++iy) {
+    for (int ix = 0; ix < 20; ++ix) {
+      const Vec2 q{0.25 + 0.5 * ix, 0.25 + 0.5 * iy};
+      bool in = false, near = false;
+      for (std::size_t i = 0, j = star.size() - 1; i < star.size(); j = i++) {
+        const Vec2 a = star[i], b = star[j];
+        if ((a.y > q.y) != (b.y > q.y) && q.x < a.x + (q.y - a.y) * (b.x - a.x) / (b.y - a.y)) in = !in;
+        near = near || point_segment_distance(q, a, b).distance < 0.1;
+      }
+      if (near) continue;
+      (in ? inside_points : outside_points)++;
+      if (in) {
+        EXPECT_LE(diff(at_world(img, cam, q), filled), 1) << q.x << ", " << q.y;
+      } else {
+        EXPECT_EQ(at_world(img, cam, q), rgb(pal.background)) << q.x << ", " << q.y;
+      }
+    }
+  }
+  EXPECT_GT(inside_points, 50);
+  EXPECT_GT(outside_points, 50);
 }
 
 TEST(Renderer, CObstaclesAreTranslucentUnderOpaqueObstacles) {
