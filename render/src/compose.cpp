@@ -482,9 +482,8 @@ Inset inset_layout(const Ctx& x, const Box& view) {
 /// The whole view as a small map in the top right corner: obstacles and path on an
 /// opaque backdrop (the canvas's fixed part, kept by the follow view between frames),
 /// then the moving obstacles, the trail and the robot.
-void draw_inset(Ctx& x, const Box& view) {
+void draw_inset(Ctx& x, const Box& view, const Inset& in) {
   const double u = x.u;
-  const Inset in = inset_layout(x, view);
   const Camera& m = in.map;
   const Palette& p = x.pal;
   x.c.begin_fixed(in.backdrop);
@@ -539,8 +538,7 @@ void draw_inset(Ctx& x, const Box& view) {
 /// The rectangle the camera shows, on the inset, clipped to its map: whole pixels, so it
 /// is drawn with the panels (no multisampling needed). Its lines are 2 px wide at 720
 /// lines, as four rectangles that do not overlap.
-void draw_inset_camera(Ctx& x, const Box& view) {
-  const Inset in = inset_layout(x, view);
+void draw_inset_camera(Ctx& x, const Box& view, const Inset& in) {
   const Camera& m = in.map;
   const Vec2 a = m.to_pixel(view.min), b = m.to_pixel(view.max);
   const Vec2 c0 = m.to_pixel(x.visible.min), c1 = m.to_pixel(x.visible.max);
@@ -649,9 +647,11 @@ void compose(const FrameLayers& f, const RenderOptions& o, const Camera& cam,
     }
   }
 
-  if (f.follow && x.on(layer_inset)) draw_inset(x, view);
+  const bool inset = f.follow && x.on(layer_inset);
+  const Inset layout = inset ? inset_layout(x, view) : Inset{};
+  if (inset) draw_inset(x, view, layout);
   c.begin_panels();
-  if (f.follow && x.on(layer_inset)) draw_inset_camera(x, view);
+  if (inset) draw_inset_camera(x, view, layout);
   if (!f.overlay_lines.empty() && x.on(layer_overlay)) draw_panel_text(x, 8.0 * u, 8.0 * u, f.overlay_lines);
   if (f.follow && x.on(layer_scale)) draw_scale_bar(x);
   // The legend changes only with the layers present: kept with the static layers, and

@@ -26,6 +26,24 @@ RenderOptions small_options() {
   return o;
 }
 
+/// C-obstacle rings alone in a 10 x 10 m view, drawn at small_options() without legend.
+struct RingsImage {
+  Palette pal;
+  Image img;
+  Camera cam;
+  Rgb filled;  ///< a C-obstacle over the background
+};
+
+RingsImage render_rings(std::vector<std::vector<Vec2>> rings) {
+  RenderOptions o = small_options();
+  o.legend = false;
+  Renderer r(o);
+  FrameLayers f;
+  f.view = Box{{0, 0}, {10, 10}};
+  f.cso_rings = std::move(rings);
+  return {o.palette, r.render(f), r.camera(f), over(o.palette.cso, rgb(o.palette.background))};
+}
+
 }  // namespace
 
 TEST(Camera, FitsTheBoundsKeepingTheAspectRatio) {
@@ -137,19 +155,10 @@ TEST(Renderer, MsaaGivesIntermediateColoursOnDiagonalEdges) {
 }
 
 TEST(Renderer, CObstacleRingsUseEvenOddWithHoles) {
-  RenderOptions o = small_options();
-  o.legend = false;
-  const Palette& pal = o.palette;
-  Renderer r(o);
-  FrameLayers f;
-  f.view = Box{{0, 0}, {10, 10}};
-  f.cso_rings = {
+  const auto [pal, img, cam, band] = render_rings({
       {{1, 1}, {9, 1}, {9, 9}, {1, 9}},  // outer, counter-clockwise
       {{3, 3}, {3, 7}, {7, 7}, {7, 3}},  // hole, clockwise
-  };
-  const Image img = r.render(f);
-  const Camera cam = r.camera(f);
-  const Rgb band = over(pal.cso, rgb(pal.background));
+  });
   EXPECT_LE(diff(at_world(img, cam, {2, 5}), band), 1);
   EXPECT_LE(diff(at_world(img, cam, {8, 8}), band), 1);
   EXPECT_EQ(at_world(img, cam, {5, 5}), rgb(pal.background));      // the hole
@@ -157,20 +166,11 @@ TEST(Renderer, CObstacleRingsUseEvenOddWithHoles) {
 }
 
 TEST(Renderer, OverlappingCObstacleRingsCancelAndLoneConvexRingsFill) {
-  RenderOptions o = small_options();
-  o.legend = false;
-  const Palette& pal = o.palette;
-  Renderer r(o);
-  FrameLayers f;
-  f.view = Box{{0, 0}, {10, 10}};
-  f.cso_rings = {
+  const auto [pal, img, cam, filled] = render_rings({
       {{1, 1}, {5, 1}, {5, 5}, {1, 5}},
       {{3, 3}, {7, 3}, {7, 7}, {3, 7}},  // overlaps the first: the overlap is even
       {{8, 8}, {9.5, 8}, {8.75, 9.5}},   // alone and convex
-  };
-  const Image img = r.render(f);
-  const Camera cam = r.camera(f);
-  const Rgb filled = over(pal.cso, rgb(pal.background));
+  });
   EXPECT_LE(diff(at_world(img, cam, {2, 2}), filled), 1);
   EXPECT_LE(diff(at_world(img, cam, {6, 6}), filled), 1);
   EXPECT_EQ(at_world(img, cam, {4, 4}), rgb(pal.background));
@@ -197,16 +197,7 @@ TEST(Renderer, LayersOutsideTheViewAreHiddenByTheLetterbox) {
 }
 
 TEST(Renderer, NonConvexCObstacleRingLeavesItsNotchEmpty) {
-  RenderOptions o = small_options();
-  o.legend = false;
-  const Palette& pal = o.palette;
-  Renderer r(o);
-  FrameLayers f;
-  f.view = Box{{0, 0}, {10, 10}};
-  f.cso_rings = {u_shape(2, 2).vertices};
-  const Image img = r.render(f);
-  const Camera cam = r.camera(f);
-  const Rgb filled = over(pal.cso, rgb(pal.background));
+  const auto [pal, img, cam, filled] = render_rings({u_shape(2, 2).vertices});
   EXPECT_LE(diff(at_world(img, cam, {3, 6}), filled), 1);
   EXPECT_LE(diff(at_world(img, cam, {5, 3}), filled), 1);
   EXPECT_EQ(at_world(img, cam, {5, 6}), rgb(pal.background));
@@ -218,22 +209,13 @@ TEST(Renderer, NonConvexCObstacleRingLeavesItsNotchEmpty) {
 // fill. At 400 points of the view, at least 0.1 m from every edge, the pixel is filled
 // exactly when the point is inside the star (the even-odd rule on the world polygon).
 TEST(Renderer, CObstacleRingsFarBeyondTheImageFillTheirInside) {
-  RenderOptions o = small_options();
-  o.legend = false;
-  const Palette& pal = o.palette;
-  Renderer r(o);
-  FrameLayers f;
-  f.view = Box{{0, 0}, {10, 10}};
   std::vector<Vec2> star;
   const Vec2 c{5, -40};
   for (int i = 0; i < 80; ++i) {
     const double t = std::numbers::pi * i / 40.0, rad = i % 2 ? 20.0 : 100.0;
     star.push_back({c.x + rad * std::sin(t), c.y + rad * std::cos(t)});
   }
-  f.cso_rings = {star};
-  const Image img = r.render(f);
-  const Camera cam = r.camera(f);
-  const Rgb filled = over(pal.cso, rgb(pal.background));
+  const auto [pal, img, cam, filled] = render_rings({star});
   int inside_points = 0, outside_points = 0;
   for (int iy = 0; iy < 20; ++iy) {
     for (int ix = 0; ix < 20; ++ix) {
