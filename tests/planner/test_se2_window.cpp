@@ -108,6 +108,28 @@ void expect_sound(const fw::Scenario& s, const fw::Plan& p, const std::string& w
   EXPECT_GE(c.min_clearance, p.margin - 1e-9) << what;
 }
 
+/// Trial `trial` of the generated worlds: generator and robot shape in turn, a random
+/// seed and goal orientation, margin 0 or 0.05, 16 slices (into `o`).
+fw::Scenario generated_world(int trial, std::mt19937& rng, fp::Se2Options& o) {
+  const char* generators[] = {"field", "rooms", "maze", "corridor", "bugtrap"};
+  const char* robots[] = {"octagon", "triangle", "rectangle", "L"};
+  fw::ParamMap params{{"robot", std::string(robots[trial % 4])}};
+  fw::Scenario s = fw::scenarios::generate(generators[trial % 5], params, 1 + rng() % 1000).scenario;
+  s.goal.theta = std::uniform_real_distribution<double>(-M_PI, M_PI)(rng);
+  o = options_of(s);
+  o.margin = trial % 2 ? 0.05 : 0.0;
+  o.theta_slices = 16;
+  return s;
+}
+
+/// The worlds of the bound tests: every bundled scenario and the map case.
+void bound_worlds(std::vector<fw::Scenario>& worlds) {
+  for (const std::string& f : bundled_files()) worlds.push_back(fw::scenarios::load_scenario(f));
+  ASSERT_TRUE(std::filesystem::exists(movingai_dir() / "AR0011SR.map"))
+      << "MovingAI data not found in " << movingai_dir() << " (set FREEWAY_MOVINGAI_DIR to ../shared/data/movingai)";
+  worlds.push_back(ar0011sr(101));
+}
+
 }  // namespace
 
 TEST(Se2Window, BundledScenariosPlanAsTheWholeWorldSearchDoes) {
@@ -143,16 +165,10 @@ TEST(Se2Window, EdgesBuiltNodeByNodeGiveTheSlicesGraphsPlans) {
     EXPECT_TRUE(lazy.found()) << K;
   }
   std::mt19937 rng(5);
-  const char* generators[] = {"field", "rooms", "maze", "corridor", "bugtrap"};
-  const char* robots[] = {"octagon", "triangle", "rectangle", "L"};
   int turned = 0;
   for (int trial = 0; trial < 6; ++trial) {
-    fw::ParamMap params{{"robot", std::string(robots[trial % 4])}};
-    fw::Scenario s = fw::scenarios::generate(generators[trial % 5], params, 1 + rng() % 1000).scenario;
-    s.goal.theta = std::uniform_real_distribution<double>(-M_PI, M_PI)(rng);
-    fp::Se2Options o = options_of(s);
-    o.margin = trial % 2 ? 0.05 : 0.0;
-    o.theta_slices = 16;
+    fp::Se2Options o;
+    const fw::Scenario s = generated_world(trial, rng, o);
     o.window = false;
     const fw::Plan lazy = fp::plan_se2(s, o);
     expect_same(lazy, whole_world(s, o), s.name + " trial " + std::to_string(trial));
@@ -200,10 +216,7 @@ TEST(Se2Window, BoundToGoalIsThatOfEveryConnection) {
   // the point and the goal first, against one unbounded sweep per point: equal, bit for
   // bit, at random points of the bundled scenarios and of the map.
   std::vector<fw::Scenario> worlds;
-  for (const std::string& f : bundled_files()) worlds.push_back(fw::scenarios::load_scenario(f));
-  ASSERT_TRUE(std::filesystem::exists(movingai_dir() / "AR0011SR.map"))
-      << "MovingAI data not found in " << movingai_dir() << " (set FREEWAY_MOVINGAI_DIR to ../shared/data/movingai)";
-  worlds.push_back(ar0011sr(101));
+  ASSERT_NO_FATAL_FAILURE(bound_worlds(worlds));
   std::mt19937 rng(23);
   std::size_t compared = 0, detours = 0;
   for (const fw::Scenario& s : worlds) {
@@ -223,6 +236,94 @@ TEST(Se2Window, BoundToGoalIsThatOfEveryConnection) {
   }
   EXPECT_GT(compared, 1000u);
   EXPECT_GT(detours, 200u);  // points whose bound goes round obstacles, not the straight line
+}
+
+TEST(Se2Window, NodeBoundIsNoMoreThanTheBoundOfItsOwnSweep) {
+  // The looser bound the search gives the slices' roadmap nodes (from the lower-bound
+  // roadmap's nearest nodes) never exceeds the point's own sweep's: at points a few
+  // centimetres off the obstacles' corners, where the slices' nodes lie (the nodes'
+  // roadmap distance, in its place, exceeds it there), and at random points. It is not
+  // far below either: within a metre at nine points in ten.
+  std::vector<fw::Scenario> worlds;
+  ASSERT_NO_FATAL_FAILURE(bound_worlds(worlds));
+  std::mt19937 rng(29);
+  std::size_t compared = 0, below = 0, close = 0;
+  for (const fw::Scenario& s : worlds) {
+    std::uniform_real_distribution<double> x(s.bounds.min.x, s.bounds.max.x), y(s.bounds.min.y, s.bounds.max.y);
+    std::uniform_real_distribution<double> turn(-M_PI, M_PI), off(0.02, 0.5);
+    std::vector<fw::Vec2> points;
+    std::vector<fw::Vec2> corners;
+    for (const fw::Obstacle& o : s.obstacles) {
+      for (const fw::Vec2& v : o.polygon.vertices) corners.push_back(v);
+    }
+    const int n = s.obstacles.size() > 100 ? 600 : 80;
+    for (int k = 0; k < n; ++k) {
+      if (k % 4 == 0 || corners.empty()) {
+        points.push_back({x(rng), y(rng)});
+      } else {
+        const fw::Vec2 c = corners[rng() % corners.size()];
+        const double a = turn(rng), r = off(rng);
+        points.push_back({c.x + r * std::cos(a), c.y + r * std::sin(a)});
+      }
+    }
+    const double margin = options_of(s).margin;
+    const fw::Vec2 goal = s.goal.position();
+    const std::vector<double> near = fp::rotation_bound_to_goal(s, margin, goal, points, false, true);
+    const std::vector<double> own = fp::rotation_bound_to_goal(s, margin, goal, points, false);
+    ASSERT_EQ(near.size(), own.size()) << s.name;
+    for (std::size_t k = 0; k < near.size(); ++k) {
+      if (!std::isfinite(own[k])) {
+        EXPECT_EQ(near[k], own[k]) << s.name << " point " << k;  // separated from the goal
+        continue;
+      }
+      EXPECT_LE(near[k], own[k] * (1 + 1e-12) + 1e-12) << s.name << " point " << k;
+      below += near[k] < own[k] * (1 - 1e-9);
+      close += near[k] >= own[k] - 1.0;
+      ++compared;
+    }
+  }
+  EXPECT_GT(compared, 1000u);
+  EXPECT_GT(below, 100u);               // looser where it comes from the nodes
+  EXPECT_GT(close * 10, compared * 9);  // but within a metre at nine points in ten
+}
+
+TEST(Se2Window, NodeBoundGivesThePlansOfTheOwnSweepsBound) {
+  // Plans with the slices' nodes bounded from the lower-bound roadmap's nodes against
+  // each node bounded by a sweep of its own: the same plans on every bundled scenario,
+  // the piano mover at every K, generated worlds to random goal orientations and the map
+  // cases (no turn, a quarter turn, the 4 m bar).
+  auto both = [&](const fw::Scenario& s, const fp::Se2Options& o, const std::string& what) {
+    const fw::Plan now = fp::plan_se2(s, o), before = fp::plan_se2_own_node_bounds(s, o);
+    expect_same(now, before, what);
+    return now.found();
+  };
+  for (const std::string& file : bundled_files()) {
+    const fw::Scenario s = fw::without_moving_obstacles(fw::scenarios::load_scenario(file));
+    fp::Se2Options o = options_of(s);
+    o.alternatives = 2;
+    both(s, o, file);
+  }
+  const fw::Scenario piano = fw::scenarios::load_scenario(std::string(FREEWAY_SCENARIO_DIR) + "/piano-mover.json");
+  for (std::size_t K : {4, 8, 16, 32, 64}) {
+    fp::Se2Options o = options_of(piano);
+    o.theta_slices = K;
+    EXPECT_TRUE(both(piano, o, "piano-mover K = " + std::to_string(K))) << K;
+  }
+  std::mt19937 rng(31);
+  int found = 0;
+  for (int trial = 0; trial < 10; ++trial) {
+    fp::Se2Options o;
+    const fw::Scenario s = generated_world(trial, rng, o);
+    found += both(s, o, s.name + " trial " + std::to_string(trial));
+  }
+  EXPECT_GE(found, 6);
+  ASSERT_TRUE(std::filesystem::exists(movingai_dir() / "AR0011SR.map"))
+      << "MovingAI data not found in " << movingai_dir() << " (set FREEWAY_MOVINGAI_DIR to ../shared/data/movingai)";
+  fw::Scenario bar = ar0011sr(101, M_PI / 2);
+  bar.robot.polygon = fw::Polygon{{{-2, -0.1}, {2, -0.1}, {2, 0.1}, {-2, 0.1}}};
+  for (const fw::Scenario& s : {ar0011sr(101), ar0011sr(101, M_PI / 2), bar}) {
+    EXPECT_TRUE(both(s, options_of(s), s.name + " to " + std::to_string(s.goal.theta))) << s.goal.theta;
+  }
 }
 
 TEST(Se2Window, PlansAndCountsDoNotDependOnWhatEarlierPlansBuilt) {

@@ -165,16 +165,35 @@ std::shared_ptr<const VisibilityRoadmap> lower_bound_roadmap(const Scenario& s, 
 }
 
 /// Shortest distances to the goal on a lower-bound roadmap, and the bound at any point.
+///
+/// Two bounds: operator() (the way round, from the point's own sweep) and near_node(),
+/// a cheaper and looser one for the slices' roadmap nodes. A slice's node sits at a
+/// corner of its C-obstacles, which contain the lower-bound roadmap's grown obstacles,
+/// so the bound's own nodes at the same corner lie a few centimetres away. When the
+/// segment from p to such a node q is free, the way from q runs through p at worst:
+/// bound(q) <= |q p| + bound(p), so bound(q) - |p q| bounds p's way from below. bound(q)
+/// is q's own operator() (not the roadmap distance d(q), which is that of paths
+/// reaching q tangent to its corner, and may be longer from q itself), made once per
+/// node of the lower-bound roadmap and kept, where the slices' nodes at that corner,
+/// one per slice, each needed a sweep of their own. The bound is admissible, not
+/// consistent (the nodes it uses change from point to point); the search reopens a
+/// node reached again more cheaply, so plans stay shortest.
 class GoalDistance {
  public:
+  /// The lower-bound nodes near_node() tries: the nearest, each by a segment test. 1, 2
+  /// and 8 gave the same times within 3 % on the 16room_000 route of docs/performance.md.
+  static constexpr std::size_t kNearNodes = 4;
+
   /// The bounds of operator()'s sweeps before the unbounded one, times the straight-line
   /// distance. On the 4 m bar's map case of bench_se2_scale, 89 % of the points need only
   /// the first; 1.1 took 40 % longer, 1.5 alone or 2 alone 5-15 % longer.
   static constexpr double kFirstBound = 1.25, kSecondBound = 1.6;
 
   /// every_connection: one unbounded sweep per point (the baseline of the bounded ones).
-  GoalDistance(std::shared_ptr<const VisibilityRoadmap> roadmap, Vec2 goal, bool every_connection = false)
-      : roadmap_(std::move(roadmap)), goal_(goal), every_connection_(every_connection) {
+  /// near_nodes: at_node() is near_node(), else operator() (its baseline).
+  GoalDistance(std::shared_ptr<const VisibilityRoadmap> roadmap, Vec2 goal, bool every_connection = false,
+               bool near_nodes = true)
+      : roadmap_(std::move(roadmap)), goal_(goal), every_connection_(every_connection), near_nodes_(near_nodes) {
     if (!roadmap_ || !roadmap_->region().is_free(goal)) {
       roadmap_ = nullptr;
       return;
@@ -203,6 +222,10 @@ class GoalDistance {
         }
       });
     }
+    node_pos_.reserve(g.node_count());
+    for (std::size_t u = 0; u < g.node_count(); ++u) node_pos_.push_back(g.position(u));
+    near_ = std::make_unique<NearestGrid>(node_pos_);
+    node_bound_.assign(g.node_count(), std::numeric_limits<double>::quiet_NaN());
   }
 
   /// A lower bound of the length of any free path from p to the goal: the straight line,
@@ -219,6 +242,37 @@ class GoalDistance {
   double operator()(Vec2 p) const {
     const double straight = distance(p, goal_);
     if (!roadmap_ || !roadmap_->is_free(p)) return straight;
+    return way_round(p, straight);
+  }
+
+  /// A lower bound of the same, no more than operator(): the largest bound(q) - |p q|
+  /// over the kNearNodes lower-bound nodes q nearest to p that p sees and that are not
+  /// separated from the goal (see the class), and at least the straight line;
+  /// operator() when there is no such node.
+  double near_node(Vec2 p) const {
+    const double straight = distance(p, goal_);
+    if (!roadmap_ || !roadmap_->is_free(p)) return straight;
+    if (roadmap_->segment_free(p, goal_)) return straight;
+    near_->nearest(p, kNearNodes, static_cast<std::size_t>(-1), found_);
+    double best = -kInf;
+    for (const std::size_t q : found_) {
+      const Vec2 at = node_pos_[q];
+      double& bound_q = node_bound_[q];
+      if (std::isnan(bound_q)) bound_q = way_round(at, distance(at, goal_));
+      // A node separated from the goal is left out: operator() does not call every
+      // point it sees separated (one with no connection gets the straight line).
+      const double value = bound_q - distance(p, at);
+      if (value > best && value < kInf && roadmap_->segment_free(p, at)) best = value;
+    }
+    return best > -kInf ? std::max(best, straight) : way_round(p, straight);
+  }
+
+  /// The bound at a slice's roadmap node.
+  double at_node(Vec2 p) const { return near_nodes_ ? near_node(p) : (*this)(p); }
+
+ private:
+  /// operator() at the free point p, `straight` from the goal.
+  double way_round(Vec2 p, double straight) const {
     if (roadmap_->segment_free(p, goal_)) return straight;
     if (every_connection_) {
       const auto links = roadmap_->connections(p);
@@ -235,11 +289,14 @@ class GoalDistance {
     return straight;  // not reached
   }
 
- private:
   std::shared_ptr<const VisibilityRoadmap> roadmap_;
   Vec2 goal_;
-  bool every_connection_;
+  bool every_connection_, near_nodes_;
   std::vector<double> dist_;
+  std::vector<Vec2> node_pos_;
+  std::unique_ptr<NearestGrid> near_;       ///< over node_pos_
+  mutable std::vector<double> node_bound_;  ///< operator() at each node, NaN until made
+  mutable std::vector<std::size_t> found_;
 };
 
 // ---------------------------------------------------------------------------------------
@@ -352,10 +409,18 @@ class Se2Graph {
     return to_go(u) + w_ * std::abs(wrap_angle(theta_of(u) - goal_theta_));
   }
   /// Lower bound of the translation from node u to the goal (GoalDistance), cached per
-  /// rotation point (the same in every slice) and per roadmap node.
+  /// rotation point (the same in every slice, from its own sweep) and per roadmap node
+  /// (GoalDistance::at_node). The rotation points keep the tighter bound: the search
+  /// reaches another slice through them, and on AR0011SR's map case the looser one there
+  /// had it reach twice as many slices' nodes (51.7 k against 110.6 k) in twice the time.
   double to_go(std::size_t u) const {
-    double& h = u >= cbase_ ? point_h_[point_of(u)] : node_h_[u];
-    if (std::isnan(h)) h = to_go_(position(u));
+    if (u >= cbase_) {
+      double& h = point_h_[point_of(u)];
+      if (std::isnan(h)) h = to_go_(position(u));
+      return h;
+    }
+    double& h = node_h_[u];
+    if (std::isnan(h)) h = to_go_.at_node(position(u));
     return h;
   }
 

@@ -199,18 +199,23 @@ SpaceCache<GuideKey, const LazyVisibilityRoadmap> guide_roadmaps;
 }  // namespace
 
 std::vector<double> rotation_bound_to_goal(const Scenario& s, double margin, Vec2 goal, const std::vector<Vec2>& points,
-                                           bool every_connection) {
+                                           bool every_connection, bool near_node) {
   const auto bound = lower_bound_roadmap(s, margin);
   if (!bound) return {};
   const GoalDistance to_go(bound, goal, every_connection);
   std::vector<double> out;
   out.reserve(points.size());
-  for (const Vec2 p : points) out.push_back(to_go(p));
+  for (const Vec2 p : points) out.push_back(near_node ? to_go.near_node(p) : to_go(p));
   return out;
 }
 
-Plan plan_se2(const Scenario& s, const Se2Options& o) {
-  if (!o.window || s.robot.is_point() || o.theta_slices < 1) return plan_se2(s, o, Se2ExtraPoints{});
+namespace {
+
+/// plan_se2(s, o), with Se2ExtraPoints::exact_node_bound as `own_node_bound`.
+Plan plan_in_window(const Scenario& s, const Se2Options& o, bool own_node_bound) {
+  Se2ExtraPoints whole_x;
+  whole_x.exact_node_bound = own_node_bound;
+  if (!o.window || s.robot.is_point() || o.theta_slices < 1) return plan_se2(s, o, whole_x);
   const auto t0 = Clock::now();
   double guide_ms = 0;
   auto timed = [&](auto make) {
@@ -220,7 +225,7 @@ Plan plan_se2(const Scenario& s, const Se2Options& o) {
     return made;
   };
   auto whole = [&] {
-    Plan p = plan_se2(s, o, Se2ExtraPoints{});
+    Plan p = plan_se2(s, o, whole_x);
     p.stats.preprocess_ms += guide_ms;
     p.stats.query_ms = std::max(0.0, ms_since(t0) - p.stats.preprocess_ms);
     return p;
@@ -274,7 +279,10 @@ Plan plan_se2(const Scenario& s, const Se2Options& o) {
     wo.alternatives = 0;
     wo.geometry = false;
     wo.cspace_gvd = false;
-    Plan p = plan_se2(win.world, wo, Se2ExtraPoints{{}, true});
+    Se2ExtraPoints wx;
+    wx.workspace_gvd = true;
+    wx.exact_node_bound = own_node_bound;
+    Plan p = plan_se2(win.world, wo, wx);
     if (p.status != PlanStatus::found) continue;  // a wider window, then the whole world
     p.min_clearance = motion_clearance(s, p.waypoints, p.motions);
     const bool turns = std::find(p.motions.begin(), p.motions.end(), Motion::rotate) != p.motions.end();
@@ -293,6 +301,16 @@ Plan plan_se2(const Scenario& s, const Se2Options& o) {
     return p;
   }
   return whole();
+}
+
+}  // namespace
+
+Plan plan_se2(const Scenario& s, const Se2Options& o) {
+  return plan_in_window(s, o, false);
+}
+
+Plan plan_se2_own_node_bounds(const Scenario& s, const Se2Options& o) {
+  return plan_in_window(s, o, true);
 }
 
 Plan plan_se2(const Scenario& s, const Se2Options& o, const Se2ExtraPoints& x) {
@@ -417,7 +435,7 @@ Plan plan_se2(const Scenario& s, const Se2Options& o, const Se2ExtraPoints& x) {
       return made;
     });
   }
-  const GoalDistance to_go(bound, s.goal.position());
+  const GoalDistance to_go(bound, s.goal.position(), false, !x.exact_node_bound);
   const Se2Graph graph(sweeper, circle, slices, points, goal_point, need, w, o.neighbours, o.node_neighbours, to_go,
                        !x.eager_graph, [&](std::size_t k) {
                          check_budget();
