@@ -129,6 +129,54 @@ class NearestGrid {
   mutable std::vector<std::pair<double, std::size_t>> found_;
 };
 
+/// Points of a fixed set in square cells of a given side (at most 2048 a side): the
+/// points of the cell of p and of the eight round it, so every point within `side` of p
+/// and possibly others.
+class NearCells {
+ public:
+  NearCells(const std::vector<Vec2>& pts, double side) {
+    if (pts.empty()) return;
+    box_ = {pts[0], pts[0]};
+    for (const Vec2& p : pts) {
+      box_.min = {std::min(box_.min.x, p.x), std::min(box_.min.y, p.y)};
+      box_.max = {std::max(box_.max.x, p.x), std::max(box_.max.y, p.y)};
+    }
+    side_ = std::max({side, box_.width() / 2048.0, box_.height() / 2048.0, 1e-9});
+    nx_ = static_cast<long>(box_.width() / side_) + 1;
+    ny_ = static_cast<long>(box_.height() / side_) + 1;
+    begin_.assign(static_cast<std::size_t>(nx_ * ny_) + 1, 0);
+    for (const Vec2& p : pts) ++begin_[cell(p) + 1];
+    for (std::size_t k = 1; k < begin_.size(); ++k) begin_[k] += begin_[k - 1];
+    points_.resize(pts.size());
+    std::vector<std::uint32_t> next(begin_.begin(), begin_.end() - 1);
+    for (std::size_t i = 0; i < pts.size(); ++i) points_[next[cell(pts[i])]++] = static_cast<std::uint32_t>(i);
+  }
+
+  /// Calls f(i) for the points of the 3 x 3 cells round p's, by cell and index.
+  template <class F>
+  void around(Vec2 p, F&& f) const {
+    if (points_.empty()) return;
+    const long cx = coord(p.x - box_.min.x, nx_), cy = coord(p.y - box_.min.y, ny_);
+    for (long y = std::max(cy - 1, 0L); y <= std::min(cy + 1, ny_ - 1); ++y) {
+      for (long x = std::max(cx - 1, 0L); x <= std::min(cx + 1, nx_ - 1); ++x) {
+        const std::size_t c = static_cast<std::size_t>(y * nx_ + x);
+        for (std::uint32_t k = begin_[c]; k < begin_[c + 1]; ++k) f(points_[k]);
+      }
+    }
+  }
+
+ private:
+  long coord(double v, long n) const { return std::clamp<long>(static_cast<long>(std::floor(v / side_)), 0, n - 1); }
+  std::size_t cell(Vec2 p) const {
+    return static_cast<std::size_t>(coord(p.y - box_.min.y, ny_) * nx_ + coord(p.x - box_.min.x, nx_));
+  }
+
+  Box box_;
+  double side_ = 1;
+  long nx_ = 0, ny_ = 0;
+  std::vector<std::uint32_t> begin_, points_;
+};
+
 // ---------------------------------------------------------------------------------------
 // An orientation-free lower bound of the translation still to go, for the A* heuristic.
 
@@ -180,8 +228,9 @@ std::shared_ptr<const VisibilityRoadmap> lower_bound_roadmap(const Scenario& s, 
 /// node reached again more cheaply, so plans stay shortest.
 class GoalDistance {
  public:
-  /// The lower-bound nodes near_node() tries: the nearest, each by a segment test. 1, 2
-  /// and 8 gave the same times within 3 % on the 16room_000 route of docs/performance.md.
+  /// The lower-bound nodes near_node() tries: the nearest within the cells round the
+  /// point (NearCells), each by a segment test. 1, 2 and 8 gave the same times within
+  /// 3 % on the 16room_000 route of docs/performance.md.
   static constexpr std::size_t kNearNodes = 4;
 
   /// The bounds of operator()'s sweeps before the unbounded one, times the straight-line
@@ -190,8 +239,10 @@ class GoalDistance {
   static constexpr double kFirstBound = 1.25, kSecondBound = 1.6;
 
   /// every_connection: one unbounded sweep per point (the baseline of the bounded ones).
-  /// near_nodes: at_node() is near_node(), else operator() (its baseline).
-  GoalDistance(std::shared_ptr<const VisibilityRoadmap> roadmap, Vec2 goal, bool every_connection = false,
+  /// near_nodes: at_node() is near_node(), else operator() (its baseline). reach: the
+  /// side of near_node()'s cells, about as far as the slices' nodes lie from the
+  /// lower-bound nodes at their corner (the robot's radius and the margin).
+  GoalDistance(std::shared_ptr<const VisibilityRoadmap> roadmap, Vec2 goal, double reach, bool every_connection = false,
                bool near_nodes = true)
       : roadmap_(std::move(roadmap)), goal_(goal), every_connection_(every_connection), near_nodes_(near_nodes) {
     if (!roadmap_ || !roadmap_->region().is_free(goal)) {
@@ -224,7 +275,7 @@ class GoalDistance {
     }
     node_pos_.reserve(g.node_count());
     for (std::size_t u = 0; u < g.node_count(); ++u) node_pos_.push_back(g.position(u));
-    near_ = std::make_unique<NearestGrid>(node_pos_);
+    near_ = std::make_unique<NearCells>(node_pos_, reach);
     node_bound_.assign(g.node_count(), std::numeric_limits<double>::quiet_NaN());
   }
 
@@ -253,7 +304,12 @@ class GoalDistance {
     const double straight = distance(p, goal_);
     if (!roadmap_ || !roadmap_->is_free(p)) return straight;
     if (roadmap_->segment_free(p, goal_)) return straight;
-    near_->nearest(p, kNearNodes, static_cast<std::size_t>(-1), found_);
+    nearest_.clear();
+    near_->around(p, [&](std::uint32_t q) { nearest_.emplace_back(norm2(node_pos_[q] - p), q); });
+    const std::size_t m = std::min(kNearNodes, nearest_.size());
+    std::partial_sort(nearest_.begin(), nearest_.begin() + static_cast<std::ptrdiff_t>(m), nearest_.end());
+    found_.clear();
+    for (std::size_t i = 0; i < m; ++i) found_.push_back(nearest_[i].second);
     double best = -kInf;
     for (const std::size_t q : found_) {
       const Vec2 at = node_pos_[q];
@@ -294,7 +350,8 @@ class GoalDistance {
   bool every_connection_, near_nodes_;
   std::vector<double> dist_;
   std::vector<Vec2> node_pos_;
-  std::unique_ptr<NearestGrid> near_;       ///< over node_pos_
+  std::unique_ptr<NearCells> near_;  ///< over node_pos_
+  mutable std::vector<std::pair<double, std::uint32_t>> nearest_;
   mutable std::vector<double> node_bound_;  ///< operator() at each node, NaN until made
   mutable std::vector<std::size_t> found_;
 };

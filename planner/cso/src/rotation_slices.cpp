@@ -202,7 +202,7 @@ std::vector<double> rotation_bound_to_goal(const Scenario& s, double margin, Vec
                                            bool every_connection, bool near_node) {
   const auto bound = lower_bound_roadmap(s, margin);
   if (!bound) return {};
-  const GoalDistance to_go(bound, goal, every_connection);
+  const GoalDistance to_go(bound, goal, s.robot.radius() + margin, every_connection);
   std::vector<double> out;
   out.reserve(points.size());
   for (const Vec2 p : points) out.push_back(near_node ? to_go.near_node(p) : to_go(p));
@@ -435,7 +435,7 @@ Plan plan_se2(const Scenario& s, const Se2Options& o, const Se2ExtraPoints& x) {
       return made;
     });
   }
-  const GoalDistance to_go(bound, s.goal.position(), false, !x.exact_node_bound);
+  const GoalDistance to_go(bound, s.goal.position(), s.robot.radius() + o.margin, false, !x.exact_node_bound);
   const Se2Graph graph(sweeper, circle, slices, points, goal_point, need, w, o.neighbours, o.node_neighbours, to_go,
                        !x.eager_graph, [&](std::size_t k) {
                          check_budget();
