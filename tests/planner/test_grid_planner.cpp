@@ -308,3 +308,74 @@ TEST(GridPlanner, BundledScenarios) {
   }
   EXPECT_GE(run, 5);
 }
+
+namespace {
+
+/// The grids' sizes, resolution and blocked cells are equal.
+bool same_grid(const OccupancyGrid& a, const OccupancyGrid& b) {
+  if (a.width() != b.width() || a.height() != b.height() || a.cell() != b.cell()) return false;
+  for (int y = 0; y < a.height(); ++y)
+    for (int x = 0; x < a.width(); ++x)
+      if (a.blocked(x, y) != b.blocked(x, y)) return false;
+  return true;
+}
+
+}  // namespace
+
+TEST(GridPlanner, PreparedGridIsKeptOnlyForTheSameWorld) {
+  // The pieces, grid and graph of a world are kept for the next run on it (a sweep's
+  // queries of one map). A run on a world that differs in anything the grid depends on
+  // (an obstacle, the robot, the start heading, the margin, the resolution) gets its own:
+  // the same grid and plan as when another world came before it.
+  const Polygon robot = rectangle(-0.3, -0.2, 0.6, 0.4);
+  const Scenario base = make_scenario({{0, 0}, {10, 10}}, {1, 1, 0}, {9, 9, 0},
+                                      {rectangle(4, 0, 1, 4.5), rectangle(4, 5.5, 1, 4.5)}, robot);
+  const Scenario other = make_scenario({{0, 0}, {20, 5}}, {1, 1, 0}, {19, 4, 0}, {rectangle(9, 0, 1, 3)}, robot);
+  GridPlanOptions o;
+  o.margin = 0.05;
+  struct Variant {
+    const char* what;
+    Scenario s;
+    GridPlanOptions o;
+  };
+  std::vector<Variant> variants;
+  variants.push_back({"the same world", base, o});
+  {
+    Scenario s = base;
+    s.obstacles[1].polygon = rectangle(4, 6.0, 1, 4.0);
+    finalize(s);
+    variants.push_back({"an obstacle moved", s, o});
+  }
+  {
+    Scenario s = base;
+    s.robot.polygon = rectangle(-0.4, -0.2, 0.8, 0.4);
+    finalize(s);
+    variants.push_back({"another robot", s, o});
+  }
+  {
+    Scenario s = base;
+    s.start.theta = M_PI / 2;
+    variants.push_back({"another start heading", s, o});
+  }
+  GridPlanOptions wider = o;
+  wider.margin = 0.2;
+  variants.push_back({"another margin", base, wider});
+  GridPlanOptions finer = o;
+  finer.resolution = 0.04;  // the default here is 10 m / 200
+  variants.push_back({"another resolution", base, finer});
+
+  const GridPlanResult first = plan_grid(base, o);
+  ASSERT_TRUE(first.plan.found()) << first.plan.message;
+  for (const Variant& v : variants) {
+    (void)plan_grid(base, o);
+    const GridPlanResult after_base = plan_grid(v.s, v.o);
+    (void)plan_grid(other, o);
+    const GridPlanResult after_other = plan_grid(v.s, v.o);
+    EXPECT_TRUE(same_grid(after_base.grid, after_other.grid)) << v.what;
+    EXPECT_EQ(after_base.plan.status, after_other.plan.status) << v.what;
+    EXPECT_EQ(after_base.plan.waypoints, after_other.plan.waypoints) << v.what;
+    EXPECT_EQ(after_base.path.chain_code, after_other.path.chain_code) << v.what;
+    // Each variant but the first changes the grid: the test would see a stale one.
+    EXPECT_EQ(same_grid(after_base.grid, first.grid), std::string(v.what) == "the same world") << v.what;
+  }
+}

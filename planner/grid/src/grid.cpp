@@ -13,6 +13,7 @@
 #include "freeway/core/predicates.hpp"
 #include "freeway/planner/budget.hpp"
 #include "freeway/planner/cspace/cspace.hpp"
+#include "freeway/planner/cspace/space_cache.hpp"
 #include "freeway/planner/timing/timing.hpp"
 
 namespace freeway::planner {
@@ -489,6 +490,60 @@ PlanGeometry geometry_of(std::vector<Polygon> pieces) {
   return g;
 }
 
+/// Everything a prepared grid depends on, compared exactly.
+struct GridKey {
+  Box bounds;
+  std::vector<Polygon> obstacles;
+  Polygon robot;
+  double theta = 0, margin = 0, resolution = 0, map_cell = 0;
+  bool operator==(const GridKey&) const = default;
+};
+
+/// The C-obstacle pieces at the start heading, the grid rasterised from them and its
+/// graph: all of a run before the search, the same for every query of a world.
+struct PreparedGrid {
+  std::vector<Polygon> pieces;
+  double h = 0;
+  OccupancyGrid grid;
+  GridGraph graph;
+};
+
+/// The last grid prepared (process-wide): a sweep's runs on one world share it.
+SpaceCache<GridKey, const PreparedGrid> grid_cache;
+
+std::shared_ptr<const PreparedGrid> prepare_grid(const Scenario& scenario, const GridPlanOptions& options) {
+  GridKey key{scenario.bounds,
+              {},
+              scenario.robot.polygon,
+              scenario.start.theta,
+              options.margin,
+              options.resolution,
+              scenario.map ? scenario.map->cell : 0.0};
+  for (const Obstacle& o : scenario.obstacles) key.obstacles.push_back(o.polygon);
+  return grid_cache.get(key, [&] {
+    const Box& b = scenario.bounds;
+    std::vector<Polygon> pieces = c_obstacle_pieces(scenario, scenario.start.theta, options.margin);
+    const double h = options.resolution > 0.0 ? options.resolution : default_resolution(scenario, pieces);
+    if (!(h > 0.0) || !std::isfinite(h) || !(b.width() > 0.0) || !(b.height() > 0.0))
+      throw std::invalid_argument("resolution: cannot build a grid over these bounds");
+    // A column whose square would end within a rounding error of the bound is not added.
+    const double wx = std::ceil(b.width() / h - 1e-9), wy = std::ceil(b.height() / h - 1e-9);
+    if (wx * wy > static_cast<double>(kMaxCells))
+      throw std::invalid_argument("resolution: " + std::to_string(h) + " m gives " +
+                                  std::to_string(static_cast<long long>(wx)) + " x " +
+                                  std::to_string(static_cast<long long>(wy)) + " cells (limit " +
+                                  std::to_string(kMaxCells) + "); use a larger cell size");
+    OccupancyGrid grid(std::max(1, static_cast<int>(wx)), std::max(1, static_cast<int>(wy)), h, b.min);
+    for (const Polygon& piece : pieces) rasterize_convex(grid, piece);
+    // Cells reaching past the bounds are blocked whatever the walls look like.
+    for (int y = 0; y < grid.height(); ++y)
+      for (int x = 0; x < grid.width(); ++x)
+        if (grid.line_x(x + 1) > b.max.x || grid.line_y(y + 1) > b.max.y) grid.set_blocked(x, y);
+    GridGraph graph(grid);
+    return std::make_shared<const PreparedGrid>(PreparedGrid{std::move(pieces), h, std::move(grid), std::move(graph)});
+  });
+}
+
 }  // namespace
 
 GridPlanResult plan_grid(const Scenario& scenario, const GridPlanOptions& options) {
@@ -500,26 +555,10 @@ GridPlanResult plan_grid(const Scenario& scenario, const GridPlanOptions& option
   plan.margin = options.margin;
 
   const auto t0 = std::chrono::steady_clock::now();
-  const Box& b = scenario.bounds;
-  std::vector<Polygon> pieces = c_obstacle_pieces(scenario, scenario.start.theta, options.margin);
-  const double h = options.resolution > 0.0 ? options.resolution : default_resolution(scenario, pieces);
-  if (!(h > 0.0) || !std::isfinite(h) || !(b.width() > 0.0) || !(b.height() > 0.0))
-    throw std::invalid_argument("resolution: cannot build a grid over these bounds");
-  // A column whose square would end within a rounding error of the bound is not added.
-  const double wx = std::ceil(b.width() / h - 1e-9), wy = std::ceil(b.height() / h - 1e-9);
-  if (wx * wy > static_cast<double>(kMaxCells))
-    throw std::invalid_argument("resolution: " + std::to_string(h) + " m gives " +
-                                std::to_string(static_cast<long long>(wx)) + " x " +
-                                std::to_string(static_cast<long long>(wy)) + " cells (limit " +
-                                std::to_string(kMaxCells) + "); use a larger cell size");
-  OccupancyGrid grid(std::max(1, static_cast<int>(wx)), std::max(1, static_cast<int>(wy)), h, b.min);
-
-  for (const Polygon& piece : pieces) rasterize_convex(grid, piece);
-  // Cells reaching past the bounds are blocked whatever the walls look like.
-  for (int y = 0; y < grid.height(); ++y)
-    for (int x = 0; x < grid.width(); ++x)
-      if (grid.line_x(x + 1) > b.max.x || grid.line_y(y + 1) > b.max.y) grid.set_blocked(x, y);
-  const GridGraph graph(grid);
+  const std::shared_ptr<const PreparedGrid> prepared = prepare_grid(scenario, options);
+  const OccupancyGrid& grid = prepared->grid;
+  const GridGraph& graph = prepared->graph;
+  const double h = prepared->h;
   plan.stats.preprocess_ms = elapsed_ms(t0);
   plan.stats.nodes = grid.cell_count() - grid.blocked_count();
   plan.stats.edges = graph.edge_count();
@@ -545,8 +584,8 @@ GridPlanResult plan_grid(const Scenario& scenario, const GridPlanOptions& option
   const auto goal_cell = check_end(scenario.goal, "goal", PlanStatus::invalid_goal);
   if (!start_cell || !goal_cell) {
     plan.stats.query_ms = elapsed_ms(t1);
-    if (options.geometry) plan.geometry = geometry_of(std::move(pieces));
-    result.grid = std::move(grid);
+    if (options.geometry) plan.geometry = geometry_of(prepared->pieces);
+    result.grid = grid;
     return result;
   }
 
@@ -575,9 +614,9 @@ GridPlanResult plan_grid(const Scenario& scenario, const GridPlanOptions& option
   }
   plan.stats.query_ms = elapsed_ms(t1);
   if (plan.found()) plan.min_clearance = path_clearance(scenario, plan.waypoints);
-  if (options.geometry) plan.geometry = geometry_of(std::move(pieces));
+  if (options.geometry) plan.geometry = geometry_of(prepared->pieces);
   result.path = std::move(path);
-  result.grid = std::move(grid);
+  result.grid = grid;
   return result;
 }
 
