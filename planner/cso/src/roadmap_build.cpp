@@ -165,7 +165,9 @@ inline void RoadmapIndex::build_nodes() {
     if (!convex) continue;
     node_vertex.push_back(v);
     node_ring.push_back(occs[occ_begin[v]].ring);
-    graph.add_node(verts[v]);
+    // A lazy index has no graph: its nodes' positions are their vertices', its edges the
+    // swept arcs (on a 668 m route of 16room_000, the 32 slices' graphs held 26 MB).
+    if (!lazy) graph.add_node(verts[v]);
   }
   const std::size_t cells = static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny);
   std::vector<std::uint32_t> count(cells + 1, 0);

@@ -117,7 +117,7 @@ class RoadmapIndex {
   };
   std::vector<EdgeEnds> edge_ends;  // per edge, for the sweeps and segment tests
   std::vector<std::uint32_t> node_vertex, node_ring;
-  AdjacencyGraph graph;
+  AdjacencyGraph graph;  ///< empty in a lazy index
   /// The graph's adjacency as one array (CSR), for the point-to-point search. `side`:
   /// the side (+1 left, -1 right) of the directed line from the arc's node to `to` on
   /// which every region corner at the node lies, 0 when they are not all on one side.
