@@ -225,7 +225,8 @@ std::shared_ptr<const VisibilityRoadmap> lower_bound_roadmap(const Scenario& s, 
 /// node of the lower-bound roadmap and kept, where the slices' nodes at that corner,
 /// one per slice, each needed a sweep of their own. The bound is admissible, not
 /// consistent (the nodes it uses change from point to point); the search reopens a
-/// node reached again more cheaply, so plans stay shortest.
+/// node reached again more cheaply, so plans stay shortest. One plan's, in one thread
+/// (near_node() keeps what it made).
 class GoalDistance {
  public:
   /// The lower-bound nodes near_node() tries: the nearest within the cells round the
@@ -308,10 +309,9 @@ class GoalDistance {
     near_->around(p, [&](std::uint32_t q) { nearest_.emplace_back(norm2(node_pos_[q] - p), q); });
     const std::size_t m = std::min(kNearNodes, nearest_.size());
     std::partial_sort(nearest_.begin(), nearest_.begin() + static_cast<std::ptrdiff_t>(m), nearest_.end());
-    found_.clear();
-    for (std::size_t i = 0; i < m; ++i) found_.push_back(nearest_[i].second);
     double best = -kInf;
-    for (const std::size_t q : found_) {
+    for (std::size_t i = 0; i < m; ++i) {
+      const std::uint32_t q = nearest_[i].second;
       const Vec2 at = node_pos_[q];
       double& bound_q = node_bound_[q];
       if (std::isnan(bound_q)) bound_q = way_round(at, distance(at, goal_));
@@ -353,7 +353,6 @@ class GoalDistance {
   std::unique_ptr<NearCells> near_;  ///< over node_pos_
   mutable std::vector<std::pair<double, std::uint32_t>> nearest_;
   mutable std::vector<double> node_bound_;  ///< operator() at each node, NaN until made
-  mutable std::vector<std::size_t> found_;
 };
 
 // ---------------------------------------------------------------------------------------
