@@ -1,19 +1,27 @@
 // EP planner benchmarks: the complete EP graph build (union, Voronoi, free-space
 // selection, pruning, clearances, arc samples) next to Boost.Polygon's raw Voronoi
-// construction on the same integer segments, for 1 000 and 10 000 obstacle segments.
+// construction on the same integer segments, for 1 000 and 10 000 obstacle segments; and
+// the Voronoi input of the MovingAI maps as loaded at 1 m a cell (BM_EpSitesMap), with the
+// rings' nesting from Clipper's PolyTree as the baseline (polytree:1).
 //   ./build/bench/bench_ep                                   all
 //   ./build/bench/bench_ep --benchmark_filter=/10000         the larger input
+//   ./build/bench/bench_ep --benchmark_filter=EpSitesMap     the maps
 #include <benchmark/benchmark.h>
 
 #include <boost/polygon/voronoi.hpp>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
 #include <numbers>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "freeway/core/polygon.hpp"
 #include "freeway/core/scenario.hpp"
 #include "freeway/planner/ep/ep.hpp"
+#include "freeway/scenarios/generators.hpp"
 
 namespace fw = freeway;
 namespace fp = freeway::planner;
@@ -85,6 +93,31 @@ void BM_EpSites(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(fp::detail::ep_sites(region).segments.size());
 }
 BENCHMARK(BM_EpSites)->Arg(1000)->Arg(10000)->Unit(benchmark::kMillisecond);
+
+/// ep_sites on a MovingAI map's obstacles (map 0 arena, 1 AR0011SR, 2 16room_000), with
+/// the rings ordered from Clipper's plain result (polytree 0) or from its PolyTree (1,
+/// the baseline: the same sites).
+void BM_EpSitesMap(benchmark::State& state) {
+  const char* const maps[] = {"arena", "AR0011SR", "16room_000"};
+  std::filesystem::path dir = FREEWAY_MOVINGAI_DIR;
+  if (const char* env = std::getenv("FREEWAY_MOVINGAI_DIR"); env != nullptr && *env != '\0') dir = env;
+  const std::filesystem::path path = dir / (std::string(maps[state.range(0)]) + ".map");
+  if (!std::filesystem::exists(path)) {
+    state.SkipWithError(("MovingAI data not found in " + dir.string() + " (set FREEWAY_MOVINGAI_DIR)").c_str());
+    return;
+  }
+  const fw::ParamMap params{
+      {"map", path.string()}, {"cell", 1.0}, {"robot", std::string("triangle")}, {"robot_size", 0.36}, {"query", 1.0}};
+  const fp::EpRegion region = region_of(freeway::scenarios::generate("movingai", params, 1).scenario);
+  std::size_t segments = 0;
+  for (auto _ : state) segments = fp::detail::ep_sites(region, state.range(1) != 0).segments.size();
+  state.counters["obstacles"] = double(region.obstacles.size());
+  state.counters["sites"] = double(segments);
+}
+BENCHMARK(BM_EpSitesMap)
+    ->ArgNames({"map", "polytree"})
+    ->ArgsProduct({{0, 1, 2}, {0, 1}})
+    ->Unit(benchmark::kMillisecond);
 
 /// The planner's preprocessing: the graph plus the query indexes (R-trees of obstacle
 /// edges, obstacles, graph edges and obstacle pieces).

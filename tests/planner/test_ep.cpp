@@ -5,6 +5,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
 #include <limits>
 #include <random>
 #include <string>
@@ -13,7 +15,11 @@
 #include "freeway/core/distance.hpp"
 #include "freeway/core/polygon.hpp"
 #include "freeway/core/scenario.hpp"
+#include "freeway/planner/cspace/cspace.hpp"
+#include "freeway/planner/cspace/voronoi.hpp"
 #include "freeway/planner/ep/ep.hpp"
+#include "freeway/scenarios/generators.hpp"
+#include "freeway/scenarios/load.hpp"
 
 using namespace freeway;
 using namespace freeway::planner;
@@ -302,4 +308,51 @@ TEST(EpGraph, RejectsBadInput) {
   // Everything blocked: an empty graph.
   r.obstacles = {rectangle(-1, -1, 12, 12)};
   EXPECT_TRUE(EpGraph(r, {}).edges().empty());
+}
+
+TEST(EpSites, RingsOrderedAsClippersPolyTreeGiveTheSameSites) {
+  // The Voronoi input from Clipper's plain result with the rings put in its PolyTree's
+  // order against the PolyTree itself: the same segments in the same order, so the same
+  // graph, for the obstacles themselves and the start heading's C-obstacles of every
+  // bundled scenario, generated worlds and the three MovingAI maps as loaded.
+  std::vector<Scenario> worlds;
+  for (const char* dir : {"", "/moving"}) {
+    for (const auto& e : std::filesystem::directory_iterator(std::string(FREEWAY_SCENARIO_DIR) + dir)) {
+      if (e.path().extension() != ".json" || e.path().filename().string().find("schema") != std::string::npos) continue;
+      worlds.push_back(scenarios::load_scenario(e.path().string()));
+    }
+  }
+  for (const char* g : {"field", "rooms", "maze", "corridor", "bugtrap"}) {
+    for (std::uint64_t seed : {1, 2}) worlds.push_back(scenarios::generate(g, {}, seed).scenario);
+  }
+  std::filesystem::path dir = FREEWAY_MOVINGAI_DIR;
+  if (const char* env = std::getenv("FREEWAY_MOVINGAI_DIR"); env != nullptr && *env != '\0') dir = env;
+  for (const char* map : {"arena", "AR0011SR", "16room_000"}) {
+    const std::filesystem::path path = dir / (std::string(map) + ".map");
+    ASSERT_TRUE(std::filesystem::exists(path))
+        << "MovingAI data not found in " << dir << " (set FREEWAY_MOVINGAI_DIR to ../shared/data/movingai)";
+    const ParamMap params{{"map", path.string()},
+                          {"cell", 1.0},
+                          {"robot", std::string("triangle")},
+                          {"robot_size", 0.36},
+                          {"query", 1.0}};
+    worlds.push_back(scenarios::generate("movingai", params, 1).scenario);
+  }
+  std::size_t compared = 0, segments = 0;
+  for (const Scenario& s : worlds) {
+    EpRegion own{s.bounds, {}};
+    for (const Obstacle& o : s.obstacles) own.obstacles.push_back(o.polygon);
+    const CObstacleRegion c = c_obstacle_region(s, s.start.theta, 0.05);
+    for (const EpRegion& r : {own, EpRegion{c.free_box, c.rings}}) {
+      if (!(r.box.width() > 0) || !(r.box.height() > 0)) continue;
+      const detail::EpSites now = detail::ep_sites(r), tree = detail::ep_sites(r, true);
+      EXPECT_EQ(now.unit, tree.unit) << s.name;
+      EXPECT_EQ(now.origin, tree.origin) << s.name;
+      EXPECT_EQ(now.segments, tree.segments) << s.name;
+      segments += now.segments.size();
+      ++compared;
+    }
+  }
+  EXPECT_GT(compared, 40u);
+  EXPECT_GT(segments, 20000u);
 }

@@ -208,9 +208,64 @@ std::vector<Vec2> clip_to_box(const std::vector<Vec2>& poly, const Box& b) {
   return cur;
 }
 
+/// The rings of a strictly simple Clipper result (Paths, in its output order) in the
+/// order of its PolyTree: depth first, each ring before the rings it holds, siblings in
+/// output order. A ring's parent is the smallest ring holding a vertex of it strictly
+/// inside (the rings do not cross, so containment nests). Clipper's own PolyTree builds
+/// the same nesting while it joins common edges, testing containment for every join: on
+/// a 512-cell map of touching cells that was most of the EP graph's build.
+std::vector<std::size_t> polytree_order(const ClipperLib::Paths& rings) {
+  const std::size_t n = rings.size();
+  struct Ring {
+    ClipperLib::cInt x0, y0, x1, y1;
+    double area;
+  };
+  std::vector<Ring> info(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    Ring& r = info[i];
+    r.x0 = r.y0 = std::numeric_limits<ClipperLib::cInt>::max();
+    r.x1 = r.y1 = std::numeric_limits<ClipperLib::cInt>::min();
+    for (const ClipperLib::IntPoint& p : rings[i]) {
+      r.x0 = std::min(r.x0, p.X), r.y0 = std::min(r.y0, p.Y), r.x1 = std::max(r.x1, p.X), r.y1 = std::max(r.y1, p.Y);
+    }
+    r.area = std::abs(ClipperLib::Area(rings[i]));
+  }
+  // Whether ring j holds ring i: a vertex of i strictly inside j (vertices on j's
+  // boundary, where the rings touch, decide nothing).
+  auto holds = [&](std::size_t j, std::size_t i) {
+    const Ring &a = info[j], &b = info[i];
+    if (!(a.area > b.area) || b.x0 < a.x0 || b.y0 < a.y0 || b.x1 > a.x1 || b.y1 > a.y1) return false;
+    for (const ClipperLib::IntPoint& p : rings[i]) {
+      const int where = ClipperLib::PointInPolygon(p, rings[j]);
+      if (where != -1) return where == 1;
+    }
+    return false;
+  };
+  constexpr std::size_t kRoot = static_cast<std::size_t>(-1);
+  std::vector<std::size_t> parent(n, kRoot);
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t j = 0; j < n; ++j) {
+      if (j == i || (parent[i] != kRoot && !(info[j].area < info[parent[i]].area))) continue;
+      if (holds(j, i)) parent[i] = j;
+    }
+  }
+  std::vector<std::vector<std::size_t>> children(n + 1);
+  for (std::size_t i = 0; i < n; ++i) children[parent[i] == kRoot ? n : parent[i]].push_back(i);
+  std::vector<std::size_t> order, stack;
+  order.reserve(n);
+  for (auto it = children[n].rbegin(); it != children[n].rend(); ++it) stack.push_back(*it);
+  while (!stack.empty()) {
+    const std::size_t i = stack.back();
+    stack.pop_back();
+    order.push_back(i);
+    for (auto it = children[i].rbegin(); it != children[i].rend(); ++it) stack.push_back(*it);
+  }
+  return order;
+}
+
 }  // namespace
 
-EpSites ep_sites(const EpRegion& region) {
+EpSites ep_sites(const EpRegion& region, bool via_polytree) {
   const Box& box = region.box;
   if (!(box.width() > 0) || !(box.height() > 0) || !std::isfinite(box.width()) || !std::isfinite(box.height()))
     throw std::invalid_argument("EP graph: the world bounds are empty");
@@ -269,10 +324,18 @@ EpSites ep_sites(const EpRegion& region) {
     c.StrictlySimple(true);
     c.AddPath(frame, ClipperLib::ptSubject, true);
     c.AddPaths(clip, ClipperLib::ptClip, true);
-    ClipperLib::PolyTree tree;
-    c.Execute(ClipperLib::ctDifference, tree, ClipperLib::pftNonZero, ClipperLib::pftNonZero);
-    for (ClipperLib::PolyNode* node = tree.GetFirst(); node; node = node->GetNext())
-      add_ring(node->Contour, node->IsHole());
+    if (via_polytree) {
+      ClipperLib::PolyTree tree;
+      c.Execute(ClipperLib::ctDifference, tree, ClipperLib::pftNonZero, ClipperLib::pftNonZero);
+      for (ClipperLib::PolyNode* node = tree.GetFirst(); node; node = node->GetNext())
+        add_ring(node->Contour, node->IsHole());
+    } else {
+      // Outer rings counter-clockwise, holes clockwise (Clipper's orientation of a
+      // result), in the PolyTree's order: the Voronoi input, and so the graph, is the same.
+      ClipperLib::Paths rings;
+      c.Execute(ClipperLib::ctDifference, rings, ClipperLib::pftNonZero, ClipperLib::pftNonZero);
+      for (const std::size_t i : polytree_order(rings)) add_ring(rings[i], !ClipperLib::Orientation(rings[i]));
+    }
   }
   node_segments(segs);
   out.segments.reserve(segs.size());

@@ -144,7 +144,9 @@ struct EpSites {
   Vec2 origin;                                        ///< m
   std::vector<std::array<std::int32_t, 4>> segments;  ///< x0, y0, x1, y1
 };
-EpSites ep_sites(const EpRegion& region);
+/// via_polytree: the rings' nesting from Clipper's PolyTree (the same sites; its
+/// containment tests at every join made it quadratic in the rings), the baseline.
+EpSites ep_sites(const EpRegion& region, bool via_polytree = false);
 
 }  // namespace detail
 
