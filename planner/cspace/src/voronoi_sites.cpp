@@ -213,7 +213,9 @@ std::vector<Vec2> clip_to_box(const std::vector<Vec2>& poly, const Box& b) {
 /// output order. A ring's parent is the smallest ring holding a vertex of it strictly
 /// inside (the rings do not cross, so containment nests). Clipper's own PolyTree builds
 /// the same nesting while it joins common edges, testing containment for every join: on
-/// a 512-cell map of touching cells that was most of the EP graph's build.
+/// a 512-cell map of touching cells that was most of the EP graph's build. Here every
+/// pair of rings costs a bounding-box test at most (633 rings on 16room_000: under a
+/// millisecond), and only rings in a larger one's box a point location.
 std::vector<std::size_t> polytree_order(const ClipperLib::Paths& rings) {
   const std::size_t n = rings.size();
   struct Ring {
