@@ -10,14 +10,13 @@
 
 #include <boost/polygon/voronoi.hpp>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <numbers>
 #include <random>
 #include <string>
 #include <vector>
 
+#include "bench_support.hpp"
 #include "freeway/core/polygon.hpp"
 #include "freeway/core/scenario.hpp"
 #include "freeway/planner/ep/ep.hpp"
@@ -99,8 +98,7 @@ BENCHMARK(BM_EpSites)->Arg(1000)->Arg(10000)->Unit(benchmark::kMillisecond);
 /// the baseline: the same sites).
 void BM_EpSitesMap(benchmark::State& state) {
   const char* const maps[] = {"arena", "AR0011SR", "16room_000"};
-  std::filesystem::path dir = FREEWAY_MOVINGAI_DIR;
-  if (const char* env = std::getenv("FREEWAY_MOVINGAI_DIR"); env != nullptr && *env != '\0') dir = env;
+  const std::filesystem::path dir = freeway::bench::movingai_dir();
   const std::filesystem::path path = dir / (std::string(maps[state.range(0)]) + ".map");
   if (!std::filesystem::exists(path)) {
     state.SkipWithError(("MovingAI data not found in " + dir.string() + " (set FREEWAY_MOVINGAI_DIR)").c_str());

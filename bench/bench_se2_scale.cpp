@@ -27,6 +27,7 @@
 #include <string>
 #include <variant>
 
+#include "bench_support.hpp"
 #include "freeway/core/plan.hpp"
 #include "freeway/core/scenario.hpp"
 #include "freeway/planner/cso/rotation_slices.hpp"
@@ -41,10 +42,7 @@ namespace fp = freeway::planner;
 
 namespace {
 
-std::filesystem::path movingai_dir() {
-  if (const char* env = std::getenv("FREEWAY_MOVINGAI_DIR"); env != nullptr && *env != '\0') return env;
-  return FREEWAY_MOVINGAI_DIR;
-}
+using freeway::bench::movingai_dir;
 
 struct Case {
   const char* name;

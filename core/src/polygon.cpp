@@ -193,6 +193,56 @@ std::vector<Vec2> convex_hull_points(std::vector<Vec2> pts) {
   return h;
 }
 
+std::vector<Vec2> clip_to_box(const std::vector<Vec2>& poly, const Box& b) {
+  std::vector<Vec2> cur = poly;
+  for (int side = 0; side < 4 && !cur.empty(); ++side) {
+    auto inside = [&](Vec2 p) {
+      switch (side) {
+        case 0:
+          return p.x >= b.min.x;
+        case 1:
+          return p.x <= b.max.x;
+        case 2:
+          return p.y >= b.min.y;
+        default:
+          return p.y <= b.max.y;
+      }
+    };
+    auto cut = [&](Vec2 p, Vec2 q) {
+      double t = 0;
+      switch (side) {
+        case 0:
+          t = (b.min.x - p.x) / (q.x - p.x);
+          break;
+        case 1:
+          t = (b.max.x - p.x) / (q.x - p.x);
+          break;
+        case 2:
+          t = (b.min.y - p.y) / (q.y - p.y);
+          break;
+        default:
+          t = (b.max.y - p.y) / (q.y - p.y);
+          break;
+      }
+      Vec2 r = p + (q - p) * t;
+      if (side < 2)
+        r.x = side == 0 ? b.min.x : b.max.x;
+      else
+        r.y = side == 2 ? b.min.y : b.max.y;
+      return r;
+    };
+    std::vector<Vec2> out;
+    for (std::size_t i = 0; i < cur.size(); ++i) {
+      const Vec2 p = cur[i], q = cur[(i + 1) % cur.size()];
+      const bool ip = inside(p), iq = inside(q);
+      if (ip) out.push_back(p);
+      if (ip != iq) out.push_back(cut(p, q));
+    }
+    cur = std::move(out);
+  }
+  return cur;
+}
+
 std::vector<Vec2> clean_ring(const std::vector<Vec2>& ring) {
   // Single pass with a stack: a vertex equal to the top is skipped; while the top two
   // and the new vertex are collinear (straight continuation or a spike doubling back)

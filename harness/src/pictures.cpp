@@ -37,14 +37,9 @@ std::optional<std::pair<Vec2, Vec2>> witness_at(const Scenario& s, const Pose& p
   // farther than the best distance so far (with room for rounding) cannot give a smaller
   // one, so the witness is the same as from trying every piece (maps have hundreds).
   const Box reach = bounding_box(robot);
-  auto box_gap = [&reach](const Box& b) {
-    const double dx = std::max({0.0, b.min.x - reach.max.x, reach.min.x - b.max.x});
-    const double dy = std::max({0.0, b.min.y - reach.max.y, reach.min.y - b.max.y});
-    return std::hypot(dx, dy);
-  };
   for (const Obstacle& o : s.obstacles) {
     for (const Polygon& piece : o.moves() ? o.pieces_at(t) : o.pieces) {
-      if (box_gap(bounding_box(piece)) > best + 1e-9) continue;
+      if (box_gap(bounding_box(piece), reach) > best + 1e-9) continue;
       for (const Polygon& r : robot) {
         DistanceResult d = convex_distance(r, piece);
         if (d.distance < best) {

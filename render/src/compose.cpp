@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <string>
 
+#include "freeway/core/polygon.hpp"
+
 namespace freeway::render::detail {
 namespace {
 
@@ -93,33 +95,6 @@ struct Ctx {
     }
   }
 };
-
-/// The ring clipped to `box` (Sutherland–Hodgman, one side at a time). Within the box its
-/// even-odd region is the ring's; the edges clipping adds run along the box's sides, so a
-/// box a little larger than the image leaves every pixel as it was, while the stencil
-/// fill no longer sweeps over edges far outside the image.
-std::vector<Vec2> clip_ring(const std::vector<Vec2>& ring, const Box& box) {
-  std::vector<Vec2> cur = ring, next;
-  // side k: x >= min.x, x <= max.x, y >= min.y, y <= max.y
-  for (int k = 0; k < 4 && !cur.empty(); ++k) {
-    const bool is_x = k < 2;
-    const double bound = k == 0 ? box.min.x : k == 1 ? box.max.x : k == 2 ? box.min.y : box.max.y;
-    const double sign = k % 2 == 0 ? 1.0 : -1.0;
-    auto inside = [&](Vec2 p) { return sign * ((is_x ? p.x : p.y) - bound) >= 0.0; };
-    next.clear();
-    for (std::size_t i = 0; i < cur.size(); ++i) {
-      const Vec2 a = cur[i], b = cur[(i + 1) % cur.size()];
-      const bool ia = inside(a), ib = inside(b);
-      if (ia) next.push_back(a);
-      if (ia != ib) {
-        const double t = ((is_x ? a.x : a.y) - bound) / ((is_x ? a.x : a.y) - (is_x ? b.x : b.y));
-        next.push_back(a + (b - a) * t);
-      }
-    }
-    std::swap(cur, next);
-  }
-  return cur.size() >= 3 ? cur : std::vector<Vec2>{};
-}
 
 /// The letterbox: up to four bars around the view (the frame starts as background,
 /// which is cheaper than filling the view).
@@ -587,10 +562,12 @@ void compose(const FrameLayers& f, const RenderOptions& o, const Camera& cam,
   if (xs.on(layer_cso) && !f.cso_rings.empty()) {
     std::vector<std::vector<Vec2>> rings;
     rings.reserve(f.cso_rings.size());
+    // Each ring clipped to the image and 2 px more: the same pixels, while the stencil fill
+    // no longer sweeps over edges far outside the image.
     const Box image{{-2.0, -2.0}, {xs.cam.width + 2.0, xs.cam.height + 2.0}};
     for (const auto& ring : f.cso_rings) {
       if (!xs.shown(ring)) continue;
-      if (auto clipped = clip_ring(xs.pixels(ring), image); !clipped.empty()) rings.push_back(std::move(clipped));
+      if (auto clipped = clip_to_box(xs.pixels(ring), image); clipped.size() >= 3) rings.push_back(std::move(clipped));
     }
     // The first layer over the uniform background: blend once here, draw opaque.
     c.even_odd(rings, opaque_over(p.cso, p.background));

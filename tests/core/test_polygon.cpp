@@ -295,5 +295,29 @@ TEST(Polygon, ProblemMessages) {
   EXPECT_NE(polygon_problem(poly({{0, 0}, {NAN, 0}, {1, 1}})).find("not finite"), std::string::npos);
 }
 
+TEST(Polygon, ClipToBoxKeepsTheRegionInsideTheBox) {
+  // A 10 x 10 square around a 2 x 2 box: the box itself, its points exactly on the sides.
+  const std::vector<Vec2> big{{-5, -5}, {5, -5}, {5, 5}, {-5, 5}};
+  const Box box{{0, 0}, {2, 2}};
+  const std::vector<Vec2> all = clip_to_box(big, box);
+  ASSERT_EQ(all.size(), 4u);
+  EXPECT_DOUBLE_EQ(signed_area(poly(all)), 4.0);
+  for (const Vec2& p : all) {
+    EXPECT_TRUE(p.x == 0.0 || p.x == 2.0) << p.x;
+    EXPECT_TRUE(p.y == 0.0 || p.y == 2.0) << p.y;
+  }
+  // A triangle over the box's right half (its edges y = x - 2 and x + y = 4 leave all of
+  // it): that half, area 2.
+  const std::vector<Vec2> half = clip_to_box({{1, -1}, {3, 1}, {1, 3}}, box);
+  EXPECT_DOUBLE_EQ(signed_area(poly(half)), 2.0);
+  // A triangle whose edge x + y = 3 cuts the corner (2, 2) off: the box less 0.5.
+  const std::vector<Vec2> corner = clip_to_box({{-1, -1}, {4, -1}, {-1, 4}}, box);
+  EXPECT_DOUBLE_EQ(signed_area(poly(corner)), 4.0 - 0.5);
+  // Wholly inside: unchanged; wholly outside: empty.
+  const std::vector<Vec2> inside{{0.5, 0.5}, {1.5, 0.5}, {1.0, 1.5}};
+  EXPECT_EQ(clip_to_box(inside, box), inside);
+  EXPECT_TRUE(clip_to_box({{3, 3}, {4, 3}, {4, 4}}, box).empty());
+}
+
 }  // namespace
 }  // namespace freeway

@@ -156,58 +156,6 @@ void node_segments(std::vector<ISeg>& segs) {
   throw std::runtime_error("EP graph: could not make the boundary segments non-crossing");
 }
 
-/// Sutherland–Hodgman clip of a polygon against a box (only used for polygons reaching
-/// far outside the world, to keep integer coordinates in Clipper's fast range).
-std::vector<Vec2> clip_to_box(const std::vector<Vec2>& poly, const Box& b) {
-  std::vector<Vec2> cur = poly;
-  for (int side = 0; side < 4 && !cur.empty(); ++side) {
-    auto inside = [&](Vec2 p) {
-      switch (side) {
-        case 0:
-          return p.x >= b.min.x;
-        case 1:
-          return p.x <= b.max.x;
-        case 2:
-          return p.y >= b.min.y;
-        default:
-          return p.y <= b.max.y;
-      }
-    };
-    auto cut = [&](Vec2 p, Vec2 q) {
-      double t = 0;
-      switch (side) {
-        case 0:
-          t = (b.min.x - p.x) / (q.x - p.x);
-          break;
-        case 1:
-          t = (b.max.x - p.x) / (q.x - p.x);
-          break;
-        case 2:
-          t = (b.min.y - p.y) / (q.y - p.y);
-          break;
-        default:
-          t = (b.max.y - p.y) / (q.y - p.y);
-          break;
-      }
-      Vec2 r = p + (q - p) * t;
-      if (side < 2)
-        r.x = side == 0 ? b.min.x : b.max.x;
-      else
-        r.y = side == 2 ? b.min.y : b.max.y;
-      return r;
-    };
-    std::vector<Vec2> out;
-    for (std::size_t i = 0; i < cur.size(); ++i) {
-      const Vec2 p = cur[i], q = cur[(i + 1) % cur.size()];
-      const bool ip = inside(p), iq = inside(q);
-      if (ip) out.push_back(p);
-      if (ip != iq) out.push_back(cut(p, q));
-    }
-    cur = std::move(out);
-  }
-  return cur;
-}
-
 /// The rings of a strictly simple Clipper result (Paths, in its output order) in the
 /// order of its PolyTree: depth first, each ring before the rings it holds, siblings in
 /// output order. A ring's parent is the smallest ring holding a vertex of it strictly
@@ -296,6 +244,8 @@ EpSites ep_sites(const EpRegion& region, bool via_polytree) {
     const Box bb = bounding_box(p);
     if (!bb.overlaps(box)) continue;
     const bool far = !(window.contains(bb.min) && window.contains(bb.max));
+    // Polygons reaching far outside the world are clipped, to keep integer coordinates in
+    // Clipper's fast range.
     const std::vector<Vec2> pts = far ? clip_to_box(p.vertices, window) : p.vertices;
     if (pts.size() < 3) continue;
     ClipperLib::Path path;

@@ -39,6 +39,11 @@ Box bounding_box(const std::vector<Vec2>& points);
 /// 1 or 2 points for degenerate input (all points equal or collinear: the two extremes).
 std::vector<Vec2> convex_hull_points(std::vector<Vec2> points);
 
+/// The ring `points` clipped to `box` (Sutherland–Hodgman, against x >= min.x, x <= max.x,
+/// y >= min.y, y <= max.y in turn; the points it adds lie exactly on the box's sides).
+/// Inside the box its region is the ring's; empty when nothing of it is left.
+std::vector<Vec2> clip_to_box(const std::vector<Vec2>& points, const Box& box);
+
 /// The closed ring without repeated and collinear (straight or spike) vertices, seam
 /// included, in its own orientation; fewer than 3 vertices for a degenerate ring.
 std::vector<Vec2> clean_ring(const std::vector<Vec2>& ring);
